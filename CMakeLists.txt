@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.21)
+project(flexarm VERSION 0.1.0 LANGUAGES CXX)
+
+option(FLEXARM_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
+option(FLEXARM_BUILD_APPS "Build the flexsim CLI" ${PROJECT_IS_TOP_LEVEL})
+option(FLEXARM_BUILD_BENCHMARKS "Build the convergence benchmarks" ${PROJECT_IS_TOP_LEVEL})
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+include(cmake/flexarm_sundials.cmake)
+include(cmake/flexarm_warnings.cmake)
+
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/flexarm/version.hpp @ONLY)
+
+add_library(flexarm
+  src/assembly/morita_arm.cpp
+  src/analysis/statics.cpp
+  src/analysis/modes.cpp
+  src/analysis/exact_spectrum.cpp
+  src/dae/closed_loop_dae.cpp
+  src/integrator/ida_integrator.cpp
+  src/control/controller.cpp
+  src/simulate.cpp
+  src/trace/csv_writer.cpp
+  src/trace/morita_observer.cpp
+  src/io/load_scenario.cpp
+  src/scenario_runner.cpp)
+add_library(flexarm::flexarm ALIAS flexarm)
+target_compile_features(flexarm PUBLIC cxx_std_17)
+target_include_directories(flexarm PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>)
+target_link_libraries(flexarm
+  PUBLIC Eigen3::Eigen
+  PRIVATE ${FLEXARM_SUNDIALS_TARGETS} yaml-cpp $<BUILD_INTERFACE:flexarm_warnings>)
+
+if(FLEXARM_BUILD_APPS)
+  add_subdirectory(apps/flexsim)
+endif()
+if(FLEXARM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FLEXARM_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,28 @@
+#pragma once
+/// @file A simulation scenario as plain data: what a YAML config describes (docs/config.md).
+#include <string>
+
+#include "flexarm/assembly/morita_arm.hpp"
+#include "flexarm/control/disturbance.hpp"
+#include "flexarm/control/pds_controller.hpp"
+#include "flexarm/model/morita_arm.hpp"
+#include "flexarm/simulate.hpp"
+
+namespace flexarm::config {
+
+enum class ControllerType { pd, pds };
+
+struct Scenario {
+  std::string source;  ///< the config file it came from (for messages)
+  model::MoritaArm arm;
+  double desired_force = 2.0;  ///< f_d [N]
+  int elements = 16;           ///< N
+  assembly::MoritaSensors sensors;
+  ControllerType controller = ControllerType::pds;
+  control::PdsGains gains;
+  bool allow_unproven_gains = false;
+  SimulationOptions simulation;
+  std::string output_file;  ///< trace path; default "<config stem>.csv"
+};
+
+}  // namespace flexarm::config

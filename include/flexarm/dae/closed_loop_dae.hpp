@@ -1,0 +1,99 @@
+#pragma once
+/// @file The closed loop (mechanical system + controller) as a stabilised index-2 DAE.
+#include <vector>
+
+#include <Eigen/SparseCore>
+
+#include "flexarm/control/controller.hpp"
+#include "flexarm/dae/mechanical_system.hpp"
+#include "flexarm/dae/residual_problem.hpp"
+
+namespace flexarm::dae {
+
+/// Offsets of the blocks of y = [q, v, x, u, λ, μ].
+struct StateLayout {
+  Eigen::Index n_q = 0;            ///< generalised coordinates (and velocities)
+  Eigen::Index n_states = 0;       ///< controller states x
+  Eigen::Index n_inputs = 0;       ///< actuator commands u
+  Eigen::Index n_constraints = 0;  ///< multipliers λ and μ
+
+  [[nodiscard]] Eigen::Index q() const { return 0; }
+  [[nodiscard]] Eigen::Index v() const { return n_q; }
+  [[nodiscard]] Eigen::Index x() const { return 2 * n_q; }
+  [[nodiscard]] Eigen::Index u() const { return 2 * n_q + n_states; }
+  [[nodiscard]] Eigen::Index lambda() const { return u() + n_inputs; }
+  [[nodiscard]] Eigen::Index mu() const { return lambda() + n_constraints; }
+  [[nodiscard]] Eigen::Index size() const { return mu() + n_constraints; }
+};
+
+/// Gear–Gupta–Leimkuhler stabilised form of M q̈ + C q̇ + K q = B(u + d) + Gᵀλ, G q = 0:
+///
+///     q̇ − v + Gᵀμ                 = 0      (differential, μ → 0 on exact solutions)
+///     M v̇ + C v + K q − B(u + d) − Gᵀλ = 0  (differential)
+///     ẋ − g(t, m, x)               = 0      (controller states, differential)
+///     u − c(t, m, x)               = 0      (controller output, algebraic)
+///     G q                          = 0      (position constraint, algebraic)
+///     G v                          = 0      (velocity constraint, algebraic)
+///
+/// with m the sensor readings (linear in q, v, v̇, u + d, λ). Both constraint levels are
+/// enforced exactly at every step: no drift, no penalty, no Baumgarte parameters. λ, μ and u
+/// are algebraic. d is an input disturbance held constant per integration interval.
+class ClosedLoopDae final : public ResidualProblem {
+ public:
+  /// Both references must outlive the DAE.
+  ClosedLoopDae(const MechanicalSystem& system, const control::Controller& controller);
+
+  [[nodiscard]] const StateLayout& layout() const { return layout_; }
+  [[nodiscard]] const MechanicalSystem& system() const { return system_; }
+  [[nodiscard]] const control::Controller& controller() const { return controller_; }
+
+  /// Disturbance added to the commands until the next call (set it only between intervals).
+  void set_disturbance(const control::Command& d) { disturbance_ = d; }
+  [[nodiscard]] const control::Command& disturbance() const { return disturbance_; }
+
+  [[nodiscard]] Eigen::Index size() const override { return layout_.size(); }
+  void residual(double t, const ConstVector& y, const ConstVector& yp, Vector r) const override;
+  [[nodiscard]] const JacobianPattern& jacobian_pattern() const override { return pattern_; }
+  void jacobian_values(double t, double cj, const ConstVector& y, const ConstVector& yp,
+                       double* values) const override;
+  [[nodiscard]] Eigen::VectorXd differential_ids() const override;
+
+  /// Sensor readings at (y, ẏ).
+  [[nodiscard]] control::Measurement measure(const ConstVector& y, const ConstVector& yp) const;
+
+  /// Completes (y, ẏ) into a consistent state at time t, keeping q, v and x of y:
+  /// sets μ = 0, q̇ = v, and solves for v̇, ẋ, u, λ with the acceleration-level constraint
+  /// G v̇ = 0. The position and velocity constraints must already hold.
+  void make_consistent(double t, Vector y, Vector yp) const;
+
+  /// A consistent start at rest, q = 0, v = 0, x = controller's initial states.
+  void initial_state(double t, Vector y, Vector yp) const;
+
+  /// Closed-loop equilibrium (ẏ = 0) with the current disturbance, by Newton on F(t, y, 0).
+  [[nodiscard]] Eigen::VectorXd steady_state(double t) const;
+
+  /// ∂F/∂y and ∂F/∂ẏ at (t, y, ẏ), on the pattern of jacobian_pattern().
+  void jacobian_parts(double t, const ConstVector& y, const ConstVector& yp,
+                      Eigen::SparseMatrix<double>& dF_dy, Eigen::SparseMatrix<double>& dF_dyp) const;
+
+ private:
+  struct Entry {  ///< a slot in the value array and how a channel reading moves it
+    std::int64_t slot;
+    double by_y;
+    double by_yp;
+  };
+
+  const MechanicalSystem& system_;
+  const control::Controller& controller_;
+  StateLayout layout_;
+  control::Command disturbance_;
+  JacobianPattern pattern_;
+  Eigen::SparseMatrix<double> structure_;  ///< pattern_ as a matrix, values unused
+  std::vector<double> values_y_;    ///< constant part of ∂F/∂y
+  std::vector<double> values_yp_;   ///< constant part of ∂F/∂ẏ
+  /// Controller rows (u rows, then x rows): per channel and per state, the slots they touch.
+  std::vector<std::vector<std::vector<Entry>>> channel_entries_;
+  std::vector<std::vector<std::int64_t>> state_slots_;
+};
+
+}  // namespace flexarm::dae

@@ -1,0 +1,41 @@
+#pragma once
+/// @file The time loop: breakpoints, consistent restarts, output at t = kΔt.
+#include <functional>
+
+#include <Eigen/Core>
+
+#include "flexarm/control/disturbance.hpp"
+#include "flexarm/dae/closed_loop_dae.hpp"
+#include "flexarm/integrator/ida_integrator.hpp"
+
+namespace flexarm {
+
+struct SimulationOptions {
+  double t_end = 5.0;             ///< [s]
+  double output_interval = 1e-3;  ///< Δt [s]; rows at t = kΔt exactly (IDA's interpolant)
+  integrator::IdaOptions ida;
+  control::InputDisturbance disturbance;
+  /// Start from the closed-loop equilibrium (the desired state) instead of rest: for
+  /// disturbance responses.
+  bool start_at_equilibrium = false;
+};
+
+struct SimulationResult {
+  integrator::IdaStats stats;
+  double t_reached = 0.0;  ///< [s]
+  long rows = 0;
+};
+
+/// Called at t = 0 and at every output time with the state there.
+using Observer = std::function<void(double t, const Eigen::VectorXd& y, const Eigen::VectorXd& yp)>;
+
+/// Integrates `dae` from a consistent state at t = 0 (at rest, or at the closed-loop
+/// equilibrium) to t_end. The disturbance's
+/// jumps are stop times: at each one the integrator stops, the algebraic variables are
+/// re-solved with the new input, and IDA restarts. A row that falls on a breakpoint reports
+/// the left limit. Throws SolverError (with the time reached) when IDA fails; every row
+/// before the failure has been passed to `observe`.
+SimulationResult simulate(dae::ClosedLoopDae& dae, const SimulationOptions& options,
+                          const Observer& observe);
+
+}  // namespace flexarm

@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Installs the Debian packages flexarm needs; does nothing for those already present.
+set -euo pipefail
+packages=(build-essential cmake libeigen3-dev libsundials-dev libsuitesparse-dev catch2
+          libyaml-cpp-dev libcli11-dev python3-matplotlib)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO=sudo
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi

@@ -1,0 +1,107 @@
+#include "flexarm/assembly/morita_arm.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "flexarm/assembly/scatter.hpp"
+#include "flexarm/error.hpp"
+#include "flexarm/fe/hermite_beam.hpp"
+#include "flexarm/fe/torsion_bar.hpp"
+
+namespace flexarm::assembly {
+
+using control::Channel;
+using dae::Part;
+
+namespace {
+
+Eigen::SparseMatrix<double> from_triplets(Eigen::Index n, Eigen::Index m, const Triplets& t)
+{
+  Eigen::SparseMatrix<double> A(n, m);
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+
+}  // namespace
+
+MoritaDiscretization assemble_morita(const model::MoritaArm& arm, int n_elements,
+                                     const MoritaSensors& sensors)
+{
+  if (n_elements < 1) throw ConfigError("assemble_morita: need at least 1 element");
+  const MoritaDofMap dofs{n_elements, arm.length};
+  const Eigen::Index n = dofs.n_dofs();
+  const Eigen::Index th = MoritaDofMap::theta;
+  const int N = n_elements;
+  const double L = arm.length, h = dofs.element_length();
+  const auto& tip = arm.tip;
+
+  using Beam = fe::HermiteBeam<double>;
+  using Bar = fe::TorsionBar<double>;
+  const Beam beam{h, arm.bending_stiffness, arm.mass_per_length};
+  const Bar bar{h, arm.torsional_stiffness, arm.torsional_inertia_per_length};
+  const Beam::Matrix Mb = beam.mass(), Kb = beam.stiffness();
+  const Bar::Matrix Mt = bar.mass(), Kt = bar.stiffness();
+
+  Triplets m, k;
+  m.reserve(std::size_t(N) * 28 + 8);
+  k.reserve(std::size_t(N) * 20);
+  for (int e = 0; e < N; ++e) {
+    const ElementDofs<Beam> bd{dofs.w(e), dofs.slope(e), dofs.w(e + 1), dofs.slope(e + 1)};
+    const ElementDofs<Bar> td{dofs.phi(e), dofs.phi(e + 1)};
+    scatter_add<Beam>(m, Mb, bd);
+    scatter_add<Beam>(k, Kb, bd);
+    scatter_add<Bar>(m, Mt, td);
+    scatter_add<Bar>(k, Kt, td);
+    // T_arm = ½∫ρ(rθ̇ − ẇ)²: the cross term −θ̇∫ρ r ẇ couples θ with the bending dofs.
+    const Beam::Vector coupling = beam.first_moment(dofs.node_position(e));
+    for (int i = 0; i < 4; ++i)
+      if (bd[i] >= 0) add_symmetric(m, th, bd[i], -coupling(i));
+  }
+  // Tip body: ½m(Lθ̇ − ẇ_E − e_zφ̇_E)² + ½J_xφ̇_E²; arm rigid rotation ½(ρL³/3)θ̇²; motor ½J_mθ̇².
+  const Eigen::Index wE = dofs.w(N), pE = dofs.phi(N);
+  const double ez = tip.com_offset;
+  add_symmetric(m, th, th, arm.motor_inertia + arm.mass_per_length * L * L * L / 3 + tip.mass * L * L);
+  add_symmetric(m, th, wE, -tip.mass * L);
+  add_symmetric(m, th, pE, -tip.mass * L * ez);
+  add_symmetric(m, wE, wE, tip.mass);
+  add_symmetric(m, wE, pE, tip.mass * ez);
+  add_symmetric(m, pE, pE, tip.mass * ez * ez + tip.inertia_x);
+
+  MoritaDiscretization out;
+  out.arm = arm;
+  out.dofs = dofs;
+  auto& sys = out.system;
+  sys.M = from_triplets(n, n, m);
+  sys.K = from_triplets(n, n, k);
+  sys.C.resize(n, n);
+  sys.B = Eigen::MatrixXd::Zero(n, control::n_actuators);
+  sys.B(th, Eigen::Index(control::Actuator::hub_torque)) = 1.0;
+  sys.G = from_triplets(1, n, {{0, th, L}, {0, wE, -1.0}, {0, pE, -tip.contact_offset}});
+
+  auto& ch = sys.channels;
+  auto channel = [&](Channel c) -> dae::Functional& { return ch[std::size_t(c)]; };
+  channel(Channel::theta).add(Part::q, th, 1.0);
+  channel(Channel::theta_dot).add(Part::v, th, 1.0);
+  channel(Channel::contact_force).add(Part::multiplier, 0, -1.0);
+  channel(Channel::w_tip).add(Part::q, wE, 1.0);
+  channel(Channel::phi_tip).add(Part::q, pE, 1.0);
+  // GJ φ'(0) on the first element.
+  channel(Channel::torsion_moment).add(Part::q, dofs.phi(1), arm.torsional_stiffness / h);
+  // Motor balance J_m θ̈ = τ − M_root (eq. (8)).
+  channel(Channel::root_moment_reaction)
+      .add(Part::input, Eigen::Index(control::Actuator::hub_torque), 1.0)
+      .add(Part::a, th, -arm.motor_inertia);
+  // Strain gauge at r_g: EI w''(r_g) on the element holding r_g (the one to its right at a node).
+  const double rg = std::clamp(sensors.gauge_position, 0.0, L);
+  const int e = std::min(N - 1, int(std::floor(rg / h)));
+  const Beam::Vector d2 = beam.shape_d2(rg - dofs.node_position(e));
+  const Eigen::Index gd[4] = {dofs.w(e), dofs.slope(e), dofs.w(e + 1), dofs.slope(e + 1)};
+  for (int i = 0; i < 4; ++i)
+    if (gd[i] >= 0) channel(Channel::root_moment_gauge).add(Part::q, gd[i], arm.bending_stiffness * d2(i));
+  channel(Channel::root_moment) = sensors.root_moment == RootMomentSensor::strain_gauge
+                                      ? channel(Channel::root_moment_gauge)
+                                      : channel(Channel::root_moment_reaction);
+  return out;
+}
+
+}  // namespace flexarm::assembly

@@ -1,0 +1,346 @@
+#include "flexarm/dae/closed_loop_dae.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include <Eigen/SparseLU>
+
+#include "flexarm/error.hpp"
+
+namespace flexarm::dae {
+
+using control::Channel;
+using control::n_actuators;
+using control::n_channels;
+using Index = Eigen::Index;
+using Triplet = Eigen::Triplet<double>;
+using Sparse = Eigen::SparseMatrix<double>;
+
+namespace {
+
+/// Appends `scale`·A with its entries shifted by (row0, col0).
+void append(std::vector<Triplet>& out, const Sparse& A, Index row0, Index col0, double scale = 1.0,
+            bool transpose = false)
+{
+  for (Index j = 0; j < A.outerSize(); ++j)
+    for (Sparse::InnerIterator it(A, j); it; ++it) {
+      const Index r = transpose ? it.col() : it.row();
+      const Index c = transpose ? it.row() : it.col();
+      out.emplace_back(row0 + r, col0 + c, scale * it.value());
+    }
+}
+
+/// The values of the triplets `t` laid on the pattern of `structure` (a superset of theirs).
+std::vector<double> on_pattern(const Sparse& structure, const std::vector<Triplet>& t)
+{
+  Sparse A(structure.rows(), structure.cols());
+  A.setFromTriplets(t.begin(), t.end());
+  std::vector<double> values(std::size_t(structure.nonZeros()), 0.0);
+  const auto* rows = structure.innerIndexPtr();
+  for (Index j = 0; j < structure.outerSize(); ++j) {
+    auto p = structure.outerIndexPtr()[j];
+    for (Sparse::InnerIterator it(A, j); it; ++it) {
+      while (rows[p] < it.row()) ++p;
+      values[std::size_t(p)] = it.value();
+    }
+  }
+  return values;
+}
+
+std::int64_t slot_of(const Sparse& structure, Index row, Index col)
+{
+  const auto* begin = structure.innerIndexPtr() + structure.outerIndexPtr()[col];
+  const auto* end = structure.innerIndexPtr() + structure.outerIndexPtr()[col + 1];
+  const auto* it = std::lower_bound(begin, end, int(row));
+  if (it == end || *it != row) throw Error("ClosedLoopDae: Jacobian slot missing (internal error)");
+  return it - structure.innerIndexPtr();
+}
+
+}  // namespace
+
+ClosedLoopDae::ClosedLoopDae(const MechanicalSystem& system, const control::Controller& controller)
+    : system_(system), controller_(controller)
+{
+  layout_.n_q = system.n_dofs();
+  layout_.n_states = controller.n_states();
+  layout_.n_inputs = Index(n_actuators);
+  layout_.n_constraints = system.n_constraints();
+  if (system.B.cols() != Index(n_actuators) || system.B.rows() != layout_.n_q)
+    throw Error("ClosedLoopDae: B must be n_dofs x n_actuators");
+  const StateLayout& L = layout_;
+  const Index n = L.n_q, N = L.size();
+
+  std::vector<Triplet> ty, typ, tctrl;
+  for (Index i = 0; i < n; ++i) {
+    typ.emplace_back(L.q() + i, L.q() + i, 1.0);  // q̇
+    ty.emplace_back(L.q() + i, L.v() + i, -1.0);  // −v
+  }
+  append(ty, system.G, L.q(), L.mu(), 1.0, /*transpose=*/true);  // +Gᵀμ
+  append(ty, system.K, L.v(), L.q());
+  if (system.C.nonZeros() > 0) append(ty, system.C, L.v(), L.v());
+  append(typ, system.M, L.v(), L.v());
+  for (Index a = 0; a < L.n_inputs; ++a)
+    for (Index i = 0; i < n; ++i)
+      if (system.B(i, a) != 0.0) ty.emplace_back(L.v() + i, L.u() + a, -system.B(i, a));
+  append(ty, system.G, L.v(), L.lambda(), -1.0, /*transpose=*/true);  // −Gᵀλ
+  for (Index a = 0; a < L.n_inputs; ++a) ty.emplace_back(L.u() + a, L.u() + a, 1.0);
+  for (Index s = 0; s < L.n_states; ++s) typ.emplace_back(L.x() + s, L.x() + s, 1.0);
+  append(ty, system.G, L.lambda(), L.q());
+  append(ty, system.G, L.mu(), L.v());
+
+  // Controller rows (u, then x) may depend on every channel's columns and on every state.
+  const Index n_ctrl_rows = L.n_inputs + L.n_states;
+  auto ctrl_row = [&](Index r) { return r < L.n_inputs ? L.u() + r : L.x() + (r - L.n_inputs); };
+  auto column_of = [&](const Functional::Term& term) -> std::pair<Index, bool> {  // (col, in ẏ)
+    switch (term.part) {
+      case Part::q: return {L.q() + term.index, false};
+      case Part::v: return {L.v() + term.index, false};
+      case Part::a: return {L.v() + term.index, true};
+      case Part::input: return {L.u() + term.index, false};
+      case Part::multiplier: return {L.lambda() + term.index, false};
+    }
+    return {0, false};
+  };
+  for (Index r = 0; r < n_ctrl_rows; ++r) {
+    for (const auto& f : system.channels)
+      for (const auto& term : f.terms) tctrl.emplace_back(ctrl_row(r), column_of(term).first, 0.0);
+    for (Index s = 0; s < L.n_states; ++s) tctrl.emplace_back(ctrl_row(r), L.x() + s, 0.0);
+  }
+
+  std::vector<Triplet> all;
+  all.reserve(ty.size() + typ.size() + tctrl.size());
+  for (const auto* t : {&ty, &typ, &tctrl})
+    for (const auto& e : *t) all.emplace_back(e.row(), e.col(), 1.0);
+  structure_.resize(N, N);
+  structure_.setFromTriplets(all.begin(), all.end());
+  structure_.makeCompressed();
+  values_y_ = on_pattern(structure_, ty);
+  values_yp_ = on_pattern(structure_, typ);
+
+  pattern_.n = N;
+  pattern_.col_ptr.assign(structure_.outerIndexPtr(), structure_.outerIndexPtr() + N + 1);
+  pattern_.row_index.assign(structure_.innerIndexPtr(), structure_.innerIndexPtr() + structure_.nonZeros());
+
+  channel_entries_.assign(std::size_t(n_ctrl_rows), std::vector<std::vector<Entry>>(n_channels));
+  state_slots_.assign(std::size_t(n_ctrl_rows), std::vector<std::int64_t>(std::size_t(L.n_states)));
+  for (Index r = 0; r < n_ctrl_rows; ++r) {
+    for (std::size_t k = 0; k < n_channels; ++k)
+      for (const auto& term : system.channels[k].terms) {
+        const auto [col, in_yp] = column_of(term);
+        channel_entries_[std::size_t(r)][k].push_back(
+            {slot_of(structure_, ctrl_row(r), col), in_yp ? 0.0 : term.coefficient,
+             in_yp ? term.coefficient : 0.0});
+      }
+    for (Index s = 0; s < L.n_states; ++s)
+      state_slots_[std::size_t(r)][std::size_t(s)] = slot_of(structure_, ctrl_row(r), L.x() + s);
+  }
+}
+
+control::Measurement ClosedLoopDae::measure(const ConstVector& y, const ConstVector& yp) const
+{
+  const StateLayout& L = layout_;
+  control::Measurement m;
+  for (std::size_t k = 0; k < n_channels; ++k) {
+    double value = 0.0;
+    for (const auto& term : system_.channels[k].terms) {
+      double x = 0.0;
+      switch (term.part) {
+        case Part::q: x = y[L.q() + term.index]; break;
+        case Part::v: x = y[L.v() + term.index]; break;
+        case Part::a: x = yp[L.v() + term.index]; break;
+        case Part::input:
+          x = y[L.u() + term.index] + disturbance_[control::Actuator(term.index)];
+          break;
+        case Part::multiplier: x = y[L.lambda() + term.index]; break;
+      }
+      value += term.coefficient * x;
+    }
+    m[Channel(k)] = value;
+  }
+  return m;
+}
+
+void ClosedLoopDae::residual(double t, const ConstVector& y, const ConstVector& yp, Vector r) const
+{
+  const StateLayout& L = layout_;
+  const Index n = L.n_q, nc = L.n_constraints, ns = L.n_states, nu = L.n_inputs;
+  const auto& S = system_;
+  const auto q = y.segment(L.q(), n);
+  const auto v = y.segment(L.v(), n);
+  const auto x = y.segment(L.x(), ns);
+  const auto u = y.segment(L.u(), nu);
+  const auto lambda = y.segment(L.lambda(), nc);
+  const auto mu = y.segment(L.mu(), nc);
+
+  Eigen::VectorXd applied = u;
+  for (Index a = 0; a < nu; ++a) applied[a] += disturbance_[control::Actuator(a)];
+
+  r.segment(L.q(), n) = yp.segment(L.q(), n) - v;
+  r.segment(L.q(), n).noalias() += S.G.transpose() * mu;
+  auto rv = r.segment(L.v(), n);
+  rv.noalias() = S.M * yp.segment(L.v(), n);
+  rv.noalias() += S.K * q;
+  if (S.C.nonZeros() > 0) rv.noalias() += S.C * v;
+  rv.noalias() -= S.B * applied;
+  rv.noalias() -= S.G.transpose() * lambda;
+
+  const control::Measurement m = measure(y, yp);
+  const control::Command c = controller_.command(t, m, x);
+  for (Index a = 0; a < nu; ++a) r[L.u() + a] = u[a] - c[control::Actuator(a)];
+  if (ns > 0) {
+    Eigen::VectorXd g(ns);
+    controller_.state_rates(t, m, x, g);
+    r.segment(L.x(), ns) = yp.segment(L.x(), ns) - g;
+  }
+  r.segment(L.lambda(), nc).noalias() = S.G * q;
+  r.segment(L.mu(), nc).noalias() = S.G * v;
+}
+
+void ClosedLoopDae::jacobian_values(double t, double cj, const ConstVector& y, const ConstVector& yp,
+                                    double* values) const
+{
+  const std::size_t nnz = values_y_.size();
+  for (std::size_t k = 0; k < nnz; ++k) values[k] = values_y_[k] + cj * values_yp_[k];
+
+  const StateLayout& L = layout_;
+  const control::Measurement m = measure(y, yp);
+  const control::Linearization lin = controller_.linearize(t, m, y.segment(L.x(), L.n_states));
+  const Index n_rows = L.n_inputs + L.n_states;
+  for (Index r = 0; r < n_rows; ++r) {
+    const bool is_input = r < L.n_inputs;
+    const Index row = is_input ? r : r - L.n_inputs;
+    for (std::size_t k = 0; k < n_channels; ++k) {
+      const double s = is_input ? lin.command_by_measurement(row, Index(k))
+                                : lin.rate_by_measurement(row, Index(k));
+      if (s == 0.0) continue;
+      for (const Entry& e : channel_entries_[std::size_t(r)][k])
+        values[e.slot] -= s * (e.by_y + cj * e.by_yp);
+    }
+    for (Index s = 0; s < L.n_states; ++s) {
+      const double d = is_input ? lin.command_by_state(row, s) : lin.rate_by_state(row, s);
+      values[state_slots_[std::size_t(r)][std::size_t(s)]] -= d;
+    }
+  }
+}
+
+Eigen::VectorXd ClosedLoopDae::differential_ids() const
+{
+  const StateLayout& L = layout_;
+  Eigen::VectorXd id = Eigen::VectorXd::Zero(L.size());
+  id.segment(L.q(), 2 * L.n_q).setOnes();
+  id.segment(L.x(), L.n_states).setOnes();
+  return id;
+}
+
+void ClosedLoopDae::jacobian_parts(double t, const ConstVector& y, const ConstVector& yp,
+                                   Sparse& dF_dy, Sparse& dF_dyp) const
+{
+  dF_dy = structure_;
+  dF_dyp = structure_;
+  jacobian_values(t, 0.0, y, yp, dF_dy.valuePtr());
+  jacobian_values(t, 1.0, y, yp, dF_dyp.valuePtr());
+  const auto nnz = std::size_t(structure_.nonZeros());
+  for (std::size_t k = 0; k < nnz; ++k) dF_dyp.valuePtr()[k] -= dF_dy.valuePtr()[k];
+}
+
+namespace {
+
+template <class Solver>
+void factorize_or_throw(Solver& lu, const Sparse& A, double t, const char* what)
+{
+  lu.compute(A);
+  if (lu.info() != Eigen::Success)
+    throw SolverError(t, std::string(what) + ": the linear system is singular (" + lu.lastErrorMessage() + ")");
+}
+
+}  // namespace
+
+void ClosedLoopDae::make_consistent(double t, Vector y, Vector yp) const
+{
+  const StateLayout& L = layout_;
+  const Index n = L.n_q, ns = L.n_states, nu = L.n_inputs, nc = L.n_constraints;
+  y.segment(L.mu(), nc).setZero();
+  yp.segment(L.q(), n) = y.segment(L.v(), n);
+  yp.segment(L.u(), nu).setZero();
+  yp.segment(L.lambda(), 2 * nc).setZero();
+
+  // Unknowns z = (v̇, ẋ, u, λ); equations: v rows, x rows, u rows, G v̇ = 0.
+  const Index nz = n + ns + nu + nc;
+  auto unknown_of_column = [&](Index col, bool in_yp) -> Index {
+    if (in_yp && col >= L.v() && col < L.u()) return col - L.v();  // v̇, ẋ
+    if (!in_yp && col >= L.u() && col < L.mu()) return col - L.u() + n + ns;  // u, λ
+    return -1;
+  };
+  auto equation_of_row = [&](Index row) -> Index {
+    return row >= L.v() && row < L.lambda() ? row - L.v() : -1;  // v, x, u rows
+  };
+  Eigen::VectorXd r(L.size());
+  double last_step = std::numeric_limits<double>::infinity();
+  for (int iteration = 0; iteration < 20; ++iteration) {
+    Sparse Jy, Jyp;
+    jacobian_parts(t, y, yp, Jy, Jyp);
+    std::vector<Triplet> tr;
+    for (const auto* J : {&Jy, &Jyp}) {
+      const bool in_yp = J == &Jyp;
+      for (Index j = 0; j < J->outerSize(); ++j)
+        for (Sparse::InnerIterator it(*J, j); it; ++it) {
+          const Index e = equation_of_row(it.row()), z = unknown_of_column(j, in_yp);
+          if (e >= 0 && z >= 0 && it.value() != 0.0) tr.emplace_back(e, z, it.value());
+        }
+    }
+    append(tr, system_.G, n + ns + nu, 0);
+    Sparse A(nz, nz);
+    A.setFromTriplets(tr.begin(), tr.end());
+    residual(t, y, yp, r);
+    Eigen::VectorXd f(nz);
+    f.head(n + ns + nu) = r.segment(L.v(), n + ns + nu);
+    f.tail(nc) = system_.G * yp.segment(L.v(), n);
+
+    Eigen::SparseLU<Sparse> lu;
+    factorize_or_throw(lu, A, t, "consistent initial conditions");
+    const Eigen::VectorXd dz = lu.solve(f);
+    yp.segment(L.v(), n + ns) -= dz.head(n + ns);
+    y.segment(L.u(), nu + nc) -= dz.tail(nu + nc);
+    const double scale = 1.0 + yp.segment(L.v(), n + ns).norm() + y.segment(L.u(), nu + nc).norm();
+    // Converged, or stalled at round-off (a linear law converges in one step; the second
+    // only measures the conditioning of the saddle-point system).
+    const double step = dz.norm();
+    if (step <= 1e-13 * scale || (step <= 1e-8 * scale && step >= 0.5 * last_step)) return;
+    last_step = step;
+  }
+  throw SolverError(t, "consistent initial conditions: Newton iteration did not converge "
+                       "(is the controller continuous?)");
+}
+
+void ClosedLoopDae::initial_state(double t, Vector y, Vector yp) const
+{
+  y.setZero();
+  yp.setZero();
+  if (layout_.n_states > 0) controller_.initial_states(y.segment(layout_.x(), layout_.n_states));
+  make_consistent(t, y, yp);
+}
+
+Eigen::VectorXd ClosedLoopDae::steady_state(double t) const
+{
+  const Index N = layout_.size();
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(N), yp = Eigen::VectorXd::Zero(N), r(N);
+  if (layout_.n_states > 0) controller_.initial_states(y.segment(layout_.x(), layout_.n_states));
+  double last_step = std::numeric_limits<double>::infinity();
+  for (int iteration = 0; iteration < 50; ++iteration) {
+    Sparse J = structure_;
+    jacobian_values(t, 0.0, y, yp, J.valuePtr());
+    residual(t, y, yp, r);
+    Eigen::SparseLU<Sparse> lu;
+    factorize_or_throw(lu, J, t, "steady state");
+    const Eigen::VectorXd dy = lu.solve(r);
+    y -= dy;
+    const double step = dy.norm(), scale = 1.0 + y.norm();
+    if (step <= 1e-13 * scale || (step <= 1e-8 * scale && step >= 0.5 * last_step)) return y;
+    last_step = step;
+  }
+  throw SolverError(t, "steady state: Newton iteration did not converge");
+}
+
+}  // namespace flexarm::dae

@@ -1,0 +1,23 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+add_executable(flexarm_tests
+  main.cpp
+  fe/hermite_beam.test.cpp
+  fe/torsion_bar.test.cpp
+  assembly/morita_arm.test.cpp
+  analysis/statics.test.cpp
+  analysis/spectrum.test.cpp
+  dae/closed_loop_dae.test.cpp
+  simulate.test.cpp
+  config/load_scenario.test.cpp)
+target_link_libraries(flexarm_tests PRIVATE flexarm::flexarm Catch2::Catch2 flexarm_warnings)
+target_compile_definitions(flexarm_tests PRIVATE
+  FLEXARM_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  FLEXARM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+catch_discover_tests(flexarm_tests)
+
+if(FLEXARM_BUILD_APPS)
+  add_test(NAME flexsim_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/flexsim_cli.sh
+                                    $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
+endif()

@@ -1,0 +1,85 @@
+#!/usr/bin/env bash
+# End-to-end checks of the flexsim CLI: exit codes, messages, outputs. Usage: flexsim_cli.sh FLEXSIM ROOT
+set -u
+flexsim=$1
+root=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+passes=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+pass() { passes=$((passes + 1)); }
+
+# 1. Every bad config: exit 2, a message naming file, line and key, and no output file.
+while IFS='|' read -r file key fragment; do
+  [[ -z "$file" || "$file" == \#* ]] && continue
+  cfg="$root/tests/config/bad/$file"
+  "$flexsim" run "$cfg" -o "$work/out.csv" >"$work/stdout" 2>"$work/stderr"
+  rc=$?
+  msg=$(cat "$work/stderr")
+  if [[ $rc -ne 2 ]]; then fail "$file: exit $rc, expected 2 ($msg)"; continue; fi
+  [[ "$msg" == *"$cfg"* ]] || { fail "$file: message does not name the file: $msg"; continue; }
+  if [[ -n "$key" ]]; then
+    [[ "$msg" =~ $cfg:[0-9]+:[0-9]+: ]] || { fail "$file: message has no line:column: $msg"; continue; }
+    [[ "$msg" == *"$key"* ]] || { fail "$file: message does not name '$key': $msg"; continue; }
+  fi
+  [[ "$msg" == *"$fragment"* ]] || { fail "$file: message lacks '$fragment': $msg"; continue; }
+  if ls "$work"/out.csv* >/dev/null 2>&1; then fail "$file: an output file was written"; continue; fi
+  pass
+  echo "ok   $file -> $msg"
+done <"$root/tests/config/bad/expected.txt"
+
+# 2. A bad --set: exit 2, names the override.
+"$flexsim" run "$root/data/morita2002/pds_step.yaml" --set discretization.elements=-3 -o "$work/out.csv" 2>"$work/stderr"
+[[ $? -eq 2 && "$(cat "$work/stderr")" == *"--set discretization.elements"* && ! -e "$work/out.csv" ]] && pass || fail "bad --set: $(cat "$work/stderr")"
+"$flexsim" run "$root/data/morita2002/pds_step.yaml" --set solver.rtoll=1e-3 -o "$work/out.csv" 2>"$work/stderr"
+[[ $? -eq 2 && "$(cat "$work/stderr")" == *"did you mean 'rtol'"* ]] && pass || fail "unknown --set key: $(cat "$work/stderr")"
+
+# 3. A short run writes a complete trace with the documented columns, rows at kΔt.
+(cd "$work" && "$flexsim" run "$root/data/morita2002/pds_step.yaml" --set solver.t_end=0.05 \
+  --set discretization.elements=4 >"$work/summary")
+if [[ $? -eq 0 && -f "$work/pds_step.csv" ]]; then
+  header=$(head -1 "$work/pds_step.csv")
+  for col in t theta theta_dot tau contact_force root_moment w_tip phi_tip constraint_residual lyapunov; do
+    [[ ",$header," == *",$col,"* ]] || fail "trace lacks column $col"
+  done
+  rows=$(($(wc -l <"$work/pds_step.csv") - 1))
+  [[ $rows -eq 51 ]] && pass || fail "expected 51 rows, got $rows"
+  grep -q "settling time" "$work/summary" && pass || fail "summary lacks the settling time"
+else
+  fail "default short run failed: $(cat "$work/summary")"
+fi
+
+# 4. Deterministic: the same run twice gives the same bytes.
+"$flexsim" run "$root/data/morita2002/pds_step.yaml" --set solver.t_end=0.05 --set discretization.elements=4 -q -o "$work/again.csv"
+cmp -s "$work/pds_step.csv" "$work/again.csv" && pass || fail "two identical runs differ"
+
+# 5. A solver failure: exit 3, the time and the reason, the partial trace kept, no final file.
+"$flexsim" run "$root/data/morita2002/pds_step.yaml" --set solver.max_steps=20 --set solver.t_end=0.5 \
+  -o "$work/fail.csv" 2>"$work/stderr"
+rc=$?
+if [[ $rc -eq 3 && -f "$work/fail.partial.csv" && ! -e "$work/fail.csv" && "$(cat "$work/stderr")" == *"t = "* ]]; then
+  pass
+else
+  fail "solver failure: exit $rc, $(cat "$work/stderr")"
+fi
+
+# 6. equilibrium --format json has the documented keys, closed form and FE.
+"$flexsim" equilibrium "$root/data/morita2002/pds_step.yaml" --format json >"$work/eq.json"
+/usr/bin/python3 - "$work/eq.json" <<'PY' && pass || fail "equilibrium json"
+import json, sys
+d = json.load(open(sys.argv[1]))
+keys = ["theta_d", "root_moment_d", "torsion_moment_d", "w_tip_d", "phi_tip_d", "contact_force_d"]
+for k in keys:
+    assert k in d and k in d["fe"], k
+    assert abs(d[k] - d["fe"][k]) <= 1e-10 * max(abs(d[k]), 1e-12), (k, d[k], d["fe"][k])
+PY
+
+# 7. Version, help, a bad command line.
+"$flexsim" --version | grep -q "flexsim [0-9]" && pass || fail "--version"
+"$flexsim" run --help | grep -q -- "--set" && pass || fail "run --help"
+"$flexsim" frobnicate >/dev/null 2>&1
+[[ $? -eq 2 ]] && pass || fail "unknown verb should exit 2"
+
+echo "$passes passed, $failures failed"
+[[ $failures -eq 0 ]]

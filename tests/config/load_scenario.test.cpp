@@ -1,0 +1,53 @@
+#include "flexarm/config/load_scenario.hpp"
+
+#include <catch2/catch.hpp>
+
+#include "flexarm/error.hpp"
+
+using flexarm::ConfigError;
+using flexarm::config::load_scenario;
+
+namespace {
+const std::string pds = std::string(FLEXARM_DATA_DIR) + "/morita2002/pds_step.yaml";
+}
+
+TEST_CASE("The shipped Morita configs load with the paper's parameters", "[config]")
+{
+  for (const char* name : {"pd_step", "pds_step", "pd_disturbance", "pds_disturbance"}) {
+    const auto s = load_scenario(std::string(FLEXARM_DATA_DIR) + "/morita2002/" + name + ".yaml");
+    INFO(name);
+    CHECK(s.arm.length == 0.85);
+    CHECK(s.arm.bending_stiffness == 5.43);
+    CHECK(s.arm.tip.com_offset == -0.05);
+    CHECK(s.gains.kp == 20);
+    CHECK(s.gains.kd == 10);
+    CHECK(s.gains.ks == (std::string(name).rfind("pds", 0) == 0 ? 5.0 : 0.0));
+    CHECK(s.simulation.t_end == 5.0);
+    CHECK(s.simulation.disturbance.pulses.size() == (std::string(name).find("disturbance") != std::string::npos ? 1u : 0u));
+  }
+}
+
+TEST_CASE("Dotted-path overrides (flexsim run --set) replace any value", "[config]")
+{
+  const auto s = load_scenario(pds, {"discretization.elements=40", "solver.t_end=0.5", "solver.rtol=1e-6",
+                                     "solver.atol=1e-9", "output.interval=0.01", "initial.state=equilibrium"});
+  CHECK(s.elements == 40);
+  CHECK(s.simulation.t_end == 0.5);
+  CHECK(s.simulation.ida.rtol == 1e-6);
+  CHECK(s.simulation.ida.atol == 1e-9);
+  CHECK(s.simulation.output_interval == 0.01);
+  CHECK(s.simulation.start_at_equilibrium);
+  CHECK_THROWS_WITH(load_scenario(pds, {"solver.t_end=abc"}), Catch::Contains("--set solver.t_end: expected a number"));
+  CHECK_THROWS_WITH(load_scenario(pds, {"arm.lenght=1"}), Catch::Contains("did you mean 'length'"));
+  CHECK_THROWS_WITH(load_scenario(pds, {"nokey"}), Catch::Contains("expected key.path=value"));
+}
+
+TEST_CASE("Errors name file, line, column and the dotted key", "[config]")
+{
+  const std::string bad = std::string(FLEXARM_TEST_DIR) + "/config/bad/";
+  CHECK_THROWS_WITH(load_scenario(bad + "zero_mass.yaml"),
+                    Catch::Matches(".*zero_mass\\.yaml:[0-9]+:[0-9]+: tip_body\\.mass: must be > 0.*"));
+  CHECK_THROWS_WITH(load_scenario(bad + "unknown_key.yaml"), Catch::Contains("discretization.elemnts"));
+  CHECK_THROWS_AS(load_scenario(bad + "binary.yaml"), ConfigError);
+  CHECK_THROWS_AS(load_scenario("/nonexistent/config.yaml"), ConfigError);
+}
