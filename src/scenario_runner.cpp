@@ -9,7 +9,7 @@ namespace flexarm {
 ScenarioModel::ScenarioModel(const config::Scenario& scenario)
     : scenario_(scenario),
       desired_(analysis::desired_state(scenario.arm, scenario.desired_force)),
-      disc_(assembly::assemble_morita(scenario.arm, scenario.elements, scenario.sensors)),
+      disc_(assembly::assemble_morita(scenario.arm, scenario.discretization, scenario.sensors)),
       fe_static_(analysis::fe_static_solve(disc_, scenario.desired_force)),
       controller_(scenario.gains, desired_.theta_d, desired_.root_moment_d)
 {

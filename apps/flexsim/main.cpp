@@ -28,7 +28,7 @@ const char* sensor_name(flexarm::assembly::RootMomentSensor s)
 void print_summary(const Scenario& sc, const std::string& trace_path, const flexarm::trace::RunSummary& s)
 {
   std::printf("flexsim run %s: %s control, N = %d elements, root moment from %s\n", sc.source.c_str(),
-              sc.controller == flexarm::config::ControllerType::pd ? "PD" : "PDS", sc.elements,
+              sc.controller == flexarm::config::ControllerType::pd ? "PD" : "PDS", sc.discretization.elements,
               sensor_name(sc.sensors.root_moment));
   std::printf("  contact force     final %.6f N, desired %.6f N (error %+.3e N)\n", s.final_force,
               s.desired_force, s.final_force - s.desired_force);
@@ -70,7 +70,7 @@ int equilibrium(const std::string& config, const std::vector<std::string>& sets,
 {
   const Scenario sc = flexarm::config::load_scenario(config, sets);
   const auto d = flexarm::analysis::desired_state(sc.arm, sc.desired_force);
-  const auto disc = flexarm::assembly::assemble_morita(sc.arm, sc.elements, sc.sensors);
+  const auto disc = flexarm::assembly::assemble_morita(sc.arm, sc.discretization, sc.sensors);
   const auto fe = flexarm::analysis::fe_static_solve(disc, sc.desired_force);
   struct Row {
     const char* key;
@@ -87,12 +87,12 @@ int equilibrium(const std::string& config, const std::vector<std::string>& sets,
     std::printf("{\n");
     for (const auto& r : rows) std::printf("  \"%s\": %.17g,\n", r.key, r.closed);
     std::printf("  \"hub_torque_d\": %.17g,\n", d.root_moment_d);
-    std::printf("  \"elements\": %d,\n  \"fe\": {\n", sc.elements);
+    std::printf("  \"elements\": %d,\n  \"fe\": {\n", sc.discretization.elements);
     for (const auto& r : rows) std::printf("    \"%s\": %.17g,\n", r.key, r.fe);
     std::printf("    \"hub_torque_d\": %.17g\n  }\n}\n", fe.hub_torque);
     return 0;
   }
-  std::printf("desired static state for f_d = %g N (%s, N = %d)\n", sc.desired_force, sc.source.c_str(), sc.elements);
+  std::printf("desired static state for f_d = %g N (%s, N = %d)\n", sc.desired_force, sc.source.c_str(), sc.discretization.elements);
   std::printf("  %-18s %-5s %22s %22s %10s\n", "quantity", "unit", "closed form (16)-(18)", "FE static solve",
               "rel. diff");
   auto line = [](const char* key, const char* unit, double a, double b) {

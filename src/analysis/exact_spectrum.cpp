@@ -43,7 +43,7 @@ std::vector<double> exact_locked_motor_frequencies(const model::MoritaArm& arm, 
     // ω = (kL)² · bending_scale: bending roots are about π apart in kL.
     const double kL = std::sqrt(a / bending_scale);
     const double bending_spacing = 2 * std::max(kL, 1.0) * M_PI * bending_scale;
-    const double b = a + std::min(bending_spacing, torsion_spacing) / 64;
+    const double b = a + std::min(bending_spacing, torsion_spacing) / 2048;
     const double fb = f(b);
     if (fa == 0.0) {
       roots.push_back(a);

@@ -6,6 +6,7 @@
 #include "flexarm/assembly/scatter.hpp"
 #include "flexarm/error.hpp"
 #include "flexarm/fe/hermite_beam.hpp"
+#include "flexarm/fe/quadratic_torsion_bar.hpp"
 #include "flexarm/fe/torsion_bar.hpp"
 
 namespace flexarm::assembly {
@@ -22,13 +23,18 @@ Eigen::SparseMatrix<double> from_triplets(Eigen::Index n, Eigen::Index m, const 
   return A;
 }
 
-}  // namespace
-
-MoritaDiscretization assemble_morita(const model::MoritaArm& arm, int n_elements,
-                                     const MoritaSensors& sensors)
+template <class Bar>
+ElementDofs<Bar> torsion_dofs(const MoritaDofMap& dofs, int e)
 {
-  if (n_elements < 1) throw ConfigError("assemble_morita: need at least 1 element");
-  const MoritaDofMap dofs{n_elements, arm.length};
+  if constexpr (Bar::n_nodes == 2) return {dofs.phi(e), dofs.phi(e + 1)};
+  else return {dofs.phi(e), dofs.phi_mid(e), dofs.phi(e + 1)};
+}
+
+template <class Bar>
+MoritaDiscretization assemble(const model::MoritaArm& arm, const MoritaDofMap& dofs,
+                              const MoritaSensors& sensors)
+{
+  const int n_elements = dofs.n_elements;
   const Eigen::Index n = dofs.n_dofs();
   const Eigen::Index th = MoritaDofMap::theta;
   const int N = n_elements;
@@ -36,18 +42,17 @@ MoritaDiscretization assemble_morita(const model::MoritaArm& arm, int n_elements
   const auto& tip = arm.tip;
 
   using Beam = fe::HermiteBeam<double>;
-  using Bar = fe::TorsionBar<double>;
   const Beam beam{h, arm.bending_stiffness, arm.mass_per_length};
   const Bar bar{h, arm.torsional_stiffness, arm.torsional_inertia_per_length};
   const Beam::Matrix Mb = beam.mass(), Kb = beam.stiffness();
-  const Bar::Matrix Mt = bar.mass(), Kt = bar.stiffness();
+  const typename Bar::Matrix Mt = bar.mass(), Kt = bar.stiffness();
 
   Triplets m, k;
   m.reserve(std::size_t(N) * 28 + 8);
   k.reserve(std::size_t(N) * 20);
   for (int e = 0; e < N; ++e) {
     const ElementDofs<Beam> bd{dofs.w(e), dofs.slope(e), dofs.w(e + 1), dofs.slope(e + 1)};
-    const ElementDofs<Bar> td{dofs.phi(e), dofs.phi(e + 1)};
+    const ElementDofs<Bar> td = torsion_dofs<Bar>(dofs, e);
     scatter_add<Beam>(m, Mb, bd);
     scatter_add<Beam>(k, Kb, bd);
     scatter_add<Bar>(m, Mt, td);
@@ -85,8 +90,16 @@ MoritaDiscretization assemble_morita(const model::MoritaArm& arm, int n_elements
   channel(Channel::contact_force).add(Part::multiplier, 0, -1.0);
   channel(Channel::w_tip).add(Part::q, wE, 1.0);
   channel(Channel::phi_tip).add(Part::q, pE, 1.0);
-  // GJ φ'(0) on the first element.
-  channel(Channel::torsion_moment).add(Part::q, dofs.phi(1), arm.torsional_stiffness / h);
+  // GJ φ'(0) on the first element (its root dof is clamped).
+  {
+    Eigen::Matrix<double, Bar::n_dofs, 1> d1;
+    if constexpr (Bar::n_nodes == 2) d1 = bar.shape_d1();
+    else d1 = bar.shape_d1(0.0);
+    const ElementDofs<Bar> td = torsion_dofs<Bar>(dofs, 0);
+    for (int i = 0; i < Bar::n_dofs; ++i)
+      if (td[std::size_t(i)] >= 0)
+        channel(Channel::torsion_moment).add(Part::q, td[std::size_t(i)], arm.torsional_stiffness * d1(i));
+  }
   // Motor balance J_m θ̈ = τ − M_root (eq. (8)).
   channel(Channel::root_moment_reaction)
       .add(Part::input, Eigen::Index(control::Actuator::hub_torque), 1.0)
@@ -102,6 +115,17 @@ MoritaDiscretization assemble_morita(const model::MoritaArm& arm, int n_elements
                                       ? channel(Channel::root_moment_gauge)
                                       : channel(Channel::root_moment_reaction);
   return out;
+}
+
+}  // namespace
+
+MoritaDiscretization assemble_morita(const model::MoritaArm& arm, const MoritaDiscretizationOptions& options,
+                                     const MoritaSensors& sensors)
+{
+  if (options.elements < 1) throw ConfigError("assemble_morita: need at least 1 element");
+  const MoritaDofMap dofs{options.elements, arm.length, options.torsion};
+  if (options.torsion == TorsionElement::linear) return assemble<fe::TorsionBar<double>>(arm, dofs, sensors);
+  return assemble<fe::QuadraticTorsionBar<double>>(arm, dofs, sensors);
 }
 
 }  // namespace flexarm::assembly

@@ -38,7 +38,7 @@ struct IdaIntegrator::Impl {
   // Declaration order is creation order; destruction runs in reverse (IDA before context).
   ContextPtr ctx;
   Eigen::VectorXd y, yp;  // storage wrapped by the N_Vectors below
-  NVectorPtr ny, nyp, nid;
+  NVectorPtr ny, nyp, nid, natol;
   Eigen::VectorXd y_out, yp_out;  // the state at the last output time (interpolated)
   double t_stop = std::numeric_limits<double>::infinity();
   long max_steps = 0;
@@ -158,7 +158,20 @@ IdaIntegrator::IdaIntegrator(const dae::ResidualProblem& problem, const IdaOptio
   s.check(IDASetErrHandlerFn(mem, &Impl::error_cb, &s), "IDASetErrHandlerFn");
   s.check(IDAInit(mem, &Impl::residual_cb, t0, s.ny.get(), s.nyp.get()), "IDAInit");
   s.check(IDASetUserData(mem, &s), "IDASetUserData");
-  s.check(IDASStolerances(mem, options.rtol, options.atol), "IDASStolerances");
+  // Algebraic components (id 0) are out of the error test, but IDA's Newton convergence
+  // test still weighs them. With tight tolerances the index-2 multipliers' round-off
+  // (amplified like c_j ~ 1/h) then fails that test, IDA cuts h, and the cut amplifies it
+  // further until h underflows. The constraints themselves are linear rows that every
+  // Newton iteration satisfies exactly, so a looser absolute tolerance on the algebraic
+  // components costs no accuracy in q, v, nor in G q = G v = 0.
+  s.natol.reset(N_VNew_Serial(n, ctx));
+  if (!s.natol) throw Error("IdaIntegrator: N_Vector allocation failed");
+  {
+    Eigen::Map<Eigen::VectorXd> atol(N_VGetArrayPointer(s.natol.get()), n);
+    const Eigen::VectorXd id = problem.differential_ids();
+    for (Eigen::Index i = 0; i < n; ++i) atol[i] = id[i] != 0.0 ? options.atol : options.algebraic_atol;
+  }
+  s.check(IDASVtolerances(mem, options.rtol, s.natol.get()), "IDASVtolerances");
   s.check(IDASetId(mem, s.nid.get()), "IDASetId");
   s.check(IDASetSuppressAlg(mem, SUNTRUE), "IDASetSuppressAlg");
   s.check(IDASetMaxOrd(mem, options.max_order), "IDASetMaxOrd");

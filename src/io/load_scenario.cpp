@@ -328,14 +328,18 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   if (s.sensors.gauge_position < 0 || s.sensors.gauge_position > s.arm.length)
     sensors.fail("gauge_position", "must lie on the arm, 0 <= r_g <= arm.length");
 
-  const Section disc = top.section("discretization", {"elements"});
-  s.elements = int(disc.integer("elements", 16, 1, 1000000));
+  const Section disc = top.section("discretization", {"elements", "torsion_element"});
+  s.discretization.elements = int(disc.integer("elements", 16, 1, 1000000));
+  s.discretization.torsion = disc.choice("torsion_element", "quadratic", {"quadratic", "linear"}) == "linear"
+                                 ? assembly::TorsionElement::linear
+                                 : assembly::TorsionElement::quadratic;
 
-  const Section solver = top.section("solver", {"t_end", "rtol", "atol", "max_order", "max_steps", "max_step"});
+  const Section solver = top.section("solver", {"t_end", "rtol", "atol", "algebraic_atol", "max_order", "max_steps", "max_step"});
   auto& sim = s.simulation;
   sim.t_end = solver.real("t_end", 5.0, positive, "> 0");
   sim.ida.rtol = solver.real("rtol", 1e-8, [](double v) { return v > 0 && v < 1; }, "in (0, 1)");
   sim.ida.atol = solver.real("atol", 1e-10, positive, "> 0");
+  sim.ida.algebraic_atol = solver.real("algebraic_atol", 1e-6, positive, "> 0");
   sim.ida.max_order = int(solver.integer("max_order", 5, 1, 5));
   sim.ida.max_steps = solver.integer("max_steps", 100000, 1, 1000000000);
   sim.ida.max_step = solver.real("max_step", 0.0, non_negative, ">= 0 (0: no limit)");

@@ -46,8 +46,9 @@ TEST_CASE("Assembled M reproduces the kinetic energy (5) of an exactly represent
                    0.5 * arm.torsional_inertia_per_length * c * c * L * L * L / 3 +
                    0.5 * arm.tip.mass * std::pow(L - wE - ez * c * L, 2) +
                    0.5 * arm.tip.inertia_x * c * c * L * L;
+  for (auto torsion : {flexarm::assembly::TorsionElement::linear, flexarm::assembly::TorsionElement::quadratic})
   for (int N : {1, 3, 8}) {
-    const auto d = assemble_morita(arm, N);
+    const auto d = assemble_morita(arm, {N, torsion});
     Eigen::VectorXd v = Eigen::VectorXd::Zero(d.dofs.n_dofs());
     v[MoritaDofMap::theta] = 1.0;
     for (int i = 1; i <= N; ++i) {
@@ -55,6 +56,7 @@ TEST_CASE("Assembled M reproduces the kinetic energy (5) of an exactly represent
       v[d.dofs.w(i)] = a * r * r + b * r * r * r;
       v[d.dofs.slope(i)] = 2 * a * r + 3 * b * r * r;
       v[d.dofs.phi(i)] = c * r;
+      if (d.dofs.phi_mid(i - 1) >= 0) v[d.dofs.phi_mid(i - 1)] = c * (r - 0.5 * d.dofs.element_length());
     }
     INFO("N = " << N);
     CHECK(0.5 * v.dot(d.system.M * v) == Approx(T).epsilon(1e-13));

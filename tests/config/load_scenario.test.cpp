@@ -31,7 +31,7 @@ TEST_CASE("Dotted-path overrides (flexsim run --set) replace any value", "[confi
 {
   const auto s = load_scenario(pds, {"discretization.elements=40", "solver.t_end=0.5", "solver.rtol=1e-6",
                                      "solver.atol=1e-9", "output.interval=0.01", "initial.state=equilibrium"});
-  CHECK(s.elements == 40);
+  CHECK(s.discretization.elements == 40);
   CHECK(s.simulation.t_end == 0.5);
   CHECK(s.simulation.ida.rtol == 1e-6);
   CHECK(s.simulation.ida.atol == 1e-9);

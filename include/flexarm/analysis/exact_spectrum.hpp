@@ -16,7 +16,8 @@ namespace flexarm::analysis {
 [[nodiscard]] double locked_motor_characteristic(const model::MoritaArm& arm, double omega);
 
 /// The lowest `count` roots ω [rad/s] of locked_motor_characteristic, found by a sign scan
-/// with steps of 1/64 of the local bending and torsion root spacing, then bisection to
+/// with steps of 1/2048 of the local bending and torsion root spacing (bending and torsion
+/// roots can pass within a few rad/s of each other), then bisection to
 /// machine precision.
 [[nodiscard]] std::vector<double> exact_locked_motor_frequencies(const model::MoritaArm& arm,
                                                                  int count);

@@ -16,7 +16,7 @@ struct Scenario {
   std::string source;  ///< the config file it came from (for messages)
   model::MoritaArm arm;
   double desired_force = 2.0;  ///< f_d [N]
-  int elements = 16;           ///< N
+  assembly::MoritaDiscretizationOptions discretization;
   assembly::MoritaSensors sensors;
   ControllerType controller = ControllerType::pds;
   control::PdsGains gains;

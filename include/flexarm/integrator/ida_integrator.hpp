@@ -11,6 +11,9 @@ namespace flexarm::integrator {
 struct IdaOptions {
   double rtol = 1e-8;       ///< relative tolerance
   double atol = 1e-10;      ///< absolute tolerance, every differential component
+  /// Absolute tolerance of the algebraic components (u, λ, μ) in the Newton test only
+  /// (they are not in the error test); see the comment in ida_integrator.cpp.
+  double algebraic_atol = 1e-6;
   int max_order = 5;        ///< BDF order limit, 1..5
   long max_steps = 100000;  ///< internal steps allowed between two output times
   double max_step = 0.0;    ///< largest step [s]; 0: no limit
