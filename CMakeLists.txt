@@ -21,6 +21,7 @@ add_library(flexarm
   src/analysis/statics.cpp
   src/analysis/modes.cpp
   src/analysis/exact_spectrum.cpp
+  src/analysis/linear_closed_loop.cpp
   src/dae/closed_loop_dae.cpp
   src/integrator/ida_integrator.cpp
   src/control/controller.cpp

@@ -8,6 +8,7 @@ add_executable(flexarm_tests
   assembly/morita_arm.test.cpp
   analysis/statics.test.cpp
   analysis/spectrum.test.cpp
+  analysis/linear_closed_loop.test.cpp
   dae/closed_loop_dae.test.cpp
   simulate.test.cpp
   config/load_scenario.test.cpp)

@@ -1,0 +1,57 @@
+#include "flexarm/analysis/linear_closed_loop.hpp"
+
+#include <cmath>
+
+#include <catch2/catch.hpp>
+
+#include "flexarm/config/load_scenario.hpp"
+#include "flexarm/scenario_runner.hpp"
+
+using namespace flexarm;
+
+TEST_CASE("IDA runs agree with the exact solution of the semi-discrete closed loop", "[analysis][simulate]")
+{
+  // The integrator's own error, separated from the discretisation's: same N, exact in time.
+  for (const char* sensor : {"consistent_reaction", "strain_gauge"}) {
+    const auto sc = config::load_scenario(std::string(FLEXARM_DATA_DIR) + "/morita2002/pds_step.yaml",
+                                          {"discretization.elements=6", "solver.t_end=0.5",
+                                           std::string("sensors.root_moment=") + sensor});
+    ScenarioModel model(sc);
+    const analysis::LinearClosedLoop exact(model.discretization().system, model.controller());
+    double dtheta = 0, dforce = 0;
+    run_scenario(sc, [&](const trace::TraceRow& r) {
+      const auto e = exact.from_rest(r.t);
+      dtheta = std::max(dtheta, std::abs(r.theta - e.theta));
+      dforce = std::max(dforce, std::abs(r.contact_force - e.contact_force));
+    });
+    INFO(sensor << ": max |theta - exact| = " << dtheta << " rad, max |f - exact| = " << dforce << " N");
+    CHECK(dtheta < 1e-7);  // rtol = 1e-8 on θ ~ 0.1 rad, accumulated over ~10^5 steps
+    CHECK(dforce < 1e-3);
+  }
+}
+
+TEST_CASE("Closed-loop spectrum: stable, and the equilibrium is the desired state", "[analysis]")
+{
+  for (double ks : {0.0, 5.0}) {
+    const auto sc = config::load_scenario(std::string(FLEXARM_DATA_DIR) + "/morita2002/pds_step.yaml",
+                                          {"discretization.elements=8", "controller.ks=" + std::to_string(ks)});
+    ScenarioModel model(sc);
+    const analysis::LinearClosedLoop lti(model.discretization().system, model.controller());
+    double slowest = -1e300, radius = 0;
+    double slowest_low = -1e300;  // among the modes below 100 rad/s
+    for (const auto& l : lti.eigenvalues()) {
+      slowest = std::max(slowest, l.real());
+      radius = std::max(radius, std::abs(l));
+      if (std::abs(l.imag()) < 100) slowest_low = std::max(slowest_low, l.real());
+    }
+    INFO("K_s = " << ks << ": largest real part " << slowest << " (spectral radius " << radius
+                  << "), among |Im| < 100 rad/s: " << slowest_low);
+    // No growing mode beyond the eigensolver's round-off (ε·|λ|max); the high modes barely
+    // move the hub, so the hub damper hardly damps them.
+    CHECK(slowest <= 1e-12 * radius);
+    // The slow torsion-like mode: about 0.2 /s under PDS (DESIGN.md), four times slower under PD.
+    CHECK(slowest_low < -0.05);
+    CHECK(lti.equilibrium().contact_force == Approx(2.0).epsilon(1e-8));
+    CHECK(lti.equilibrium().theta == Approx(model.desired().theta_d).epsilon(1e-8));
+  }
+}
