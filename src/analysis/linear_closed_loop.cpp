@@ -61,12 +61,13 @@ LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const co
   const Index r = n - m;
   // Energy coordinates keep the first-order matrix nearly normal, so its eigen-decomposition
   // is accurate to ε·|λ|max (in ξ, ξ̇ it is not: entries span ω_max² ≈ 1e12 and the high modes'
-  // tiny real parts come out with the wrong sign). Φ: Ks Φ = Ms Φ Ω², ΦᵀMsΦ = I for the
-  // symmetric parts; z = (Ω η, η̇) with ξ = Φη.
-  const Eigen::MatrixXd Ms = 0.5 * (Mr + Mr.transpose()), Ks = 0.5 * (Kr + Kr.transpose());
+  // tiny real parts come out with the wrong sign). Φ: the open-loop constrained modes,
+  // TᵀKT Φ = TᵀMT Φ Ω², ΦᵀTᵀMTΦ = I (TᵀKT is definite: a rigid rotation violates the
+  // contact); the control law is a low-rank perturbation. z = (Ω η, η̇), ξ = Φη.
+  const Eigen::MatrixXd Ms = T_.transpose() * M * T_, Ks = T_.transpose() * K * T_;
   const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> modal(Ks, Ms);
   if (modal.info() != Eigen::Success || modal.eigenvalues().minCoeff() <= 0.0)
-    throw Error("LinearClosedLoop: the closed-loop stiffness is not positive definite");
+    throw Error("LinearClosedLoop: the constrained stiffness is not positive definite");
   const Eigen::MatrixXd& Phi = modal.eigenvectors();
   const Eigen::VectorXd omega = modal.eigenvalues().cwiseSqrt();
   const Eigen::MatrixXd Mh = Phi.transpose() * Mr * Phi, Dh = Phi.transpose() * Dr * Phi;
