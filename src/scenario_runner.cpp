@@ -13,7 +13,8 @@ ScenarioModel::ScenarioModel(const config::Scenario& scenario)
       fe_static_(analysis::fe_static_solve(disc_, scenario.desired_force)),
       controller_(scenario.gains, desired_.theta_d, desired_.root_moment_d)
 {
-  dae_ = std::make_unique<dae::ClosedLoopDae>(disc_.system, controller_);
+  dae_ = std::make_unique<dae::ClosedLoopDae>(
+      disc_.system, controller_, dae::OutputFilter{control::Channel::contact_force, scenario.force_filter_bandwidth});
   const trace::LyapunovWeights w{1.0, 1.0 + scenario.gains.ks, scenario.gains.kp};
   observer_ = std::make_unique<trace::MoritaObserver>(disc_, *dae_, fe_static_.q, w);
 }

@@ -10,7 +10,8 @@ using control::n_actuators;
 using control::n_channels;
 using Index = Eigen::Index;
 
-LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const control::Controller& controller)
+LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const control::Controller& controller,
+                                   double filter_bandwidth)
     : system_(system)
 {
   if (controller.n_states() != 0) throw Error("LinearClosedLoop: the controller must be stateless");
@@ -79,21 +80,51 @@ LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const co
   A_.bottomRightCorner(r, r) = -Mlu.solve(Dh);
   b_ = Eigen::VectorXd::Zero(2 * r);
   b_.tail(r) = Mlu.solve(Phi.transpose() * fr);
-  z_inf_ = -A_.partialPivLu().solve(b_);
   to_xi_ = Phi * omega.cwiseInverse().asDiagonal();
   to_xi_dot_ = Phi;
+  Eigen::VectorXd z0 = Eigen::VectorXd::Zero(2 * r);
+
+  if (filter_bandwidth > 0.0) {
+    // s̈ + √2 ω ṡ + ω² s = ω² f(z), with f affine in z: probe it column by column.
+    const double w = filter_bandwidth;
+    const double f0 = sample(Eigen::VectorXd::Zero(2 * r)).contact_force;
+    Eigen::RowVectorXd c(2 * r);
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(2 * r);
+    for (Index i = 0; i < 2 * r; ++i) {
+      e[i] = 1.0;
+      c[i] = sample(e).contact_force - f0;
+      e[i] = 0.0;
+    }
+    Eigen::MatrixXd A(2 * r + 2, 2 * r + 2);
+    A.setZero();
+    A.topLeftCorner(2 * r, 2 * r) = A_;
+    A(2 * r, 2 * r + 1) = 1.0;
+    A(2 * r + 1, 2 * r) = -w * w;
+    A(2 * r + 1, 2 * r + 1) = -std::sqrt(2.0) * w;
+    A.block(2 * r + 1, 0, 1, 2 * r) = w * w * c;
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(2 * r + 2);
+    b.head(2 * r) = b_;
+    b[2 * r + 1] = w * w * f0;
+    A_ = A;
+    b_ = b;
+    z0.conservativeResize(2 * r + 2);
+    z0[2 * r] = f0;  // the filter starts at rest at the initial reading (z(0) = 0)
+    z0[2 * r + 1] = 0.0;
+  }
+  z_inf_ = -A_.partialPivLu().solve(b_);
 
   const Eigen::EigenSolver<Eigen::MatrixXd> eig(A_);
   if (eig.info() != Eigen::Success) throw Error("LinearClosedLoop: eigen-decomposition failed");
   lambda_ = eig.eigenvalues();
   V_ = eig.eigenvectors();
-  coefficients_ = V_.partialPivLu().solve((-z_inf_).cast<std::complex<double>>());
+  coefficients_ = V_.partialPivLu().solve((z0 - z_inf_).cast<std::complex<double>>());
 }
 
-LinearClosedLoop::Sample LinearClosedLoop::sample(const Eigen::VectorXd& z) const
+LinearClosedLoop::Sample LinearClosedLoop::sample(const Eigen::VectorXd& state) const
 {
   const Index r = T_.cols();
-  const Eigen::VectorXd zdot = A_ * z + b_;
+  const Eigen::VectorXd z = state.head(2 * r);
+  const Eigen::VectorXd zdot = A_.topLeftCorner(2 * r, 2 * r) * z + b_.head(2 * r);
   const Eigen::VectorXd q = T_ * (to_xi_ * z.head(r)), v = T_ * (to_xi_dot_ * z.tail(r));
   const Eigen::VectorXd a = T_ * (to_xi_dot_ * zdot.tail(r));
   const Eigen::VectorXd u = u0_ + u_by_q_ * q + u_by_v_ * v + u_by_a_ * a;
@@ -106,6 +137,7 @@ LinearClosedLoop::Sample LinearClosedLoop::sample(const Eigen::VectorXd& z) cons
     if (term.part == dae::Part::q) s.theta += term.coefficient * q[term.index];
   s.contact_force = -lambda[0];
   s.hub_torque = u[Index(control::Actuator::hub_torque)];
+  s.contact_force_filtered = state.size() > 2 * r ? state[2 * r] : 0.0;
   return s;
 }
 

@@ -60,11 +60,14 @@ std::int64_t slot_of(const Sparse& structure, Index row, Index col)
 
 }  // namespace
 
-ClosedLoopDae::ClosedLoopDae(const MechanicalSystem& system, const control::Controller& controller)
-    : system_(system), controller_(controller)
+ClosedLoopDae::ClosedLoopDae(const MechanicalSystem& system, const control::Controller& controller,
+                             const OutputFilter& filter)
+    : system_(system), controller_(controller), filter_(filter)
 {
+  if (!(filter.bandwidth >= 0.0)) throw Error("ClosedLoopDae: the filter bandwidth must be >= 0");
   layout_.n_q = system.n_dofs();
   layout_.n_states = controller.n_states();
+  layout_.n_filter = filter.bandwidth > 0.0 ? 2 : 0;
   layout_.n_inputs = Index(n_actuators);
   layout_.n_constraints = system.n_constraints();
   if (system.B.cols() != Index(n_actuators) || system.B.rows() != layout_.n_q)
@@ -90,9 +93,6 @@ ClosedLoopDae::ClosedLoopDae(const MechanicalSystem& system, const control::Cont
   append(ty, system.G, L.lambda(), L.q());
   append(ty, system.G, L.mu(), L.v());
 
-  // Controller rows (u, then x) may depend on every channel's columns and on every state.
-  const Index n_ctrl_rows = L.n_inputs + L.n_states;
-  auto ctrl_row = [&](Index r) { return r < L.n_inputs ? L.u() + r : L.x() + (r - L.n_inputs); };
   auto column_of = [&](const Functional::Term& term) -> std::pair<Index, bool> {  // (col, in ẏ)
     switch (term.part) {
       case Part::q: return {L.q() + term.index, false};
@@ -103,6 +103,24 @@ ClosedLoopDae::ClosedLoopDae(const MechanicalSystem& system, const control::Cont
     }
     return {0, false};
   };
+
+  if (L.n_filter > 0) {  // ṡ₁ − s₂ = 0,  ṡ₂ + 2ζω s₂ + ω² s₁ − ω² m = 0
+    const double w = filter.bandwidth;
+    const Index s1 = L.s(), s2 = L.s() + 1;
+    typ.emplace_back(s1, s1, 1.0);
+    ty.emplace_back(s1, s2, -1.0);
+    typ.emplace_back(s2, s2, 1.0);
+    ty.emplace_back(s2, s2, std::sqrt(2.0) * w);
+    ty.emplace_back(s2, s1, w * w);
+    for (const auto& term : system.channel(filter.channel).terms) {
+      const auto [col, in_yp] = column_of(term);
+      (in_yp ? typ : ty).emplace_back(s2, col, -w * w * term.coefficient);
+    }
+  }
+
+  // Controller rows (u, then x) may depend on every channel's columns and on every state.
+  const Index n_ctrl_rows = L.n_inputs + L.n_states;
+  auto ctrl_row = [&](Index r) { return r < L.n_inputs ? L.u() + r : L.x() + (r - L.n_inputs); };
   for (Index r = 0; r < n_ctrl_rows; ++r) {
     for (const auto& f : system.channels)
       for (const auto& term : f.terms) tctrl.emplace_back(ctrl_row(r), column_of(term).first, 0.0);
@@ -194,6 +212,11 @@ void ClosedLoopDae::residual(double t, const ConstVector& y, const ConstVector& 
     controller_.state_rates(t, m, x, g);
     r.segment(L.x(), ns) = yp.segment(L.x(), ns) - g;
   }
+  if (L.n_filter > 0) {
+    const double w = filter_.bandwidth, s1 = y[L.s()], s2 = y[L.s() + 1];
+    r[L.s()] = yp[L.s()] - s2;
+    r[L.s() + 1] = yp[L.s() + 1] + std::sqrt(2.0) * w * s2 + w * w * (s1 - m[filter_.channel]);
+  }
   r.segment(L.lambda(), nc).noalias() = S.G * q;
   r.segment(L.mu(), nc).noalias() = S.G * v;
 }
@@ -230,7 +253,7 @@ Eigen::VectorXd ClosedLoopDae::differential_ids() const
   const StateLayout& L = layout_;
   Eigen::VectorXd id = Eigen::VectorXd::Zero(L.size());
   id.segment(L.q(), 2 * L.n_q).setOnes();
-  id.segment(L.x(), L.n_states).setOnes();
+  id.segment(L.x(), L.n_states + L.n_filter).setOnes();
   return id;
 }
 
@@ -260,21 +283,21 @@ void factorize_or_throw(Solver& lu, const Sparse& A, double t, const char* what)
 void ClosedLoopDae::make_consistent(double t, Vector y, Vector yp) const
 {
   const StateLayout& L = layout_;
-  const Index n = L.n_q, ns = L.n_states, nu = L.n_inputs, nc = L.n_constraints;
+  const Index n = L.n_q, ns = L.n_states + L.n_filter, nu = L.n_inputs, nc = L.n_constraints;
   y.segment(L.mu(), nc).setZero();
   yp.segment(L.q(), n) = y.segment(L.v(), n);
   yp.segment(L.u(), nu).setZero();
   yp.segment(L.lambda(), 2 * nc).setZero();
 
-  // Unknowns z = (v̇, ẋ, u, λ); equations: v rows, x rows, u rows, G v̇ = 0.
+  // Unknowns z = (v̇, ẋ, ṡ, u, λ); equations: v, x, s and u rows, and G v̇ = 0.
   const Index nz = n + ns + nu + nc;
   auto unknown_of_column = [&](Index col, bool in_yp) -> Index {
-    if (in_yp && col >= L.v() && col < L.u()) return col - L.v();  // v̇, ẋ
+    if (in_yp && col >= L.v() && col < L.u()) return col - L.v();  // v̇, ẋ, ṡ
     if (!in_yp && col >= L.u() && col < L.mu()) return col - L.u() + n + ns;  // u, λ
     return -1;
   };
   auto equation_of_row = [&](Index row) -> Index {
-    return row >= L.v() && row < L.lambda() ? row - L.v() : -1;  // v, x, u rows
+    return row >= L.v() && row < L.lambda() ? row - L.v() : -1;  // v, x, s, u rows
   };
   Eigen::VectorXd r(L.size());
   double last_step = std::numeric_limits<double>::infinity();
@@ -320,6 +343,10 @@ void ClosedLoopDae::initial_state(double t, Vector y, Vector yp) const
   yp.setZero();
   if (layout_.n_states > 0) controller_.initial_states(y.segment(layout_.x(), layout_.n_states));
   make_consistent(t, y, yp);
+  if (layout_.n_filter > 0) {  // the filter starts at rest at the initial reading
+    y[layout_.s()] = measure(y, yp)[filter_.channel];
+    make_consistent(t, y, yp);
+  }
 }
 
 Eigen::VectorXd ClosedLoopDae::steady_state(double t) const

@@ -319,12 +319,13 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
       ctl.fail("ks", "must be > -1 (k2 = 1 + ks > 0) for the Lyapunov proof (set allow_unproven_gains: true to run anyway)");
   }
 
-  const Section sensors = top.section("sensors", {"root_moment", "gauge_position"});
+  const Section sensors = top.section("sensors", {"root_moment", "gauge_position", "force_filter_bandwidth"});
   s.sensors.root_moment = sensors.choice("root_moment", "consistent_reaction",
                                          {"consistent_reaction", "strain_gauge"}) == "strain_gauge"
                               ? assembly::RootMomentSensor::strain_gauge
                               : assembly::RootMomentSensor::consistent_reaction;
   s.sensors.gauge_position = sensors.real("gauge_position", 0.0);
+  s.force_filter_bandwidth = sensors.real("force_filter_bandwidth", 200.0, positive, "> 0");
   if (s.sensors.gauge_position < 0 || s.sensors.gauge_position > s.arm.length)
     sensors.fail("gauge_position", "must lie on the arm, 0 <= r_g <= arm.length");
 

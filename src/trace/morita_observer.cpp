@@ -23,6 +23,7 @@ TraceRow MoritaObserver::row(double t, const Eigen::VectorXd& y, const Eigen::Ve
   r.tau = y[L.u() + Eigen::Index(control::Actuator::hub_torque)];
   r.tau_disturbance = dae_.disturbance().hub_torque;
   r.contact_force = m.contact_force;
+  r.contact_force_filtered = dae_.filtered(y);
   r.root_moment = m.root_moment;
   r.root_moment_gauge = m.root_moment_gauge;
   r.root_moment_reaction = m.root_moment_reaction;

@@ -17,16 +17,20 @@ TEST_CASE("IDA runs agree with the exact solution of the semi-discrete closed lo
                                           {"discretization.elements=6", "solver.t_end=0.5",
                                            std::string("sensors.root_moment=") + sensor});
     ScenarioModel model(sc);
-    const analysis::LinearClosedLoop exact(model.discretization().system, model.controller());
-    double dtheta = 0, dforce = 0;
+    const analysis::LinearClosedLoop exact(model.discretization().system, model.controller(),
+                                           sc.force_filter_bandwidth);
+    double dtheta = 0, dforce = 0, dfiltered = 0;
     run_scenario(sc, [&](const trace::TraceRow& r) {
       const auto e = exact.from_rest(r.t);
       dtheta = std::max(dtheta, std::abs(r.theta - e.theta));
       dforce = std::max(dforce, std::abs(r.contact_force - e.contact_force));
+      dfiltered = std::max(dfiltered, std::abs(r.contact_force_filtered - e.contact_force_filtered));
     });
-    INFO(sensor << ": max |theta - exact| = " << dtheta << " rad, max |f - exact| = " << dforce << " N");
+    INFO(sensor << ": max |theta - exact| = " << dtheta << " rad, max |f - exact| = " << dforce
+                << " N, filtered " << dfiltered << " N");
     CHECK(dtheta < 1e-7);  // rtol = 1e-8 on θ ~ 0.1 rad, accumulated over ~10^5 steps
     CHECK(dforce < 1e-3);
+    CHECK(dfiltered < 1e-4);
   }
 }
 

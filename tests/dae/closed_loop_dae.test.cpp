@@ -82,6 +82,7 @@ TEST_CASE("ClosedLoopDae Jacobian matches finite differences", "[dae][closed_loo
   const SaturatedPid pid;
   const auto disc = assembly::assemble_morita(arm, 3);
   check_jacobian(dae::ClosedLoopDae(disc.system, pid));
+  check_jacobian(dae::ClosedLoopDae(disc.system, pds, {control::Channel::contact_force, 50.0}));
 }
 
 TEST_CASE("Default finite-difference linearisation agrees with PDS's analytic one", "[control][pds]")

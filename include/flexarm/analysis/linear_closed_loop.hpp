@@ -25,11 +25,14 @@ class LinearClosedLoop {
     double theta = 0.0;          ///< [rad]
     double contact_force = 0.0;  ///< −λ [N]
     double hub_torque = 0.0;     ///< u [N·m]
+    double contact_force_filtered = 0.0;  ///< through the optional low-pass [N]
   };
 
   /// The controller must be affine in the channels, stateless, and must not read the contact
   /// force (λ): its linearisation at m = 0 is taken as exact.
-  LinearClosedLoop(const dae::MechanicalSystem& system, const control::Controller& controller);
+  /// `filter_bandwidth` > 0 adds the DAE's contact-force instrument (dae::OutputFilter).
+  LinearClosedLoop(const dae::MechanicalSystem& system, const control::Controller& controller,
+                   double filter_bandwidth = 0.0);
 
   /// Closed-loop eigenvalues (of A), unsorted [1/s].
   [[nodiscard]] const Eigen::VectorXcd& eigenvalues() const { return lambda_; }
@@ -50,7 +53,7 @@ class LinearClosedLoop {
   Eigen::VectorXd u0_;
   Eigen::VectorXcd lambda_;
   Eigen::MatrixXcd V_;
-  Eigen::VectorXcd coefficients_;  ///< V⁻¹(z(0) − z_∞) for z(0) = 0
+  Eigen::VectorXcd coefficients_;  ///< V⁻¹(z(0) − z_∞) for the start at rest
 };
 
 }  // namespace flexarm::analysis

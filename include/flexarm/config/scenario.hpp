@@ -18,6 +18,7 @@ struct Scenario {
   double desired_force = 2.0;  ///< f_d [N]
   assembly::MoritaDiscretizationOptions discretization;
   assembly::MoritaSensors sensors;
+  double force_filter_bandwidth = 200.0;  ///< ω_c of the contact_force_filtered instrument [rad/s]
   ControllerType controller = ControllerType::pds;
   control::PdsGains gains;
   bool allow_unproven_gains = false;

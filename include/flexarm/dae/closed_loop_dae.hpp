@@ -10,17 +10,19 @@
 
 namespace flexarm::dae {
 
-/// Offsets of the blocks of y = [q, v, x, u, λ, μ].
+/// Offsets of the blocks of y = [q, v, x, s, u, λ, μ].
 struct StateLayout {
   Eigen::Index n_q = 0;            ///< generalised coordinates (and velocities)
   Eigen::Index n_states = 0;       ///< controller states x
+  Eigen::Index n_filter = 0;       ///< output-filter states s (0 or 2)
   Eigen::Index n_inputs = 0;       ///< actuator commands u
   Eigen::Index n_constraints = 0;  ///< multipliers λ and μ
 
   [[nodiscard]] Eigen::Index q() const { return 0; }
   [[nodiscard]] Eigen::Index v() const { return n_q; }
   [[nodiscard]] Eigen::Index x() const { return 2 * n_q; }
-  [[nodiscard]] Eigen::Index u() const { return 2 * n_q + n_states; }
+  [[nodiscard]] Eigen::Index s() const { return 2 * n_q + n_states; }
+  [[nodiscard]] Eigen::Index u() const { return s() + n_filter; }
   [[nodiscard]] Eigen::Index lambda() const { return u() + n_inputs; }
   [[nodiscard]] Eigen::Index mu() const { return lambda() + n_constraints; }
   [[nodiscard]] Eigen::Index size() const { return mu() + n_constraints; }
@@ -35,13 +37,29 @@ struct StateLayout {
 ///     G q                          = 0      (position constraint, algebraic)
 ///     G v                          = 0      (velocity constraint, algebraic)
 ///
-/// with m the sensor readings (linear in q, v, v̇, u + d, λ). Both constraint levels are
+/// with m the sensor readings (linear in q, v, v̇, u + d, λ). An optional output filter adds
+/// a second-order Butterworth low-pass of one channel (OutputFilter) as two more
+/// differential states s: an instrument integrated with the model, so that its reading is
+/// free of the aliasing a filter applied to sampled output would suffer. Both constraint levels are
 /// enforced exactly at every step: no drift, no penalty, no Baumgarte parameters. λ, μ and u
 /// are algebraic. d is an input disturbance held constant per integration interval.
+/// s̈ + 2ζω_c ṡ + ω_c² s = ω_c² m_k with ζ = 1/√2: unit static gain, −40 dB/decade above ω_c.
+struct OutputFilter {
+  control::Channel channel = control::Channel::contact_force;
+  double bandwidth = 0.0;  ///< ω_c [rad/s]; 0: no filter
+};
+
 class ClosedLoopDae final : public ResidualProblem {
  public:
   /// Both references must outlive the DAE.
-  ClosedLoopDae(const MechanicalSystem& system, const control::Controller& controller);
+  ClosedLoopDae(const MechanicalSystem& system, const control::Controller& controller,
+                const OutputFilter& filter = {});
+
+  /// The filtered channel at y (0 without a filter).
+  [[nodiscard]] double filtered(const ConstVector& y) const
+  {
+    return layout_.n_filter > 0 ? y[layout_.s()] : 0.0;
+  }
 
   [[nodiscard]] const StateLayout& layout() const { return layout_; }
   [[nodiscard]] const MechanicalSystem& system() const { return system_; }
@@ -85,6 +103,7 @@ class ClosedLoopDae final : public ResidualProblem {
 
   const MechanicalSystem& system_;
   const control::Controller& controller_;
+  OutputFilter filter_;
   StateLayout layout_;
   control::Command disturbance_;
   JacobianPattern pattern_;
