@@ -11,6 +11,7 @@ add_executable(flexarm_tests
   analysis/linear_closed_loop.test.cpp
   dae/closed_loop_dae.test.cpp
   simulate.test.cpp
+  accuracy.test.cpp
   config/load_scenario.test.cpp)
 target_link_libraries(flexarm_tests PRIVATE flexarm::flexarm Catch2::Catch2 flexarm_warnings)
 target_compile_definitions(flexarm_tests PRIVATE

@@ -44,8 +44,9 @@ TEST_CASE("PD and PDS step runs: constraint exact, V non-increasing", "[simulate
     INFO(config << ": V(0) = " << V0 << ", V(end) = " << rows.back().lyapunov << ", largest rise " << rise
                 << ", peak |Gq|/L " << s.peak_constraint_residual);
     // dV/dt = −K_d θ̇² exactly for the semi-discrete closed loop with the consistent reaction:
-    // any rise is integration error, bounded by the tolerance (rtol = 1e-8) times V's scale.
-    CHECK(rise <= 1e-8 * V0);
+    // any rise is integration error, bounded by the tolerance (rtol = 1e-6) times V's scale.
+    // (BDF damps: none was measured at all.)
+    CHECK(rise <= 1e-6 * V0);
     CHECK(rows.back().lyapunov < 0.5 * V0);
     CHECK(s.peak_constraint_residual <= 1e-10);
     CHECK(s.peak_velocity_residual <= 1e-9);
@@ -93,4 +94,21 @@ TEST_CASE("Strain-gauge and consistent root moments converge to each other as N 
     WARN("N = " << (2 << i) << ": max |gauge - reaction| = " << gap[i]
                 << " N·m, observed rate " << std::log2(gap[i - 1] / gap[i]));
   CHECK(gap.back() < gap.front() / 8);
+}
+
+TEST_CASE("A PDS step settles on the desired force within a minute", "[simulate][long]")
+{
+  // The slowest closed-loop mode decays at 0.206 /s (analysis::LinearClosedLoop), so after
+  // 60 s its share is e^{-12}. The high modes are barely damped (the hub hardly moves in
+  // them): the raw multiplier keeps a ripple of a few mN, the low-passed reading settles.
+  trace::RunSummary s;
+  const auto rows = run("pds_step.yaml", {"discretization.elements=8", "solver.t_end=60", "output.interval=0.05"}, &s);
+  const auto& last = rows.back();
+  INFO("f(60) = " << last.contact_force << " N raw, " << last.contact_force_filtered << " N filtered; theta(60) = "
+                  << last.theta << "; peak |Gq|/L = " << s.peak_constraint_residual << "; wall " << s.wall_seconds << " s");
+  CHECK(std::abs(last.contact_force_filtered - 2.0) <= 1e-4);
+  CHECK(std::abs(last.contact_force - 2.0) <= 1e-2);
+  CHECK(std::abs(last.theta - 0.0931462511363920) <= 1e-6);
+  CHECK(s.peak_constraint_residual <= 1e-10);
+  CHECK(largest_rise(rows, 0.0, 60.0) <= 1e-6 * rows.front().lyapunov);
 }

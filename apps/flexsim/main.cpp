@@ -30,8 +30,8 @@ void print_summary(const Scenario& sc, const std::string& trace_path, const flex
   std::printf("flexsim run %s: %s control, N = %d elements, root moment from %s\n", sc.source.c_str(),
               sc.controller == flexarm::config::ControllerType::pd ? "PD" : "PDS", sc.discretization.elements,
               sensor_name(sc.sensors.root_moment));
-  std::printf("  contact force     final %.6f N, desired %.6f N (error %+.3e N)\n", s.final_force,
-              s.desired_force, s.final_force - s.desired_force);
+  std::printf("  contact force     final %.6f N, desired %.6f N (error %+.3e N); low-passed %.6f N\n",
+              s.final_force, s.desired_force, s.final_force - s.desired_force, s.final_force_filtered);
   std::printf("  overshoot         %.2f %%\n", 100.0 * s.overshoot);
   if (std::isnan(s.settling_time))
     std::printf("  settling time     not settled within 2 %% by t = %g s\n", s.t_end);

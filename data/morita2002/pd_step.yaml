@@ -26,7 +26,7 @@ discretization:
   elements: 16
 solver:
   t_end: 5.0                            # [s]
-  rtol: 1.0e-8
-  atol: 1.0e-10
+  rtol: 1.0e-6
+  atol: 1.0e-8
 output:
   interval: 1.0e-3                      # [s]

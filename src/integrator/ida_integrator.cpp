@@ -186,6 +186,10 @@ IdaIntegrator::IdaIntegrator(const dae::ResidualProblem& problem, const IdaOptio
   if (!s.linsol) throw Error("SUNLinSol_KLU failed");
   s.check(IDASetLinearSolver(mem, s.linsol.get(), s.jac.get()), "IDASetLinearSolver");
   s.check(IDASetJacFn(mem, &Impl::jacobian_cb), "IDASetJacFn");
+  // With a Jacobian from an older c_j, IDA scales each Newton correction by 2/(1 + c_j ratio).
+  // That scaling spoils what makes the constraints exact: G q = 0 and G v = 0 are rows
+  // without ẏ, identical in every Jacobian, so an unscaled correction satisfies them exactly.
+  s.check(IDASetLinearSolutionScaling(mem, SUNFALSE), "IDASetLinearSolutionScaling");
 }
 
 IdaIntegrator::~IdaIntegrator() = default;

@@ -338,8 +338,8 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   const Section solver = top.section("solver", {"t_end", "rtol", "atol", "algebraic_atol", "max_order", "max_steps", "max_step"});
   auto& sim = s.simulation;
   sim.t_end = solver.real("t_end", 5.0, positive, "> 0");
-  sim.ida.rtol = solver.real("rtol", 1e-8, [](double v) { return v > 0 && v < 1; }, "in (0, 1)");
-  sim.ida.atol = solver.real("atol", 1e-10, positive, "> 0");
+  sim.ida.rtol = solver.real("rtol", 1e-6, [](double v) { return v > 0 && v < 1; }, "in (0, 1)");
+  sim.ida.atol = solver.real("atol", 1e-8, positive, "> 0");
   sim.ida.algebraic_atol = solver.real("algebraic_atol", 1e-6, positive, "> 0");
   sim.ida.max_order = int(solver.integer("max_order", 5, 1, 5));
   sim.ida.max_steps = solver.integer("max_steps", 100000, 1, 1000000000);

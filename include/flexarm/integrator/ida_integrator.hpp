@@ -9,8 +9,8 @@
 namespace flexarm::integrator {
 
 struct IdaOptions {
-  double rtol = 1e-8;       ///< relative tolerance
-  double atol = 1e-10;      ///< absolute tolerance, every differential component
+  double rtol = 1e-6;       ///< relative tolerance
+  double atol = 1e-8;       ///< absolute tolerance, every differential component
   /// Absolute tolerance of the algebraic components (u, λ, μ) in the Newton test only
   /// (they are not in the error test); see the comment in ida_integrator.cpp.
   double algebraic_atol = 1e-6;

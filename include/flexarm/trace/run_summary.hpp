@@ -12,6 +12,7 @@ namespace flexarm::trace {
 struct RunSummary {
   double desired_force = 0.0;         ///< f_d [N]
   double final_force = 0.0;           ///< f at the last row [N]
+  double final_force_filtered = 0.0;  ///< contact_force_filtered at the last row [N]
   double overshoot = 0.0;             ///< (max f − f_d)/f_d, ≥ 0 [-]
   double settling_time = std::numeric_limits<double>::quiet_NaN();  ///< 2 % band; NaN: not settled [s]
   double peak_constraint_residual = 0.0;  ///< max |(Lθ − w_E − l_zφ_E)/L| [-]
@@ -32,6 +33,7 @@ class SummaryAccumulator {
   {
     const double fd = s_.desired_force;
     s_.final_force = r.contact_force;
+    s_.final_force_filtered = r.contact_force_filtered;
     max_force_ = std::max(max_force_, r.contact_force);
     // Settling time: start of the final streak of rows inside the 2 % band.
     if (std::abs(r.contact_force - fd) > 0.02 * std::abs(fd))
