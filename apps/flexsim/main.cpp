@@ -35,6 +35,9 @@ void print_summary(const Scenario& sc, const std::string& trace_path, const flex
   std::printf("  overshoot         %.2f %%\n", 100.0 * s.overshoot);
   if (std::isnan(s.settling_time))
     std::printf("  settling time     not settled within 2 %% by t = %g s\n", s.t_end);
+  else if (s.settling_time > 0.9 * s.t_end)  // a streak this short says nothing yet
+    std::printf("  settling time     not settled by t = %g s (inside the 2 %% band only since %.3f s; run longer)\n",
+                s.t_end, s.settling_time);
   else
     std::printf("  settling time     %.3f s (2 %% band)\n", s.settling_time);
   std::printf("  peak |phi_tip|    %.4e rad\n", s.peak_phi_tip);
