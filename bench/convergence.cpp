@@ -68,6 +68,11 @@ void spectra(int max_n, assembly::TorsionElement torsion, const char* label)
     std::printf("%4d", N);
     std::vector<double> err;
     for (int i = 0; i < n_modes; ++i) {
+      if (std::size_t(i) >= fe.size()) {  // a coarse mesh has fewer modes
+        std::printf("   %-16s", "-");
+        err.push_back(std::nan(""));
+        continue;
+      }
       const double e = std::abs(fe[std::size_t(i)] * fe[std::size_t(i)] / (exact[std::size_t(i)] * exact[std::size_t(i)]) - 1);
       err.push_back(e);
       if (prev.empty()) std::printf("   %.2e       ", e);

@@ -270,12 +270,44 @@ void ClosedLoopDae::jacobian_parts(double t, const ConstVector& y, const ConstVe
 
 namespace {
 
-template <class Solver>
-void factorize_or_throw(Solver& lu, const Sparse& A, double t, const char* what)
+/// Sparse LU of a row- and column-equilibrated matrix: the arm's masses span eight decades
+/// (torsion elements ~1e-7 kg·m², the hub ~1 kg·m²), which without scaling leaves the
+/// saddle-point solves with relative errors near 1e-7.
+class ScaledLu {
+ public:
+  ScaledLu(Sparse A, double t, const char* what)
+  {
+    row_ = Eigen::VectorXd::Zero(A.rows());
+    col_ = Eigen::VectorXd::Zero(A.cols());
+    for (Index j = 0; j < A.outerSize(); ++j)
+      for (Sparse::InnerIterator it(A, j); it; ++it) row_[it.row()] = std::max(row_[it.row()], std::abs(it.value()));
+    row_ = row_.unaryExpr([](double v) { return v > 0.0 ? 1.0 / v : 1.0; });
+    for (Index j = 0; j < A.outerSize(); ++j)
+      for (Sparse::InnerIterator it(A, j); it; ++it) col_[j] = std::max(col_[j], std::abs(row_[it.row()] * it.value()));
+    col_ = col_.unaryExpr([](double v) { return v > 0.0 ? 1.0 / v : 1.0; });
+    A = row_.asDiagonal() * A * col_.asDiagonal();
+    lu_.compute(A);
+    if (lu_.info() != Eigen::Success)
+      throw SolverError(t, std::string(what) + ": the linear system is singular (" + lu_.lastErrorMessage() + ")");
+  }
+  [[nodiscard]] Eigen::VectorXd solve(const Eigen::VectorXd& b)
+  {
+    return col_.asDiagonal() * lu_.solve(Eigen::VectorXd(row_.asDiagonal() * b));
+  }
+
+ private:
+  Eigen::VectorXd row_, col_;
+  Eigen::SparseLU<Sparse> lu_;
+};
+
+/// Newton stops when the step is negligible, or when it has stopped shrinking at the level of
+/// round-off. That level is not small: v̇ = M⁻¹(Bu + Gᵀλ − Kq) cancels forces of order
+/// ‖Kq‖ ≈ 1e3 N against masses down to 1e-7 kg, so its last digits are noise near 1e-7
+/// relative. A linear law converges in the first step; the later ones only show that floor.
+bool converged(double step, double last_step, double scale)
 {
-  lu.compute(A);
-  if (lu.info() != Eigen::Success)
-    throw SolverError(t, std::string(what) + ": the linear system is singular (" + lu.lastErrorMessage() + ")");
+  if (step <= 1e-12 * scale) return true;
+  return step > 0.25 * last_step && step <= 1e-5 * scale;
 }
 
 }  // namespace
@@ -321,16 +353,13 @@ void ClosedLoopDae::make_consistent(double t, Vector y, Vector yp) const
     f.head(n + ns + nu) = r.segment(L.v(), n + ns + nu);
     f.tail(nc) = system_.G * yp.segment(L.v(), n);
 
-    Eigen::SparseLU<Sparse> lu;
-    factorize_or_throw(lu, A, t, "consistent initial conditions");
+    ScaledLu lu(std::move(A), t, "consistent initial conditions");
     const Eigen::VectorXd dz = lu.solve(f);
     yp.segment(L.v(), n + ns) -= dz.head(n + ns);
     y.segment(L.u(), nu + nc) -= dz.tail(nu + nc);
     const double scale = 1.0 + yp.segment(L.v(), n + ns).norm() + y.segment(L.u(), nu + nc).norm();
-    // Converged, or stalled at round-off (a linear law converges in one step; the second
-    // only measures the conditioning of the saddle-point system).
     const double step = dz.norm();
-    if (step <= 1e-13 * scale || (step <= 1e-8 * scale && step >= 0.5 * last_step)) return;
+    if (converged(step, last_step, scale)) return;
     last_step = step;
   }
   throw SolverError(t, "consistent initial conditions: Newton iteration did not converge "
@@ -359,12 +388,11 @@ Eigen::VectorXd ClosedLoopDae::steady_state(double t) const
     Sparse J = structure_;
     jacobian_values(t, 0.0, y, yp, J.valuePtr());
     residual(t, y, yp, r);
-    Eigen::SparseLU<Sparse> lu;
-    factorize_or_throw(lu, J, t, "steady state");
+    ScaledLu lu(std::move(J), t, "steady state");
     const Eigen::VectorXd dy = lu.solve(r);
     y -= dy;
     const double step = dy.norm(), scale = 1.0 + y.norm();
-    if (step <= 1e-13 * scale || (step <= 1e-8 * scale && step >= 0.5 * last_step)) return y;
+    if (converged(step, last_step, scale)) return y;
     last_step = step;
   }
   throw SolverError(t, "steady state: Newton iteration did not converge");

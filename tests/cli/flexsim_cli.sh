@@ -75,7 +75,16 @@ for k in keys:
     assert abs(d[k] - d["fe"][k]) <= 1e-10 * max(abs(d[k]), 1e-12), (k, d[k], d["fe"][k])
 PY
 
-# 7. Version, help, a bad command line.
+# 7. Every shipped config starts and runs (a short horizon at its own element count).
+for cfg in "$root"/data/*/*.yaml; do
+  if "$flexsim" run "$cfg" --set solver.t_end=0.02 -q -o "$work/shipped.csv" 2>"$work/stderr"; then
+    pass
+  else
+    fail "shipped config $cfg: $(cat "$work/stderr")"
+  fi
+done
+
+# 8. Version, help, a bad command line.
 "$flexsim" --version | grep -q "flexsim [0-9]" && pass || fail "--version"
 "$flexsim" run --help | grep -q -- "--set" && pass || fail "run --help"
 "$flexsim" frobnicate >/dev/null 2>&1
