@@ -32,7 +32,7 @@ def main():
     out = args.output or args.trace.rsplit(".", 1)[0] + ".png"
     t = d["t"]
     panels = [
-        ("contact force f [N]", [("contact_force", "f = -λ")]),
+        ("contact force f [N]", [("contact_force", "f = -λ"), ("contact_force_filtered", "low-passed")]),
         ("motor angle θ [rad]", [("theta", "θ")]),
         ("motor torque [N·m]", [("tau", "τ (command)"), ("tau_disturbance", "disturbance")]),
         ("root bending moment [N·m]", [("root_moment_gauge", "strain gauge EI w''(0)"),
