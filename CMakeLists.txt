@@ -9,6 +9,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 include(cmake/flexarm_sundials.cmake)
@@ -34,10 +37,26 @@ add_library(flexarm::flexarm ALIAS flexarm)
 target_compile_features(flexarm PUBLIC cxx_std_17)
 target_include_directories(flexarm PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>)
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(flexarm PROPERTIES EXPORT_NAME flexarm POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(flexarm
   PUBLIC Eigen3::Eigen
   PRIVATE ${FLEXARM_SUNDIALS_TARGETS} yaml-cpp $<BUILD_INTERFACE:flexarm_warnings>)
+
+# Install: headers, the library, and a CMake package (find_package(flexarm CONFIG)).
+install(TARGETS flexarm EXPORT flexarmTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/flexarm DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${PROJECT_BINARY_DIR}/include/flexarm/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/flexarm)
+install(EXPORT flexarmTargets NAMESPACE flexarm:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flexarm)
+configure_package_config_file(cmake/flexarmConfig.cmake.in ${PROJECT_BINARY_DIR}/flexarmConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flexarm)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/flexarmConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/flexarmConfig.cmake ${PROJECT_BINARY_DIR}/flexarmConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flexarm)
 
 if(FLEXARM_BUILD_APPS)
   add_subdirectory(apps/flexsim)

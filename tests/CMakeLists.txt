@@ -23,3 +23,13 @@ if(FLEXARM_BUILD_APPS)
   add_test(NAME flexsim_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/flexsim_cli.sh
                                     $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
 endif()
+
+# The installed package works from another project (configure, build, run a consumer).
+add_test(NAME package_consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/run.sh
+                                       ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+
+# The custom-controller example (a user's own controller through the library API).
+add_subdirectory(${PROJECT_SOURCE_DIR}/examples ${PROJECT_BINARY_DIR}/examples)
+add_test(NAME example_custom_controller
+         COMMAND bash -c "cd \"$1\" && \"$2\" example.csv && head -1 example.csv | grep -q contact_force_filtered && test $(wc -l < example.csv) -eq 2002"
+                 _ ${CMAKE_CURRENT_BINARY_DIR} $<TARGET_FILE:custom_controller>)

@@ -1,0 +1,2 @@
+add_executable(custom_controller custom_controller.cpp)
+target_link_libraries(custom_controller PRIVATE flexarm::flexarm flexarm_warnings)
