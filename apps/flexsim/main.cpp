@@ -1,11 +1,14 @@
 // flexsim: simulate and analyse force control of flexible arms from YAML configs.
 // Exit codes: 0 success, 1 internal error, 2 bad input (config or command line),
 // 3 solver failure (the rows computed so far are kept as <name>.partial.csv).
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 
@@ -51,22 +54,72 @@ void print_summary(const Scenario& sc, const std::string& trace_path, const flex
   std::printf("  trace             %s (%ld rows to t = %g s)\n", trace_path.c_str(), s.rows, s.t_end);
 }
 
+/// One progress line on a terminal (stderr), rewritten at most five times a second.
+class Progress {
+ public:
+  Progress(double t_end, bool enabled) : t_end_(t_end), enabled_(enabled && isatty(STDERR_FILENO)) {}
+  ~Progress() { clear(); }
+
+  void update(double t)
+  {
+    if (!enabled_) return;
+    const auto now = Clock::now();
+    if (now - last_ < std::chrono::milliseconds(200)) return;
+    last_ = now;
+    const double wall = std::chrono::duration<double>(now - start_).count();
+    std::fprintf(stderr, "\r  t = %.4g s of %g s (%5.1f %%), %.3g s simulated per s of wall time ", t, t_end_,
+                 100.0 * t / t_end_, wall > 0 ? t / wall : 0.0);
+    std::fflush(stderr);
+    shown_ = true;
+  }
+  void clear()
+  {
+    if (shown_) std::fprintf(stderr, "\r\033[K");
+    shown_ = false;
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  double t_end_;
+  bool enabled_;
+  bool shown_ = false;
+  Clock::time_point start_ = Clock::now(), last_ = Clock::now();
+};
+
 int run(const std::string& config, const std::string& output, const std::vector<std::string>& sets, bool quiet)
 {
   const Scenario sc = flexarm::config::load_scenario(config, sets);
   const std::string path = output.empty() ? sc.output_file : output;
   flexarm::trace::CsvWriter writer(path);
+  Progress progress(sc.simulation.t_end, !quiet);
   try {
-    const auto summary = flexarm::run_scenario(sc, [&](const flexarm::trace::TraceRow& r) { writer.write(r); });
+    const auto summary = flexarm::run_scenario(sc, [&](const flexarm::trace::TraceRow& r) {
+      writer.write(r);
+      progress.update(r.t);
+    });
+    progress.clear();
     writer.commit();
     if (!quiet) print_summary(sc, path, summary);
     return 0;
   } catch (const flexarm::SolverError& e) {
+    progress.clear();
     const std::string partial = writer.keep_partial();
     std::fprintf(stderr, "flexsim: solver failure at t = %.9g s: %s\n", e.time(), e.what());
     std::fprintf(stderr, "flexsim: the rows computed before the failure are in %s\n", partial.c_str());
     return 3;
   }
+}
+
+int validate(const std::string& config, const std::vector<std::string>& sets)
+{
+  const Scenario sc = flexarm::config::load_scenario(config, sets);
+  // Building the model checks what the types cannot (e.g. the static system is solvable).
+  const auto disc = flexarm::assembly::assemble_morita(sc.arm, sc.discretization, sc.sensors);
+  (void)flexarm::analysis::fe_static_solve(disc, sc.desired_force);
+  std::printf("%s: valid (%s, N = %d elements, %ld generalised coordinates, t_end = %g s)\n", config.c_str(),
+              sc.controller == flexarm::config::ControllerType::pd ? "PD" : "PDS", sc.discretization.elements,
+              long(disc.system.n_dofs()), sc.simulation.t_end);
+  return 0;
 }
 
 int equilibrium(const std::string& config, const std::vector<std::string>& sets, const std::string& format)
@@ -124,7 +177,11 @@ int main(int argc, char** argv)
   run_cmd->add_option("config", config, "scenario YAML file")->required();
   run_cmd->add_option("-o,--output", output, "trace CSV path (default: output.file, else <config stem>.csv)");
   run_cmd->add_option("--set", sets, "override a config value: key.path=value (repeatable)");
-  run_cmd->add_flag("-q,--quiet", quiet, "print nothing on success");
+  run_cmd->add_flag("-q,--quiet", quiet, "no progress line, no summary");
+
+  auto* validate_cmd = app.add_subcommand("validate", "check a config (keys, types, ranges) without running it");
+  validate_cmd->add_option("config", config, "scenario YAML file")->required();
+  validate_cmd->add_option("--set", sets, "override a config value: key.path=value (repeatable)");
 
   auto* eq_cmd = app.add_subcommand("equilibrium", "desired static state: closed forms (16)-(18) vs FE solve");
   eq_cmd->add_option("config", config, "scenario YAML file")->required();
@@ -139,6 +196,7 @@ int main(int argc, char** argv)
   }
   try {
     if (run_cmd->parsed()) return run(config, output, sets, quiet);
+    if (validate_cmd->parsed()) return validate(config, sets);
     return equilibrium(config, sets, format);
   } catch (const flexarm::ConfigError& e) {
     std::fprintf(stderr, "flexsim: %s\n", e.what());

@@ -25,6 +25,8 @@ while IFS='|' read -r file key fragment; do
   fi
   [[ "$msg" == *"$fragment"* ]] || { fail "$file: message lacks '$fragment': $msg"; continue; }
   if ls "$work"/out.csv* >/dev/null 2>&1; then fail "$file: an output file was written"; continue; fi
+  "$flexsim" validate "$cfg" >/dev/null 2>&1
+  [[ $? -eq 2 ]] || { fail "$file: validate did not exit 2"; continue; }
   pass
   echo "ok   $file -> $msg"
 done <"$root/tests/config/bad/expected.txt"
@@ -64,6 +66,18 @@ else
   fail "solver failure: exit $rc, $(cat "$work/stderr")"
 fi
 
+# 5b. Absurd tolerance: IDA refuses it at the first step; exit 3; an existing trace is kept.
+echo "previous results" >"$work/keep.csv"
+"$flexsim" run "$root/data/morita2002/pds_step.yaml" --set solver.rtol=1e-30 --set solver.atol=1e-30 \
+  -o "$work/keep.csv" 2>"$work/stderr"
+rc=$?
+if [[ $rc -eq 3 && "$(cat "$work/keep.csv")" == "previous results" && -f "$work/keep.partial.csv" ]]; then
+  pass
+else
+  fail "rtol=1e-30: exit $rc, $(cat "$work/stderr")"
+fi
+echo "ok   rtol=1e-30 -> $(cat "$work/stderr" | head -1)"
+
 # 6. equilibrium --format json has the documented keys, closed form and FE.
 "$flexsim" equilibrium "$root/data/morita2002/pds_step.yaml" --format json >"$work/eq.json"
 /usr/bin/python3 - "$work/eq.json" <<'PY' && pass || fail "equilibrium json"
@@ -77,7 +91,7 @@ PY
 
 # 7. Every shipped config starts and runs (a short horizon at its own element count).
 for cfg in "$root"/data/*/*.yaml; do
-  if "$flexsim" run "$cfg" --set solver.t_end=0.02 -q -o "$work/shipped.csv" 2>"$work/stderr"; then
+  if "$flexsim" validate "$cfg" >/dev/null && "$flexsim" run "$cfg" --set solver.t_end=0.02 -q -o "$work/shipped.csv" 2>"$work/stderr"; then
     pass
   else
     fail "shipped config $cfg: $(cat "$work/stderr")"
