@@ -4,9 +4,15 @@ project(flexarm VERSION 0.1.0 LANGUAGES CXX)
 option(FLEXARM_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(FLEXARM_BUILD_APPS "Build the flexsim CLI" ${PROJECT_IS_TOP_LEVEL})
 option(FLEXARM_BUILD_BENCHMARKS "Build the convergence benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(FLEXARM_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+if(FLEXARM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 include(GNUInstallDirs)

@@ -2,7 +2,7 @@
 # Installs the Debian packages flexarm needs; does nothing for those already present.
 set -euo pipefail
 packages=(build-essential cmake libeigen3-dev libsundials-dev libsuitesparse-dev catch2
-          libyaml-cpp-dev libcli11-dev python3-matplotlib)
+          libyaml-cpp-dev libcli11-dev python3-matplotlib clang libclang-rt-14-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -25,8 +25,11 @@ if(FLEXARM_BUILD_APPS)
 endif()
 
 # The installed package works from another project (configure, build, run a consumer).
-add_test(NAME package_consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/run.sh
-                                       ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+# Not in a sanitizer build: the consumer would need the sanitizer runtimes too.
+if(NOT FLEXARM_SANITIZE)
+  add_test(NAME package_consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/run.sh
+                                         ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+endif()
 
 # The custom-controller example (a user's own controller through the library API).
 add_subdirectory(${PROJECT_SOURCE_DIR}/examples ${PROJECT_BINARY_DIR}/examples)

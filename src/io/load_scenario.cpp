@@ -241,6 +241,8 @@ std::string apply_override(YAML::Node& root, const std::string& assignment)
   return key;
 }
 
+Scenario parse(const std::string& content, const std::string& path, const std::vector<std::string>& overrides);
+
 }  // namespace
 
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides)
@@ -249,7 +251,26 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   if (!in) throw ConfigError(path + ": cannot open the config file");
   std::stringstream buffer;
   buffer << in.rdbuf();
-  const std::string content = buffer.str();
+  return parse_scenario(buffer.str(), path, overrides);
+}
+
+Scenario parse_scenario(const std::string& content, const std::string& path, const std::vector<std::string>& overrides)
+{
+  try {
+    return parse(content, path, overrides);
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const YAML::Exception& e) {  // a shape of input the checks above did not foresee
+    const std::string where =
+        e.mark.line >= 0 ? ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) : "";
+    throw ConfigError(path + where + ": invalid config: " + e.msg);
+  }
+}
+
+namespace {
+
+Scenario parse(const std::string& content, const std::string& path, const std::vector<std::string>& overrides)
+{
   if (content.find('\0') != std::string::npos) throw ConfigError(path + ": not a text file (contains NUL bytes)");
 
   YAML::Node root;
@@ -372,5 +393,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   }
   return s;
 }
+
+}  // namespace
 
 }  // namespace flexarm::config

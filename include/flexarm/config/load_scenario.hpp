@@ -13,4 +13,9 @@ namespace flexarm::config {
 [[nodiscard]] Scenario load_scenario(const std::string& path,
                                      const std::vector<std::string>& overrides = {});
 
+/// The same from the text of a config; `source` names it in messages (and its stem is the
+/// default trace name). Never throws anything but ConfigError for bad input.
+[[nodiscard]] Scenario parse_scenario(const std::string& text, const std::string& source,
+                                      const std::vector<std::string>& overrides = {});
+
 }  // namespace flexarm::config
