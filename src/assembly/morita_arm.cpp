@@ -81,7 +81,11 @@ MoritaDiscretization assemble(const model::MoritaArm& arm, const MoritaDofMap& d
   sys.C.resize(n, n);
   sys.B = Eigen::MatrixXd::Zero(n, control::n_actuators);
   sys.B(th, Eigen::Index(control::Actuator::hub_torque)) = 1.0;
-  sys.G = from_triplets(1, n, {{0, th, L}, {0, wE, -1.0}, {0, pE, -tip.contact_offset}});
+  Triplets g;
+  g.emplace_back(0, th, L);
+  g.emplace_back(0, wE, -1.0);
+  g.emplace_back(0, pE, -tip.contact_offset);
+  sys.G = from_triplets(1, n, g);
 
   auto& ch = sys.channels;
   auto channel = [&](Channel c) -> dae::Functional& { return ch[std::size_t(c)]; };

@@ -38,8 +38,6 @@ class Reader {
     throw ConfigError(os.str());
   }
 
-  const std::string& file() const { return file_; }
-
  private:
   std::string file_;
   std::set<std::string> overridden_;
@@ -198,7 +196,6 @@ class Section {
   {
     reader_.fail(has(key) ? node(key) : node_, path(key), what);
   }
-  const Reader& reader() const { return reader_; }
 
  private:
   const Reader& reader_;
