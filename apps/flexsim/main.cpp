@@ -178,6 +178,8 @@ int main(int argc, char** argv)
   run_cmd->add_option("-o,--output", output, "trace CSV path (default: output.file, else <config stem>.csv)");
   run_cmd->add_option("--set", sets, "override a config value: key.path=value (repeatable)");
   run_cmd->add_flag("-q,--quiet", quiet, "no progress line, no summary");
+  run_cmd->footer("Every config key, its unit, default and range: docs/config.md. Exit codes: 0 ok, 2 bad input,\n"
+                  "3 solver failure (rows so far kept as <name>.partial.csv), 1 internal error.");
 
   auto* validate_cmd = app.add_subcommand("validate", "check a config (keys, types, ranges) without running it");
   validate_cmd->add_option("config", config, "scenario YAML file")->required();
