@@ -36,6 +36,10 @@ void print_summary(const Scenario& sc, const std::string& trace_path, const flex
   std::printf("  contact force     final %.6f N, desired %.6f N (error %+.3e N); low-passed %.6f N\n",
               s.final_force, s.desired_force, s.final_force - s.desired_force, s.final_force_filtered);
   std::printf("  overshoot         %.2f %%\n", 100.0 * s.overshoot);
+  if (s.min_force < 0.0)
+    std::printf("  note              f < 0 from t = %.4g s (min %.4g N): the model's contact is bilateral, so the\n"
+                "                    tip pulled the surface there; a real contact would have opened\n",
+                s.first_pull_time, s.min_force);
   if (std::isnan(s.settling_time))
     std::printf("  settling time     not settled within 2 %% by t = %g s\n", s.t_end);
   else if (s.settling_time > 0.9 * s.t_end)  // a streak this short says nothing yet

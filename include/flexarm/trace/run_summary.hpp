@@ -18,6 +18,8 @@ struct RunSummary {
   double peak_constraint_residual = 0.0;  ///< max |(Lθ − w_E − l_zφ_E)/L| [-]
   double peak_velocity_residual = 0.0;    ///< max |G v|/L [1/s]
   double peak_phi_tip = 0.0;              ///< max |φ(L)| [rad]
+  double min_force = 0.0;                 ///< min f [N]; < 0: the bilateral contact pulled
+  double first_pull_time = std::numeric_limits<double>::quiet_NaN();  ///< first row with f < 0 [s]
   double peak_lyapunov_increase = 0.0;    ///< max over rows of V(t_k) − min_{j<k} V(t_j) [J]
   double t_end = 0.0;
   long rows = 0;
@@ -43,6 +45,8 @@ class SummaryAccumulator {
     s_.peak_constraint_residual = std::max(s_.peak_constraint_residual, std::abs(r.constraint_residual));
     s_.peak_velocity_residual = std::max(s_.peak_velocity_residual, std::abs(r.velocity_residual));
     s_.peak_phi_tip = std::max(s_.peak_phi_tip, std::abs(r.phi_tip));
+    s_.min_force = s_.rows == 0 ? r.contact_force : std::min(s_.min_force, r.contact_force);
+    if (r.contact_force < 0.0 && std::isnan(s_.first_pull_time)) s_.first_pull_time = r.t;
     if (s_.rows > 0) s_.peak_lyapunov_increase = std::max(s_.peak_lyapunov_increase, r.lyapunov - min_v_);
     min_v_ = std::min(min_v_, r.lyapunov);
     s_.t_end = r.t;
