@@ -257,7 +257,7 @@ Scenario parse_scenario(const std::string& content, const std::string& path, con
     return parse(content, path, overrides);
   } catch (const ConfigError&) {
     throw;
-  } catch (const YAML::Exception& e) {  // a shape of input the checks above did not foresee
+  } catch (const YAML::Exception& e) {  // a shape of input that parse() does not check for
     const std::string where =
         e.mark.line >= 0 ? ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) : "";
     throw ConfigError(path + where + ": invalid config: " + e.msg);
