@@ -36,3 +36,7 @@ add_subdirectory(${PROJECT_SOURCE_DIR}/examples ${PROJECT_BINARY_DIR}/examples)
 add_test(NAME example_custom_controller
          COMMAND bash -c "cd \"$1\" && \"$2\" example.csv && head -1 example.csv | grep -q contact_force_filtered && test $(wc -l < example.csv) -eq 2002"
                  _ ${CMAKE_CURRENT_BINARY_DIR} $<TARGET_FILE:custom_controller>)
+
+# Each public header compiles on its own.
+add_test(NAME headers_compile_alone COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/headers/compile_alone.sh
+                                            ${CMAKE_CXX_COMPILER} ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
