@@ -226,15 +226,42 @@ std::string apply_override(YAML::Node& root, const std::string& assignment)
   } catch (const YAML::Exception& e) {
     throw ConfigError("--set " + key + ": cannot parse value '" + value + "': " + e.msg);
   }
-  // yaml-cpp's operator[] on non-const nodes creates keys; walk by copies (handles).
+  // A component is "name" or "name[i]" (an existing item of a list, e.g. a torque pulse).
+  // yaml-cpp's operator[] on non-const nodes creates keys, and assigning one Node to another
+  // overwrites the first one's content: walk by pushing copies (handles) instead.
+  auto split = [&](const std::string& part) -> std::pair<std::string, long> {
+    const auto open = part.find('[');
+    if (open == std::string::npos) return {part, -1};
+    const auto close = part.find(']', open);
+    long index = -1;
+    try {
+      if (close != part.size() - 1) throw std::invalid_argument(part);
+      std::size_t used = 0;
+      index = std::stol(part.substr(open + 1, close - open - 1), &used);
+      if (used != close - open - 1 || index < 0) throw std::invalid_argument(part);
+    } catch (const std::exception&) {
+      throw ConfigError("--set " + key + ": '" + part + "' is not name or name[index]");
+    }
+    return {part.substr(0, open), index};
+  };
   std::vector<YAML::Node> chain{root};
-  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
-    YAML::Node next = chain.back()[parts[i]];
-    if (next.IsDefined() && !next.IsNull() && !next.IsMap())
-      throw ConfigError("--set " + key + ": '" + parts[i] + "' is not a section");
-    chain.push_back(next);
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const auto [name, index] = split(parts[i]);
+    const bool last = i + 1 == parts.size();
+    if (chain.back().IsDefined() && !chain.back().IsNull() && !chain.back().IsMap())
+      throw ConfigError("--set " + key + ": the parent of '" + parts[i] + "' is not a section");
+    if (index < 0) {
+      if (last) chain.back()[name] = parsed;
+      else chain.push_back(chain.back()[name]);
+      continue;
+    }
+    chain.push_back(chain.back()[name]);
+    if (!chain.back().IsSequence() || std::size_t(index) >= chain.back().size())
+      throw ConfigError("--set " + key + ": '" + name + "' has no item " + std::to_string(index) +
+                        " (lists can be edited, not extended, with --set)");
+    if (last) chain.back()[std::size_t(index)] = parsed;
+    else chain.push_back(chain.back()[std::size_t(index)]);
   }
-  chain.back()[parts.back()] = parsed;
   return key;
 }
 

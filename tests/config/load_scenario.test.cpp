@@ -40,6 +40,11 @@ TEST_CASE("Dotted-path overrides (flexsim run --set) replace any value", "[confi
   CHECK_THROWS_WITH(load_scenario(pds, {"solver.t_end=abc"}), Catch::Contains("--set solver.t_end: expected a number"));
   CHECK_THROWS_WITH(load_scenario(pds, {"arm.lenght=1"}), Catch::Contains("did you mean 'length'"));
   CHECK_THROWS_WITH(load_scenario(pds, {"nokey"}), Catch::Contains("expected key.path=value"));
+  // List items are addressed by index; they can be edited, not added.
+  const std::string pulse = std::string(FLEXARM_DATA_DIR) + "/morita2002/pds_disturbance.yaml";
+  CHECK(load_scenario(pulse, {"disturbance.torque_pulses[0].torque=3.5"}).simulation.disturbance.pulses[0].torque == 3.5);
+  CHECK_THROWS_WITH(load_scenario(pulse, {"disturbance.torque_pulses[1].torque=1"}), Catch::Contains("has no item 1"));
+  CHECK_THROWS_WITH(load_scenario(pulse, {"disturbance.torque_pulses[x].torque=1"}), Catch::Contains("name[index]"));
 }
 
 TEST_CASE("Errors name file, line, column and the dotted key", "[config]")
