@@ -48,14 +48,7 @@ class SaturatedPid final : public flexarm::control::Controller {
 int main(int argc, char** argv)
 {
   const std::string out = argc > 1 ? argv[1] : "custom_controller.csv";
-  flexarm::model::MoritaArm arm;  // Morita et al. (2002), Section 5
-  arm.length = 0.85;
-  arm.mass_per_length = 0.307;
-  arm.torsional_inertia_per_length = 4.11e-5;
-  arm.bending_stiffness = 5.43;
-  arm.torsional_stiffness = 7.61;
-  arm.motor_inertia = 0.137;
-  arm.tip = {1.34, 4.50e-3, -0.05, 0.13};
+  const flexarm::model::MoritaArm arm = flexarm::model::morita2002_arm();  // Section 5
 
   const auto desired = flexarm::analysis::desired_state(arm, 2.0);
   const auto disc = flexarm::assembly::assemble_morita(arm, 16);

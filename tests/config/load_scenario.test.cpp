@@ -16,6 +16,15 @@ TEST_CASE("The shipped Morita configs load with the paper's parameters", "[confi
   for (const char* name : {"pd_step", "pds_step", "pd_disturbance", "pds_disturbance"}) {
     const auto s = load_scenario(std::string(FLEXARM_DATA_DIR) + "/morita2002/" + name + ".yaml");
     INFO(name);
+    const auto preset = flexarm::model::morita2002_arm();  // the library's copy of Section 5
+    CHECK(s.arm.length == preset.length);
+    CHECK(s.arm.mass_per_length == preset.mass_per_length);
+    CHECK(s.arm.torsional_inertia_per_length == preset.torsional_inertia_per_length);
+    CHECK(s.arm.torsional_stiffness == preset.torsional_stiffness);
+    CHECK(s.arm.motor_inertia == preset.motor_inertia);
+    CHECK(s.arm.tip.mass == preset.tip.mass);
+    CHECK(s.arm.tip.inertia_x == preset.tip.inertia_x);
+    CHECK(s.arm.tip.contact_offset == preset.tip.contact_offset);
     CHECK(s.arm.length == 0.85);
     CHECK(s.arm.bending_stiffness == 5.43);
     CHECK(s.arm.tip.com_offset == -0.05);

@@ -7,14 +7,7 @@
 
 int main()
 {
-  flexarm::model::MoritaArm arm;
-  arm.length = 0.85;
-  arm.mass_per_length = 0.307;
-  arm.torsional_inertia_per_length = 4.11e-5;
-  arm.bending_stiffness = 5.43;
-  arm.torsional_stiffness = 7.61;
-  arm.motor_inertia = 0.137;
-  arm.tip = {1.34, 4.50e-3, -0.05, 0.13};
+  const flexarm::model::MoritaArm arm = flexarm::model::morita2002_arm();
   const auto desired = flexarm::analysis::desired_state(arm, 2.0);
   const auto disc = flexarm::assembly::assemble_morita(arm, 4);
   const flexarm::control::PdsController pds({20, 10, 5}, desired.theta_d, desired.root_moment_d);
