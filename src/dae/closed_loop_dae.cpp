@@ -192,16 +192,14 @@ void ClosedLoopDae::residual(double t, const ConstVector& y, const ConstVector& 
   const auto lambda = y.segment(L.lambda(), nc);
   const auto mu = y.segment(L.mu(), nc);
 
-  Eigen::VectorXd applied = u;
-  for (Index a = 0; a < nu; ++a) applied[a] += disturbance_[control::Actuator(a)];
-
   r.segment(L.q(), n) = yp.segment(L.q(), n) - v;
   r.segment(L.q(), n).noalias() += S.G.transpose() * mu;
   auto rv = r.segment(L.v(), n);
   rv.noalias() = S.M * yp.segment(L.v(), n);
   rv.noalias() += S.K * q;
   if (S.C.nonZeros() > 0) rv.noalias() += S.C * v;
-  rv.noalias() -= S.B * applied;
+  for (Index a = 0; a < nu; ++a)  // B(u + d), column by column: no temporary in the hot loop
+    rv -= (u[a] + disturbance_[control::Actuator(a)]) * S.B.col(a);
   rv.noalias() -= S.G.transpose() * lambda;
 
   const control::Measurement m = measure(y, yp);
