@@ -5,39 +5,48 @@ option(FLEXARM_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(FLEXARM_BUILD_APPS "Build the flexsim CLI" ${PROJECT_IS_TOP_LEVEL})
 option(FLEXARM_BUILD_BENCHMARKS "Build the convergence benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(FLEXARM_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FLEXARM_BUILD_FUZZER "Build the config-loader fuzzer (needs clang: libFuzzer)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-if(FLEXARM_SANITIZE)
+if(FLEXARM_SANITIZE OR FLEXARM_BUILD_FUZZER)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(FLEXARM_BUILD_FUZZER)
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for libFuzzer in every object
 endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(yaml-cpp REQUIRED)
 include(cmake/flexarm_sundials.cmake)
 include(cmake/flexarm_warnings.cmake)
 
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/flexarm/version.hpp @ONLY)
 
+# flexarm::flexarm, the core: Eigen (public) and SUNDIALS (private). No YAML.
 add_library(flexarm
-  src/assembly/morita_arm.cpp
-  src/analysis/statics.cpp
-  src/analysis/modes.cpp
-  src/analysis/exact_spectrum.cpp
-  src/analysis/linear_closed_loop.cpp
+  src/dae/mechanical_system.cpp
   src/dae/closed_loop_dae.cpp
   src/integrator/ida_integrator.cpp
   src/control/controller.cpp
   src/simulate.cpp
+  src/trace/columns.cpp
   src/trace/csv_writer.cpp
-  src/trace/morita_observer.cpp
-  src/io/load_scenario.cpp
+  src/trace/run_summary.cpp
+  src/analysis/null_space.cpp
+  src/analysis/statics.cpp
+  src/analysis/modes.cpp
+  src/analysis/linear_closed_loop.cpp
+  src/models/morita2002/discretization.cpp
+  src/models/morita2002/closed_forms.cpp
+  src/models/morita2002/exact_spectrum.cpp
+  src/models/morita2002/lyapunov.cpp
+  src/models/morita2002/model.cpp
   src/scenario_runner.cpp)
 add_library(flexarm::flexarm ALIAS flexarm)
 target_compile_features(flexarm PUBLIC cxx_std_17)
@@ -48,10 +57,20 @@ target_include_directories(flexarm PUBLIC
 set_target_properties(flexarm PROPERTIES EXPORT_NAME flexarm POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(flexarm
   PUBLIC Eigen3::Eigen
-  PRIVATE ${FLEXARM_SUNDIALS_TARGETS} yaml-cpp $<BUILD_INTERFACE:flexarm_warnings>)
+  PRIVATE ${FLEXARM_SUNDIALS_TARGETS} $<BUILD_INTERFACE:flexarm_warnings>)
+
+# flexarm::config: strict YAML scenarios (yaml-cpp) and each model's config section.
+find_package(yaml-cpp REQUIRED)
+add_library(flexarm_config
+  src/config/section.cpp
+  src/config/load_scenario.cpp
+  src/models/morita2002/config.cpp)
+add_library(flexarm::config ALIAS flexarm_config)
+set_target_properties(flexarm_config PROPERTIES EXPORT_NAME config POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(flexarm_config PUBLIC flexarm yaml-cpp PRIVATE $<BUILD_INTERFACE:flexarm_warnings>)
 
 # Install: headers, the library, and a CMake package (find_package(flexarm CONFIG)).
-install(TARGETS flexarm EXPORT flexarmTargets
+install(TARGETS flexarm flexarm_config EXPORT flexarmTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/flexarm DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
@@ -73,4 +92,7 @@ if(FLEXARM_BUILD_TESTS)
 endif()
 if(FLEXARM_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(FLEXARM_BUILD_FUZZER)
+  add_subdirectory(fuzz)
 endif()

@@ -9,27 +9,30 @@
 #include <cstdlib>
 #include <vector>
 
-#include "flexarm/analysis/exact_spectrum.hpp"
 #include "flexarm/analysis/modes.hpp"
 #include "flexarm/analysis/statics.hpp"
 #include "flexarm/config/load_scenario.hpp"
+#include "flexarm/models/morita2002/closed_forms.hpp"
+#include "flexarm/models/morita2002/discretization.hpp"
+#include "flexarm/models/morita2002/exact_spectrum.hpp"
 #include "flexarm/scenario_runner.hpp"
 
 using namespace flexarm;
+using namespace flexarm::models::morita2002;
 
 namespace {
 
-model::MoritaArm morita_arm() { return model::morita2002_arm(); }
+MoritaArm morita_arm() { return morita2002_arm(); }
 
 void statics(int max_n)
 {
   const auto arm = morita_arm();
-  const auto d = analysis::desired_state(arm, 2.0);
+  const auto d = desired_state(arm, 2.0);
   std::printf("\n# FE static solution vs closed forms (16)-(18): largest relative nodal error\n   N   error\n");
   for (int N = 1; N <= max_n; N *= 2) {
-    const auto disc = assembly::assemble_morita(arm, N);
-    const auto s = analysis::fe_static_solve(disc, 2.0);
-    double worst = std::abs(s.theta - d.theta_d) / d.theta_d;
+    const auto disc = assemble_morita(arm, N);
+    const auto s = analysis::static_solve(disc.system, Eigen::VectorXd::Constant(1, -2.0), {0});
+    double worst = std::abs(s.q[MoritaDofMap::theta] - d.theta_d) / d.theta_d;
     for (int i = 1; i <= N; ++i) {
       const double r = disc.dofs.node_position(i);
       worst = std::max(worst, std::abs(s.q[disc.dofs.w(i)] - d.w(r)) / d.w_tip_d);
@@ -40,11 +43,11 @@ void statics(int max_n)
   }
 }
 
-void spectra(int max_n, assembly::TorsionElement torsion, const char* label)
+void spectra(int max_n, TorsionElement torsion, const char* label)
 {
   const auto arm = morita_arm();
   constexpr int n_modes = 10;
-  const auto exact = analysis::exact_locked_motor_frequencies(arm, n_modes);
+  const auto exact = exact_locked_motor_frequencies(arm, n_modes);
   std::printf("\n# locked-motor frequencies, %s torsion: relative error of omega^2 (observed order)\n", label);
   std::printf("exact omega [rad/s]:");
   for (double w : exact) std::printf(" %.4f", w);
@@ -53,7 +56,7 @@ void spectra(int max_n, assembly::TorsionElement torsion, const char* label)
   std::printf("\n");
   std::vector<double> prev;
   for (int N = 2; N <= max_n; N *= 2) {
-    const auto fe = analysis::locked_motor_frequencies(assembly::assemble_morita(arm, {N, torsion}), n_modes);
+    const auto fe = analysis::constrained_modes(assemble_morita(arm, {N, torsion}).system, {MoritaDofMap::theta}, n_modes);
     std::printf("%4d", N);
     std::vector<double> err;
     for (int i = 0; i < n_modes; ++i) {
@@ -81,9 +84,13 @@ void root_moments(int max_n)
     auto sc = config::load_scenario(std::string(FLEXARM_DATA_DIR) + "/morita2002/pds_step.yaml",
                                     {"discretization.elements=" + std::to_string(N), "solver.t_end=0.2",
                                      "output.interval=0.005"});
+    const auto model = sc.spec->build();
+    const auto names = trace::header(model.columns);
+    auto col = [&](const char* name) { return std::size_t(std::find(names.begin(), names.end(), name) - names.begin()); };
+    const std::size_t t = col("t"), gauge = col("root_moment_gauge"), reaction = col("root_moment_reaction");
     double gap = 0;
-    run_scenario(sc, [&](const trace::TraceRow& r) {
-      if (r.t >= 0.05) gap = std::max(gap, std::abs(r.root_moment_gauge - r.root_moment_reaction));
+    run_model(model, sc.simulation, [&](const std::vector<double>& r) {
+      if (r[t] >= 0.05) gap = std::max(gap, std::abs(r[gauge] - r[reaction]));
     });
     if (prev > 0) std::printf("%4d   %.3e       %.2f\n", N, gap, std::log2(prev / gap));
     else std::printf("%4d   %.3e\n", N, gap);
@@ -97,8 +104,8 @@ int main(int argc, char** argv)
 {
   const int max_n = argc > 1 ? std::atoi(argv[1]) : 64;
   statics(max_n);
-  spectra(max_n, assembly::TorsionElement::quadratic, "quadratic");
-  spectra(max_n, assembly::TorsionElement::linear, "linear");
+  spectra(max_n, TorsionElement::quadratic, "quadratic");
+  spectra(max_n, TorsionElement::linear, "linear");
   root_moments(max_n);
   return 0;
 }

@@ -19,20 +19,20 @@ class SaturatedPid final : public flexarm::control::Controller {
  public:
   SaturatedPid(double theta_d, double moment_d) : theta_d_(theta_d), moment_d_(moment_d) {}
 
+  // The model's readings and actuators, by name; m and u follow these orders.
+  std::vector<std::string> readings() const override { return {"theta", "theta_dot", "root_moment_reaction"}; }
+  std::vector<std::string> actuators() const override { return {"hub_torque"}; }
   int n_states() const override { return 1; }
 
-  flexarm::control::Command command(double, const flexarm::control::Measurement& m,
-                                    const ConstVector& x) const override
+  void command(double, const ConstVector& m, const ConstVector& x, Vector u) const override
   {
-    const double raw = -kp * (m.theta - theta_d_) - ki * x[0] - kd * m.theta_dot -
-                       ks * (m.root_moment - moment_d_) + moment_d_;
-    return {tau_max * std::tanh(raw / tau_max)};
+    const double raw = -kp * (m[0] - theta_d_) - ki * x[0] - kd * m[1] - ks * (m[2] - moment_d_) + moment_d_;
+    u[0] = tau_max * std::tanh(raw / tau_max);
   }
 
-  void state_rates(double, const flexarm::control::Measurement& m, const ConstVector&,
-                   Vector x_dot) const override
+  void state_rates(double, const ConstVector& m, const ConstVector&, Vector x_dot) const override
   {
-    x_dot[0] = m.theta - theta_d_;
+    x_dot[0] = m[0] - theta_d_;
   }
 
   std::string name() const override { return "saturated PID"; }
@@ -47,27 +47,30 @@ class SaturatedPid final : public flexarm::control::Controller {
 
 int main(int argc, char** argv)
 {
+  namespace morita = flexarm::models::morita2002;
   const std::string out = argc > 1 ? argv[1] : "custom_controller.csv";
-  const flexarm::model::MoritaArm arm = flexarm::model::morita2002_arm();  // Section 5
 
-  const auto desired = flexarm::analysis::desired_state(arm, 2.0);
-  const auto disc = flexarm::assembly::assemble_morita(arm, 16);
-  const auto statics = flexarm::analysis::fe_static_solve(disc, 2.0);
-  const SaturatedPid pid(desired.theta_d, desired.root_moment_d);
-  flexarm::dae::ClosedLoopDae dae(disc.system, pid, {flexarm::control::Channel::contact_force, 200.0});
-  const flexarm::trace::MoritaObserver observer(disc, dae, statics.q, {1.0, 1.0 + pid.ks, pid.kp});
+  // 1. The Morita model of Section 5 as flexsim builds it (its trace columns included) ...
+  morita::Morita2002 spec;  // the paper's arm, N = 16, f_d = 2 N
+  flexarm::models::BuiltModel model = spec.build();
+  // 2. ... with our controller in place of PD/PDS. The Lyapunov column keeps the PDS weights.
+  const auto desired = morita::desired_state(spec.arm, spec.desired_force);
+  auto pid = std::make_unique<SaturatedPid>(desired.theta_d, desired.root_moment_d);
+  const SaturatedPid& law = *pid;
+  model.controller = std::move(pid);
 
+  // 3. Simulate, streaming rows to CSV.
   flexarm::SimulationOptions options;
   options.t_end = 2.0;
-  flexarm::trace::CsvWriter csv(out);
+  flexarm::trace::CsvWriter csv(out, flexarm::trace::header(model.columns));
+  const std::size_t tau = 3;  // t, theta, theta_dot, tau, ...: docs/trace.md
   double peak_tau = 0;
-  flexarm::simulate(dae, options, [&](double t, const Eigen::VectorXd& y, const Eigen::VectorXd& yp) {
-    const flexarm::trace::TraceRow row = observer.row(t, y, yp);
-    peak_tau = std::max(peak_tau, std::abs(row.tau));
+  const auto summary = flexarm::run_model(model, options, [&](const std::vector<double>& row) {
+    peak_tau = std::max(peak_tau, std::abs(row[tau]));
     csv.write(row);
   });
   csv.commit();
-  std::printf("%s: peak |tau| = %.3f N m (limit %.1f), trace %s\n", pid.name().c_str(), peak_tau, pid.tau_max,
-              out.c_str());
+  std::printf("%s: peak |tau| = %.3f N m (limit %.1f), final contact force %.4f N, trace %s\n", law.name().c_str(),
+              peak_tau, law.tau_max, summary.final_force, out.c_str());
   return 0;
 }

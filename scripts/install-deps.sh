@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # Installs the Debian packages flexarm needs; does nothing for those already present.
 #   install-deps.sh          build, run and test
-#   install-deps.sh --fuzz   also clang and its runtimes, for scripts/fuzz.sh (CI uses it)
+#   install-deps.sh --fuzz   also clang, its runtimes and OpenMP (SUNDIALS needs it), for scripts/fuzz.sh (CI)
 set -euo pipefail
 packages=(build-essential cmake libeigen3-dev libsundials-dev libsuitesparse-dev catch2
           libyaml-cpp-dev libcli11-dev python3-matplotlib)
-[[ "${1:-}" == "--fuzz" ]] && packages+=(clang libclang-rt-14-dev)
+[[ "${1:-}" == "--fuzz" ]] && packages+=(clang libclang-rt-14-dev libomp-14-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -17,9 +17,19 @@ SimulationResult simulate(dae::ClosedLoopDae& dae, const SimulationOptions& opti
   for (double b : options.disturbance.breakpoints())
     if (b > 0.0 && b < t_end) bounds.push_back(b);
   bounds.push_back(t_end);
+  std::vector<Eigen::Index> target;  // actuator of each pulse, bound once
+  for (const auto& p : options.disturbance.pulses) target.push_back(dae.system().actuator(p.actuator));
+  Eigen::VectorXd d(dae.system().n_actuators());
+  auto disturbance_on = [&](double a, double b) -> const Eigen::VectorXd& {
+    d.setZero();
+    for (std::size_t i = 0; i < target.size(); ++i)
+      if (control::InputDisturbance::acts_on(options.disturbance.pulses[i], a, b))
+        d[target[i]] += options.disturbance.pulses[i].value;
+    return d;
+  };
 
   Eigen::VectorXd y(dae.size()), yp(dae.size());
-  dae.set_disturbance(options.disturbance.on_interval(bounds[0], bounds[1]));
+  dae.set_disturbance(disturbance_on(bounds[0], bounds[1]));
   if (options.start_at_equilibrium) {
     y = dae.steady_state(0.0);
     yp.setZero();
@@ -39,7 +49,7 @@ SimulationResult simulate(dae::ClosedLoopDae& dae, const SimulationOptions& opti
     if (s > 0) {
       y = ida.y();
       yp = ida.yp();
-      dae.set_disturbance(options.disturbance.on_interval(a, b));
+      dae.set_disturbance(disturbance_on(a, b));
       dae.make_consistent(a, y, yp);
       // The input jumped: start again with a step no longer than the last one, nor than a
       // tenth of an output interval (IDA shortens it further if the error test asks).

@@ -1,27 +1,42 @@
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
+# Sources mirror the headers they test (tests/<folder>/<header>.test.cpp).
 add_executable(flexarm_tests
   main.cpp
   fe/hermite_beam.test.cpp
   fe/torsion_bar.test.cpp
-  assembly/morita_arm.test.cpp
-  analysis/statics.test.cpp
-  analysis/spectrum.test.cpp
-  analysis/linear_closed_loop.test.cpp
+  fe/element_contract.test.cpp
   dae/closed_loop_dae.test.cpp
+  dae/allocation.test.cpp
+  integrator/ida_integrator.test.cpp
+  control/controller.test.cpp
+  trace/run_summary.test.cpp
+  analysis/linear_closed_loop.test.cpp
+  models/morita2002/discretization.test.cpp
+  models/morita2002/closed_forms.test.cpp
+  models/morita2002/exact_spectrum.test.cpp
+  models/slider_contact.test.cpp
   simulate.test.cpp
   accuracy.test.cpp
   config/load_scenario.test.cpp)
-target_link_libraries(flexarm_tests PRIVATE flexarm::flexarm Catch2::Catch2 flexarm_warnings)
+target_link_libraries(flexarm_tests PRIVATE flexarm::flexarm flexarm::config Catch2::Catch2 flexarm_warnings)
+if(NOT FLEXARM_SANITIZE)  # the sanitizers interpose malloc themselves
+  target_sources(flexarm_tests PRIVATE support/counting_malloc.cpp)
+  target_compile_definitions(flexarm_tests PRIVATE FLEXARM_COUNTING_MALLOC)
+endif()
 target_compile_definitions(flexarm_tests PRIVATE
   FLEXARM_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   FLEXARM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-catch_discover_tests(flexarm_tests)
+# Label "quick": everything but the minute-long runs (tagged [long] in Catch), so that
+# `ctest -L quick` is a fast subset; plain `ctest` (the README's test command) runs all.
+catch_discover_tests(flexarm_tests TEST_SPEC "~[long]" PROPERTIES LABELS quick)
+catch_discover_tests(flexarm_tests TEST_SPEC "[long]" PROPERTIES LABELS long)
 
 if(FLEXARM_BUILD_APPS)
   add_test(NAME flexsim_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/flexsim_cli.sh
                                     $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(flexsim_cli PROPERTIES LABELS quick)
 endif()
 
 # The installed package works from another project (configure, build, run a consumer).
@@ -29,6 +44,7 @@ endif()
 if(NOT FLEXARM_SANITIZE)
   add_test(NAME package_consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/run.sh
                                          ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(package_consumer PROPERTIES LABELS quick)
 endif()
 
 # The custom-controller example (a user's own controller through the library API).
@@ -36,7 +52,10 @@ add_subdirectory(${PROJECT_SOURCE_DIR}/examples ${PROJECT_BINARY_DIR}/examples)
 add_test(NAME example_custom_controller
          COMMAND bash -c "cd \"$1\" && \"$2\" example.csv && head -1 example.csv | grep -q contact_force_filtered && test $(wc -l < example.csv) -eq 2002"
                  _ ${CMAKE_CURRENT_BINARY_DIR} $<TARGET_FILE:custom_controller>)
+set_tests_properties(example_custom_controller PROPERTIES LABELS quick)
 
 # Each public header compiles on its own.
+get_target_property(eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 add_test(NAME headers_compile_alone COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/headers/compile_alone.sh
-                                            ${CMAKE_CXX_COMPILER} ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+                                            ${CMAKE_CXX_COMPILER} ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} "${eigen_include}")
+set_tests_properties(headers_compile_alone PROPERTIES LABELS long)

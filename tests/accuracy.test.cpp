@@ -7,31 +7,32 @@
 #include <catch2/catch.hpp>
 
 #include "flexarm/analysis/linear_closed_loop.hpp"
-#include "flexarm/config/load_scenario.hpp"
-#include "flexarm/scenario_runner.hpp"
+#include "support/morita.hpp"
 
 using namespace flexarm;
 
-TEST_CASE("Shipped step configs are accurate at their default element count and tolerances", "[accuracy]")
+TEST_CASE("Shipped step configs are accurate at their default element count and tolerances", "[accuracy][long]")
 {
   for (const char* name : {"pds_step.yaml", "pd_step.yaml"}) {
-    const std::string path = std::string(FLEXARM_DATA_DIR) + "/morita2002/" + name;
-    const config::Scenario sc = config::load_scenario(path);
-    const int N = sc.discretization.elements;
-    const config::Scenario fine_sc = config::load_scenario(path, {"discretization.elements=" + std::to_string(4 * N)});
-    ScenarioModel fine(fine_sc);
-    const analysis::LinearClosedLoop reference(fine.discretization().system, fine.controller(),
-                                               fine_sc.force_filter_bandwidth);
+    const config::Scenario sc = test_support::morita_scenario(name);
+    const int N = sc.model_as<models::morita2002::Morita2002>().discretization.elements;
+    const auto fine = test_support::morita_scenario(name, {"discretization.elements=" + std::to_string(4 * N)}).spec->build();
+    const analysis::LinearClosedLoop reference(fine.system, *fine.controller, fine.instrument);
+    const auto tr = test_support::run(sc.spec->build(), sc.simulation);
+    const auto& summary = tr.summary;
+    const std::size_t t = tr.col("t"), theta = tr.col("theta"), force = tr.col("contact_force"),
+                      filtered = tr.col("contact_force_filtered");
     double dtheta = 0, dforce = 0, dfiltered = 0, t_force = 0;
-    const auto summary = run_scenario(sc, [&](const trace::TraceRow& r) {
-      const auto e = reference.from_rest(r.t);
-      dtheta = std::max(dtheta, std::abs(r.theta - e.theta));
-      if (std::abs(r.contact_force - e.contact_force) > dforce) {
-        dforce = std::abs(r.contact_force - e.contact_force);
-        t_force = r.t;
+    for (const auto& r : tr.rows) {
+      const auto e = reference.from_rest(r[t]);
+      dtheta = std::max(dtheta, std::abs(r[theta] - reference.read("theta", e)));
+      const double df = std::abs(r[force] - reference.read("contact_force", e));
+      if (df > dforce) {
+        dforce = df;
+        t_force = r[t];
       }
-      dfiltered = std::max(dfiltered, std::abs(r.contact_force_filtered - e.contact_force_filtered));
-    });
+      dfiltered = std::max(dfiltered, std::abs(r[filtered] - e.filtered));
+    }
     std::cout << name << " (N = " << N << ", rtol = " << sc.simulation.ida.rtol << ", " << summary.wall_seconds
               << " s wall) vs exact N = " << 4 * N << ": max |dtheta| = " << dtheta
               << " rad, max |d contact_force| = " << dforce << " N (at t = " << t_force

@@ -1,6 +1,7 @@
 // flexsim: simulate and analyse force control of flexible arms from YAML configs.
 // Exit codes: 0 success, 1 internal error, 2 bad input (config or command line),
 // 3 solver failure (the rows computed so far are kept as <name>.partial.csv).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,9 +13,9 @@
 
 #include <CLI/CLI.hpp>
 
-#include "flexarm/analysis/statics.hpp"
 #include "flexarm/config/load_scenario.hpp"
 #include "flexarm/error.hpp"
+#include "flexarm/models/model.hpp"
 #include "flexarm/scenario_runner.hpp"
 #include "flexarm/trace/csv_writer.hpp"
 #include "flexarm/version.hpp"
@@ -22,17 +23,13 @@
 namespace {
 
 using flexarm::config::Scenario;
+using flexarm::models::BuiltModel;
 
-const char* sensor_name(flexarm::assembly::RootMomentSensor s)
+void print_summary(const Scenario& sc, const BuiltModel& model, const std::string& trace_path,
+                   const flexarm::trace::RunSummary& s)
 {
-  return s == flexarm::assembly::RootMomentSensor::strain_gauge ? "strain_gauge" : "consistent_reaction";
-}
-
-void print_summary(const Scenario& sc, const std::string& trace_path, const flexarm::trace::RunSummary& s)
-{
-  std::printf("flexsim run %s: %s control, N = %d elements, root moment from %s\n", sc.source.c_str(),
-              sc.controller == flexarm::config::ControllerType::pd ? "PD" : "PDS", sc.discretization.elements,
-              sensor_name(sc.sensors.root_moment));
+  std::printf("flexsim run %s: %s control, %s%s%s\n", sc.source.c_str(), model.controller->name().c_str(),
+              model.discretization.c_str(), model.notes.empty() ? "" : ", ", model.notes.c_str());
   std::printf("  contact force     final %.6f N, desired %.6f N (error %+.3e N); low-passed %.6f N\n",
               s.final_force, s.desired_force, s.final_force - s.desired_force, s.final_force_filtered);
   std::printf("  overshoot         %.2f %%\n", 100.0 * s.overshoot);
@@ -47,10 +44,17 @@ void print_summary(const Scenario& sc, const std::string& trace_path, const flex
                 s.t_end, s.settling_time);
   else
     std::printf("  settling time     %.3f s (2 %% band)\n", s.settling_time);
-  std::printf("  peak |phi_tip|    %.4e rad\n", s.peak_phi_tip);
+  for (const auto& [column, peak] : s.peaks) {
+    std::string unit;
+    for (const auto& c : model.columns)
+      if (c.name == column) unit = c.unit;
+    std::printf("  peak |%s|%*s%.4e %s\n", column.c_str(), std::max(1, 11 - int(column.size())), "", peak,
+                unit.c_str());
+  }
   std::printf("  constraint        peak |G q|/L = %.2e, peak |G v|/L = %.2e 1/s\n", s.peak_constraint_residual,
               s.peak_velocity_residual);
-  std::printf("  Lyapunov V        largest rise above its running minimum %.2e J\n", s.peak_lyapunov_increase);
+  if (s.has_lyapunov)
+    std::printf("  Lyapunov V        largest rise above its running minimum %.2e J\n", s.peak_lyapunov_increase);
   std::printf("  solver            %ld steps, %ld residuals, %ld Jacobians, %ld error-test failures\n",
               s.stats.steps, s.stats.residual_evaluations, s.stats.jacobian_evaluations,
               s.stats.error_test_failures);
@@ -93,17 +97,18 @@ class Progress {
 int run(const std::string& config, const std::string& output, const std::vector<std::string>& sets, bool quiet)
 {
   const Scenario sc = flexarm::config::load_scenario(config, sets);
+  const BuiltModel model = sc.spec->build();
   const std::string path = output.empty() ? sc.output_file : output;
-  flexarm::trace::CsvWriter writer(path);
+  flexarm::trace::CsvWriter writer(path, flexarm::trace::header(model.columns));
   Progress progress(sc.simulation.t_end, !quiet);
   try {
-    const auto summary = flexarm::run_scenario(sc, [&](const flexarm::trace::TraceRow& r) {
-      writer.write(r);
-      progress.update(r.t);
+    const auto summary = flexarm::run_model(model, sc.simulation, [&](const std::vector<double>& row) {
+      writer.write(row);
+      progress.update(row[0]);
     });
     progress.clear();
     writer.commit();
-    if (!quiet) print_summary(sc, path, summary);
+    if (!quiet) print_summary(sc, model, path, summary);
     return 0;
   } catch (const flexarm::SolverError& e) {
     progress.clear();
@@ -118,49 +123,38 @@ int validate(const std::string& config, const std::vector<std::string>& sets)
 {
   const Scenario sc = flexarm::config::load_scenario(config, sets);
   // Building the model checks what the types cannot (e.g. the static system is solvable).
-  const auto disc = flexarm::assembly::assemble_morita(sc.arm, sc.discretization, sc.sensors);
-  (void)flexarm::analysis::fe_static_solve(disc, sc.desired_force);
-  std::printf("%s: valid (%s, N = %d elements, %ld generalised coordinates, t_end = %g s)\n", config.c_str(),
-              sc.controller == flexarm::config::ControllerType::pd ? "PD" : "PDS", sc.discretization.elements,
-              long(disc.system.n_dofs()), sc.simulation.t_end);
+  const BuiltModel model = sc.spec->build();
+  std::printf("%s: valid (%s, %s, %ld generalised coordinates, t_end = %g s)\n", config.c_str(),
+              model.controller->name().c_str(), model.discretization.c_str(), long(model.system.n_dofs()),
+              sc.simulation.t_end);
   return 0;
 }
 
 int equilibrium(const std::string& config, const std::vector<std::string>& sets, const std::string& format)
 {
   const Scenario sc = flexarm::config::load_scenario(config, sets);
-  const auto d = flexarm::analysis::desired_state(sc.arm, sc.desired_force);
-  const auto disc = flexarm::assembly::assemble_morita(sc.arm, sc.discretization, sc.sensors);
-  const auto fe = flexarm::analysis::fe_static_solve(disc, sc.desired_force);
-  struct Row {
-    const char* key;
-    const char* unit;
-    double closed, fe;
-  };
-  const std::vector<Row> rows{{"theta_d", "rad", d.theta_d, fe.theta},
-                              {"root_moment_d", "N·m", d.root_moment_d, fe.root_moment_gauge},
-                              {"torsion_moment_d", "N·m", d.torsion_moment_d, fe.torsion_moment},
-                              {"w_tip_d", "m", d.w_tip_d, fe.w_tip},
-                              {"phi_tip_d", "rad", d.phi_tip_d, fe.phi_tip},
-                              {"contact_force_d", "N", d.contact_force_d, fe.contact_force}};
+  const BuiltModel model = sc.spec->build();
+  if (model.equilibrium.empty())
+    throw flexarm::ConfigError(config + ": model " + model.name + " has no closed-form statics to compare");
+  const auto& rows = model.equilibrium;
   if (format == "json") {
     std::printf("{\n");
-    for (const auto& r : rows) std::printf("  \"%s\": %.17g,\n", r.key, r.closed);
-    std::printf("  \"hub_torque_d\": %.17g,\n", d.root_moment_d);
-    std::printf("  \"elements\": %d,\n  \"fe\": {\n", sc.discretization.elements);
-    for (const auto& r : rows) std::printf("    \"%s\": %.17g,\n", r.key, r.fe);
-    std::printf("    \"hub_torque_d\": %.17g\n  }\n}\n", fe.hub_torque);
+    for (const auto& r : rows) std::printf("  \"%s\": %.17g,\n", r.key.c_str(), r.closed_form);
+    for (const auto& [key, value] : model.equilibrium_counts) std::printf("  \"%s\": %ld,\n", key.c_str(), value);
+    std::printf("  \"fe\": {\n");
+    for (std::size_t i = 0; i < rows.size(); ++i)
+      std::printf("    \"%s\": %.17g%s\n", rows[i].key.c_str(), rows[i].fe, i + 1 < rows.size() ? "," : "");
+    std::printf("  }\n}\n");
     return 0;
   }
-  std::printf("desired static state for f_d = %g N (%s, N = %d)\n", sc.desired_force, sc.source.c_str(), sc.discretization.elements);
-  std::printf("  %-18s %-5s %22s %22s %10s\n", "quantity", "unit", "closed form (16)-(18)", "FE static solve",
+  std::printf("%s (%s, %s)\n", model.equilibrium_heading.c_str(), sc.source.c_str(),
+              model.discretization_brief.c_str());
+  std::printf("  %-18s %-5s %22s %22s %10s\n", "quantity", "unit", model.closed_form_label.c_str(), "FE static solve",
               "rel. diff");
-  auto line = [](const char* key, const char* unit, double a, double b) {
-    const double rel = std::abs(a - b) / std::max(std::abs(a), 1e-300);
-    std::printf("  %-18s %-5s %22.15g %22.15g %10.1e\n", key, unit, a, b, rel);
-  };
-  for (const auto& r : rows) line(r.key, r.unit, r.closed, r.fe);
-  line("hub_torque_d", "N·m", d.root_moment_d, fe.hub_torque);
+  for (const auto& r : rows) {
+    const double rel = std::abs(r.closed_form - r.fe) / std::max(std::abs(r.closed_form), 1e-300);
+    std::printf("  %-18s %-5s %22.15g %22.15g %10.1e\n", r.key.c_str(), r.unit.c_str(), r.closed_form, r.fe, rel);
+  }
   return 0;
 }
 

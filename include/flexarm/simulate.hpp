@@ -4,21 +4,10 @@
 
 #include <Eigen/Core>
 
-#include "flexarm/control/disturbance.hpp"
 #include "flexarm/dae/closed_loop_dae.hpp"
-#include "flexarm/integrator/ida_integrator.hpp"
+#include "flexarm/simulation_options.hpp"
 
 namespace flexarm {
-
-struct SimulationOptions {
-  double t_end = 5.0;             ///< [s]
-  double output_interval = 1e-3;  ///< Δt [s]; rows at t = kΔt exactly (IDA's interpolant)
-  integrator::IdaOptions ida;
-  control::InputDisturbance disturbance;
-  /// Start from the closed-loop equilibrium (the desired state) instead of rest: for
-  /// disturbance responses.
-  bool start_at_equilibrium = false;
-};
 
 struct SimulationResult {
   integrator::IdaStats stats;
@@ -30,7 +19,8 @@ struct SimulationResult {
 using Observer = std::function<void(double t, const Eigen::VectorXd& y, const Eigen::VectorXd& yp)>;
 
 /// Integrates `dae` from a consistent state at t = 0 (at rest, or at the closed-loop
-/// equilibrium) to t_end. The disturbance's
+/// equilibrium) to t_end. Each pulse of the disturbance drives the actuator it names (a name
+/// the system lacks throws ConfigError before anything runs). The disturbance's
 /// jumps are stop times: at each one the integrator stops, the algebraic variables are
 /// re-solved with the new input, and IDA restarts. A row that falls on a breakpoint reports
 /// the left limit. Throws SolverError (with the time reached) when IDA fails; every row

@@ -2,59 +2,61 @@
 
 #include <Eigen/Dense>
 
+#include "flexarm/analysis/null_space.hpp"
 #include "flexarm/error.hpp"
 
 namespace flexarm::analysis {
 
-using control::n_actuators;
-using control::n_channels;
 using Index = Eigen::Index;
 
 LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const control::Controller& controller,
-                                   double filter_bandwidth)
+                                   const dae::OutputFilter& filter)
     : system_(system)
 {
   if (controller.n_states() != 0) throw Error("LinearClosedLoop: the controller must be stateless");
-  const Index n = system.n_dofs(), nu = Index(n_actuators), nk = Index(n_channels);
+  const Index n = system.n_dofs(), na = system.n_actuators();
   const Eigen::MatrixXd M(system.M), K(system.K), G(system.G);
   const Eigen::MatrixXd C = system.C.nonZeros() > 0 ? Eigen::MatrixXd(system.C) : Eigen::MatrixXd::Zero(n, n);
   const Eigen::MatrixXd& B = system.B;
 
-  // Channel matrices: m = Pq q + Pv v + Pa a + Pu u.
-  Eigen::MatrixXd Pq = Eigen::MatrixXd::Zero(nk, n), Pv = Pq, Pa = Pq, Pu = Eigen::MatrixXd::Zero(nk, nu);
+  // The controller's readings m = Pq q + Pv v + Pa a + Pu u, and its commands u = S c.
+  const std::vector<std::string> names = controller.readings(), commanded = controller.actuators();
+  const Index nk = Index(names.size()), nc = Index(commanded.size());
+  Eigen::MatrixXd Pq = Eigen::MatrixXd::Zero(nk, n), Pv = Pq, Pa = Pq, Pu = Eigen::MatrixXd::Zero(nk, na);
+  std::vector<bool> reads_multiplier(std::size_t(nk), false);
   for (Index k = 0; k < nk; ++k)
-    for (const auto& term : system.channels[std::size_t(k)].terms) {
+    for (const auto& term : system.reading(names[std::size_t(k)]).functional.terms) {
       switch (term.part) {
         case dae::Part::q: Pq(k, term.index) += term.coefficient; break;
         case dae::Part::v: Pv(k, term.index) += term.coefficient; break;
         case dae::Part::a: Pa(k, term.index) += term.coefficient; break;
         case dae::Part::input: Pu(k, term.index) += term.coefficient; break;
-        case dae::Part::multiplier: break;  // checked below: the law must not read λ
+        case dae::Part::multiplier: reads_multiplier[std::size_t(k)] = true; break;
       }
     }
-  const control::Measurement zero;
-  const Eigen::VectorXd no_states(0);
-  const control::Linearization lin = controller.linearize(0.0, zero, no_states);
-  const Eigen::MatrixXd& L = lin.command_by_measurement;
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(na, nc);
+  for (Index j = 0; j < nc; ++j) S(system.actuator(commanded[std::size_t(j)]), j) = 1.0;
+  const Eigen::VectorXd zero_m = Eigen::VectorXd::Zero(nk), no_states(0);
+  control::Linearization lin;
+  lin.resize(nc, nk, 0);
+  controller.linearize(0.0, zero_m, no_states, lin);
+  const Eigen::MatrixXd& L = lin.command_by_reading;
   for (Index k = 0; k < nk; ++k)
-    for (const auto& term : system.channels[std::size_t(k)].terms)
-      if (term.part == dae::Part::multiplier && L.col(k).cwiseAbs().maxCoeff() > 0.0)
-        throw Error("LinearClosedLoop: the controller reads the contact force, which this reduction eliminates");
-  const control::Command c0 = controller.command(0.0, zero, no_states);
-  Eigen::VectorXd c0v(nu);
-  for (Index a = 0; a < nu; ++a) c0v[a] = c0[control::Actuator(a)];
+    if (reads_multiplier[std::size_t(k)] && L.col(k).cwiseAbs().maxCoeff() > 0.0)
+      throw Error("LinearClosedLoop: the controller reads a constraint multiplier (" + names[std::size_t(k)] +
+                  "), which this reduction eliminates");
+  Eigen::VectorXd c0(nc);
+  controller.command(0.0, zero_m, no_states, c0);
 
-  // u = W (c0 + L Pq q + L Pv v + L Pa a), W = (I − L Pu)⁻¹.
-  const Eigen::MatrixXd W = (Eigen::MatrixXd::Identity(nu, nu) - L * Pu).inverse();
-  u0_ = W * c0v;
-  u_by_q_ = W * L * Pq;
-  u_by_v_ = W * L * Pv;
-  u_by_a_ = W * L * Pa;
+  // u = W S (c0 + L Pq q + L Pv v + L Pa a), W = (I − S L Pu)⁻¹.
+  const Eigen::MatrixXd W = (Eigen::MatrixXd::Identity(na, na) - S * L * Pu).inverse();
+  u0_ = W * S * c0;
+  u_by_q_ = W * S * L * Pq;
+  u_by_v_ = W * S * L * Pv;
+  u_by_a_ = W * S * L * Pa;
 
   const Index m = G.rows();
-  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(G.transpose());
-  const Eigen::MatrixXd Q = qr.householderQ();
-  T_ = Q.rightCols(n - m);
+  T_ = null_space(G);
   const Eigen::MatrixXd Mr = T_.transpose() * (M - B * u_by_a_) * T_;
   const Eigen::MatrixXd Dr = T_.transpose() * (C - B * u_by_v_) * T_;
   const Eigen::MatrixXd Kr = T_.transpose() * (K - B * u_by_q_) * T_;
@@ -84,15 +86,16 @@ LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const co
   to_xi_dot_ = Phi;
   Eigen::VectorXd z0 = Eigen::VectorXd::Zero(2 * r);
 
-  if (filter_bandwidth > 0.0) {
+  if (filter.bandwidth > 0.0) {
     // s̈ + √2 ω ṡ + ω² s = ω² f(z), with f affine in z: probe it column by column.
-    const double w = filter_bandwidth;
-    const double f0 = sample(Eigen::VectorXd::Zero(2 * r)).contact_force;
+    const double w = filter.bandwidth;
+    const dae::Functional& input = system.reading(filter.reading).functional;
+    const double f0 = read(input, state(Eigen::VectorXd::Zero(2 * r)));
     Eigen::RowVectorXd c(2 * r);
     Eigen::VectorXd e = Eigen::VectorXd::Zero(2 * r);
     for (Index i = 0; i < 2 * r; ++i) {
       e[i] = 1.0;
-      c[i] = sample(e).contact_force - f0;
+      c[i] = read(input, state(e)) - f0;
       e[i] = 0.0;
     }
     Eigen::MatrixXd A(2 * r + 2, 2 * r + 2);
@@ -120,34 +123,46 @@ LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const co
   coefficients_ = V_.partialPivLu().solve((z0 - z_inf_).cast<std::complex<double>>());
 }
 
-LinearClosedLoop::Sample LinearClosedLoop::sample(const Eigen::VectorXd& state) const
+LinearClosedLoop::State LinearClosedLoop::state(const Eigen::VectorXd& full) const
 {
   const Index r = T_.cols();
-  const Eigen::VectorXd z = state.head(2 * r);
+  const Eigen::VectorXd z = full.head(2 * r);
   const Eigen::VectorXd zdot = A_.topLeftCorner(2 * r, 2 * r) * z + b_.head(2 * r);
-  const Eigen::VectorXd q = T_ * (to_xi_ * z.head(r)), v = T_ * (to_xi_dot_ * z.tail(r));
-  const Eigen::VectorXd a = T_ * (to_xi_dot_ * zdot.tail(r));
-  const Eigen::VectorXd u = u0_ + u_by_q_ * q + u_by_v_ * v + u_by_a_ * a;
+  State s;
+  s.q = T_ * (to_xi_ * z.head(r));
+  s.v = T_ * (to_xi_dot_ * z.tail(r));
+  s.a = T_ * (to_xi_dot_ * zdot.tail(r));
+  s.u = u0_ + u_by_q_ * s.q + u_by_v_ * s.v + u_by_a_ * s.a;
   const Eigen::MatrixXd G(system_.G);
-  Eigen::VectorXd force = system_.M * a + system_.K * q - system_.B * u;
-  if (system_.C.nonZeros() > 0) force += system_.C * v;
-  const Eigen::VectorXd lambda = (G * G.transpose()).ldlt().solve(G * force);
-  Sample s;
-  for (const auto& term : system_.channel(control::Channel::theta).terms)
-    if (term.part == dae::Part::q) s.theta += term.coefficient * q[term.index];
-  s.contact_force = -lambda[0];
-  s.hub_torque = u[Index(control::Actuator::hub_torque)];
-  s.contact_force_filtered = state.size() > 2 * r ? state[2 * r] : 0.0;
+  Eigen::VectorXd force = system_.M * s.a + system_.K * s.q - system_.B * s.u;
+  if (system_.C.nonZeros() > 0) force += system_.C * s.v;
+  s.lambda = (G * G.transpose()).ldlt().solve(G * force);
+  s.filtered = full.size() > 2 * r ? full[2 * r] : 0.0;
   return s;
 }
 
-LinearClosedLoop::Sample LinearClosedLoop::from_rest(double t) const
+double LinearClosedLoop::read(const dae::Functional& f, const State& s)
+{
+  double value = 0.0;
+  for (const auto& term : f.terms) {
+    switch (term.part) {
+      case dae::Part::q: value += term.coefficient * s.q[term.index]; break;
+      case dae::Part::v: value += term.coefficient * s.v[term.index]; break;
+      case dae::Part::a: value += term.coefficient * s.a[term.index]; break;
+      case dae::Part::input: value += term.coefficient * s.u[term.index]; break;
+      case dae::Part::multiplier: value += term.coefficient * s.lambda[term.index]; break;
+    }
+  }
+  return value;
+}
+
+LinearClosedLoop::State LinearClosedLoop::from_rest(double t) const
 {
   const Eigen::VectorXcd modal = coefficients_.array() * (lambda_.array() * t).exp();
   const Eigen::VectorXd z = z_inf_ + (V_ * modal).real();
-  return sample(z);
+  return state(z);
 }
 
-LinearClosedLoop::Sample LinearClosedLoop::equilibrium() const { return sample(z_inf_); }
+LinearClosedLoop::State LinearClosedLoop::equilibrium() const { return state(z_inf_); }
 
 }  // namespace flexarm::analysis

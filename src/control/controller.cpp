@@ -5,48 +5,54 @@
 
 namespace flexarm::control {
 
-void Controller::state_rates(double /*t*/, const Measurement& /*m*/, const ConstVector& /*x*/,
-                             Vector x_dot) const
+void Linearization::resize(Eigen::Index n_commands, Eigen::Index n_readings, Eigen::Index n_states)
+{
+  command_by_reading.setZero(n_commands, n_readings);
+  command_by_state.setZero(n_commands, n_states);
+  rate_by_reading.setZero(n_states, n_readings);
+  rate_by_state.setZero(n_states, n_states);
+  work.m.setZero(n_readings);
+  work.x.setZero(n_states);
+  work.u0.setZero(n_commands);
+  work.u.setZero(n_commands);
+  work.g0.setZero(n_states);
+  work.g.setZero(n_states);
+}
+
+void Controller::state_rates(double /*t*/, const ConstVector& /*m*/, const ConstVector& /*x*/, Vector x_dot) const
 {
   x_dot.setZero();
 }
 
-Linearization Controller::linearize(double t, const Measurement& m, const ConstVector& x) const
+void Controller::linearize(double t, const ConstVector& m, const ConstVector& x, Linearization& lin) const
 {
-  const Eigen::Index ns = n_states(), na = Eigen::Index(n_actuators), nm = Eigen::Index(n_channels);
-  Linearization lin;
-  lin.command_by_measurement.resize(na, nm);
-  lin.command_by_state.resize(na, ns);
-  lin.rate_by_measurement.resize(ns, nm);
-  lin.rate_by_state.resize(ns, ns);
-
-  const Command c0 = command(t, m, x);
-  Eigen::VectorXd g0(ns), g(ns);
-  if (ns > 0) state_rates(t, m, x, g0);
+  const Eigen::Index ns = x.size(), nm = m.size();
+  auto& w = lin.work;
+  command(t, m, x, w.u0);
+  if (ns > 0) state_rates(t, m, x, w.g0);
   auto step_for = [](double value) { return 1e-7 * std::max(1.0, std::abs(value)); };
-  auto record = [&](Eigen::Index col, double h, const Command& c, bool by_state) {
-    for (Eigen::Index a = 0; a < na; ++a) {
-      const double d = (c[Actuator(a)] - c0[Actuator(a)]) / h;
-      (by_state ? lin.command_by_state : lin.command_by_measurement)(a, col) = d;
-    }
-    if (ns > 0) (by_state ? lin.rate_by_state : lin.rate_by_measurement).col(col) = (g - g0) / h;
-  };
+  w.m = m;
   for (Eigen::Index k = 0; k < nm; ++k) {
-    Measurement mk = m;
-    const double h = step_for(m[Channel(k)]);
-    mk[Channel(k)] += h;
-    if (ns > 0) state_rates(t, mk, x, g);
-    record(k, h, command(t, mk, x), false);
+    const double h = step_for(m[k]);
+    w.m[k] += h;
+    command(t, w.m, x, w.u);
+    lin.command_by_reading.col(k) = (w.u - w.u0) / h;
+    if (ns > 0) {
+      state_rates(t, w.m, x, w.g);
+      lin.rate_by_reading.col(k) = (w.g - w.g0) / h;
+    }
+    w.m[k] = m[k];
   }
-  Eigen::VectorXd xk = x;
+  w.x = x;
   for (Eigen::Index s = 0; s < ns; ++s) {
     const double h = step_for(x[s]);
-    xk[s] += h;
-    state_rates(t, m, xk, g);
-    record(s, h, command(t, m, xk), true);
-    xk[s] = x[s];
+    w.x[s] += h;
+    command(t, m, w.x, w.u);
+    state_rates(t, m, w.x, w.g);
+    lin.command_by_state.col(s) = (w.u - w.u0) / h;
+    lin.rate_by_state.col(s) = (w.g - w.g0) / h;
+    w.x[s] = x[s];
   }
-  return lin;
 }
 
 }  // namespace flexarm::control

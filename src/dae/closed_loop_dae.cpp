@@ -11,9 +11,6 @@
 
 namespace flexarm::dae {
 
-using control::Channel;
-using control::n_actuators;
-using control::n_channels;
 using Index = Eigen::Index;
 using Triplet = Eigen::Triplet<double>;
 using Sparse = Eigen::SparseMatrix<double>;
@@ -65,13 +62,36 @@ ClosedLoopDae::ClosedLoopDae(const MechanicalSystem& system, const control::Cont
     : system_(system), controller_(controller), filter_(filter)
 {
   if (!(filter.bandwidth >= 0.0)) throw Error("ClosedLoopDae: the filter bandwidth must be >= 0");
+  if (system.B.rows() != system.n_dofs() || Index(system.actuators.size()) != system.B.cols())
+    throw Error("ClosedLoopDae: B must be n_dofs x n_actuators, one column per declared actuator");
+  // Bind by name, once: the residual and Jacobian only ever see indices.
+  const std::string who = "controller " + controller.name();
+  command_of_actuator_.assign(std::size_t(system.n_actuators()), -1);
+  try {
+    for (const auto& name : controller.readings()) {
+      (void)system.reading(name);  // throws, naming the declared readings
+      readings_.push_back(system.find_reading(name));
+    }
+    for (const auto& name : controller.actuators()) {
+      const Index a = system.actuator(name);
+      if (command_of_actuator_[std::size_t(a)] >= 0) throw ConfigError("actuator '" + name + "' is commanded twice");
+      command_of_actuator_[std::size_t(a)] = Index(commands_.size());
+      commands_.push_back(a);
+    }
+  } catch (const ConfigError& e) {
+    throw ConfigError(who + ": " + e.what());
+  }
+  if (filter.bandwidth > 0.0) filter_input_ = &system.reading(filter.reading).functional;
   layout_.n_q = system.n_dofs();
   layout_.n_states = controller.n_states();
   layout_.n_filter = filter.bandwidth > 0.0 ? 2 : 0;
-  layout_.n_inputs = Index(n_actuators);
+  layout_.n_inputs = system.n_actuators();
   layout_.n_constraints = system.n_constraints();
-  if (system.B.cols() != Index(n_actuators) || system.B.rows() != layout_.n_q)
-    throw Error("ClosedLoopDae: B must be n_dofs x n_actuators");
+  disturbance_ = Eigen::VectorXd::Zero(system.n_actuators());
+  m_.setZero(Index(readings_.size()));
+  u_.setZero(Index(commands_.size()));
+  g_.setZero(layout_.n_states);
+  lin_.resize(Index(commands_.size()), Index(readings_.size()), layout_.n_states);
   const StateLayout& L = layout_;
   const Index n = L.n_q, N = L.size();
 
@@ -112,18 +132,25 @@ ClosedLoopDae::ClosedLoopDae(const MechanicalSystem& system, const control::Cont
     typ.emplace_back(s2, s2, 1.0);
     ty.emplace_back(s2, s2, std::sqrt(2.0) * w);
     ty.emplace_back(s2, s1, w * w);
-    for (const auto& term : system.channel(filter.channel).terms) {
+    for (const auto& term : filter_input_->terms) {
       const auto [col, in_yp] = column_of(term);
       (in_yp ? typ : ty).emplace_back(s2, col, -w * w * term.coefficient);
     }
   }
 
-  // Controller rows (u, then x) may depend on every channel's columns and on every state.
+  // Controller rows (u, then x) may depend on the readings' columns and on every state. The
+  // pattern reserves the columns of every reading the model declares, not only the bound
+  // ones: one pattern per model whichever controller is bound, and so one sparse-LU ordering
+  // (a handful of structural zeros; pruning them changes traces at the round-off level).
+  // The u row of an actuator no command drives is u = 0.
   const Index n_ctrl_rows = L.n_inputs + L.n_states;
   auto ctrl_row = [&](Index r) { return r < L.n_inputs ? L.u() + r : L.x() + (r - L.n_inputs); };
+  auto driven = [&](Index r) { return r >= L.n_inputs || command_of_actuator_[std::size_t(r)] >= 0; };
   for (Index r = 0; r < n_ctrl_rows; ++r) {
-    for (const auto& f : system.channels)
-      for (const auto& term : f.terms) tctrl.emplace_back(ctrl_row(r), column_of(term).first, 0.0);
+    if (!driven(r)) continue;
+    for (const auto& reading : system.readings)
+      for (const auto& term : reading.functional.terms)
+        tctrl.emplace_back(ctrl_row(r), column_of(term).first, 0.0);
     for (Index s = 0; s < L.n_states; ++s) tctrl.emplace_back(ctrl_row(r), L.x() + s, 0.0);
   }
 
@@ -141,13 +168,14 @@ ClosedLoopDae::ClosedLoopDae(const MechanicalSystem& system, const control::Cont
   pattern_.col_ptr.assign(structure_.outerIndexPtr(), structure_.outerIndexPtr() + N + 1);
   pattern_.row_index.assign(structure_.innerIndexPtr(), structure_.innerIndexPtr() + structure_.nonZeros());
 
-  channel_entries_.assign(std::size_t(n_ctrl_rows), std::vector<std::vector<Entry>>(n_channels));
+  reading_entries_.assign(std::size_t(n_ctrl_rows), std::vector<std::vector<Entry>>(readings_.size()));
   state_slots_.assign(std::size_t(n_ctrl_rows), std::vector<std::int64_t>(std::size_t(L.n_states)));
   for (Index r = 0; r < n_ctrl_rows; ++r) {
-    for (std::size_t k = 0; k < n_channels; ++k)
-      for (const auto& term : system.channels[k].terms) {
+    if (!driven(r)) continue;
+    for (std::size_t k = 0; k < readings_.size(); ++k)
+      for (const auto& term : system.readings[std::size_t(readings_[k])].functional.terms) {
         const auto [col, in_yp] = column_of(term);
-        channel_entries_[std::size_t(r)][k].push_back(
+        reading_entries_[std::size_t(r)][k].push_back(
             {slot_of(structure_, ctrl_row(r), col), in_yp ? 0.0 : term.coefficient,
              in_yp ? term.coefficient : 0.0});
       }
@@ -156,28 +184,33 @@ ClosedLoopDae::ClosedLoopDae(const MechanicalSystem& system, const control::Cont
   }
 }
 
-control::Measurement ClosedLoopDae::measure(const ConstVector& y, const ConstVector& yp) const
+void ClosedLoopDae::set_disturbance(const Eigen::VectorXd& d)
+{
+  if (d.size() != disturbance_.size()) throw Error("ClosedLoopDae: one disturbance per actuator");
+  disturbance_ = d;
+}
+
+double ClosedLoopDae::read(const Functional& f, const ConstVector& y, const ConstVector& yp) const
 {
   const StateLayout& L = layout_;
-  control::Measurement m;
-  for (std::size_t k = 0; k < n_channels; ++k) {
-    double value = 0.0;
-    for (const auto& term : system_.channels[k].terms) {
-      double x = 0.0;
-      switch (term.part) {
-        case Part::q: x = y[L.q() + term.index]; break;
-        case Part::v: x = y[L.v() + term.index]; break;
-        case Part::a: x = yp[L.v() + term.index]; break;
-        case Part::input:
-          x = y[L.u() + term.index] + disturbance_[control::Actuator(term.index)];
-          break;
-        case Part::multiplier: x = y[L.lambda() + term.index]; break;
-      }
-      value += term.coefficient * x;
+  double value = 0.0;
+  for (const auto& term : f.terms) {
+    double x = 0.0;
+    switch (term.part) {
+      case Part::q: x = y[L.q() + term.index]; break;
+      case Part::v: x = y[L.v() + term.index]; break;
+      case Part::a: x = yp[L.v() + term.index]; break;
+      case Part::input: x = y[L.u() + term.index] + disturbance_[term.index]; break;
+      case Part::multiplier: x = y[L.lambda() + term.index]; break;
     }
-    m[Channel(k)] = value;
+    value += term.coefficient * x;
   }
-  return m;
+  return value;
+}
+
+void ClosedLoopDae::measure(const ConstVector& y, const ConstVector& yp) const
+{
+  for (std::size_t j = 0; j < readings_.size(); ++j) m_[Index(j)] = read(readings_[j], y, yp);
 }
 
 void ClosedLoopDae::residual(double t, const ConstVector& y, const ConstVector& yp, Vector r) const
@@ -199,21 +232,23 @@ void ClosedLoopDae::residual(double t, const ConstVector& y, const ConstVector& 
   rv.noalias() += S.K * q;
   if (S.C.nonZeros() > 0) rv.noalias() += S.C * v;
   for (Index a = 0; a < nu; ++a)  // B(u + d), column by column: no temporary in the hot loop
-    rv -= (u[a] + disturbance_[control::Actuator(a)]) * S.B.col(a);
+    rv -= (u[a] + disturbance_[a]) * S.B.col(a);
   rv.noalias() -= S.G.transpose() * lambda;
 
-  const control::Measurement m = measure(y, yp);
-  const control::Command c = controller_.command(t, m, x);
-  for (Index a = 0; a < nu; ++a) r[L.u() + a] = u[a] - c[control::Actuator(a)];
+  measure(y, yp);
+  controller_.command(t, m_, x, u_);
+  for (Index a = 0; a < nu; ++a) {
+    const Index j = command_of_actuator_[std::size_t(a)];
+    r[L.u() + a] = u[a] - (j >= 0 ? u_[j] : 0.0);
+  }
   if (ns > 0) {
-    Eigen::VectorXd g(ns);
-    controller_.state_rates(t, m, x, g);
-    r.segment(L.x(), ns) = yp.segment(L.x(), ns) - g;
+    controller_.state_rates(t, m_, x, g_);
+    r.segment(L.x(), ns) = yp.segment(L.x(), ns) - g_;
   }
   if (L.n_filter > 0) {
     const double w = filter_.bandwidth, s1 = y[L.s()], s2 = y[L.s() + 1];
     r[L.s()] = yp[L.s()] - s2;
-    r[L.s() + 1] = yp[L.s() + 1] + std::sqrt(2.0) * w * s2 + w * w * (s1 - m[filter_.channel]);
+    r[L.s() + 1] = yp[L.s() + 1] + std::sqrt(2.0) * w * s2 + w * w * (s1 - read(*filter_input_, y, yp));
   }
   r.segment(L.lambda(), nc).noalias() = S.G * q;
   r.segment(L.mu(), nc).noalias() = S.G * v;
@@ -226,17 +261,19 @@ void ClosedLoopDae::jacobian_values(double t, double cj, const ConstVector& y, c
   for (std::size_t k = 0; k < nnz; ++k) values[k] = values_y_[k] + cj * values_yp_[k];
 
   const StateLayout& L = layout_;
-  const control::Measurement m = measure(y, yp);
-  const control::Linearization lin = controller_.linearize(t, m, y.segment(L.x(), L.n_states));
+  measure(y, yp);
+  controller_.linearize(t, m_, y.segment(L.x(), L.n_states), lin_);
+  const control::Linearization& lin = lin_;
   const Index n_rows = L.n_inputs + L.n_states;
   for (Index r = 0; r < n_rows; ++r) {
     const bool is_input = r < L.n_inputs;
-    const Index row = is_input ? r : r - L.n_inputs;
-    for (std::size_t k = 0; k < n_channels; ++k) {
-      const double s = is_input ? lin.command_by_measurement(row, Index(k))
-                                : lin.rate_by_measurement(row, Index(k));
+    const Index row = is_input ? command_of_actuator_[std::size_t(r)] : r - L.n_inputs;
+    if (row < 0) continue;  // an actuator no command drives: u = 0, constant row
+    for (std::size_t k = 0; k < readings_.size(); ++k) {
+      const double s = is_input ? lin.command_by_reading(row, Index(k))
+                                : lin.rate_by_reading(row, Index(k));
       if (s == 0.0) continue;
-      for (const Entry& e : channel_entries_[std::size_t(r)][k])
+      for (const Entry& e : reading_entries_[std::size_t(r)][k])
         values[e.slot] -= s * (e.by_y + cj * e.by_yp);
     }
     for (Index s = 0; s < L.n_states; ++s) {
@@ -371,7 +408,7 @@ void ClosedLoopDae::initial_state(double t, Vector y, Vector yp) const
   if (layout_.n_states > 0) controller_.initial_states(y.segment(layout_.x(), layout_.n_states));
   make_consistent(t, y, yp);
   if (layout_.n_filter > 0) {  // the filter starts at rest at the initial reading
-    y[layout_.s()] = measure(y, yp)[filter_.channel];
+    y[layout_.s()] = read(*filter_input_, y, yp);
     make_consistent(t, y, yp);
   }
 }

@@ -8,12 +8,14 @@
 
 namespace flexarm::trace {
 
-CsvWriter::CsvWriter(std::string path) : path_(std::move(path)), temporary_(path_ + ".tmp")
+CsvWriter::CsvWriter(std::string path, std::vector<std::string> columns)
+    : path_(std::move(path)), temporary_(path_ + ".tmp"), columns_(std::move(columns))
 {
+  if (columns_.empty()) throw Error("CsvWriter: a trace needs at least one column");
   file_ = std::fopen(temporary_.c_str(), "wb");
   if (!file_) throw ConfigError(path_ + ": cannot write the trace: " + std::strerror(errno));
-  for (int i = 0; i < TraceRow::n_columns; ++i)
-    std::fprintf(file_, "%s%c", TraceRow::names[std::size_t(i)], i + 1 < TraceRow::n_columns ? ',' : '\n');
+  for (std::size_t i = 0; i < columns_.size(); ++i)
+    std::fprintf(file_, "%s%c", columns_[i].c_str(), i + 1 < columns_.size() ? ',' : '\n');
 }
 
 CsvWriter::~CsvWriter()
@@ -24,11 +26,11 @@ CsvWriter::~CsvWriter()
   }
 }
 
-void CsvWriter::write(const TraceRow& row)
+void CsvWriter::write(const std::vector<double>& row)
 {
-  const auto v = row.values();
-  for (int i = 0; i < TraceRow::n_columns; ++i)
-    std::fprintf(file_, "%.17g%c", v[std::size_t(i)], i + 1 < TraceRow::n_columns ? ',' : '\n');
+  if (row.size() != columns_.size()) throw Error("CsvWriter: a row has " + std::to_string(row.size()) + " values for " +
+                                                 std::to_string(columns_.size()) + " columns");
+  for (std::size_t i = 0; i < row.size(); ++i) std::fprintf(file_, "%.17g%c", row[i], i + 1 < row.size() ? ',' : '\n');
 }
 
 void CsvWriter::close()
@@ -45,7 +47,12 @@ void CsvWriter::close()
 void CsvWriter::commit()
 {
   close();
-  std::filesystem::rename(temporary_, path_);
+  std::error_code error;
+  std::filesystem::rename(temporary_, path_, error);
+  if (error) {  // e.g. path_ is a directory: nothing is left behind, and the user is told why
+    std::remove(temporary_.c_str());
+    throw ConfigError(path_ + ": cannot write the trace: " + error.message());
+  }
 }
 
 std::string CsvWriter::keep_partial()
@@ -53,7 +60,12 @@ std::string CsvWriter::keep_partial()
   close();
   std::filesystem::path p(path_);
   const std::string partial = (p.parent_path() / (p.stem().string() + ".partial.csv")).string();
-  std::filesystem::rename(temporary_, partial);
+  std::error_code error;
+  std::filesystem::rename(temporary_, partial, error);
+  if (error) {
+    std::remove(temporary_.c_str());
+    throw Error(partial + ": cannot keep the partial trace: " + error.message());
+  }
   return partial;
 }
 

@@ -4,28 +4,30 @@
 
 #include <catch2/catch.hpp>
 
-#include "flexarm/config/load_scenario.hpp"
-#include "flexarm/scenario_runner.hpp"
+#include "flexarm/models/morita2002/closed_forms.hpp"
+#include "../support/morita.hpp"
 
 using namespace flexarm;
+using test_support::morita_scenario;
 
 TEST_CASE("IDA runs agree with the exact solution of the semi-discrete closed loop", "[analysis][simulate]")
 {
   // The integrator's own error, separated from the discretisation's: same N, exact in time.
   for (const char* sensor : {"consistent_reaction", "strain_gauge"}) {
-    const auto sc = config::load_scenario(std::string(FLEXARM_DATA_DIR) + "/morita2002/pds_step.yaml",
-                                          {"discretization.elements=6", "solver.t_end=0.5",
-                                           std::string("sensors.root_moment=") + sensor});
-    ScenarioModel model(sc);
-    const analysis::LinearClosedLoop exact(model.discretization().system, model.controller(),
-                                           sc.force_filter_bandwidth);
+    const auto sc = morita_scenario("pds_step.yaml", {"discretization.elements=6", "solver.t_end=0.5",
+                                                      std::string("sensors.root_moment=") + sensor});
+    const auto model = sc.spec->build();
+    const analysis::LinearClosedLoop exact(model.system, *model.controller, model.instrument);
+    const auto tr = test_support::run(model, sc.simulation);
+    const std::size_t t = tr.col("t"), theta = tr.col("theta"), force = tr.col("contact_force"),
+                      filtered = tr.col("contact_force_filtered");
     double dtheta = 0, dforce = 0, dfiltered = 0;
-    run_scenario(sc, [&](const trace::TraceRow& r) {
-      const auto e = exact.from_rest(r.t);
-      dtheta = std::max(dtheta, std::abs(r.theta - e.theta));
-      dforce = std::max(dforce, std::abs(r.contact_force - e.contact_force));
-      dfiltered = std::max(dfiltered, std::abs(r.contact_force_filtered - e.contact_force_filtered));
-    });
+    for (const auto& r : tr.rows) {
+      const auto e = exact.from_rest(r[t]);
+      dtheta = std::max(dtheta, std::abs(r[theta] - exact.read("theta", e)));
+      dforce = std::max(dforce, std::abs(r[force] - exact.read("contact_force", e)));
+      dfiltered = std::max(dfiltered, std::abs(r[filtered] - e.filtered));
+    }
     INFO(sensor << ": max |theta - exact| = " << dtheta << " rad, max |f - exact| = " << dforce
                 << " N, filtered " << dfiltered << " N");
     CHECK(dtheta < 1e-7);  // rtol = 1e-8 on θ ~ 0.1 rad, accumulated over ~10^5 steps
@@ -37,10 +39,9 @@ TEST_CASE("IDA runs agree with the exact solution of the semi-discrete closed lo
 TEST_CASE("Closed-loop spectrum: stable, and the equilibrium is the desired state", "[analysis]")
 {
   for (double ks : {0.0, 5.0}) {
-    const auto sc = config::load_scenario(std::string(FLEXARM_DATA_DIR) + "/morita2002/pds_step.yaml",
-                                          {"discretization.elements=8", "controller.ks=" + std::to_string(ks)});
-    ScenarioModel model(sc);
-    const analysis::LinearClosedLoop lti(model.discretization().system, model.controller());
+    const auto sc = morita_scenario("pds_step.yaml", {"discretization.elements=8", "controller.ks=" + std::to_string(ks)});
+    const auto model = sc.spec->build();
+    const analysis::LinearClosedLoop lti(model.system, *model.controller);
     double slowest = -1e300, radius = 0;
     double slowest_low = -1e300;  // among the modes below 100 rad/s
     for (const auto& l : lti.eigenvalues()) {
@@ -55,7 +56,9 @@ TEST_CASE("Closed-loop spectrum: stable, and the equilibrium is the desired stat
     CHECK(slowest <= 1e-12 * radius);
     // The slow torsion-like mode: about 0.2 /s under PDS (DESIGN.md), four times slower under PD.
     CHECK(slowest_low < -0.05);
-    CHECK(lti.equilibrium().contact_force == Approx(2.0).epsilon(1e-8));
-    CHECK(lti.equilibrium().theta == Approx(model.desired().theta_d).epsilon(1e-8));
+    const auto& morita = sc.model_as<models::morita2002::Morita2002>();
+    const double theta_d = models::morita2002::desired_state(morita.arm, morita.desired_force).theta_d;
+    CHECK(lti.read("contact_force", lti.equilibrium()) == Approx(2.0).epsilon(1e-8));
+    CHECK(lti.read("theta", lti.equilibrium()) == Approx(theta_d).epsilon(1e-8));
   }
 }

@@ -3,9 +3,11 @@
 #include <catch2/catch.hpp>
 
 #include "flexarm/error.hpp"
+#include "flexarm/models/morita2002/model.hpp"
 
 using flexarm::ConfigError;
 using flexarm::config::load_scenario;
+using flexarm::models::morita2002::Morita2002;
 
 namespace {
 const std::string pds = std::string(FLEXARM_DATA_DIR) + "/morita2002/pds_step.yaml";
@@ -14,9 +16,11 @@ const std::string pds = std::string(FLEXARM_DATA_DIR) + "/morita2002/pds_step.ya
 TEST_CASE("The shipped Morita configs load with the paper's parameters", "[config]")
 {
   for (const char* name : {"pd_step", "pds_step", "pd_disturbance", "pds_disturbance"}) {
-    const auto s = load_scenario(std::string(FLEXARM_DATA_DIR) + "/morita2002/" + name + ".yaml");
+    const auto sc = load_scenario(std::string(FLEXARM_DATA_DIR) + "/morita2002/" + name + ".yaml");
     INFO(name);
-    const auto preset = flexarm::model::morita2002_arm();  // the library's copy of Section 5
+    CHECK(sc.model == "morita2002");
+    const auto& s = sc.model_as<Morita2002>();
+    const auto preset = flexarm::models::morita2002::morita2002_arm();  // the library's copy of Section 5
     CHECK(s.arm.length == preset.length);
     CHECK(s.arm.mass_per_length == preset.mass_per_length);
     CHECK(s.arm.torsional_inertia_per_length == preset.torsional_inertia_per_length);
@@ -31,8 +35,10 @@ TEST_CASE("The shipped Morita configs load with the paper's parameters", "[confi
     CHECK(s.gains.kp == 20);
     CHECK(s.gains.kd == 10);
     CHECK(s.gains.ks == (std::string(name).rfind("pds", 0) == 0 ? 5.0 : 0.0));
-    CHECK(s.simulation.t_end == 5.0);
-    CHECK(s.simulation.disturbance.pulses.size() == (std::string(name).find("disturbance") != std::string::npos ? 1u : 0u));
+    CHECK(sc.simulation.t_end == 5.0);
+    const bool pulsed = std::string(name).find("disturbance") != std::string::npos;
+    REQUIRE(sc.simulation.disturbance.pulses.size() == (pulsed ? 1u : 0u));
+    if (pulsed) CHECK(sc.simulation.disturbance.pulses[0].actuator == "hub_torque");
   }
 }
 
@@ -40,7 +46,7 @@ TEST_CASE("Dotted-path overrides (flexsim run --set) replace any value", "[confi
 {
   const auto s = load_scenario(pds, {"discretization.elements=40", "solver.t_end=0.5", "solver.rtol=1e-6",
                                      "solver.atol=1e-9", "output.interval=0.01", "initial.state=equilibrium"});
-  CHECK(s.discretization.elements == 40);
+  CHECK(s.model_as<Morita2002>().discretization.elements == 40);
   CHECK(s.simulation.t_end == 0.5);
   CHECK(s.simulation.ida.rtol == 1e-6);
   CHECK(s.simulation.ida.atol == 1e-9);
@@ -51,7 +57,7 @@ TEST_CASE("Dotted-path overrides (flexsim run --set) replace any value", "[confi
   CHECK_THROWS_WITH(load_scenario(pds, {"nokey"}), Catch::Contains("expected key.path=value"));
   // List items are addressed by index; they can be edited, not added.
   const std::string pulse = std::string(FLEXARM_DATA_DIR) + "/morita2002/pds_disturbance.yaml";
-  CHECK(load_scenario(pulse, {"disturbance.torque_pulses[0].torque=3.5"}).simulation.disturbance.pulses[0].torque == 3.5);
+  CHECK(load_scenario(pulse, {"disturbance.torque_pulses[0].torque=3.5"}).simulation.disturbance.pulses[0].value == 3.5);
   CHECK_THROWS_WITH(load_scenario(pulse, {"disturbance.torque_pulses[1].torque=1"}), Catch::Contains("has no item 1"));
   CHECK_THROWS_WITH(load_scenario(pulse, {"disturbance.torque_pulses[x].torque=1"}), Catch::Contains("name[index]"));
 }

@@ -1,16 +1,18 @@
 #pragma once
-/// @file Natural frequencies of the discretised arm with the motor locked (θ = 0) and the
-/// tip held on the surface.
+/// @file Natural frequencies of a constrained mechanical system with some coordinates locked.
 #include <vector>
 
-#include "flexarm/assembly/morita_arm.hpp"
+#include <Eigen/Core>
+
+#include "flexarm/dae/mechanical_system.hpp"
 
 namespace flexarm::analysis {
 
-/// The lowest `count` natural frequencies ω [rad/s] of K x = ω² M x on the coordinates
-/// without θ, restricted to the null space of the contact row (w_E + l_zφ_E = 0).
-/// Dense generalised symmetric eigensolver: meant for verification sizes (N ≲ 500).
-[[nodiscard]] std::vector<double> locked_motor_frequencies(const assembly::MoritaDiscretization& disc,
-                                                           int count);
+/// The lowest `count` natural frequencies ω [rad/s], ascending, of K x = ω² M x on the
+/// coordinates not in `locked` (held at zero, e.g. a locked motor), restricted to the null
+/// space of the constraint rows. K must be positive definite there. Dense generalised
+/// symmetric eigensolver: meant for verification sizes (n ≲ 2000).
+[[nodiscard]] std::vector<double> constrained_modes(const dae::MechanicalSystem& system,
+                                                    const std::vector<Eigen::Index>& locked, int count);
 
 }  // namespace flexarm::analysis

@@ -1,46 +1,25 @@
 #pragma once
-/// @file The desired static state for a contact force: closed forms and the FE solve.
+/// @file Static equilibrium of a constrained mechanical system with prescribed multipliers.
+#include <vector>
+
 #include <Eigen/Core>
 
-#include "flexarm/assembly/morita_arm.hpp"
-#include "flexarm/model/morita_arm.hpp"
+#include "flexarm/dae/mechanical_system.hpp"
 
 namespace flexarm::analysis {
 
-/// Morita eqs. (16)–(18) for a desired contact force f_d:
-///   w_d(r) = (3Lr² − r³) f_d / (6EI),  φ_d(r) = l_z r f_d / GJ,
-///   θ_d = h₀ f_d / (3 EI GJ), h₀ = GJ L² + 3 EI l_z².
-/// Derived values: root moment EI w_d''(0) = L f_d (the motor's feedforward torque),
-/// torsion moment GJ φ_d'(0) = l_z f_d.
-struct DesiredState {
-  double contact_force_d = 0.0;   ///< f_d [N]
-  double theta_d = 0.0;           ///< [rad]
-  double root_moment_d = 0.0;     ///< EI w_d''(0) [N·m]
-  double torsion_moment_d = 0.0;  ///< GJ φ_d'(0) [N·m]
-  double w_tip_d = 0.0;           ///< w_d(L) [m]
-  double phi_tip_d = 0.0;         ///< φ_d(L) [rad]
-
-  model::MoritaArm arm;
-  [[nodiscard]] double w(double r) const;      ///< w_d(r) [m]
-  [[nodiscard]] double slope(double r) const;  ///< w_d'(r) [rad]
-  [[nodiscard]] double phi(double r) const;    ///< φ_d(r) [rad]
-};
-
-[[nodiscard]] DesiredState desired_state(const model::MoritaArm& arm, double contact_force_d);
-
-/// FE static equilibrium K q = B τ + Gᵀλ_d, G q = 0 with λ_d = −f_d, solved for q and τ.
+/// K q = B u + Gᵀλ, G q = 0 with the multipliers λ prescribed (e.g. λ = −f_d for a desired
+/// contact force) and the inputs of the `free` actuators unknown (the others are zero).
 struct StaticSolution {
-  Eigen::VectorXd q;
-  double hub_torque = 0.0;  ///< τ [N·m]
-  double theta = 0.0;       ///< [rad]
-  double root_moment_gauge = 0.0;  ///< EI w_h''(r_g) [N·m]
-  double torsion_moment = 0.0;     ///< GJ φ_h'(0) on the first element [N·m]
-  double w_tip = 0.0;              ///< [m]
-  double phi_tip = 0.0;            ///< [rad]
-  double contact_force = 0.0;      ///< f_d [N]
+  Eigen::VectorXd q;  ///< generalised coordinates
+  Eigen::VectorXd u;  ///< every actuator's input (zero for those not free)
+
+  /// A reading of the static state (its q, u and λ terms; velocities and accelerations are 0).
+  [[nodiscard]] double read(const dae::Functional& f, const Eigen::VectorXd& lambda) const;
 };
 
-[[nodiscard]] StaticSolution fe_static_solve(const assembly::MoritaDiscretization& disc,
-                                             double contact_force_d);
+/// Solves the static saddle-point system by sparse LU; throws Error if it is singular.
+[[nodiscard]] StaticSolution static_solve(const dae::MechanicalSystem& system, const Eigen::VectorXd& lambda,
+                                          const std::vector<Eigen::Index>& free_actuators);
 
 }  // namespace flexarm::analysis

@@ -1,21 +1,39 @@
 #pragma once
-/// @file Strict YAML loading of a Scenario, with --set overrides.
+/// @file Strict YAML loading of a Scenario, with --set overrides; the table of model parsers.
+#include <functional>
+#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "flexarm/config/scenario.hpp"
+#include "flexarm/config/section.hpp"
 
 namespace flexarm::config {
+
+/// How a model reads its part of a config: the top-level sections it owns (besides the
+/// common `model`, `disturbance`, `initial`, `solver`, `output`), and the parser, which reads
+/// them from the top-level section and throws ConfigError (via Section) for bad input.
+struct ModelParser {
+  std::vector<std::string> sections;
+  std::function<std::shared_ptr<const models::ModelSpec>(const Section& top)> parse;
+};
+
+/// model name → parser. builtin_models() holds every model shipped with flexarm; add your
+/// own by copying it and inserting an entry.
+using ModelTable = std::map<std::string, ModelParser>;
+[[nodiscard]] const ModelTable& builtin_models();
 
 /// Reads `path` and applies `overrides` ("dotted.key=value", YAML scalar syntax), then
 /// checks every key: unknown keys, wrong types, missing required keys and values outside
 /// their physical range throw ConfigError naming file:line:column and the dotted key.
-[[nodiscard]] Scenario load_scenario(const std::string& path,
-                                     const std::vector<std::string>& overrides = {});
+[[nodiscard]] Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {},
+                                     const ModelTable& models = builtin_models());
 
 /// The same from the text of a config; `source` names it in messages (and its stem is the
 /// default trace name). Never throws anything but ConfigError for bad input.
 [[nodiscard]] Scenario parse_scenario(const std::string& text, const std::string& source,
-                                      const std::vector<std::string>& overrides = {});
+                                      const std::vector<std::string>& overrides = {},
+                                      const ModelTable& models = builtin_models());
 
 }  // namespace flexarm::config

@@ -1,29 +1,31 @@
 #pragma once
 /// @file A simulation scenario as plain data: what a YAML config describes (docs/config.md).
+#include <memory>
 #include <string>
 
-#include "flexarm/assembly/morita_arm.hpp"
-#include "flexarm/control/disturbance.hpp"
-#include "flexarm/control/pds_controller.hpp"
-#include "flexarm/model/morita_arm.hpp"
-#include "flexarm/simulate.hpp"
+#include "flexarm/error.hpp"
+#include "flexarm/models/model.hpp"
+#include "flexarm/simulation_options.hpp"
 
 namespace flexarm::config {
 
-enum class ControllerType { pd, pds };
-
+/// The common part of a config (solver, output, initial state, disturbances) plus one model
+/// section, parsed by that model's parser into a ModelSpec.
 struct Scenario {
   std::string source;  ///< the config file it came from (for messages)
-  model::MoritaArm arm;
-  double desired_force = 2.0;  ///< f_d [N]
-  assembly::MoritaDiscretizationOptions discretization;
-  assembly::MoritaSensors sensors;
-  double force_filter_bandwidth = 200.0;  ///< ω_c of the contact_force_filtered instrument [rad/s]
-  ControllerType controller = ControllerType::pds;
-  control::PdsGains gains;
-  bool allow_unproven_gains = false;
+  std::string model;   ///< the config's `model`, e.g. "morita2002"
+  std::shared_ptr<const models::ModelSpec> spec;
   SimulationOptions simulation;
   std::string output_file;  ///< trace path; default "<config stem>.csv"
+
+  /// The model section as its concrete type; throws Error if it is another model's.
+  template <class Spec>
+  [[nodiscard]] const Spec& model_as() const
+  {
+    const auto* s = dynamic_cast<const Spec*>(spec.get());
+    if (!s) throw Error(source + ": the scenario's model is " + model + ", not the one asked for");
+    return *s;
+  }
 };
 
 }  // namespace flexarm::config

@@ -1,33 +1,24 @@
 #pragma once
-/// @file Input disturbances: torque pulses added to the actuator command.
+/// @file Input disturbances: rectangular pulses added to a named actuator's command.
 #include <algorithm>
+#include <string>
 #include <vector>
-
-#include "flexarm/control/measurement.hpp"
 
 namespace flexarm::control {
 
-/// A rectangular pulse of hub torque, d(t) = torque for start ≤ t < end (Morita Fig. 3).
-struct TorquePulse {
-  double start = 0.0;   ///< [s]
-  double end = 0.0;     ///< [s], > start
-  double torque = 0.0;  ///< [N·m]
+/// d(t) = value for start ≤ t < end, added to the command of `actuator` (Morita Fig. 3:
+/// a hub-torque pulse).
+struct Pulse {
+  std::string actuator = "hub_torque";  ///< a name the model declares
+  double start = 0.0;  ///< [s]
+  double end = 0.0;    ///< [s], > start
+  double value = 0.0;  ///< in the actuator's unit
 };
 
 /// Sum of pulses. Its jumps are integration breakpoints: the integrator stops at each, and
 /// the disturbance is evaluated per open interval, so the residual never sees a jump.
 struct InputDisturbance {
-  std::vector<TorquePulse> pulses;
-
-  /// Value on the open interval (a, b) that contains no breakpoint.
-  [[nodiscard]] Command on_interval(double a, double b) const
-  {
-    const double mid = 0.5 * (a + b);
-    Command d;
-    for (const auto& p : pulses)
-      if (p.start <= mid && mid < p.end) d.hub_torque += p.torque;
-    return d;
-  }
+  std::vector<Pulse> pulses;
 
   /// Sorted, unique times where d(t) jumps.
   [[nodiscard]] std::vector<double> breakpoints() const
@@ -40,6 +31,13 @@ struct InputDisturbance {
     std::sort(t.begin(), t.end());
     t.erase(std::unique(t.begin(), t.end()), t.end());
     return t;
+  }
+
+  /// Whether pulse `p` acts on the open interval (a, b) that contains no breakpoint.
+  [[nodiscard]] static bool acts_on(const Pulse& p, double a, double b)
+  {
+    const double mid = 0.5 * (a + b);
+    return p.start <= mid && mid < p.end;
   }
 };
 

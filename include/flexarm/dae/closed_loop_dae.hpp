@@ -1,5 +1,6 @@
 #pragma once
 /// @file The closed loop (mechanical system + controller) as a stabilised index-2 DAE.
+#include <string>
 #include <vector>
 
 #include <Eigen/SparseCore>
@@ -37,21 +38,23 @@ struct StateLayout {
 ///     G q                          = 0      (position constraint, algebraic)
 ///     G v                          = 0      (velocity constraint, algebraic)
 ///
-/// with m the sensor readings (linear in q, v, v̇, u + d, λ). An optional output filter adds
-/// a second-order Butterworth low-pass of one channel (OutputFilter) as two more
+/// with m the readings the controller binds (linear in q, v, v̇, u + d, λ). An optional output
+/// filter adds a second-order Butterworth low-pass of one reading (OutputFilter) as two more
 /// differential states s: an instrument integrated with the model, so that its reading is
 /// free of the aliasing a filter applied to sampled output would suffer. Both constraint levels are
 /// enforced exactly at every step: no drift, no penalty, no Baumgarte parameters. λ, μ and u
 /// are algebraic. d is an input disturbance held constant per integration interval.
 /// s̈ + 2ζω_c ṡ + ω_c² s = ω_c² m_k with ζ = 1/√2: unit static gain, −40 dB/decade above ω_c.
 struct OutputFilter {
-  control::Channel channel = control::Channel::contact_force;
-  double bandwidth = 0.0;  ///< ω_c [rad/s]; 0: no filter
+  std::string reading = "contact_force";  ///< a reading the model declares
+  double bandwidth = 0.0;                 ///< ω_c [rad/s]; 0: no filter
 };
 
 class ClosedLoopDae final : public ResidualProblem {
  public:
-  /// Both references must outlive the DAE.
+  /// Binds the controller's readings and actuators (and the filter's reading) to the
+  /// system's by name; a name the system does not declare throws ConfigError. Both
+  /// references must outlive the DAE.
   ClosedLoopDae(const MechanicalSystem& system, const control::Controller& controller,
                 const OutputFilter& filter = {});
 
@@ -65,9 +68,10 @@ class ClosedLoopDae final : public ResidualProblem {
   [[nodiscard]] const MechanicalSystem& system() const { return system_; }
   [[nodiscard]] const control::Controller& controller() const { return controller_; }
 
-  /// Disturbance added to the commands until the next call (set it only between intervals).
-  void set_disturbance(const control::Command& d) { disturbance_ = d; }
-  [[nodiscard]] const control::Command& disturbance() const { return disturbance_; }
+  /// Disturbance added to the commands until the next call, one entry per system actuator
+  /// (set it only between intervals).
+  void set_disturbance(const Eigen::VectorXd& d);
+  [[nodiscard]] const Eigen::VectorXd& disturbance() const { return disturbance_; }
 
   [[nodiscard]] Eigen::Index size() const override { return layout_.size(); }
   void residual(double t, const ConstVector& y, const ConstVector& yp, Vector r) const override;
@@ -76,8 +80,17 @@ class ClosedLoopDae final : public ResidualProblem {
                        double* values) const override;
   [[nodiscard]] Eigen::VectorXd differential_ids() const override;
 
-  /// Sensor readings at (y, ẏ).
-  [[nodiscard]] control::Measurement measure(const ConstVector& y, const ConstVector& yp) const;
+  /// A linear reading of (y, ẏ), e.g. one of system().readings.
+  [[nodiscard]] double read(const Functional& f, const ConstVector& y, const ConstVector& yp) const;
+  /// Reading `k` of system().readings at (y, ẏ).
+  [[nodiscard]] double read(Eigen::Index k, const ConstVector& y, const ConstVector& yp) const
+  {
+    return read(system_.readings[std::size_t(k)].functional, y, yp);
+  }
+  /// Indices into system().readings of the controller's readings, in its order.
+  [[nodiscard]] const std::vector<Eigen::Index>& bound_readings() const { return readings_; }
+  /// Indices into system().actuators of the controller's commands, in its order.
+  [[nodiscard]] const std::vector<Eigen::Index>& bound_actuators() const { return commands_; }
 
   /// Completes (y, ẏ) into a consistent state at time t, keeping q, v and x of y:
   /// sets μ = 0, q̇ = v, and solves for v̇, ẋ, u, λ with the acceleration-level constraint
@@ -101,17 +114,27 @@ class ClosedLoopDae final : public ResidualProblem {
     double by_yp;
   };
 
+  /// The controller's readings at (y, ẏ) into m_.
+  void measure(const ConstVector& y, const ConstVector& yp) const;
+
   const MechanicalSystem& system_;
   const control::Controller& controller_;
   OutputFilter filter_;
+  const Functional* filter_input_ = nullptr;
   StateLayout layout_;
-  control::Command disturbance_;
+  std::vector<Eigen::Index> readings_;  ///< bound: controller reading j is system reading readings_[j]
+  std::vector<Eigen::Index> commands_;  ///< bound: controller command j drives actuator commands_[j]
+  std::vector<Eigen::Index> command_of_actuator_;  ///< inverse of commands_, −1: not commanded
+  Eigen::VectorXd disturbance_;
+  // Scratch for the residual and Jacobian calls, sized once: they allocate nothing.
+  mutable Eigen::VectorXd m_, u_, g_;
+  mutable control::Linearization lin_;
   JacobianPattern pattern_;
   Eigen::SparseMatrix<double> structure_;  ///< pattern_ as a matrix, values unused
   std::vector<double> values_y_;    ///< constant part of ∂F/∂y
   std::vector<double> values_yp_;   ///< constant part of ∂F/∂ẏ
-  /// Controller rows (u rows, then x rows): per channel and per state, the slots they touch.
-  std::vector<std::vector<std::vector<Entry>>> channel_entries_;
+  /// Controller rows (u rows, then x rows): per bound reading and per state, the slots they touch.
+  std::vector<std::vector<std::vector<Entry>>> reading_entries_;
   std::vector<std::vector<std::int64_t>> state_slots_;
 };
 

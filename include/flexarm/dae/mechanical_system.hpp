@@ -1,43 +1,18 @@
 #pragma once
 /// @file A discretised, linear, constrained mechanical model: the DAE's input.
-#include <array>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
-#include "flexarm/control/measurement.hpp"
+#include "flexarm/dae/signal.hpp"
 
 namespace flexarm::dae {
 
-/// Which part of the extended state a Functional term reads.
-enum class Part {
-  q,          ///< generalised coordinates
-  v,          ///< generalised velocities
-  a,          ///< generalised accelerations v̇
-  input,      ///< applied actuator input u + disturbance, by actuator index
-  multiplier  ///< constraint multiplier λ
-};
-
-/// A linear functional of (q, v, v̇, applied input, λ): how a sensor reads the state.
-struct Functional {
-  struct Term {
-    Part part;
-    Eigen::Index index;
-    double coefficient;
-  };
-  std::vector<Term> terms;  ///< empty: the model has no such channel (reads 0)
-
-  Functional& add(Part part, Eigen::Index index, double coefficient)
-  {
-    terms.push_back({part, index, coefficient});
-    return *this;
-  }
-};
-
-/// M q̈ + C q̇ + K q = B u + Gᵀλ,  G q = 0, with the sensor channels a controller may read.
-/// The columns of B are the model's actuators (control::Actuator order); G has one row per
-/// bilateral constraint, λ its multipliers.
+/// M q̈ + C q̇ + K q = B u + Gᵀλ,  G q = 0, with the readings and actuators the model declares.
+/// Column j of B is actuators[j]; G has one row per bilateral constraint, λ its multipliers.
+/// Controllers, disturbances, traces and analyses refer to readings and actuators by name.
 struct MechanicalSystem {
   using Sparse = Eigen::SparseMatrix<double>;
   Sparse M;           ///< mass, symmetric positive definite
@@ -45,15 +20,31 @@ struct MechanicalSystem {
   Sparse K;           ///< stiffness, symmetric positive semi-definite
   Eigen::MatrixXd B;  ///< n × n_actuators input map
   Sparse G;           ///< n_constraints × n
-  std::array<Functional, control::n_channels> channels;  ///< by control::Channel
+  std::vector<ActuatorInfo> actuators;  ///< one per column of B
+  std::vector<Signal> readings;         ///< what sensors (and traces) can read
 
   [[nodiscard]] Eigen::Index n_dofs() const { return M.rows(); }
   [[nodiscard]] Eigen::Index n_constraints() const { return G.rows(); }
   [[nodiscard]] Eigen::Index n_actuators() const { return B.cols(); }
-  [[nodiscard]] const Functional& channel(control::Channel c) const
+
+  /// Index into readings, or −1.
+  [[nodiscard]] Eigen::Index find_reading(const std::string& name) const
   {
-    return channels[static_cast<std::size_t>(c)];
+    for (std::size_t k = 0; k < readings.size(); ++k)
+      if (readings[k].name == name) return Eigen::Index(k);
+    return -1;
   }
+  /// Index into actuators (a column of B), or −1.
+  [[nodiscard]] Eigen::Index find_actuator(const std::string& name) const
+  {
+    for (std::size_t k = 0; k < actuators.size(); ++k)
+      if (actuators[k].name == name) return Eigen::Index(k);
+    return -1;
+  }
+  /// The reading called `name`; throws ConfigError listing the declared ones if there is none.
+  [[nodiscard]] const Signal& reading(const std::string& name) const;
+  /// Index of the actuator called `name`; throws ConfigError listing the declared ones.
+  [[nodiscard]] Eigen::Index actuator(const std::string& name) const;
 };
 
 }  // namespace flexarm::dae

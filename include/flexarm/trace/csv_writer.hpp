@@ -1,9 +1,8 @@
 #pragma once
-/// @file Streams TraceRows to CSV; the file appears under its name only when complete.
+/// @file Streams trace rows to CSV; the file appears under its name only when complete.
 #include <cstdio>
 #include <string>
-
-#include "flexarm/trace/trace_row.hpp"
+#include <vector>
 
 namespace flexarm::trace {
 
@@ -12,12 +11,15 @@ namespace flexarm::trace {
 /// Numbers are printed with 17 significant digits: the same run gives the same bytes.
 class CsvWriter {
  public:
-  explicit CsvWriter(std::string path);
+  /// Writes the header row `columns` (trace::header) at once.
+  CsvWriter(std::string path, std::vector<std::string> columns);
   ~CsvWriter();  ///< removes the temporary file unless committed or kept
   CsvWriter(const CsvWriter&) = delete;
   CsvWriter& operator=(const CsvWriter&) = delete;
 
-  void write(const TraceRow& row);
+  /// One row, a value per column, printed with 17 significant digits.
+  void write(const std::vector<double>& row);
+  [[nodiscard]] const std::vector<std::string>& columns() const { return columns_; }
   void commit();
   /// Returns the path of the partial trace.
   std::string keep_partial();
@@ -27,6 +29,7 @@ class CsvWriter {
  private:
   void close();
   std::string path_, temporary_;
+  std::vector<std::string> columns_;
   std::FILE* file_ = nullptr;
 };
 

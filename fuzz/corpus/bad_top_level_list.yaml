@@ -1,2 +1,0 @@
-- arm
-- motor

@@ -1,0 +1,66 @@
+#pragma once
+/// @file Strict reading of YAML config sections: the tools a model's config parser uses.
+/// Part of flexarm::config (links yaml-cpp); the core library never sees YAML.
+#include <functional>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+namespace flexarm::config {
+
+/// Where messages point: the config file, or the --set override that supplied a key.
+class Reader {
+ public:
+  Reader(std::string file, std::set<std::string> overridden);
+
+  /// Throws ConfigError "file:line:column: dotted.key: what" (or "--set key: what").
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& key, const std::string& what) const;
+
+ private:
+  std::string file_;
+  std::set<std::string> overridden_;
+};
+
+/// A mapping whose keys are checked against a fixed list when it is constructed: an unknown
+/// key throws ConfigError with a "did you mean" hint. Accessors read one typed value each,
+/// with its default, and throw ConfigError naming the key for a wrong type or range.
+class Section {
+ public:
+  Section(const Reader& reader, YAML::Node node, std::string path, std::vector<std::string> keys);
+
+  /// An absent section reads as empty (a fresh null node): its keys take their defaults.
+  static YAML::Node present(const YAML::Node& n);
+
+  [[nodiscard]] bool has(const std::string& key) const;
+  /// The value at `key` (a const lookup: never inserts into the tree).
+  [[nodiscard]] YAML::Node node(const std::string& key) const;
+  [[nodiscard]] std::string path(const std::string& key) const;
+  [[nodiscard]] Section section(const std::string& key, std::vector<std::string> keys) const;
+  [[nodiscard]] const Reader& reader() const { return reader_; }
+
+  /// A finite real; `ok` (if given) must accept it, `range` says what it allows.
+  [[nodiscard]] double real(const std::string& key, std::optional<double> fallback,
+                            const std::function<bool(double)>& ok = nullptr, const char* range = "") const;
+  [[nodiscard]] long integer(const std::string& key, long fallback, long min, long max) const;
+  [[nodiscard]] bool boolean(const std::string& key, bool fallback) const;
+  [[nodiscard]] std::string choice(const std::string& key, const std::string& fallback,
+                                   const std::vector<std::string>& allowed) const;
+  [[nodiscard]] std::string text(const std::string& key, const std::string& fallback) const;
+  /// Throws ConfigError at `key` (or at the section when the key is absent).
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const;
+
+ private:
+  const Reader& reader_;
+  YAML::Node node_;
+  std::string path_;
+  std::vector<std::string> keys_;
+};
+
+/// Range checks for Section::real.
+inline bool positive(double v) { return v > 0.0; }
+inline bool non_negative(double v) { return v >= 0.0; }
+
+}  // namespace flexarm::config

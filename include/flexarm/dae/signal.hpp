@@ -1,0 +1,48 @@
+#pragma once
+/// @file Named linear readings of the DAE state: how a model declares its sensors.
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace flexarm::dae {
+
+/// Which part of the extended state a Functional term reads.
+enum class Part {
+  q,          ///< generalised coordinates
+  v,          ///< generalised velocities
+  a,          ///< generalised accelerations v̇
+  input,      ///< applied actuator input u + disturbance, by actuator index
+  multiplier  ///< constraint multiplier λ
+};
+
+/// A linear functional of (q, v, v̇, applied input, λ): how a sensor reads the state.
+struct Functional {
+  struct Term {
+    Part part;
+    Eigen::Index index;
+    double coefficient;
+  };
+  std::vector<Term> terms;
+
+  Functional& add(Part part, Eigen::Index index, double coefficient)
+  {
+    terms.push_back({part, index, coefficient});
+    return *this;
+  }
+};
+
+/// A reading a model declares: a name controllers and traces bind to, its unit, its functional.
+struct Signal {
+  std::string name;  ///< e.g. "theta"; unique within a model
+  std::string unit;  ///< SI, e.g. "rad"
+  Functional functional;
+};
+
+/// An actuator a model declares: one column of the input map B.
+struct ActuatorInfo {
+  std::string name;  ///< e.g. "hub_torque"
+  std::string unit;  ///< e.g. "N·m"
+};
+
+}  // namespace flexarm::dae

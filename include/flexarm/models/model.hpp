@@ -1,0 +1,58 @@
+#pragma once
+/// @file The extension point for models: a parsed model description (ModelSpec) builds one
+/// BuiltModel, which every verb and analysis takes. Nothing after it reads a dof map.
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "flexarm/control/controller.hpp"
+#include "flexarm/dae/closed_loop_dae.hpp"
+#include "flexarm/dae/mechanical_system.hpp"
+#include "flexarm/trace/columns.hpp"
+
+namespace flexarm::models {
+
+/// One quantity of the desired static state, from the model's closed forms and from the FE
+/// static solve (flexsim equilibrium prints them side by side).
+struct EquilibriumRow {
+  std::string key;   ///< JSON key, e.g. "theta_d"
+  std::string unit;  ///< SI
+  double closed_form = 0.0;
+  double fe = 0.0;
+};
+
+/// Everything a scenario's model section builds. Movable; the DAE and traces are made from
+/// it by reference (dae::ClosedLoopDae(model.system, *model.controller, model.instrument)).
+struct BuiltModel {
+  std::string name;                ///< the config's `model`, e.g. "morita2002"
+  std::string discretization;      ///< for messages, e.g. "N = 16 elements"
+  std::string discretization_brief;  ///< e.g. "N = 16"
+  std::string notes;               ///< one line for the run summary, e.g. the sensor in use
+  dae::MechanicalSystem system;    ///< declares readings and actuators
+  std::unique_ptr<control::Controller> controller;  ///< bound to them by name in the DAE
+  dae::OutputFilter instrument;    ///< the low-pass instrument integrated with the model
+  Eigen::VectorXd q_static;        ///< desired equilibrium: coordinates
+  Eigen::VectorXd u_static;        ///< and actuator inputs
+  double desired_force = 0.0;      ///< the contact force the controller aims at [N]
+  std::vector<trace::Column> columns;     ///< trace layout after `t`
+  std::vector<std::string> summary_peaks;  ///< columns whose peak |value| the summary reports
+  /// Optional closed-form statics (empty: the model has none).
+  std::string equilibrium_heading;  ///< e.g. "desired static state for f_d = 2 N"
+  std::string closed_form_label;    ///< e.g. "closed form (16)-(18)"
+  std::vector<EquilibriumRow> equilibrium;
+  std::vector<std::pair<std::string, long>> equilibrium_counts;  ///< e.g. {"elements", 16}
+};
+
+/// A model section of a scenario, parsed and checked: plain data that builds the model.
+class ModelSpec {
+ public:
+  virtual ~ModelSpec() = default;
+  /// Assembles the system, binds the controller, solves the desired statics. Throws
+  /// ConfigError for parameters that the types could not refuse.
+  [[nodiscard]] virtual BuiltModel build() const = 0;
+};
+
+}  // namespace flexarm::models

@@ -1,0 +1,77 @@
+#pragma once
+/// @file Finite-element discretisation of the Morita arm into a dae::MechanicalSystem.
+#include "flexarm/dae/mechanical_system.hpp"
+#include "flexarm/models/morita2002/parameters.hpp"
+
+namespace flexarm::models::morita2002 {
+
+/// The torsion element: two-node linear (fe::TorsionBar) or three-node quadratic
+/// (fe::QuadraticTorsionBar, one more dof inside each element).
+enum class TorsionElement { linear, quadratic };
+
+/// Where each unknown lives in q. Nodes 0..N at r_i = iL/N; node 0 is clamped
+/// (w = w' = φ = 0). q = [θ, then per element e = 0..N−1: (φ at the element's midpoint if
+/// quadratic), w, w', φ of node e + 1]: interleaving keeps the beam part banded; θ couples to
+/// every bending dof through the mass.
+struct MoritaDofMap {
+  int n_elements = 0;
+  double length = 0.0;
+  TorsionElement torsion = TorsionElement::quadratic;
+
+  static constexpr Eigen::Index theta = 0;
+  [[nodiscard]] Eigen::Index per_element() const { return torsion == TorsionElement::quadratic ? 4 : 3; }
+  [[nodiscard]] Eigen::Index n_dofs() const { return 1 + per_element() * Eigen::Index(n_elements); }
+  [[nodiscard]] Eigen::Index w(int node) const
+  {
+    return node == 0 ? -1 : 1 + per_element() * Eigen::Index(node - 1) + (per_element() - 3);
+  }
+  [[nodiscard]] Eigen::Index slope(int node) const { return node == 0 ? -1 : w(node) + 1; }
+  [[nodiscard]] Eigen::Index phi(int node) const { return node == 0 ? -1 : w(node) + 2; }
+  /// φ at the midpoint of element e (quadratic torsion only), else −1.
+  [[nodiscard]] Eigen::Index phi_mid(int element) const
+  {
+    return torsion == TorsionElement::quadratic ? 1 + per_element() * Eigen::Index(element) : -1;
+  }
+  [[nodiscard]] double element_length() const { return length / n_elements; }
+  [[nodiscard]] double node_position(int node) const { return length * node / n_elements; }
+};
+
+struct MoritaDiscretizationOptions {
+  int elements = 16;  ///< N
+  TorsionElement torsion = TorsionElement::quadratic;
+};
+
+struct MoritaSensors {
+  double gauge_position = 0.0;  ///< r_g [m] of the strain gauge, 0 ≤ r_g ≤ L
+};
+
+struct MoritaDiscretization {
+  MoritaArm arm;
+  MoritaDofMap dofs;
+  dae::MechanicalSystem system;
+};
+
+/// Galerkin projection of the energies (5)–(6) on N Hermite bending and N torsion elements:
+/// M is the exact mass of T (motor, arm with its rigid–flexible coupling −∫ρ r N dr, tip
+/// body), K of the strain energy, B the motor torque (actuator `hub_torque`, N·m), G the
+/// contact row Lθ − w_E − l_zφ_E. Cost and storage are linear in N. Declared readings:
+///   theta [rad], theta_dot [rad/s], contact_force = −λ [N],
+///   root_moment_gauge = EI w_h''(r_g) [N·m] (strain gauge at sensors.gauge_position),
+///   root_moment_reaction = τ + d − J_m θ̈ [N·m] (the load the discrete arm exerts on the motor),
+///   torsion_moment = GJ φ_h'(0) [N·m], w_tip = w(L) [m], phi_tip = φ(L) [rad].
+/// Throws ConfigError for N < 1 or a gauge off the arm.
+[[nodiscard]] MoritaDiscretization assemble_morita(const MoritaArm& arm,
+                                                   const MoritaDiscretizationOptions& options,
+                                                   const MoritaSensors& sensors = {});
+/// EI w_h''(r) as a functional of q, on the element holding r (the one to its right at a
+/// node): what a strain gauge at r reads. 0 ≤ r ≤ L.
+[[nodiscard]] dae::Functional bending_moment_at(const MoritaDiscretization& disc, double r);
+
+/// Same, with the default (quadratic) torsion element.
+[[nodiscard]] inline MoritaDiscretization assemble_morita(const MoritaArm& arm, int n_elements,
+                                                          const MoritaSensors& sensors = {})
+{
+  return assemble_morita(arm, MoritaDiscretizationOptions{n_elements, TorsionElement::quadratic}, sensors);
+}
+
+}  // namespace flexarm::models::morita2002

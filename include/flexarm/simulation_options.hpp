@@ -1,0 +1,18 @@
+#pragma once
+/// @file What a run needs besides the model: horizon, output times, integrator, inputs.
+#include "flexarm/control/disturbance.hpp"
+#include "flexarm/integrator/ida_integrator.hpp"
+
+namespace flexarm {
+
+struct SimulationOptions {
+  double t_end = 5.0;             ///< [s]
+  double output_interval = 1e-3;  ///< Δt [s]; rows at t = kΔt exactly (IDA's interpolant)
+  integrator::IdaOptions ida;
+  control::InputDisturbance disturbance;
+  /// Start from the closed-loop equilibrium (the desired state) instead of rest: for
+  /// disturbance responses.
+  bool start_at_equilibrium = false;
+};
+
+}  // namespace flexarm

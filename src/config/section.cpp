@@ -1,0 +1,183 @@
+#include "flexarm/config/section.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <utility>
+
+#include "flexarm/error.hpp"
+
+namespace flexarm::config {
+
+namespace {
+
+std::size_t edit_distance(const std::string& a, const std::string& b)
+{
+  std::vector<std::size_t> d(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) d[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t prev = d[0];
+    d[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t cur = d[j];
+      d[j] = std::min({d[j] + 1, d[j - 1] + 1, prev + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      prev = cur;
+    }
+  }
+  return d[b.size()];
+}
+
+std::string join(const std::string& prefix, const std::string& key)
+{
+  if (key.empty()) return prefix;
+  return prefix.empty() ? key : prefix + "." + key;
+}
+
+}  // namespace
+
+Reader::Reader(std::string file, std::set<std::string> overridden)
+    : file_(std::move(file)), overridden_(std::move(overridden))
+{
+}
+
+void Reader::fail(const YAML::Node& node, const std::string& key, const std::string& what) const
+{
+  std::ostringstream os;
+  if (overridden_.count(key)) {
+    os << "--set " << key << ": " << what;
+  } else {
+    os << file_;
+    if (node.IsDefined() && node.Mark().line >= 0) os << ':' << node.Mark().line + 1 << ':' << node.Mark().column + 1;
+    os << ": " << (key.empty() ? "(top level)" : key) << ": " << what;
+  }
+  throw ConfigError(os.str());
+}
+
+Section::Section(const Reader& reader, YAML::Node node, std::string path, std::vector<std::string> keys)
+    : reader_(reader), node_(present(node)), path_(std::move(path)), keys_(std::move(keys))
+{
+  if (node_.IsNull()) return;
+  if (!node_.IsMap()) reader_.fail(node_, path_, "expected a mapping of keys");
+  for (const auto& kv : node_) {
+    const std::string key = kv.first.as<std::string>();
+    if (std::find(keys_.begin(), keys_.end(), key) != keys_.end()) continue;
+    std::string hint;
+    std::size_t best = 3;
+    for (const auto& k : keys_) {
+      const std::size_t d = edit_distance(key, k);
+      if (d < best) {
+        best = d;
+        hint = k;
+      }
+    }
+    std::string what = "unknown key";
+    if (!hint.empty()) {
+      what += " (did you mean '" + hint + "'?)";
+    } else {
+      what += "; allowed:";
+      for (const auto& k : keys_) what += " " + k;
+    }
+    reader_.fail(kv.first, join(path_, key), what);
+  }
+}
+
+// yaml-cpp nodes for missing keys are "invalid" and throw on most calls.
+YAML::Node Section::present(const YAML::Node& n) { return n.IsDefined() && !n.IsNull() ? n : YAML::Node(); }
+
+bool Section::has(const std::string& key) const
+{
+  const YAML::Node n = node(key);
+  return n.IsDefined() && !n.IsNull();
+}
+
+YAML::Node Section::node(const std::string& key) const
+{
+  const YAML::Node& map = node_;
+  return map.IsMap() ? map[key] : YAML::Node(YAML::NodeType::Undefined);
+}
+
+std::string Section::path(const std::string& key) const { return join(path_, key); }
+
+Section Section::section(const std::string& key, std::vector<std::string> keys) const
+{
+  return Section(reader_, node(key), path(key), std::move(keys));
+}
+
+double Section::real(const std::string& key, std::optional<double> fallback, const std::function<bool(double)>& ok,
+                     const char* range) const
+{
+  if (!has(key)) {
+    if (!fallback) reader_.fail(node_, path(key), "required key is missing");
+    return *fallback;
+  }
+  const YAML::Node n = node(key);
+  double v = 0.0;
+  if (!n.IsScalar()) reader_.fail(n, path(key), "expected a number");
+  try {
+    v = n.as<double>();
+  } catch (const YAML::Exception&) {
+    reader_.fail(n, path(key), "expected a number, got '" + n.Scalar() + "'");
+  }
+  if (!std::isfinite(v)) reader_.fail(n, path(key), "must be finite, got '" + n.Scalar() + "'");
+  if (ok && !ok(v)) reader_.fail(n, path(key), std::string("must be ") + range + ", got " + n.Scalar());
+  return v;
+}
+
+long Section::integer(const std::string& key, long fallback, long min, long max) const
+{
+  if (!has(key)) return fallback;
+  const YAML::Node n = node(key);
+  long v = 0;
+  try {
+    if (!n.IsScalar()) throw YAML::Exception(n.Mark(), "");
+    v = n.as<long>();
+  } catch (const YAML::Exception&) {
+    reader_.fail(n, path(key), "expected an integer, got '" + (n.IsScalar() ? n.Scalar() : "a collection") + "'");
+  }
+  if (v < min || v > max)
+    reader_.fail(n, path(key),
+                 "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " + std::to_string(v));
+  return v;
+}
+
+bool Section::boolean(const std::string& key, bool fallback) const
+{
+  if (!has(key)) return fallback;
+  const YAML::Node n = node(key);
+  try {
+    if (!n.IsScalar()) throw YAML::Exception(n.Mark(), "");
+    return n.as<bool>();
+  } catch (const YAML::Exception&) {
+    reader_.fail(n, path(key), "expected true or false");
+  }
+}
+
+std::string Section::choice(const std::string& key, const std::string& fallback,
+                            const std::vector<std::string>& allowed) const
+{
+  if (!has(key)) return fallback;
+  const YAML::Node n = node(key);
+  if (!n.IsScalar()) reader_.fail(n, path(key), "expected a string");
+  const std::string v = n.Scalar();
+  if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
+    std::string what = "unknown value '" + v + "'; allowed:";
+    for (const auto& a : allowed) what += " " + a;
+    reader_.fail(n, path(key), what);
+  }
+  return v;
+}
+
+std::string Section::text(const std::string& key, const std::string& fallback) const
+{
+  if (!has(key)) return fallback;
+  const YAML::Node n = node(key);
+  if (!n.IsScalar()) reader_.fail(n, path(key), "expected a string");
+  return n.Scalar();
+}
+
+void Section::fail(const std::string& key, const std::string& what) const
+{
+  reader_.fail(has(key) ? node(key) : node_, path(key), what);
+}
+
+}  // namespace flexarm::config

@@ -1,0 +1,80 @@
+#include "flexarm/models/morita2002/config.hpp"
+
+#include "flexarm/models/morita2002/model.hpp"
+
+namespace flexarm::models::morita2002 {
+
+namespace {
+
+std::shared_ptr<const ModelSpec> parse(const config::Section& top)
+{
+  using config::non_negative;
+  using config::positive;
+  auto s = std::make_shared<Morita2002>();
+
+  const config::Section arm = top.section("arm", {"length", "mass_per_length", "torsional_inertia_per_length",
+                                                  "bending_stiffness", "torsional_stiffness"});
+  if (!top.has("arm")) top.fail("arm", "required section is missing");
+  s->arm.length = arm.real("length", std::nullopt, positive, "> 0");
+  s->arm.mass_per_length = arm.real("mass_per_length", std::nullopt, positive, "> 0");
+  s->arm.torsional_inertia_per_length = arm.real("torsional_inertia_per_length", std::nullopt, positive, "> 0");
+  s->arm.bending_stiffness = arm.real("bending_stiffness", std::nullopt, positive, "> 0");
+  s->arm.torsional_stiffness = arm.real("torsional_stiffness", std::nullopt, positive, "> 0");
+
+  if (!top.has("motor")) top.fail("motor", "required section is missing");
+  const config::Section motor = top.section("motor", {"inertia"});
+  s->arm.motor_inertia = motor.real("inertia", std::nullopt, positive, "> 0");
+
+  if (!top.has("tip_body")) top.fail("tip_body", "required section is missing");
+  const config::Section tip = top.section("tip_body", {"mass", "inertia_x", "com_offset", "contact_offset"});
+  s->arm.tip.mass = tip.real("mass", std::nullopt, positive, "> 0");
+  s->arm.tip.inertia_x = tip.real("inertia_x", std::nullopt, non_negative, ">= 0");
+  s->arm.tip.com_offset = tip.real("com_offset", std::nullopt);
+  s->arm.tip.contact_offset = tip.real("contact_offset", std::nullopt);
+
+  const config::Section contact = top.section("contact", {"desired_force"});
+  s->desired_force = contact.real("desired_force", 2.0);
+
+  if (!top.has("controller")) top.fail("controller", "required section is missing");
+  const config::Section ctl = top.section("controller", {"type", "kp", "kd", "ks", "allow_unproven_gains"});
+  const std::string type = ctl.choice("type", "", {"pd", "pds"});
+  if (type.empty()) ctl.fail("type", "required key is missing (pd or pds)");
+  const bool pd = type == "pd";
+  s->gains.kp = ctl.real("kp", std::nullopt);
+  s->gains.kd = ctl.real("kd", std::nullopt);
+  s->gains.ks = ctl.real("ks", pd ? std::optional<double>(0.0) : std::nullopt);
+  if (pd && s->gains.ks != 0.0) ctl.fail("ks", "a pd controller has no strain feedback: remove ks or use type: pds");
+  // The Lyapunov proof's conditions: k₂ = 1 + K_s > 0, k₃ = K_p > 0, k₄ = K_d > 0.
+  if (!ctl.boolean("allow_unproven_gains", false)) {
+    const char* escape = " for the Lyapunov proof (set allow_unproven_gains: true to run anyway)";
+    if (!(s->gains.kp > 0)) ctl.fail("kp", std::string("must be > 0") + escape);
+    if (!(s->gains.kd > 0)) ctl.fail("kd", std::string("must be > 0") + escape);
+    if (!(1.0 + s->gains.ks > 0)) ctl.fail("ks", std::string("must be > -1 (k2 = 1 + ks > 0)") + escape);
+  }
+
+  const config::Section sensors = top.section("sensors", {"root_moment", "gauge_position", "force_filter_bandwidth"});
+  s->root_moment = sensors.choice("root_moment", "consistent_reaction", {"consistent_reaction", "strain_gauge"}) ==
+                           "strain_gauge"
+                       ? RootMomentSensor::strain_gauge
+                       : RootMomentSensor::consistent_reaction;
+  s->sensors.gauge_position = sensors.real("gauge_position", 0.0);
+  s->force_filter_bandwidth = sensors.real("force_filter_bandwidth", 200.0, positive, "> 0");
+  if (s->sensors.gauge_position < 0 || s->sensors.gauge_position > s->arm.length)
+    sensors.fail("gauge_position", "must lie on the arm, 0 <= r_g <= arm.length");
+
+  const config::Section disc = top.section("discretization", {"elements", "torsion_element"});
+  s->discretization.elements = int(disc.integer("elements", 16, 1, 1000000));
+  s->discretization.torsion = disc.choice("torsion_element", "quadratic", {"quadratic", "linear"}) == "linear"
+                                  ? TorsionElement::linear
+                                  : TorsionElement::quadratic;
+  return s;
+}
+
+}  // namespace
+
+config::ModelParser config_parser()
+{
+  return {{"arm", "motor", "tip_body", "contact", "controller", "sensors", "discretization"}, parse};
+}
+
+}  // namespace flexarm::models::morita2002

@@ -1,0 +1,79 @@
+#include "flexarm/models/morita2002/model.hpp"
+
+#include <cstdio>
+
+#include "flexarm/analysis/statics.hpp"
+#include "flexarm/models/morita2002/closed_forms.hpp"
+#include "flexarm/models/morita2002/lyapunov.hpp"
+
+namespace flexarm::models::morita2002 {
+
+namespace {
+
+std::string format(const char* fmt, double value)
+{
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, fmt, value);
+  return buffer;
+}
+
+}  // namespace
+
+BuiltModel Morita2002::build() const
+{
+  const DesiredState d = desired_state(arm, desired_force);
+  MoritaDiscretization disc = assemble_morita(arm, discretization, sensors);
+  const dae::MechanicalSystem& S = disc.system;
+  const Eigen::Index hub = S.actuator("hub_torque");
+  const Eigen::VectorXd lambda_d = Eigen::VectorXd::Constant(1, -desired_force);
+  const analysis::StaticSolution fe = analysis::static_solve(S, lambda_d, {hub});
+
+  BuiltModel m;
+  m.name = "morita2002";
+  const int N = discretization.elements;
+  m.discretization = "N = " + std::to_string(N) + " elements";
+  m.discretization_brief = "N = " + std::to_string(N);
+  m.notes = std::string("root moment from ") +
+            (root_moment == RootMomentSensor::strain_gauge ? "strain_gauge" : "consistent_reaction");
+  m.controller = std::make_unique<PdsController>(gains, d.theta_d, d.root_moment_d, reading_name(root_moment));
+  m.instrument = {"contact_force", force_filter_bandwidth};
+  m.q_static = fe.q;
+  m.u_static = fe.u;
+  m.desired_force = desired_force;
+
+  // docs/trace.md, in this order.
+  m.columns = {trace::reading_column(S, "theta"),
+               trace::reading_column(S, "theta_dot"),
+               trace::command_column(S, "hub_torque", "tau"),
+               trace::disturbance_column(S, "hub_torque", "tau_disturbance"),
+               trace::reading_column(S, "contact_force"),
+               trace::filtered_column("contact_force_filtered", "N"),
+               trace::reading_column(S, reading_name(root_moment), "root_moment"),
+               trace::reading_column(S, "root_moment_gauge"),
+               trace::reading_column(S, "root_moment_reaction"),
+               trace::reading_column(S, "torsion_moment"),
+               trace::reading_column(S, "w_tip"),
+               trace::reading_column(S, "phi_tip"),
+               trace::position_residual_column(0, arm.length, "constraint_residual", "-"),
+               trace::velocity_residual_column(0, arm.length, "velocity_residual", "1/s"),
+               lyapunov_column(fe.q, MoritaDofMap::theta, arm.motor_inertia, {1.0, 1.0 + gains.ks, gains.kp})};
+  m.summary_peaks = {"phi_tip"};
+
+  // The root moment at r = 0 (not at the gauge): the closed form's EI w_d''(0).
+  const dae::Functional root_moment_fe = bending_moment_at(disc, 0.0);
+  auto read = [&](const dae::Functional& f) { return fe.read(f, lambda_d); };
+  m.equilibrium_heading = "desired static state for f_d = " + format("%g", desired_force) + " N";
+  m.closed_form_label = "closed form (16)-(18)";
+  m.equilibrium = {{"theta_d", "rad", d.theta_d, read(S.reading("theta").functional)},
+                   {"root_moment_d", "N·m", d.root_moment_d, read(root_moment_fe)},
+                   {"torsion_moment_d", "N·m", d.torsion_moment_d, read(S.reading("torsion_moment").functional)},
+                   {"w_tip_d", "m", d.w_tip_d, read(S.reading("w_tip").functional)},
+                   {"phi_tip_d", "rad", d.phi_tip_d, read(S.reading("phi_tip").functional)},
+                   {"contact_force_d", "N", d.contact_force_d, read(S.reading("contact_force").functional)},
+                   {"hub_torque_d", "N·m", d.root_moment_d, fe.u[hub]}};
+  m.equilibrium_counts = {{"elements", N}};
+  m.system = std::move(disc.system);
+  return m;
+}
+
+}  // namespace flexarm::models::morita2002

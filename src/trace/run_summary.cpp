@@ -1,0 +1,72 @@
+#include "flexarm/trace/run_summary.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "flexarm/error.hpp"
+
+namespace flexarm::trace {
+
+SummaryAccumulator::SummaryAccumulator(const std::vector<std::string>& columns, double desired_force,
+                                       const std::vector<std::string>& peak_columns)
+{
+  s_.desired_force = desired_force;
+  auto find = [&](const std::string& name) {
+    const auto it = std::find(columns.begin(), columns.end(), name);
+    return it == columns.end() ? none : std::size_t(it - columns.begin());
+  };
+  t_ = find("t");
+  if (t_ == none) throw Error("SummaryAccumulator: the trace has no column t");
+  force_ = find("contact_force");
+  filtered_ = find("contact_force_filtered");
+  position_ = find("constraint_residual");
+  velocity_ = find("velocity_residual");
+  lyapunov_ = find("lyapunov");
+  s_.has_lyapunov = lyapunov_ != none;
+  for (const auto& name : peak_columns) {
+    const std::size_t i = find(name);
+    if (i == none) throw Error("SummaryAccumulator: no column " + name + " to report the peak of");
+    peak_index_.push_back(i);
+    s_.peaks.emplace_back(name, 0.0);
+  }
+}
+
+void SummaryAccumulator::add(const std::vector<double>& row)
+{
+  const double t = row[t_];
+  if (force_ != none) {
+    const double f = row[force_], fd = s_.desired_force;
+    s_.final_force = f;
+    max_force_ = std::max(max_force_, f);
+    // Settling time: start of the final streak of rows inside the 2 % band.
+    if (std::abs(f - fd) > 0.02 * std::abs(fd)) settled_since_ = std::numeric_limits<double>::quiet_NaN();
+    else if (std::isnan(settled_since_)) settled_since_ = t;
+    s_.min_force = s_.rows == 0 ? f : std::min(s_.min_force, f);
+    if (f < 0.0 && std::isnan(s_.first_pull_time)) s_.first_pull_time = t;
+  }
+  if (filtered_ != none) s_.final_force_filtered = row[filtered_];
+  if (position_ != none) s_.peak_constraint_residual = std::max(s_.peak_constraint_residual, std::abs(row[position_]));
+  if (velocity_ != none) s_.peak_velocity_residual = std::max(s_.peak_velocity_residual, std::abs(row[velocity_]));
+  for (std::size_t k = 0; k < peak_index_.size(); ++k)
+    s_.peaks[k].second = std::max(s_.peaks[k].second, std::abs(row[peak_index_[k]]));
+  if (lyapunov_ != none) {
+    const double v = row[lyapunov_];
+    if (s_.rows > 0) s_.peak_lyapunov_increase = std::max(s_.peak_lyapunov_increase, v - min_v_);
+    min_v_ = std::min(min_v_, v);
+  }
+  s_.t_end = t;
+  ++s_.rows;
+}
+
+RunSummary SummaryAccumulator::finish(const integrator::IdaStats& stats, double wall_seconds) const
+{
+  RunSummary s = s_;
+  const double fd = s.desired_force;
+  s.overshoot = force_ != none && fd != 0.0 ? std::max(0.0, (max_force_ - fd) / fd) : 0.0;
+  s.settling_time = settled_since_;
+  s.stats = stats;
+  s.wall_seconds = wall_seconds;
+  return s;
+}
+
+}  // namespace flexarm::trace

@@ -1,0 +1,128 @@
+#include <cmath>
+#include <iostream>
+
+#include <catch2/catch.hpp>
+
+#include "flexarm/analysis/modes.hpp"
+#include "flexarm/models/morita2002/discretization.hpp"
+#include "flexarm/models/morita2002/exact_spectrum.hpp"
+#include "../../support/morita.hpp"
+
+using namespace flexarm;
+using namespace flexarm::models::morita2002;
+
+namespace {
+
+/// FE frequencies with the motor locked (θ = 0) and the tip on the surface.
+std::vector<double> locked_motor_fe(const MoritaArm& arm, int N, TorsionElement torsion, int count)
+{
+  return analysis::constrained_modes(assemble_morita(arm, {N, torsion}).system, {MoritaDofMap::theta}, count);
+}
+
+}  // namespace
+
+TEST_CASE("Exact spectrum reduces to a clamped-pinned beam when l_z = 0", "[models][morita2002][exact_spectrum]")
+{
+  // l_z = 0 decouples bending (w_E = 0, EI w''(L) = 0: clamped-pinned, tan β = tanh β) from
+  // torsion (tan αL = GJ α / (ω² J_t)). Bending roots β L from the literature
+  // (Blevins, Formulas for Natural Frequency and Mode Shape, table 8-1).
+  auto arm = test_support::morita_arm();
+  arm.tip.contact_offset = 0.0;
+  const auto roots = exact_locked_motor_frequencies(arm, 8);
+  const double scale = std::sqrt(arm.bending_stiffness / arm.mass_per_length) / (arm.length * arm.length);
+  for (double beta : {3.926602312, 7.068582745, 10.21017612, 13.35176878}) {
+    const double omega = beta * beta * scale;
+    double nearest = 1e300;
+    for (double w : roots) nearest = std::min(nearest, std::abs(w - omega) / omega);
+    INFO("clamped-pinned root beta L = " << beta << " (omega = " << omega << " rad/s)");
+    CHECK(nearest < 1e-8);
+  }
+  // The torsion root from its own equation, by bisection here.
+  const double Jt = arm.tip.mass * arm.tip.com_offset * arm.tip.com_offset + arm.tip.inertia_x;
+  const double c = std::sqrt(arm.torsional_inertia_per_length / arm.torsional_stiffness);
+  auto g = [&](double w) {
+    const double a = w * c;
+    return -w * w * Jt * std::sin(a * arm.length) + arm.torsional_stiffness * a * std::cos(a * arm.length);
+  };
+  double lo = 1.0, hi = 1.0;
+  while (g(hi) > 0) hi *= 1.1;
+  lo = hi / 1.1;
+  for (int i = 0; i < 200; ++i) ((g(0.5 * (lo + hi)) > 0) ? lo : hi) = 0.5 * (lo + hi);
+  double nearest = 1e300;
+  for (double w : roots) nearest = std::min(nearest, std::abs(w - lo) / lo);
+  INFO("first torsion root " << lo << " rad/s");
+  CHECK(nearest < 1e-8);
+}
+
+namespace {
+
+/// Relative errors of ω² of the lowest `n_modes` locked-motor modes for N = 2, 4, …, 64
+/// (rows for N too coarse to have n_modes modes are NaN),
+/// printed with observed orders; checks Rayleigh–Ritz (the FE spectrum never lies below the
+/// exact one) on the way.
+std::vector<std::vector<double>> convergence(TorsionElement torsion, int n_modes)
+{
+  const auto arm = test_support::morita_arm();
+  const auto exact = exact_locked_motor_frequencies(arm, n_modes);
+  std::cout << "\nlocked-motor frequencies, " << (torsion == TorsionElement::linear ? "linear" : "quadratic")
+            << " torsion: relative error of omega^2 (observed order)\n   N";
+  for (int i = 0; i < n_modes; ++i) std::cout << "   mode " << i + 1 << " (" << exact[std::size_t(i)] << ")";
+  std::cout << "\n";
+  std::vector<std::vector<double>> table;
+  for (int N = 2; N <= 64; N *= 2) {
+    const auto fe = locked_motor_fe(arm, N, torsion, n_modes);
+    std::vector<double> err;
+    std::cout << "  " << N;
+    if (fe.size() < std::size_t(n_modes)) {
+      std::cout << "   (" << fe.size() << " modes only)\n";
+      table.emplace_back(std::size_t(n_modes), std::nan(""));
+      continue;
+    }
+    for (std::size_t i = 0; i < std::size_t(n_modes); ++i) {
+      const double e = std::abs(fe[i] * fe[i] - exact[i] * exact[i]) / (exact[i] * exact[i]);
+      err.push_back(e);
+      std::cout << "   " << e;
+      if (!table.empty()) std::cout << " (" << std::log2(table.back()[i] / e) << ")";
+      INFO("N = " << N << ", mode " << i + 1);
+      CHECK(fe[i] >= exact[i] * (1 - 1e-12));
+    }
+    std::cout << "\n";
+    table.push_back(err);
+  }
+  return table;
+}
+
+double order(const std::vector<std::vector<double>>& table, std::size_t row, std::size_t mode)
+{
+  return std::log2(table[row - 1][mode] / table[row][mode]);
+}
+
+}  // namespace
+
+TEST_CASE("FE frequencies with the motor locked converge to the exact roots like h^4", "[models][morita2002][exact_spectrum]")
+{
+  // Hermite bending and the default quadratic torsion elements are both fourth order in ω².
+  // Rows: N = 2, 4, …, 64; the asymptotic range starts near N = 8 (mode 4 at N = 4 is not
+  // yet resolved), and at N = 64 the lowest modes' errors near 1e-11 meet round-off.
+  const auto table = convergence(TorsionElement::quadratic, 4);
+  for (std::size_t row = 3; row <= 4; ++row)  // N = 16, 32
+    for (std::size_t i = 0; i < 4; ++i) {
+      INFO("mode " << i + 1 << ", N = " << (2 << row) << ": observed order " << order(table, row, i));
+      CHECK(order(table, row, i) > 3.8);
+      CHECK(order(table, row, i) < 4.2);
+    }
+  for (std::size_t i = 0; i < 4; ++i) CHECK(table.back()[i] < 1e-5);
+}
+
+TEST_CASE("With linear torsion elements the torsion-bar mode converges like h^2", "[models][morita2002][exact_spectrum]")
+{
+  // Mode 7 is the torsion-bar mode (docs/validation.md): second order with two-node bars,
+  // while the bending-dominated modes stay fourth order.
+  const auto table = convergence(TorsionElement::linear, 7);
+  for (std::size_t row = 3; row <= 4; ++row) {  // N = 16, 32
+    INFO("N = " << (2 << row) << ": mode 7 order " << order(table, row, 6) << ", mode 1 order " << order(table, row, 0));
+    CHECK(order(table, row, 6) > 1.8);
+    CHECK(order(table, row, 6) < 2.2);
+    CHECK(order(table, row, 0) > 3.8);
+  }
+}

@@ -1,0 +1,85 @@
+#include "flexarm/trace/run_summary.hpp"
+
+#include <cmath>
+
+#include <catch2/catch.hpp>
+
+#include "flexarm/error.hpp"
+
+using flexarm::trace::SummaryAccumulator;
+
+namespace {
+
+const std::vector<std::string> columns{"t", "contact_force", "constraint_residual", "phi_tip", "lyapunov"};
+
+/// Feeds rows (t, f, residual, φ, V) and finishes.
+flexarm::trace::RunSummary summarise(const std::vector<std::vector<double>>& rows, double fd = 2.0)
+{
+  SummaryAccumulator acc(columns, fd, {"phi_tip"});
+  for (const auto& r : rows) acc.add(r);
+  return acc.finish({}, 0.0);
+}
+
+}  // namespace
+
+TEST_CASE("Overshoot, final force and peaks come from the named columns", "[trace][summary]")
+{
+  const auto s = summarise({{0.0, 0.0, 1e-17, 0.0, 1.0},
+                            {0.1, 2.5, -3e-16, -0.02, 0.9},
+                            {0.2, 1.9, 2e-16, 0.01, 0.8},
+                            {0.3, 2.01, 0.0, 0.0, 0.7}});
+  CHECK(s.final_force == 2.01);
+  CHECK(s.overshoot == Approx(0.25));  // (2.5 − 2)/2
+  CHECK(s.peak_constraint_residual == 3e-16);
+  REQUIRE(s.peaks.size() == 1);
+  CHECK(s.peaks[0].first == "phi_tip");
+  CHECK(s.peaks[0].second == 0.02);
+  CHECK(s.min_force == 0.0);
+  CHECK(std::isnan(s.first_pull_time));
+  CHECK(s.has_lyapunov);
+  CHECK(s.peak_lyapunov_increase == 0.0);  // V only fell
+  CHECK(s.rows == 4);
+  CHECK(s.t_end == 0.3);
+  CHECK(std::isnan(s.final_force_filtered));  // no such column
+}
+
+TEST_CASE("Settling time is the start of the last streak inside the 2 % band", "[trace][summary]")
+{
+  // In the band (|f − 2| ≤ 0.04) at 0.1, out at 0.2, in again from 0.3 on.
+  const auto s = summarise({{0.0, 0.0, 0, 0, 0},
+                            {0.1, 2.03, 0, 0, 0},
+                            {0.2, 2.05, 0, 0, 0},
+                            {0.3, 1.97, 0, 0, 0},
+                            {0.4, 2.0, 0, 0, 0}});
+  CHECK(s.settling_time == 0.3);
+  // Leaving the band at the last row: not settled.
+  CHECK(std::isnan(summarise({{0.0, 2.0, 0, 0, 0}, {0.1, 2.1, 0, 0, 0}}).settling_time));
+  // Inside from the second row on.
+  CHECK(summarise({{0.0, 0.0, 0, 0, 0}, {0.1, 2.0, 0, 0, 0}}).settling_time == 0.1);
+  // No overshoot below the target.
+  CHECK(summarise({{0.0, 0.0, 0, 0, 0}, {0.1, 1.5, 0, 0, 0}}).overshoot == 0.0);
+}
+
+TEST_CASE("A pull on the bilateral contact and a rise of V are reported", "[trace][summary]")
+{
+  const auto s = summarise({{0.0, 0.5, 0, 0, 1.0},
+                            {0.1, -0.3, 0, 0, 0.6},
+                            {0.2, -0.1, 0, 0, 0.7},  // V rises 0.1 above its running minimum 0.6
+                            {0.3, 1.0, 0, 0, 0.65}});
+  CHECK(s.min_force == -0.3);
+  CHECK(s.first_pull_time == 0.1);
+  CHECK(s.peak_lyapunov_increase == Approx(0.1));
+}
+
+TEST_CASE("The summary needs t, and the peak columns it is asked for", "[trace][summary]")
+{
+  CHECK_THROWS_AS(SummaryAccumulator({"contact_force"}, 2.0), flexarm::Error);
+  CHECK_THROWS_AS(SummaryAccumulator(columns, 2.0, {"w_tip"}), flexarm::Error);
+  // A model without a contact force or V: those fields stay empty.
+  SummaryAccumulator acc({"t", "x"}, 0.0);
+  acc.add({0.0, 1.0});
+  const auto s = acc.finish({}, 0.0);
+  CHECK(std::isnan(s.final_force));
+  CHECK(!s.has_lyapunov);
+  CHECK(s.overshoot == 0.0);
+}
