@@ -2,14 +2,119 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <optional>
 #include <vector>
 
+#include "flexarm/analysis/linear_closed_loop.hpp"
 #include "flexarm/error.hpp"
 
 namespace flexarm {
 
-SimulationResult simulate(dae::ClosedLoopDae& dae, const SimulationOptions& options,
-                          const Observer& observe)
+namespace {
+
+/// How a method moves the closed loop: a start, a new interval (the input jumped), and an
+/// advance to a later time within the interval, after which y and yp hold the state there.
+struct Stepper {
+  virtual ~Stepper() = default;
+  virtual void begin_interval(double a, double b) = 0;
+  virtual void advance_to(double t) = 0;
+  virtual const Eigen::VectorXd& y() const = 0;
+  virtual const Eigen::VectorXd& yp() const = 0;
+  [[nodiscard]] virtual integrator::IdaStats stats() const { return {}; }
+};
+
+class IdaStepper final : public Stepper {
+ public:
+  IdaStepper(dae::ClosedLoopDae& dae, const SimulationOptions& options) : dae_(dae), dt_(options.output_interval)
+  {
+    Eigen::VectorXd y(dae.size()), yp(dae.size());
+    if (options.start_at_equilibrium) {
+      y = dae.steady_state(0.0);
+      yp.setZero();
+      dae.make_consistent(0.0, y, yp);
+    } else {
+      dae.initial_state(0.0, y, yp);
+    }
+    ida_.emplace(dae, options.ida, 0.0, y, yp);
+  }
+  void begin_interval(double a, double b) override
+  {
+    if (a > 0.0) {
+      Eigen::VectorXd y = ida_->y(), yp = ida_->yp();
+      dae_.make_consistent(a, y, yp);
+      // The input jumped: start again with a step no longer than the last one, nor than a
+      // tenth of an output interval (IDA shortens it further if the error test asks).
+      ida_->restart(a, y, yp, std::min(ida_->stats().last_step, 0.1 * dt_));
+    }
+    ida_->set_stop_time(b);
+  }
+  void advance_to(double t) override { (void)ida_->advance_to(t); }
+  const Eigen::VectorXd& y() const override { return ida_->y(); }
+  const Eigen::VectorXd& yp() const override { return ida_->yp(); }
+  integrator::IdaStats stats() const override { return ida_->stats(); }
+
+ private:
+  dae::ClosedLoopDae& dae_;
+  double dt_;
+  std::optional<integrator::IdaIntegrator> ida_;  // after the consistent start
+};
+
+/// z(t + h) = Φ(h) z + Γ(h)(1, d): the full output interval's propagator is computed once,
+/// the partial ones at breakpoints as they come.
+class ExactStepper final : public Stepper {
+ public:
+  ExactStepper(dae::ClosedLoopDae& dae, const SimulationOptions& options)
+      : dae_(dae), loop_(dae.system(), dae.controller(), dae.filter()), dt_(options.output_interval)
+  {
+    if (!dae.controller().is_linear() || dae.controller().n_states() != 0)
+      throw ConfigError("solver.method: exact needs a stateless controller that declares itself linear; " +
+                        dae.controller().name() + " does not (use solver.method: ida)");
+    full_ = loop_.step(dt_);
+    input_.setZero(1 + dae.disturbance().size());
+    input_[0] = 1.0;
+    input_.tail(dae.disturbance().size()) = dae.disturbance();
+    z_ = options.start_at_equilibrium ? loop_.equilibrium(dae.disturbance()) : loop_.rest(dae.disturbance());
+    publish();
+  }
+  void begin_interval(double, double) override
+  {
+    input_.tail(dae_.disturbance().size()) = dae_.disturbance();  // z is continuous; u, λ follow d
+    publish();
+  }
+  void advance_to(double t) override
+  {
+    const double h = t - t_;
+    if (std::abs(h - dt_) <= 1e-12 * dt_) {
+      z_ = full_.phi * z_ + full_.gamma * input_;
+    } else if (h > 0.0) {
+      const auto partial = loop_.step(h);
+      z_ = partial.phi * z_ + partial.gamma * input_;
+    }
+    t_ = t;
+    publish();
+  }
+  const Eigen::VectorXd& y() const override { return y_; }
+  const Eigen::VectorXd& yp() const override { return yp_; }
+
+ private:
+  void publish()
+  {
+    loop_.to_dae(z_, dae_.disturbance(), dae_.layout(), y_, yp_);
+    if (!z_.allFinite()) throw SolverError(t_, "exact propagation: the state is not finite");
+  }
+
+  dae::ClosedLoopDae& dae_;
+  analysis::LinearClosedLoop loop_;
+  double dt_;
+  analysis::LinearClosedLoop::Step full_;
+  Eigen::VectorXd input_, z_, y_, yp_;
+  double t_ = 0.0;
+};
+
+}  // namespace
+
+SimulationResult simulate(dae::ClosedLoopDae& dae, const SimulationOptions& options, const Observer& observe)
 {
   const double t_end = options.t_end, dt = options.output_interval;
   if (!(t_end > 0.0) || !(dt > 0.0)) throw Error("simulate: t_end and output_interval must be positive");
@@ -28,47 +133,36 @@ SimulationResult simulate(dae::ClosedLoopDae& dae, const SimulationOptions& opti
     return d;
   };
 
-  Eigen::VectorXd y(dae.size()), yp(dae.size());
   dae.set_disturbance(disturbance_on(bounds[0], bounds[1]));
-  if (options.start_at_equilibrium) {
-    y = dae.steady_state(0.0);
-    yp.setZero();
-    dae.make_consistent(0.0, y, yp);
-  } else {
-    dae.initial_state(0.0, y, yp);
-  }
-  integrator::IdaIntegrator ida(dae, options.ida, 0.0, y, yp);
+  std::unique_ptr<Stepper> stepper;
+  if (options.method == Method::exact) stepper = std::make_unique<ExactStepper>(dae, options);
+  else stepper = std::make_unique<IdaStepper>(dae, options);
   SimulationResult result;
-  observe(0.0, y, yp);
+  observe(0.0, stepper->y(), stepper->yp());
   ++result.rows;
 
   const double eps = 1e-9 * dt;  // output times this close to a bound are the bound
   long k = 1;
   for (std::size_t s = 0; s + 1 < bounds.size(); ++s) {
     const double a = bounds[s], b = bounds[s + 1];
-    if (s > 0) {
-      y = ida.y();
-      yp = ida.yp();
-      dae.set_disturbance(disturbance_on(a, b));
-      dae.make_consistent(a, y, yp);
-      // The input jumped: start again with a step no longer than the last one, nor than a
-      // tenth of an output interval (IDA shortens it further if the error test asks).
-      ida.restart(a, y, yp, std::min(ida.stats().last_step, 0.1 * dt));
-    }
-    ida.set_stop_time(b);
+    if (s > 0) dae.set_disturbance(disturbance_on(a, b));
+    stepper->begin_interval(a, b);
     double t_reached = a;
     for (;; ++k) {
       double t_out = double(k) * dt;
       if (t_out > b + eps) break;
       if (std::abs(t_out - b) <= eps) t_out = b;
-      t_reached = ida.advance_to(t_out);
-      result.t_reached = t_reached;
-      observe(t_out, ida.y(), ida.yp());
+      stepper->advance_to(t_out);
+      t_reached = result.t_reached = t_out;
+      observe(t_out, stepper->y(), stepper->yp());
       ++result.rows;
     }
-    if (t_reached < b) result.t_reached = ida.advance_to(b);
+    if (t_reached < b) {
+      stepper->advance_to(b);
+      result.t_reached = b;
+    }
   }
-  result.stats = ida.stats();
+  result.stats = stepper->stats();
   return result;
 }
 

@@ -19,6 +19,7 @@ add_executable(flexarm_tests
   models/slider_contact.test.cpp
   simulate.test.cpp
   accuracy.test.cpp
+  exact.test.cpp
   config/load_scenario.test.cpp)
 target_link_libraries(flexarm_tests PRIVATE flexarm::flexarm flexarm::config Catch2::Catch2 flexarm_warnings)
 if(NOT FLEXARM_SANITIZE)  # the sanitizers interpose malloc themselves

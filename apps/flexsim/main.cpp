@@ -55,9 +55,12 @@ void print_summary(const Scenario& sc, const BuiltModel& model, const std::strin
               s.peak_velocity_residual);
   if (s.has_lyapunov)
     std::printf("  Lyapunov V        largest rise above its running minimum %.2e J\n", s.peak_lyapunov_increase);
-  std::printf("  solver            %ld steps, %ld residuals, %ld Jacobians, %ld error-test failures\n",
-              s.stats.steps, s.stats.residual_evaluations, s.stats.jacobian_evaluations,
-              s.stats.error_test_failures);
+  if (sc.simulation.method == flexarm::Method::exact)
+    std::printf("  solver            exact propagation of the LTI closed loop (no time-stepping error)\n");
+  else
+    std::printf("  solver            %ld steps, %ld residuals, %ld Jacobians, %ld error-test failures\n",
+                s.stats.steps, s.stats.residual_evaluations, s.stats.jacobian_evaluations,
+                s.stats.error_test_failures);
   std::printf("  wall time         %.3f s\n", s.wall_seconds);
   std::printf("  trace             %s (%ld rows to t = %g s)\n", trace_path.c_str(), s.rows, s.t_end);
 }
@@ -94,10 +97,20 @@ class Progress {
   Clock::time_point start_ = Clock::now(), last_ = Clock::now();
 };
 
+/// `solver.method: exact` propagates an LTI closed loop: the controller must say it is linear.
+void check_method(const Scenario& sc, const BuiltModel& model)
+{
+  const auto& c = *model.controller;
+  if (sc.simulation.method == flexarm::Method::exact && (!c.is_linear() || c.n_states() != 0))
+    throw flexarm::ConfigError(sc.method_location + ": exact needs a stateless controller that declares itself " +
+                               "linear; " + c.name() + " does not (use ida)");
+}
+
 int run(const std::string& config, const std::string& output, const std::vector<std::string>& sets, bool quiet)
 {
   const Scenario sc = flexarm::config::load_scenario(config, sets);
   const BuiltModel model = sc.spec->build();
+  check_method(sc, model);
   const std::string path = output.empty() ? sc.output_file : output;
   flexarm::trace::CsvWriter writer(path, flexarm::trace::header(model.columns));
   Progress progress(sc.simulation.t_end, !quiet);
@@ -124,6 +137,7 @@ int validate(const std::string& config, const std::vector<std::string>& sets)
   const Scenario sc = flexarm::config::load_scenario(config, sets);
   // Building the model checks what the types cannot (e.g. the static system is solvable).
   const BuiltModel model = sc.spec->build();
+  check_method(sc, model);
   std::printf("%s: valid (%s, %s, %ld generalised coordinates, t_end = %g s)\n", config.c_str(),
               model.controller->name().c_str(), model.discretization.c_str(), long(model.system.n_dofs()),
               sc.simulation.t_end);

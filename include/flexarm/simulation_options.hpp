@@ -5,7 +5,15 @@
 
 namespace flexarm {
 
+/// How the closed loop is advanced in time.
+enum class Method {
+  ida,    ///< SUNDIALS IDA (variable-order BDF) on the DAE: any controller
+  exact,  ///< exact propagation of the LTI closed loop (analysis::LinearClosedLoop): linear,
+          ///< stateless controllers with inputs constant between breakpoints; no time error
+};
+
 struct SimulationOptions {
+  Method method = Method::ida;
   double t_end = 5.0;             ///< [s]
   double output_interval = 1e-3;  ///< Δt [s]; rows at t = kΔt exactly (IDA's interpolant)
   integrator::IdaOptions ida;

@@ -1,6 +1,7 @@
 #include "flexarm/analysis/linear_closed_loop.hpp"
 
 #include <Eigen/Dense>
+#include <unsupported/Eigen/MatrixFunctions>
 
 #include "flexarm/analysis/null_space.hpp"
 #include "flexarm/error.hpp"
@@ -54,13 +55,16 @@ LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const co
   u_by_q_ = W * S * L * Pq;
   u_by_v_ = W * S * L * Pv;
   u_by_a_ = W * S * L * Pa;
+  u_by_d_ = W * S * L * Pu;  // the readings see the applied input u + d
 
   const Index m = G.rows();
   T_ = null_space(G);
+  gram_.compute(G * G.transpose());
   const Eigen::MatrixXd Mr = T_.transpose() * (M - B * u_by_a_) * T_;
   const Eigen::MatrixXd Dr = T_.transpose() * (C - B * u_by_v_) * T_;
   const Eigen::MatrixXd Kr = T_.transpose() * (K - B * u_by_q_) * T_;
   const Eigen::VectorXd fr = T_.transpose() * B * u0_;
+  const Eigen::MatrixXd Er = T_.transpose() * B * (Eigen::MatrixXd::Identity(na, na) + u_by_d_);
   const Index r = n - m;
   // Energy coordinates keep the first-order matrix nearly normal, so its eigen-decomposition
   // is accurate to ε·|λ|max (in ξ, ξ̇ it is not: entries span ω_max² ≈ 1e12 and the high modes'
@@ -82,63 +86,127 @@ LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const co
   A_.bottomRightCorner(r, r) = -Mlu.solve(Dh);
   b_ = Eigen::VectorXd::Zero(2 * r);
   b_.tail(r) = Mlu.solve(Phi.transpose() * fr);
+  E_ = Eigen::MatrixXd::Zero(2 * r, na);
+  E_.bottomRows(r) = Mlu.solve(Phi.transpose() * Er);
   to_xi_ = Phi * omega.cwiseInverse().asDiagonal();
   to_xi_dot_ = Phi;
-  Eigen::VectorXd z0 = Eigen::VectorXd::Zero(2 * r);
 
   if (filter.bandwidth > 0.0) {
-    // s̈ + √2 ω ṡ + ω² s = ω² f(z), with f affine in z: probe it column by column.
+    // s̈ + √2 ω ṡ + ω² s = ω² f(z, d), with f affine in (z, d): probe it column by column.
     const double w = filter.bandwidth;
     const dae::Functional& input = system.reading(filter.reading).functional;
-    const double f0 = read(input, state(Eigen::VectorXd::Zero(2 * r)));
-    Eigen::RowVectorXd c(2 * r);
-    Eigen::VectorXd e = Eigen::VectorXd::Zero(2 * r);
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(2 * r), d = Eigen::VectorXd::Zero(na);
+    filter_f0_ = read(input, state(e, d));
+    filter_by_z_.resize(2 * r);
     for (Index i = 0; i < 2 * r; ++i) {
       e[i] = 1.0;
-      c[i] = read(input, state(e)) - f0;
+      filter_by_z_[i] = read(input, state(e, d)) - filter_f0_;
       e[i] = 0.0;
     }
-    Eigen::MatrixXd A(2 * r + 2, 2 * r + 2);
-    A.setZero();
+    filter_by_d_.resize(na);
+    for (Index j = 0; j < na; ++j) {
+      d[j] = 1.0;
+      filter_by_d_[j] = read(input, state(e, d)) - filter_f0_;
+      d[j] = 0.0;
+    }
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * r + 2, 2 * r + 2);
     A.topLeftCorner(2 * r, 2 * r) = A_;
     A(2 * r, 2 * r + 1) = 1.0;
     A(2 * r + 1, 2 * r) = -w * w;
     A(2 * r + 1, 2 * r + 1) = -std::sqrt(2.0) * w;
-    A.block(2 * r + 1, 0, 1, 2 * r) = w * w * c;
+    A.block(2 * r + 1, 0, 1, 2 * r) = w * w * filter_by_z_;
     Eigen::VectorXd b = Eigen::VectorXd::Zero(2 * r + 2);
     b.head(2 * r) = b_;
-    b[2 * r + 1] = w * w * f0;
+    b[2 * r + 1] = w * w * filter_f0_;
+    Eigen::MatrixXd E = Eigen::MatrixXd::Zero(2 * r + 2, na);
+    E.topRows(2 * r) = E_;
+    E.row(2 * r + 1) = w * w * filter_by_d_;
     A_ = A;
     b_ = b;
-    z0.conservativeResize(2 * r + 2);
-    z0[2 * r] = f0;  // the filter starts at rest at the initial reading (z(0) = 0)
-    z0[2 * r + 1] = 0.0;
+    E_ = E;
+    filtered_ = true;
   }
-  z_inf_ = -A_.partialPivLu().solve(b_);
+}
 
+Eigen::VectorXd LinearClosedLoop::rest(const Eigen::VectorXd& d) const
+{
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(A_.rows());
+  if (filtered_) z[z.size() - 2] = filter_f0_ + filter_by_d_.dot(d);  // at rest at the initial reading
+  return z;
+}
+
+Eigen::VectorXd LinearClosedLoop::equilibrium(const Eigen::VectorXd& d) const
+{
+  return -A_.partialPivLu().solve(b_ + E_ * d);
+}
+
+LinearClosedLoop::Step LinearClosedLoop::step(double h) const
+{
+  const Index n = A_.rows(), m = 1 + E_.cols();
+  Eigen::MatrixXd augmented = Eigen::MatrixXd::Zero(n + m, n + m);
+  augmented.topLeftCorner(n, n) = h * A_;
+  augmented.block(0, n, n, 1) = h * b_;
+  augmented.topRightCorner(n, m - 1) = h * E_;
+  const Eigen::MatrixXd e = augmented.exp();
+  return {e.topLeftCorner(n, n), e.topRightCorner(n, m)};
+}
+
+void LinearClosedLoop::decompose() const
+{
+  if (decomposed_) return;
+  const Eigen::VectorXd d = Eigen::VectorXd::Zero(E_.cols());
+  z_inf_ = equilibrium(d);
   const Eigen::EigenSolver<Eigen::MatrixXd> eig(A_);
   if (eig.info() != Eigen::Success) throw Error("LinearClosedLoop: eigen-decomposition failed");
   lambda_ = eig.eigenvalues();
   V_ = eig.eigenvectors();
-  coefficients_ = V_.partialPivLu().solve((z0 - z_inf_).cast<std::complex<double>>());
+  coefficients_ = V_.partialPivLu().solve((rest(d) - z_inf_).cast<std::complex<double>>());
+  decomposed_ = true;
 }
 
-LinearClosedLoop::State LinearClosedLoop::state(const Eigen::VectorXd& full) const
+const Eigen::VectorXcd& LinearClosedLoop::eigenvalues() const
+{
+  decompose();
+  return lambda_;
+}
+
+LinearClosedLoop::State LinearClosedLoop::state(const Eigen::VectorXd& full, const Eigen::VectorXd& d) const
 {
   const Index r = T_.cols();
   const Eigen::VectorXd z = full.head(2 * r);
-  const Eigen::VectorXd zdot = A_.topLeftCorner(2 * r, 2 * r) * z + b_.head(2 * r);
+  const Eigen::VectorXd zdot = A_.topLeftCorner(2 * r, 2 * r) * z + b_.head(2 * r) + E_.topRows(2 * r) * d;
   State s;
   s.q = T_ * (to_xi_ * z.head(r));
   s.v = T_ * (to_xi_dot_ * z.tail(r));
   s.a = T_ * (to_xi_dot_ * zdot.tail(r));
-  s.u = u0_ + u_by_q_ * s.q + u_by_v_ * s.v + u_by_a_ * s.a;
-  const Eigen::MatrixXd G(system_.G);
-  Eigen::VectorXd force = system_.M * s.a + system_.K * s.q - system_.B * s.u;
+  s.u = u0_ + u_by_q_ * s.q + u_by_v_ * s.v + u_by_a_ * s.a + u_by_d_ * d;
+  Eigen::VectorXd force = system_.M * s.a + system_.K * s.q - system_.B * (s.u + d);
   if (system_.C.nonZeros() > 0) force += system_.C * s.v;
-  s.lambda = (G * G.transpose()).ldlt().solve(G * force);
+  s.lambda = gram_.solve(system_.G * force);
   s.filtered = full.size() > 2 * r ? full[2 * r] : 0.0;
   return s;
+}
+
+void LinearClosedLoop::to_dae(const Eigen::VectorXd& z, const Eigen::VectorXd& d, const dae::StateLayout& L,
+                              Eigen::VectorXd& y, Eigen::VectorXd& yp) const
+{
+  if (L.n_states != 0 || L.n_q != system_.n_dofs() || (L.n_filter > 0) != filtered_)
+    throw Error("LinearClosedLoop::to_dae: the DAE's layout does not match this closed loop");
+  const State s = state(z, d);
+  y = Eigen::VectorXd::Zero(L.size());
+  yp = Eigen::VectorXd::Zero(L.size());
+  y.segment(L.q(), L.n_q) = s.q;
+  y.segment(L.v(), L.n_q) = s.v;
+  y.segment(L.u(), L.n_inputs) = s.u;
+  y.segment(L.lambda(), L.n_constraints) = s.lambda;
+  yp.segment(L.q(), L.n_q) = s.v;
+  yp.segment(L.v(), L.n_q) = s.a;
+  if (filtered_) {
+    const Index f = z.size() - 2;
+    const Eigen::VectorXd zdot = A_.bottomRows(2) * z + b_.tail(2) + E_.bottomRows(2) * d;
+    y.segment(L.s(), 2) = z.segment(f, 2);
+    yp.segment(L.s(), 2) = zdot;
+  }
 }
 
 double LinearClosedLoop::read(const dae::Functional& f, const State& s)
@@ -158,11 +226,16 @@ double LinearClosedLoop::read(const dae::Functional& f, const State& s)
 
 LinearClosedLoop::State LinearClosedLoop::from_rest(double t) const
 {
+  decompose();
   const Eigen::VectorXcd modal = coefficients_.array() * (lambda_.array() * t).exp();
   const Eigen::VectorXd z = z_inf_ + (V_ * modal).real();
-  return state(z);
+  return state(z, Eigen::VectorXd::Zero(E_.cols()));
 }
 
-LinearClosedLoop::State LinearClosedLoop::equilibrium() const { return state(z_inf_); }
+LinearClosedLoop::State LinearClosedLoop::equilibrium() const
+{
+  decompose();
+  return state(z_inf_, Eigen::VectorXd::Zero(E_.cols()));
+}
 
 }  // namespace flexarm::analysis

@@ -154,8 +154,18 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
   const Section top(reader, root, "", keys);
   s.spec = parser.parse(top);
 
-  const Section solver = top.section("solver", {"t_end", "rtol", "atol", "algebraic_atol", "max_order", "max_steps", "max_step"});
+  const Section solver =
+      top.section("solver", {"t_end", "method", "rtol", "atol", "algebraic_atol", "max_order", "max_steps", "max_step"});
   auto& sim = s.simulation;
+  sim.method = solver.choice("method", "ida", {"ida", "exact"}) == "exact" ? Method::exact : Method::ida;
+  s.method_location = solver.path("method");
+  if (overridden.count(s.method_location)) {
+    s.method_location = "--set " + s.method_location;
+  } else if (solver.has("method")) {
+    const YAML::Mark mark = solver.node("method").Mark();
+    s.method_location = path + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1) + ": " +
+                        s.method_location;
+  }
   sim.t_end = solver.real("t_end", 5.0, positive, "> 0");
   sim.ida.rtol = solver.real("rtol", 1e-6, [](double v) { return v > 0 && v < 1; }, "in (0, 1)");
   sim.ida.atol = solver.real("atol", 1e-8, positive, "> 0");

@@ -63,6 +63,7 @@ class PdForce final : public flexarm::control::Controller {
     lin.command_by_reading(0, 0) = -kp_;  // exact: the analyses take it as the law itself
     lin.command_by_reading(0, 1) = -kd_;
   }
+  bool is_linear() const override { return true; }
   std::string name() const override { return "PD force"; }
 
  private:

@@ -3,6 +3,7 @@
 #include <complex>
 #include <string>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include "flexarm/control/controller.hpp"
@@ -12,16 +13,20 @@
 namespace flexarm::analysis {
 
 /// The FE model under a linear (affine) stateless control law u = c₀ + L m, reduced to an
-/// ODE and solved in closed form: no time-stepping error at all. It is the reference the
-/// integrator is measured against (docs/validation.md), and its eigenvalues are the
-/// closed-loop spectrum of the FE model. Any model and controller: readings and actuators
-/// are bound by name, as in dae::ClosedLoopDae.
+/// LTI ODE and solved in closed form: no time-stepping error at all. It is the exact
+/// propagator behind `solver.method: exact` (simulate()), the reference the integrator is
+/// measured against (docs/validation.md), and its eigenvalues are the closed-loop spectrum
+/// of the FE model. Any model and controller: readings and actuators are bound by name, as in
+/// dae::ClosedLoopDae.
 ///
 /// Reduction: q = Tξ with T an orthonormal basis of null(G) removes λ; the law is solved for
 /// u (it may read v̇ and u itself, as the consistent root reaction does), giving
-/// M_r ξ̈ + D_r ξ̇ + K_r ξ = f_r, then in energy coordinates z (see the .cpp) ż = A z + b, and
-/// z(t) = z_∞ + V e^{Λt} V⁻¹ (z(0) − z_∞) from the eigen-decomposition A = V Λ V⁻¹.
-/// λ is recovered from the full equations. Dense: meant for verification sizes (N ≲ 200).
+/// M_r ξ̈ + D_r ξ̇ + K_r ξ = f_r + E_r d, then in energy coordinates z (see the .cpp)
+/// ż = A z + b + E d, with d the input disturbance (one entry per actuator, constant between
+/// breakpoints). step(h) gives z(t + h) = Φ z(t) + Γ (1, d) from one matrix exponential of
+/// the augmented matrix [A, (b E); 0, 0] (scaling and squaring: no eigenvector basis, so
+/// non-normal and nearly defective A are fine). λ is recovered from the full equations.
+/// Dense: n = 2(n_dofs − n_constraints) (+ 2 with the filter) states, O(n²) per row.
 class LinearClosedLoop {
  public:
   /// The closed loop at one time, in the DAE's terms (no disturbance).
@@ -38,12 +43,34 @@ class LinearClosedLoop {
   LinearClosedLoop(const dae::MechanicalSystem& system, const control::Controller& controller,
                    const dae::OutputFilter& filter = {});
 
-  /// Closed-loop eigenvalues (of A), unsorted [1/s].
-  [[nodiscard]] const Eigen::VectorXcd& eigenvalues() const { return lambda_; }
-  /// Response at t from rest (q = 0, v = 0, the filter at its initial reading).
+  /// z(t + h) = phi z(t) + gamma (1, d)ᵀ.
+  struct Step {
+    Eigen::MatrixXd phi;    ///< e^{Ah}
+    Eigen::MatrixXd gamma;  ///< ∫₀ʰ e^{As} ds (b E)
+  };
+
+  /// Closed-loop eigenvalues (of A), unsorted [1/s] (computed on first use).
+  [[nodiscard]] const Eigen::VectorXcd& eigenvalues() const;
+  /// Response at t from rest (q = 0, v = 0, the filter at its initial reading), no
+  /// disturbance, from the eigen-decomposition of A (for well-conditioned A; see step()).
   [[nodiscard]] State from_rest(double t) const;
-  /// The equilibrium the response tends to.
+  /// The equilibrium the response tends to, without disturbance.
   [[nodiscard]] State equilibrium() const;
+
+  /// Number of first-order states z.
+  [[nodiscard]] Eigen::Index size() const { return A_.rows(); }
+  /// z at rest (q = 0, v = 0), the filter at its reading there under disturbance d.
+  [[nodiscard]] Eigen::VectorXd rest(const Eigen::VectorXd& d) const;
+  /// z at the closed-loop equilibrium under a constant disturbance d: −A⁻¹(b + E d).
+  [[nodiscard]] Eigen::VectorXd equilibrium(const Eigen::VectorXd& d) const;
+  /// The exact propagator over a time h.
+  [[nodiscard]] Step step(double h) const;
+  /// The closed loop at z under disturbance d.
+  [[nodiscard]] State state(const Eigen::VectorXd& z, const Eigen::VectorXd& d) const;
+  /// The same as a consistent (y, ẏ) of dae::ClosedLoopDae with layout `L` (μ = 0; the
+  /// controller is stateless), so that trace columns evaluate it as they do an IDA state.
+  void to_dae(const Eigen::VectorXd& z, const Eigen::VectorXd& d, const dae::StateLayout& L, Eigen::VectorXd& y,
+              Eigen::VectorXd& yp) const;
   /// A linear reading of a state, e.g. system.reading("contact_force").functional.
   [[nodiscard]] static double read(const dae::Functional& f, const State& s);
   /// The system's reading called `name` (throws ConfigError if it has none).
@@ -53,18 +80,26 @@ class LinearClosedLoop {
   }
 
  private:
-  [[nodiscard]] State state(const Eigen::VectorXd& z) const;
+  void decompose() const;
 
   const dae::MechanicalSystem& system_;
   Eigen::MatrixXd T_;                 ///< null(G) basis
+  Eigen::LDLT<Eigen::MatrixXd> gram_;  ///< of G Gᵀ, to recover λ
   Eigen::MatrixXd to_xi_, to_xi_dot_;  ///< energy coordinates → ξ, ξ̇
   Eigen::MatrixXd A_;                 ///< first-order system matrix
-  Eigen::VectorXd b_, z_inf_;
-  Eigen::MatrixXd u_by_q_, u_by_v_, u_by_a_;  ///< u = u0 + U_q q + U_v v + U_a a
+  Eigen::VectorXd b_;                 ///< constant forcing (the law's affine part)
+  Eigen::MatrixXd E_;                 ///< disturbance input, one column per actuator
+  Eigen::MatrixXd u_by_q_, u_by_v_, u_by_a_, u_by_d_;  ///< u = u0 + U_q q + U_v v + U_a a + U_d d
   Eigen::VectorXd u0_;
-  Eigen::VectorXcd lambda_;
-  Eigen::MatrixXcd V_;
-  Eigen::VectorXcd coefficients_;  ///< V⁻¹(z(0) − z_∞) for the start at rest
+  bool filtered_ = false;
+  Eigen::RowVectorXd filter_by_z_, filter_by_d_;  ///< the filter's input f = f0 + c z + g d
+  double filter_f0_ = 0.0;
+  // Eigen-decomposition A = V Λ V⁻¹, on first use.
+  mutable bool decomposed_ = false;
+  mutable Eigen::VectorXcd lambda_;
+  mutable Eigen::MatrixXcd V_;
+  mutable Eigen::VectorXcd coefficients_;  ///< V⁻¹(z(0) − z_∞) for the start at rest
+  mutable Eigen::VectorXd z_inf_;
 };
 
 }  // namespace flexarm::analysis

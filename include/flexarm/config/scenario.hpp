@@ -17,6 +17,7 @@ struct Scenario {
   std::shared_ptr<const models::ModelSpec> spec;
   SimulationOptions simulation;
   std::string output_file;  ///< trace path; default "<config stem>.csv"
+  std::string method_location;  ///< "file:line:column: solver.method" (or "--set solver.method"), for messages
 
   /// The model section as its concrete type; throws Error if it is another model's.
   template <class Spec>

@@ -69,6 +69,10 @@ class Controller {
   /// differentiates command() and state_rates() by forward differences; override it for an
   /// exact Newton matrix.
   virtual void linearize(double t, const ConstVector& m, const ConstVector& x, Linearization& lin) const;
+  /// True when the law is affine in (m, x) with constant coefficients (linearize() then gives
+  /// them exactly): the closed loop is LTI between breakpoints, and `solver.method: exact`
+  /// propagates it without time-stepping. The default, false, keeps a law on IDA.
+  [[nodiscard]] virtual bool is_linear() const { return false; }
   /// Short name for summaries and traces.
   [[nodiscard]] virtual std::string name() const = 0;
 };

@@ -67,6 +67,7 @@ class ClosedLoopDae final : public ResidualProblem {
   [[nodiscard]] const StateLayout& layout() const { return layout_; }
   [[nodiscard]] const MechanicalSystem& system() const { return system_; }
   [[nodiscard]] const control::Controller& controller() const { return controller_; }
+  [[nodiscard]] const OutputFilter& filter() const { return filter_; }
 
   /// Disturbance added to the commands until the next call, one entry per system actuator
   /// (set it only between intervals).

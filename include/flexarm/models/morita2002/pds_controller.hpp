@@ -46,6 +46,7 @@ class PdsController final : public control::Controller {
     lin.command_by_reading(0, 2) = -gains_.ks;
   }
 
+  [[nodiscard]] bool is_linear() const override { return true; }
   [[nodiscard]] std::string name() const override { return gains_.ks == 0.0 ? "PD" : "PDS"; }
 
   [[nodiscard]] const PdsGains& gains() const { return gains_; }

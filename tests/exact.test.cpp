@@ -1,0 +1,104 @@
+// solver.method: exact (analysis::LinearClosedLoop::step) against IDA at tight tolerances on
+// every shipped scenario: two independent ways to the same semi-discrete solution.
+#include <cmath>
+
+#include <catch2/catch.hpp>
+
+#include "flexarm/error.hpp"
+#include "support/morita.hpp"
+#include "support/slider_contact.hpp"
+
+using namespace flexarm;
+using test_support::Trace;
+
+TEST_CASE("Exact propagation and tight IDA agree on the shipped scenarios", "[simulate][exact]")
+{
+  struct Case {
+    const char* config;
+    double t_end;  // past the pulse (1 ≤ t < 1.05 s) for the disturbance scenarios
+  };
+  for (const Case c : {Case{"pd_step.yaml", 0.5}, Case{"pds_step.yaml", 0.5}, Case{"pd_disturbance.yaml", 1.2},
+                       Case{"pds_disturbance.yaml", 1.2}}) {
+    const std::vector<std::string> common{"discretization.elements=6", "solver.t_end=" + std::to_string(c.t_end),
+                                          "output.interval=0.005"};
+    auto with = [&](std::vector<std::string> extra) {
+      extra.insert(extra.begin(), common.begin(), common.end());
+      return extra;
+    };
+    const Trace ida = test_support::run_morita(c.config, with({"solver.rtol=1e-10", "solver.atol=1e-12"}));
+    const Trace exact = test_support::run_morita(c.config, with({"solver.method=exact"}));
+    REQUIRE(ida.columns == exact.columns);
+    REQUIRE(ida.rows.size() == exact.rows.size());
+    // Tolerances: IDA's own error at rtol 1e-10 (the exact side has none but round-off).
+    const std::vector<std::pair<const char*, double>> bounds{
+        {"theta", 1e-9},           {"contact_force", 1e-5},        {"contact_force_filtered", 1e-6},
+        {"root_moment_gauge", 1e-5}, {"root_moment_reaction", 1e-5}, {"tau", 1e-5},
+        {"lyapunov", 1e-8},        {"tau_disturbance", 0.0}};
+    for (const auto& [name, bound] : bounds) {
+      const std::size_t col = ida.col(name);
+      double worst = 0.0, at = 0.0;
+      for (std::size_t k = 0; k < ida.rows.size(); ++k) {
+        const double e = std::abs(ida.rows[k][col] - exact.rows[k][col]);
+        if (e > worst) {
+          worst = e;
+          at = ida.rows[k][0];
+        }
+      }
+      INFO(c.config << ": max |" << name << " ida - exact| = " << worst << " (t = " << at << ")");
+      CHECK(worst <= bound);
+    }
+    // The constraint holds to round-off on the exact side too, and V never rises without a pulse.
+    CHECK(exact.summary.peak_constraint_residual <= 1e-14);
+    CHECK(exact.summary.stats.steps == 0);
+    const std::size_t V = exact.col("lyapunov"), t = exact.col("t");
+    for (std::size_t k = 1; k < exact.rows.size(); ++k) {
+      const bool pulse = exact.rows[k][t] > 1.0 - 1e-9 && exact.rows[k - 1][t] < 1.05 + 1e-9;
+      if (!pulse) CHECK(exact.rows[k][V] <= exact.rows[k - 1][V] + 1e-12 * exact.rows[0][V] + 1e-15);
+    }
+  }
+}
+
+TEST_CASE("Exact propagation needs a linear stateless controller", "[simulate][exact]")
+{
+  // A law that does not declare itself linear is refused (the config error names the key).
+  struct Cubic final : control::Controller {
+    std::vector<std::string> readings() const override { return {"s"}; }
+    std::vector<std::string> actuators() const override { return {"slider_force"}; }
+    void command(double, const ConstVector& m, const ConstVector&, Vector u) const override { u[0] = -m[0] * m[0] * m[0]; }
+    std::string name() const override { return "cubic"; }
+  };
+  auto model = test_support::slider_contact::SliderContact().build();
+  model.controller = std::make_unique<Cubic>();
+  SimulationOptions options;
+  options.method = Method::exact;
+  options.t_end = 0.1;
+  CHECK_THROWS_WITH(test_support::run(model, options), Catch::Contains("solver.method: exact"));
+  CHECK_THROWS_AS(test_support::run(model, options), ConfigError);
+  options.method = Method::ida;
+  CHECK_NOTHROW(test_support::run(model, options));
+}
+
+TEST_CASE("Exact propagation of the second model matches its closed form", "[simulate][exact]")
+{
+  // The slider model's response is a damped oscillator (tests/models/slider_contact.test.cpp);
+  // the propagator reproduces it to round-off at every row, including a pulse's partial steps.
+  const test_support::slider_contact::SliderContact spec;
+  const auto model = spec.build();
+  SimulationOptions options;
+  options.method = Method::exact;
+  options.t_end = 1.0;
+  options.output_interval = 0.01;
+  const Trace tr = test_support::run(model, options);
+  const auto& p = spec.parameters;
+  const double mass = p.slider_mass + p.plate_mass, sigma = spec.kd / (2 * mass);
+  const double wn = std::sqrt((p.plate_stiffness + spec.kp) / mass), wd = std::sqrt(wn * wn - sigma * sigma);
+  const double s_d = spec.desired_force / p.plate_stiffness;
+  const std::size_t t = tr.col("t"), s = tr.col("s");
+  double worst = 0.0;
+  for (const auto& r : tr.rows) {
+    const double exact = s_d * (1 - std::exp(-sigma * r[t]) * (std::cos(wd * r[t]) + sigma / wd * std::sin(wd * r[t])));
+    worst = std::max(worst, std::abs(r[s] - exact));
+  }
+  INFO("max |s - closed form| = " << worst << " m, s_d = " << s_d << " m");
+  CHECK(worst <= 1e-12 * s_d);
+}
