@@ -16,9 +16,9 @@ check() {  # check LABEL CMD...: runs CMD with $BIN set to each binary, in its o
   shift
   for side in old new; do
     mkdir -p "$work/$side"
-    local bin=$old
-    [[ $side == new ]] && bin=$new
-    (cd "$work/$side" && rm -f ./*.csv && BIN=$bin bash -c "$*" >stdout 2>stderr; echo "rc=$?" >>stdout
+    local bin=$old extra=""
+    [[ $side == new ]] && bin=$new && extra=${NEW_RUN_ARGS:-}
+    (cd "$work/$side" && rm -f ./*.csv && BIN=$bin EXTRA=$extra bash -c "$*" >stdout 2>stderr; echo "rc=$?" >>stdout
      for f in ./*.csv; do [[ -e $f ]] && cat "$f"; done >files)
   done
   local d=""
@@ -31,7 +31,7 @@ check() {  # check LABEL CMD...: runs CMD with $BIN set to each binary, in its o
   if [[ -z $d ]]; then same=$((same + 1)); else differ=$((differ + 1)); echo "DIFFERS ($d ): $label"; diff "$work/a" "$work/b" | head -6; fi
 }
 for cfg in "$root"/data/*/*.yaml; do
-  check "run $cfg (0.5 s)" '"$BIN" run '"$cfg"' --set solver.t_end=0.5 -q -o trace.csv'
+  check "run $cfg (0.5 s)" '"$BIN" run '"$cfg"' $EXTRA --set solver.t_end=0.5 -q -o trace.csv'
   check "equilibrium $cfg" '"$BIN" equilibrium '"$cfg"
   check "equilibrium --format json $cfg" '"$BIN" equilibrium '"$cfg"' --format json'
   check "equilibrium gauge at 0.4 $cfg" '"$BIN" equilibrium '"$cfg"' --set sensors.gauge_position=0.4 --set sensors.root_moment=strain_gauge --format json'
@@ -42,7 +42,7 @@ for cfg in "$root"/tests/config/bad/*.yaml; do
   check "run $cfg" '"$BIN" run '"$cfg"' -o trace.csv'
 done
 check "run --set typo" '"$BIN" run '"$root"'/data/morita2002/pds_step.yaml --set solver.rtoll=1e-3'
-check "gauge run" '"$BIN" run '"$root"'/data/morita2002/pds_step.yaml --set solver.t_end=0.2 --set sensors.root_moment=strain_gauge --set sensors.gauge_position=0.1 -q -o g.csv'
-check "linear torsion run" '"$BIN" run '"$root"'/data/morita2002/pd_step.yaml --set solver.t_end=0.2 --set discretization.torsion_element=linear -q -o l.csv'
+check "gauge run" '"$BIN" run '"$root"'/data/morita2002/pds_step.yaml --set solver.t_end=0.2 --set sensors.root_moment=strain_gauge --set sensors.gauge_position=0.1 $EXTRA -q -o g.csv'
+check "linear torsion run" '"$BIN" run '"$root"'/data/morita2002/pd_step.yaml --set solver.t_end=0.2 --set discretization.torsion_element=linear $EXTRA -q -o l.csv'
 echo "$same same, $differ differ"
 [[ $differ -eq 0 ]]

@@ -1,25 +1,100 @@
 #include "flexarm/scenario_runner.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 
+#include "flexarm/error.hpp"
 #include "flexarm/simulate.hpp"
 
 namespace flexarm {
+
+namespace {
+
+std::string number(const char* format, double value)
+{
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, format, value);
+  return buffer;
+}
+
+/// Watches the rows for values that cannot be right: non-finite ones, and a rise of a column
+/// the model declares non-increasing while no disturbance acts.
+class RowGuard {
+ public:
+  RowGuard(const models::BuiltModel& model, const SimulationOptions& options, Method method)
+      : names_(trace::header(model.columns)), breakpoints_(options.disturbance.breakpoints())
+  {
+    if (model.non_increasing.empty()) return;
+    const auto it = std::find(names_.begin(), names_.end(), model.non_increasing);
+    if (it == names_.end()) throw Error("run_model: no column " + model.non_increasing + " to watch");
+    column_ = std::size_t(it - names_.begin());
+    // What the tolerances explain: IDA's local errors, or round-off for the exact propagator.
+    relative_ = method == Method::exact ? 1e-8 : std::max(100.0 * options.ida.rtol, 1e-8);
+    if (model.q_static.size() == model.system.n_dofs())
+      energy_ = 0.5 * model.q_static.dot(model.system.K * model.q_static);
+  }
+
+  void check(const std::vector<double>& row, const Eigen::VectorXd& disturbance)
+  {
+    const double t = row[0];
+    for (std::size_t i = 0; i < row.size(); ++i)
+      if (!std::isfinite(row[i]))
+        throw SolverError(t, "the solution is not finite (" + names_[i] + " = " + number("%g", row[i]) +
+                                 " at t = " + number("%.9g", t) + " s)");
+    if (column_ == none) return;
+    const double v = row[column_];
+    bool driven = disturbance.size() > 0 && disturbance.cwiseAbs().maxCoeff() > 0.0;
+    for (double b : breakpoints_) driven = driven || (b > t_prev_ && b <= t);
+    largest_ = std::max(largest_, std::abs(v));
+    if (first_ || driven) {
+      minimum_ = v;  // a disturbance does work: start watching again when it is off
+    } else {
+      const double allowed = relative_ * std::max(largest_, energy_) + 1e-300;
+      if (v - minimum_ > allowed)
+        throw SolverError(t, names_[column_] + " rose by " + number("%.3g", v - minimum_) + " (from " +
+                                 number("%.6g", minimum_) + " to " + number("%.6g", v) + ") by t = " +
+                                 number("%.9g", t) + " s with no disturbance acting, more than the tolerances explain (" +
+                                 number("%.1e", allowed) + "): the integration is unstable. Try solver.max_order=2, "
+                                 "a tighter solver.rtol, or solver.method=exact");
+      minimum_ = std::min(minimum_, v);
+    }
+    first_ = false;
+    t_prev_ = t;
+  }
+
+ private:
+  static constexpr std::size_t none = std::size_t(-1);
+  std::vector<std::string> names_;
+  std::vector<double> breakpoints_;
+  std::size_t column_ = none;
+  double relative_ = 0.0, energy_ = 0.0, largest_ = 0.0, minimum_ = 0.0, t_prev_ = 0.0;
+  bool first_ = true;
+};
+
+}  // namespace
 
 trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOptions& options, const RowSink& sink)
 {
   const auto start = std::chrono::steady_clock::now();
   dae::ClosedLoopDae dae(model.system, *model.controller, model.instrument);
   trace::SummaryAccumulator summary(trace::header(model.columns), model.desired_force, model.summary_peaks);
+  std::string reason;
+  RowGuard guard(model, options, resolve_method(options.method, *model.controller, reason));
   std::vector<double> row;
   const SimulationResult result =
       simulate(dae, options, [&](double t, const Eigen::VectorXd& y, const Eigen::VectorXd& yp) {
         trace::evaluate(model.columns, dae, t, y, yp, row);
+        guard.check(row, dae.disturbance());
         summary.add(row);
         sink(row);
       });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return summary.finish(result.stats, wall);
+  trace::RunSummary s = summary.finish(result.stats, wall);
+  s.method = method_name(result.method);
+  s.method_reason = result.method_reason;
+  return s;
 }
 
 }  // namespace flexarm

@@ -18,7 +18,8 @@ namespace {
 struct Stepper {
   virtual ~Stepper() = default;
   virtual void begin_interval(double a, double b) = 0;
-  virtual void advance_to(double t) = 0;
+  /// `whole_row_interval`: from one output time kΔt to the next, (k+1)Δt.
+  virtual void advance_to(double t, bool whole_row_interval) = 0;
   virtual const Eigen::VectorXd& y() const = 0;
   virtual const Eigen::VectorXd& yp() const = 0;
   [[nodiscard]] virtual integrator::IdaStats stats() const { return {}; }
@@ -49,7 +50,7 @@ class IdaStepper final : public Stepper {
     }
     ida_->set_stop_time(b);
   }
-  void advance_to(double t) override { (void)ida_->advance_to(t); }
+  void advance_to(double t, bool) override { (void)ida_->advance_to(t); }
   const Eigen::VectorXd& y() const override { return ida_->y(); }
   const Eigen::VectorXd& yp() const override { return ida_->yp(); }
   integrator::IdaStats stats() const override { return ida_->stats(); }
@@ -82,10 +83,12 @@ class ExactStepper final : public Stepper {
     input_.tail(dae_.disturbance().size()) = dae_.disturbance();  // z is continuous; u, λ follow d
     publish();
   }
-  void advance_to(double t) override
+  void advance_to(double t, bool whole_row_interval) override
   {
+    // Whole intervals are told, not inferred from t − t_: at t ~ 1e5 Δt that difference
+    // differs from Δt by more than round-off of Δt.
     const double h = t - t_;
-    if (std::abs(h - dt_) <= 1e-12 * dt_) {
+    if (whole_row_interval) {
       z_ = full_.phi * z_ + full_.gamma * input_;
     } else if (h > 0.0) {
       const auto partial = loop_.step(h);
@@ -114,6 +117,18 @@ class ExactStepper final : public Stepper {
 
 }  // namespace
 
+Method resolve_method(Method requested, const control::Controller& c, std::string& reason)
+{
+  const bool lti = c.is_linear() && c.n_states() == 0;
+  if (requested == Method::automatic) {
+    reason = lti ? "auto: " + c.name() + " is linear and stateless, so the closed loop is LTI between breakpoints"
+                 : "auto: " + c.name() + " does not declare itself linear and stateless";
+    return lti ? Method::exact : Method::ida;
+  }
+  reason = std::string("solver.method: ") + method_name(requested);
+  return requested;
+}
+
 SimulationResult simulate(dae::ClosedLoopDae& dae, const SimulationOptions& options, const Observer& observe)
 {
   const double t_end = options.t_end, dt = options.output_interval;
@@ -134,10 +149,11 @@ SimulationResult simulate(dae::ClosedLoopDae& dae, const SimulationOptions& opti
   };
 
   dae.set_disturbance(disturbance_on(bounds[0], bounds[1]));
-  std::unique_ptr<Stepper> stepper;
-  if (options.method == Method::exact) stepper = std::make_unique<ExactStepper>(dae, options);
-  else stepper = std::make_unique<IdaStepper>(dae, options);
   SimulationResult result;
+  result.method = resolve_method(options.method, dae.controller(), result.method_reason);
+  std::unique_ptr<Stepper> stepper;
+  if (result.method == Method::exact) stepper = std::make_unique<ExactStepper>(dae, options);
+  else stepper = std::make_unique<IdaStepper>(dae, options);
   observe(0.0, stepper->y(), stepper->yp());
   ++result.rows;
 
@@ -148,17 +164,20 @@ SimulationResult simulate(dae::ClosedLoopDae& dae, const SimulationOptions& opti
     if (s > 0) dae.set_disturbance(disturbance_on(a, b));
     stepper->begin_interval(a, b);
     double t_reached = a;
+    bool on_grid = s == 0;  // the last state is at an output time (k − 1)Δt
     for (;; ++k) {
       double t_out = double(k) * dt;
       if (t_out > b + eps) break;
-      if (std::abs(t_out - b) <= eps) t_out = b;
-      stepper->advance_to(t_out);
+      const bool at_bound = std::abs(t_out - b) <= eps;
+      if (at_bound) t_out = b;
+      stepper->advance_to(t_out, on_grid && !at_bound);
+      on_grid = !at_bound;
       t_reached = result.t_reached = t_out;
       observe(t_out, stepper->y(), stepper->yp());
       ++result.rows;
     }
     if (t_reached < b) {
-      stepper->advance_to(b);
+      stepper->advance_to(b, false);
       result.t_reached = b;
     }
   }

@@ -25,7 +25,7 @@ TEST_CASE("Exact propagation and tight IDA agree on the shipped scenarios", "[si
       extra.insert(extra.begin(), common.begin(), common.end());
       return extra;
     };
-    const Trace ida = test_support::run_morita(c.config, with({"solver.rtol=1e-10", "solver.atol=1e-12"}));
+    const Trace ida = test_support::run_morita(c.config, with({"solver.method=ida", "solver.rtol=1e-10", "solver.atol=1e-12"}));
     const Trace exact = test_support::run_morita(c.config, with({"solver.method=exact"}));
     REQUIRE(ida.columns == exact.columns);
     REQUIRE(ida.rows.size() == exact.rows.size());
@@ -101,4 +101,52 @@ TEST_CASE("Exact propagation of the second model matches its closed form", "[sim
   }
   INFO("max |s - closed form| = " << worst << " m, s_d = " << s_d << " m");
   CHECK(worst <= 1e-12 * s_d);
+}
+
+TEST_CASE("A result that cannot be right is a solver failure, not a trace", "[simulate][guard]")
+{
+  // A custom law that turns NaN after 50 ms: IDA cannot step past it, and run_model says so.
+  struct Broken final : control::Controller {
+    std::vector<std::string> readings() const override { return {"s", "s_dot"}; }
+    std::vector<std::string> actuators() const override { return {"slider_force"}; }
+    void command(double t, const ConstVector& m, const ConstVector&, Vector u) const override
+    {
+      u[0] = t < 0.05 ? -200 * m[0] - 40 * m[1] : std::nan("");
+    }
+    std::string name() const override { return "broken"; }
+  };
+  auto model = test_support::slider_contact::SliderContact().build();
+  model.controller = std::make_unique<Broken>();
+  SimulationOptions options;
+  options.t_end = 0.2;
+  options.output_interval = 0.01;
+  long rows = 0;
+  try {
+    (void)run_model(model, options, [&](const std::vector<double>&) { ++rows; });
+    FAIL("a NaN-producing controller ran to the end");
+  } catch (const SolverError& e) {
+    INFO(e.what());
+    CHECK(e.time() >= 0.04);
+    CHECK(e.time() <= 0.06);
+    CHECK(rows >= 5);  // the rows before the failure reached the sink
+  }
+}
+
+TEST_CASE("The Lyapunov guard stops an unstable integration", "[simulate][guard]")
+{
+  // BDF3 with loose tolerances on the undamped high modes: V grew by 20 orders of magnitude
+  // (issue 8). With the consistent reaction dV/dt = −K_d θ̇² exactly, so any clear rise is
+  // the integrator's.
+  const auto sc = test_support::morita_scenario("pds_step.yaml", {"solver.method=ida", "solver.max_order=3",
+                                                                  "solver.rtol=1e-4", "solver.atol=1e-6",
+                                                                  "solver.t_end=2", "output.interval=0.01"});
+  const auto model = sc.spec->build();
+  REQUIRE(model.non_increasing == "lyapunov");
+  CHECK_THROWS_WITH(run_model(model, sc.simulation, [](const std::vector<double>&) {}),
+                    Catch::Contains("lyapunov rose by") && Catch::Contains("solver.max_order=2"));
+  // The same scenario at order 2 and at the defaults runs through.
+  const auto ok = test_support::morita_scenario("pds_step.yaml", {"solver.method=ida", "solver.max_order=2",
+                                                                  "solver.rtol=1e-4", "solver.atol=1e-6",
+                                                                  "solver.t_end=0.5", "output.interval=0.01"});
+  CHECK_NOTHROW(run_model(ok.spec->build(), ok.simulation, [](const std::vector<double>&) {}));
 }

@@ -55,7 +55,8 @@ void print_summary(const Scenario& sc, const BuiltModel& model, const std::strin
               s.peak_velocity_residual);
   if (s.has_lyapunov)
     std::printf("  Lyapunov V        largest rise above its running minimum %.2e J\n", s.peak_lyapunov_increase);
-  if (sc.simulation.method == flexarm::Method::exact)
+  std::printf("  method            %s (%s)\n", s.method.c_str(), s.method_reason.c_str());
+  if (s.method == "exact")
     std::printf("  solver            exact propagation of the LTI closed loop (no time-stepping error)\n");
   else
     std::printf("  solver            %ld steps, %ld residuals, %ld Jacobians, %ld error-test failures\n",

@@ -14,8 +14,11 @@ namespace flexarm {
 using RowSink = std::function<void(const std::vector<double>& row)>;
 
 /// Simulates `model` under `options`, handing every output row to `sink` as it is computed.
-/// Throws SolverError on an integrator failure (rows so far have reached the sink), and
-/// ConfigError when a disturbance names an actuator the model lacks.
+/// Throws SolverError on an integrator failure, on a row with a non-finite value, or when the
+/// model's non-increasing column (BuiltModel::non_increasing) rises, with no disturbance
+/// acting, by more than 100·rtol (1e-8 for the exact method) of its largest value so far or of
+/// the static strain energy: a result that cannot be right. The rows before it have reached
+/// the sink. Throws ConfigError when a disturbance names an actuator the model lacks.
 trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOptions& options, const RowSink& sink);
 
 }  // namespace flexarm

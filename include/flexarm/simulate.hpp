@@ -1,6 +1,7 @@
 #pragma once
 /// @file The time loop: breakpoints, consistent restarts, output at t = kΔt.
 #include <functional>
+#include <string>
 
 #include <Eigen/Core>
 
@@ -10,6 +11,8 @@
 namespace flexarm {
 
 struct SimulationResult {
+  Method method = Method::ida;  ///< the method used (never automatic)
+  std::string method_reason;    ///< why, for the summary
   integrator::IdaStats stats;
   double t_reached = 0.0;  ///< [s]
   long rows = 0;
@@ -17,6 +20,9 @@ struct SimulationResult {
 
 /// Called at t = 0 and at every output time with the state there.
 using Observer = std::function<void(double t, const Eigen::VectorXd& y, const Eigen::VectorXd& yp)>;
+
+/// The method a run of `controller` uses under `requested`, and why (in `reason`).
+[[nodiscard]] Method resolve_method(Method requested, const control::Controller& controller, std::string& reason);
 
 /// Integrates `dae` from a consistent state at t = 0 (at rest, or at the closed-loop
 /// equilibrium) to t_end. Each pulse of the disturbance drives the actuator it names (a name

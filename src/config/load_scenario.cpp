@@ -157,7 +157,8 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
   const Section solver =
       top.section("solver", {"t_end", "method", "rtol", "atol", "algebraic_atol", "max_order", "max_steps", "max_step"});
   auto& sim = s.simulation;
-  sim.method = solver.choice("method", "ida", {"ida", "exact"}) == "exact" ? Method::exact : Method::ida;
+  const std::string method = solver.choice("method", "auto", {"auto", "ida", "exact"});
+  sim.method = method == "exact" ? Method::exact : method == "ida" ? Method::ida : Method::automatic;
   s.method_location = solver.path("method");
   if (overridden.count(s.method_location)) {
     s.method_location = "--set " + s.method_location;

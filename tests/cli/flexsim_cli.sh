@@ -57,7 +57,7 @@ fi
 cmp -s "$work/pds_step.csv" "$work/again.csv" && pass || fail "two identical runs differ"
 
 # 5. A solver failure: exit 3, the time and the reason, the partial trace kept, no final file.
-"$flexsim" run "$root/data/morita2002/pds_step.yaml" --set solver.max_steps=20 --set solver.t_end=0.5 \
+"$flexsim" run "$root/data/morita2002/pds_step.yaml" --set solver.method=ida --set solver.max_steps=20 --set solver.t_end=0.5 \
   -o "$work/fail.csv" 2>"$work/stderr"
 rc=$?
 if [[ $rc -eq 3 && -f "$work/fail.partial.csv" && ! -e "$work/fail.csv" && "$(cat "$work/stderr")" == *"t = "* ]]; then
@@ -68,7 +68,7 @@ fi
 
 # 5b. Absurd tolerance: IDA refuses it at the first step; exit 3; an existing trace is kept.
 echo "previous results" >"$work/keep.csv"
-"$flexsim" run "$root/data/morita2002/pds_step.yaml" --set solver.rtol=1e-30 --set solver.atol=1e-30 \
+"$flexsim" run "$root/data/morita2002/pds_step.yaml" --set solver.method=ida --set solver.rtol=1e-30 --set solver.atol=1e-30 \
   -o "$work/keep.csv" 2>"$work/stderr"
 rc=$?
 if [[ $rc -eq 3 && "$(cat "$work/keep.csv")" == "previous results" && -f "$work/keep.partial.csv" ]]; then
@@ -77,6 +77,26 @@ else
   fail "rtol=1e-30: exit $rc, $(cat "$work/stderr")"
 fi
 echo "ok   rtol=1e-30 -> $(cat "$work/stderr" | head -1)"
+
+# 5c. A numerically unstable integration (BDF3, loose tolerances: V grew to 1e20 J with exit 0
+#     before the guard) stops with exit 3, says why, and keeps the rows before it.
+"$flexsim" run "$root/data/morita2002/pds_step.yaml" --set solver.method=ida --set solver.max_order=3 \
+  --set solver.rtol=1e-4 --set solver.atol=1e-6 --set solver.t_end=2 -o "$work/unstable.csv" 2>"$work/stderr"
+rc=$?
+if [[ $rc -eq 3 && "$(cat "$work/stderr")" == *"lyapunov rose by"* && "$(cat "$work/stderr")" == *"max_order=2"* &&
+      -f "$work/unstable.partial.csv" && ! -e "$work/unstable.csv" ]]; then
+  pass
+else
+  fail "unstable BDF3 run: exit $rc, $(cat "$work/stderr")"
+fi
+echo "ok   BDF3 guard -> $(head -1 "$work/stderr")"
+
+# 5d. solver.method: exact and auto name themselves in the summary; exact with the example's
+#     non-linear law is not possible from a config, so its refusal is tested in tests/exact.test.cpp.
+"$flexsim" run "$root/data/morita2002/pds_step.yaml" --set solver.t_end=0.05 -o "$work/auto.csv" >"$work/summary"
+grep -q "method            exact (auto: PDS is linear" "$work/summary" && pass || fail "auto summary: $(cat "$work/summary")"
+"$flexsim" run "$root/data/morita2002/pds_step.yaml" --set solver.t_end=0.05 --set solver.method=ida -o "$work/ida.csv" >"$work/summary"
+grep -q "method            ida (solver.method: ida)" "$work/summary" && pass || fail "ida summary: $(cat "$work/summary")"
 
 # 6. equilibrium --format json has the documented keys, closed form and FE.
 "$flexsim" equilibrium "$root/data/morita2002/pds_step.yaml" --format json >"$work/eq.json"

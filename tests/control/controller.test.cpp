@@ -79,7 +79,7 @@ TEST_CASE("Controller defaults: zero initial states and rates", "[control]")
     std::string name() const override { return "constant"; }
   } k;
   CHECK(k.n_states() == 0);
-  Eigen::VectorXd x = Eigen::VectorXd::Constant(2, 7.0), g = Eigen::VectorXd::Constant(2, 7.0);
+  Eigen::VectorXd x = Eigen::VectorXd::Constant(3, 7.0), g = Eigen::VectorXd::Constant(3, 7.0);
   k.initial_states(x);
   k.state_rates(0.0, Eigen::VectorXd(0), x, g);
   CHECK(x.cwiseAbs().sum() == 0.0);

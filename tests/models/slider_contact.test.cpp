@@ -20,7 +20,7 @@ slider: {mass: 2.0}
 plate: {mass: 0.5, stiffness: 800}
 controller: {kp: 200, kd: 40}
 contact: {desired_force: 10}
-solver: {t_end: 1.0, rtol: 1.0e-8, atol: 1.0e-10}
+solver: {t_end: 1.0, method: ida, rtol: 1.0e-8, atol: 1.0e-10}
 output: {interval: 0.01}
 )";
 

@@ -39,6 +39,10 @@ struct BuiltModel {
   double desired_force = 0.0;      ///< the contact force the controller aims at [N]
   std::vector<trace::Column> columns;     ///< trace layout after `t`
   std::vector<std::string> summary_peaks;  ///< columns whose peak |value| the summary reports
+  /// A column that cannot rise while no disturbance acts (a Lyapunov function of the
+  /// semi-discrete closed loop: Morita's `lyapunov`); empty: none. run_model stops a run in
+  /// which it rises beyond what the tolerances explain (a numerically unstable integration).
+  std::string non_increasing;
   /// Optional closed-form statics (empty: the model has none).
   std::string equilibrium_heading;  ///< e.g. "desired static state for f_d = 2 N"
   std::string closed_form_label;    ///< e.g. "closed form (16)-(18)"

@@ -28,6 +28,8 @@ struct RunSummary {
   double peak_lyapunov_increase = 0.0;    ///< max over rows of V(t_k) − min_{j<k} V(t_j) [J]
   double t_end = 0.0;
   long rows = 0;
+  std::string method;         ///< "ida" or "exact"
+  std::string method_reason;  ///< why that method
   integrator::IdaStats stats;
   double wall_seconds = 0.0;
 };

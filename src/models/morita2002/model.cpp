@@ -58,6 +58,9 @@ BuiltModel Morita2002::build() const
                trace::velocity_residual_column(0, arm.length, "velocity_residual", "1/s"),
                lyapunov_column(fe.q, MoritaDofMap::theta, arm.motor_inertia, {1.0, 1.0 + gains.ks, gains.kp})};
   m.summary_peaks = {"phi_tip"};
+  // dV/dt = −K_d θ̇² + θ̇ d exactly with the consistent reaction (docs/theory.md §4); with the
+  // strain gauge only as N → ∞, so there the guard is left off.
+  if (root_moment == RootMomentSensor::consistent_reaction) m.non_increasing = "lyapunov";
 
   // The root moment at r = 0 (not at the gauge): the closed form's EI w_d''(0).
   const dae::Functional root_moment_fe = bending_moment_at(disc, 0.0);
