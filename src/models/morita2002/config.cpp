@@ -67,6 +67,10 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
   s->discretization.torsion = disc.choice("torsion_element", "quadratic", {"quadratic", "linear"}) == "linear"
                                   ? TorsionElement::linear
                                   : TorsionElement::quadratic;
+  const config::Section damping = top.section("damping", {"rayleigh"});
+  const config::Section rayleigh = damping.section("rayleigh", {"alpha", "beta"});
+  s->discretization.damping.alpha = rayleigh.real("alpha", 0.0, non_negative, ">= 0");
+  s->discretization.damping.beta = rayleigh.real("beta", 0.0, non_negative, ">= 0");
   return s;
 }
 
@@ -74,7 +78,7 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
 
 config::ModelParser config_parser()
 {
-  return {{"arm", "motor", "tip_body", "contact", "controller", "sensors", "discretization"}, parse};
+  return {{"arm", "motor", "tip_body", "contact", "controller", "sensors", "discretization", "damping"}, parse};
 }
 
 }  // namespace flexarm::models::morita2002

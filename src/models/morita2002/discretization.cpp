@@ -34,7 +34,7 @@ ElementDofs<Bar> torsion_dofs(const MoritaDofMap& dofs, int e)
 }
 
 template <class Bar>
-MoritaDiscretization assemble(const MoritaArm& arm, const MoritaDofMap& dofs,
+MoritaDiscretization assemble(const MoritaArm& arm, const MoritaDofMap& dofs, const RayleighDamping& damping,
                               const MoritaSensors& sensors)
 {
   const int n_elements = dofs.n_elements;
@@ -82,6 +82,14 @@ MoritaDiscretization assemble(const MoritaArm& arm, const MoritaDofMap& dofs,
   sys.M = from_triplets(n, n, m);
   sys.K = from_triplets(n, n, k);
   sys.C.resize(n, n);
+  if (damping.alpha != 0.0 || damping.beta != 0.0) {
+    Triplets c;
+    c.reserve(m.size() + k.size());
+    for (const auto& e : m)
+      if (e.row() != th && e.col() != th) c.emplace_back(e.row(), e.col(), damping.alpha * e.value());
+    for (const auto& e : k) c.emplace_back(e.row(), e.col(), damping.beta * e.value());
+    sys.C = from_triplets(n, n, c);
+  }
   sys.B = Eigen::MatrixXd::Zero(n, 1);
   sys.B(th, 0) = 1.0;
   sys.actuators = {{"hub_torque", "N·m"}};
@@ -141,8 +149,11 @@ MoritaDiscretization assemble_morita(const MoritaArm& arm, const MoritaDiscretiz
   if (!(sensors.gauge_position >= 0.0 && sensors.gauge_position <= arm.length))
     throw ConfigError("assemble_morita: the strain gauge must lie on the arm, 0 <= r_g <= L");
   const MoritaDofMap dofs{options.elements, arm.length, options.torsion};
-  if (options.torsion == TorsionElement::linear) return assemble<fe::TorsionBar<double>>(arm, dofs, sensors);
-  return assemble<fe::QuadraticTorsionBar<double>>(arm, dofs, sensors);
+  if (!(options.damping.alpha >= 0.0 && options.damping.beta >= 0.0))
+    throw ConfigError("assemble_morita: Rayleigh damping coefficients must be >= 0");
+  if (options.torsion == TorsionElement::linear)
+    return assemble<fe::TorsionBar<double>>(arm, dofs, options.damping, sensors);
+  return assemble<fe::QuadraticTorsionBar<double>>(arm, dofs, options.damping, sensors);
 }
 
 }  // namespace flexarm::models::morita2002

@@ -4,6 +4,7 @@
 
 #include "flexarm/error.hpp"
 #include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
 
 #include "../../support/morita.hpp"
 
@@ -113,4 +114,42 @@ TEST_CASE("Assembly storage grows linearly with the element count", "[models][mo
   INFO("nnz(M)/N: " << per_element_small << " at N = 100, " << per_element_large << " at N = 10^4");
   CHECK(per_element_large < 1.05 * per_element_small);
   CHECK(large.system.K.nonZeros() < 30 * 10000);
+}
+
+TEST_CASE("Rayleigh damping: locked-hub modes have zeta = alpha/(2 omega) + beta omega/2", "[models][morita2002][discretization]")
+{
+  const auto arm = test_support::morita_arm();
+  flexarm::models::morita2002::MoritaDiscretizationOptions options{4};
+  options.damping = {0.4, 2e-6};  // all modes of N = 4 stay underdamped (βω_max/2 < 1)
+  const auto d = assemble_morita(arm, options);
+  const Eigen::MatrixXd C(d.system.C);
+  // The rigid hub rotation is not damped through the coupling terms.
+  CHECK(C.col(MoritaDofMap::theta).cwiseAbs().maxCoeff() == 0.0);
+  CHECK((C - C.transpose()).norm() <= 1e-14 * C.norm());
+  // Motor locked, tip on the surface: M_r η̈ + C_r η̇ + K_r η = 0 on null(G) without θ.
+  const Eigen::Index n = d.dofs.n_dofs() - 1;
+  const Eigen::MatrixXd M = Eigen::MatrixXd(d.system.M).bottomRightCorner(n, n), K = Eigen::MatrixXd(d.system.K).bottomRightCorner(n, n);
+  const Eigen::MatrixXd G = Eigen::MatrixXd(d.system.G).rightCols(n);
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(G.transpose());
+  const Eigen::MatrixXd T = Eigen::MatrixXd(qr.householderQ()).rightCols(n - 1);
+  const Eigen::MatrixXd Mr = T.transpose() * M * T, Kr = T.transpose() * K * T,
+                        Cr = T.transpose() * C.bottomRightCorner(n, n) * T;
+  const Eigen::Index r = n - 1;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * r, 2 * r);
+  A.topRightCorner(r, r).setIdentity();
+  A.bottomLeftCorner(r, r) = -Mr.ldlt().solve(Kr);
+  A.bottomRightCorner(r, r) = -Mr.ldlt().solve(Cr);
+  const Eigen::VectorXcd lambda = Eigen::EigenSolver<Eigen::MatrixXd>(A).eigenvalues();
+  int checked = 0;
+  for (const auto& l : lambda) {
+    if (l.imag() <= 0.0) continue;  // one of each conjugate pair
+    const double omega = std::abs(l), zeta = -l.real() / omega;
+    INFO("omega = " << omega << " rad/s: zeta = " << zeta);
+    CHECK(zeta == Approx(options.damping.alpha / (2 * omega) + options.damping.beta * omega / 2).epsilon(1e-6));
+    ++checked;
+  }
+  CHECK(checked == r);  // every mode underdamped and checked
+  // Negative coefficients are refused.
+  options.damping = {-0.1, 0.0};
+  CHECK_THROWS_AS(assemble_morita(arm, options), flexarm::ConfigError);
 }

@@ -36,9 +36,18 @@ struct MoritaDofMap {
   [[nodiscard]] double node_position(int node) const { return length * node / n_elements; }
 };
 
+/// Structural damping C = α M_e + β K, with M_e the mass on the arm's elastic coordinates
+/// (M without θ's row and column): the rigid hub rotation is not damped through the coupling
+/// terms, and with the motor locked every mode has ζ = α/(2ω) + βω/2. Neither paper has any.
+struct RayleighDamping {
+  double alpha = 0.0;  ///< α [1/s], ≥ 0
+  double beta = 0.0;   ///< β [s], ≥ 0
+};
+
 struct MoritaDiscretizationOptions {
   int elements = 16;  ///< N
   TorsionElement torsion = TorsionElement::quadratic;
+  RayleighDamping damping;
 };
 
 struct MoritaSensors {
