@@ -42,6 +42,7 @@ add_library(flexarm
   src/analysis/statics.cpp
   src/analysis/modes.cpp
   src/analysis/linear_closed_loop.cpp
+  src/analysis/reduction.cpp
   src/models/morita2002/discretization.cpp
   src/models/morita2002/closed_forms.cpp
   src/models/morita2002/exact_spectrum.cpp

@@ -62,11 +62,14 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
   if (s->sensors.gauge_position < 0 || s->sensors.gauge_position > s->arm.length)
     sensors.fail("gauge_position", "must lie on the arm, 0 <= r_g <= arm.length");
 
-  const config::Section disc = top.section("discretization", {"elements", "torsion_element"});
+  const config::Section disc = top.section("discretization", {"elements", "torsion_element", "modes"});
   s->discretization.elements = int(disc.integer("elements", 16, 1, 1000000));
   s->discretization.torsion = disc.choice("torsion_element", "quadratic", {"quadratic", "linear"}) == "linear"
                                   ? TorsionElement::linear
                                   : TorsionElement::quadratic;
+  // The arm's coordinates besides θ; one of them is the contact force's static shape.
+  const MoritaDofMap dofs{s->discretization.elements, 1.0, s->discretization.torsion};
+  s->discretization.modes = int(disc.integer("modes", 0, 1, long(dofs.n_dofs() - 1)));
   const config::Section damping = top.section("damping", {"rayleigh"});
   const config::Section rayleigh = damping.section("rayleigh", {"alpha", "beta"});
   s->discretization.damping.alpha = rayleigh.real("alpha", 0.0, non_negative, ">= 0");

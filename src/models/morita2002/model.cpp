@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "flexarm/analysis/reduction.hpp"
 #include "flexarm/analysis/statics.hpp"
 #include "flexarm/models/morita2002/closed_forms.hpp"
 #include "flexarm/models/morita2002/lyapunov.hpp"
@@ -23,6 +24,13 @@ BuiltModel Morita2002::build() const
 {
   const DesiredState d = desired_state(arm, desired_force);
   MoritaDiscretization disc = assemble_morita(arm, discretization, sensors);
+  dae::Functional root_moment_fe = bending_moment_at(disc, 0.0);  // the closed form's EI w_d''(0)
+  if (discretization.modes > 0) {  // q = V η: θ, the contact force's static shape, the modes
+    const Eigen::MatrixXd V = analysis::craig_bampton_basis(disc.system, {MoritaDofMap::theta}, discretization.modes,
+                                                            Eigen::MatrixXd(disc.system.G).transpose());
+    disc.system = analysis::project(disc.system, V);
+    root_moment_fe = analysis::project(root_moment_fe, V);
+  }
   const dae::MechanicalSystem& S = disc.system;
   const Eigen::Index hub = S.actuator("hub_torque");
   const Eigen::VectorXd lambda_d = Eigen::VectorXd::Constant(1, -desired_force);
@@ -32,6 +40,9 @@ BuiltModel Morita2002::build() const
   m.name = "morita2002";
   const int N = discretization.elements;
   m.discretization = "N = " + std::to_string(N) + " elements";
+  if (discretization.modes > 0)
+    m.discretization += ", reduced to " + std::to_string(S.n_dofs()) + " coordinates (" +
+                        std::to_string(discretization.modes) + " modes)";
   m.discretization_brief = "N = " + std::to_string(N);
   m.notes = std::string("root moment from ") +
             (root_moment == RootMomentSensor::strain_gauge ? "strain_gauge" : "consistent_reaction");
@@ -62,8 +73,6 @@ BuiltModel Morita2002::build() const
   // strain gauge only as N → ∞, so there the guard is left off.
   if (root_moment == RootMomentSensor::consistent_reaction) m.non_increasing = "lyapunov";
 
-  // The root moment at r = 0 (not at the gauge): the closed form's EI w_d''(0).
-  const dae::Functional root_moment_fe = bending_moment_at(disc, 0.0);
   auto read = [&](const dae::Functional& f) { return fe.read(f, lambda_d); };
   m.equilibrium_heading = "desired static state for f_d = " + format("%g", desired_force) + " N";
   m.closed_form_label = "closed form (16)-(18)";

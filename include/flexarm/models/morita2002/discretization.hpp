@@ -48,6 +48,9 @@ struct MoritaDiscretizationOptions {
   int elements = 16;  ///< N
   TorsionElement torsion = TorsionElement::quadratic;
   RayleighDamping damping;
+  /// > 0: the model builder projects the arm on θ, the contact force's static shape and this
+  /// many lowest modes with the hub fixed (analysis::craig_bampton_basis); 0: the full FE model.
+  int modes = 0;
 };
 
 struct MoritaSensors {

@@ -1,0 +1,102 @@
+// The Morita model as the pipeline builds it, full FE or reduced to a few modes
+// (discretization.modes: analysis::craig_bampton_basis + analysis::project).
+#include "flexarm/models/morita2002/model.hpp"
+
+#include <cmath>
+#include <iostream>
+
+#include <catch2/catch.hpp>
+
+#include "../../support/morita.hpp"
+
+using namespace flexarm;
+using namespace flexarm::models::morita2002;
+using test_support::Trace;
+
+namespace {
+
+Trace run_exact(const Morita2002& spec, double t_end)
+{
+  SimulationOptions options;
+  options.method = Method::exact;
+  options.t_end = t_end;
+  options.output_interval = 1e-3;
+  return test_support::run(spec.build(), options);
+}
+
+double max_difference(const Trace& a, const Trace& b, const char* column)
+{
+  const std::size_t c = a.col(column);
+  double worst = 0.0;
+  for (std::size_t k = 0; k < a.rows.size(); ++k) worst = std::max(worst, std::abs(a.rows[k][c] - b.rows[k][c]));
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("A modal arm keeping every mode is the full FE model", "[models][morita2002][modal]")
+{
+  Morita2002 full;
+  full.discretization.elements = 4;
+  Morita2002 modal = full;
+  modal.discretization.modes = 16;  // every coordinate but θ: the basis spans all of q
+  const auto m = modal.build();
+  REQUIRE(m.system.n_dofs() == 17);
+  const Trace a = run_exact(full, 0.3), b = run_exact(modal, 0.3);
+  for (const char* column : {"theta", "contact_force", "root_moment_gauge", "root_moment_reaction", "lyapunov",
+                             "contact_force_filtered", "w_tip", "phi_tip"}) {
+    const double scale = std::max(1e-3, std::abs(a.rows.back()[a.col(column)]));
+    INFO(column << ": max |full - all modes| = " << max_difference(a, b, column));
+    CHECK(max_difference(a, b, column) <= 1e-9 * scale);
+  }
+}
+
+TEST_CASE("A modal arm has exact statics for every number of modes", "[models][morita2002][modal]")
+{
+  for (int k : {1, 2, 4, 8}) {
+    Morita2002 spec;
+    spec.discretization.modes = k;
+    const auto m = spec.build();
+    CHECK(m.system.n_dofs() == 2 + k);  // θ, the contact force's static shape, k modes
+    for (const auto& row : m.equilibrium) {
+      INFO(k << " modes: " << row.key << " closed form " << row.closed_form << ", FE " << row.fe);
+      CHECK(row.fe == Approx(row.closed_form).epsilon(1e-10));
+    }
+  }
+}
+
+TEST_CASE("A modal arm converges to the full FE model as modes are added", "[models][morita2002][modal]")
+{
+  // PDS step, N = 16, exact in time, 1 s: the difference to the full N = 16 model. The raw
+  // multiplier carries every mode, so it converges slowest; θ and the low-passed force fast.
+  Morita2002 full;
+  const Trace reference = run_exact(full, 1.0);
+  std::cout << "\nmodal arm vs full FE (N = 16, PDS step, 1 s, exact in time)\n  k   theta [rad]   f raw [N]   f low-passed [N]\n";
+  std::vector<double> theta, raw, filtered;
+  for (int k = 1; k <= 12; ++k) {
+    Morita2002 modal;
+    modal.discretization.modes = k;
+    const Trace tr = run_exact(modal, 1.0);
+    theta.push_back(max_difference(reference, tr, "theta"));
+    raw.push_back(max_difference(reference, tr, "contact_force"));
+    filtered.push_back(max_difference(reference, tr, "contact_force_filtered"));
+    std::cout << "  " << k << "   " << theta.back() << "   " << raw.back() << "   " << filtered.back() << "\n";
+  }
+  // Four modes (Morita's own model) against one, and twelve against four.
+  CHECK(theta[3] < 0.1 * theta[0]);
+  CHECK(filtered[3] < 0.1 * filtered[0]);
+  CHECK(theta[11] < theta[3]);
+  CHECK(filtered[11] < filtered[3]);
+  CHECK(raw[11] < raw[0]);
+}
+
+TEST_CASE("discretization.modes is checked against the arm", "[models][morita2002][modal][config]")
+{
+  const std::string pds = std::string(FLEXARM_DATA_DIR) + "/morita2002/pds_step.yaml";
+  CHECK_THROWS_WITH(config::load_scenario(pds, {"discretization.modes=0"}),
+                    Catch::Contains("--set discretization.modes: must be in [1, 64]"));
+  CHECK_THROWS_WITH(config::load_scenario(pds, {"discretization.modes=65"}), Catch::Contains("must be in [1, 64]"));
+  CHECK(config::load_scenario(pds, {"discretization.modes=64"}).model_as<Morita2002>().discretization.modes == 64);
+  const auto four = test_support::morita_scenario("pds_step_4modes.yaml");
+  CHECK(four.model_as<Morita2002>().discretization.modes == 4);
+}
