@@ -90,6 +90,11 @@ class ExactStepper final : public Stepper {
     const double h = t - t_;
     if (whole_row_interval) {
       z_ = full_.phi * z_ + full_.gamma * input_;
+    } else if (std::abs(h - dt_) <= 1e-6 * dt_) {
+      // An interval within round-off of Δt (a row moved onto a breakpoint or t_end): the full
+      // step and a first-order correction, exact to ((h − Δt)·|A|)², far below round-off.
+      z_ = full_.phi * z_ + full_.gamma * input_;
+      z_ += (h - dt_) * loop_.rate(z_, dae_.disturbance());
     } else if (h > 0.0) {
       const auto partial = loop_.step(h);
       z_ = partial.phi * z_ + partial.gamma * input_;

@@ -88,8 +88,8 @@ LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const co
   b_.tail(r) = Mlu.solve(Phi.transpose() * fr);
   E_ = Eigen::MatrixXd::Zero(2 * r, na);
   E_.bottomRows(r) = Mlu.solve(Phi.transpose() * Er);
-  to_xi_ = Phi * omega.cwiseInverse().asDiagonal();
-  to_xi_dot_ = Phi;
+  q_by_z_ = T_ * (Phi * omega.cwiseInverse().asDiagonal());
+  v_by_z_ = T_ * Phi;
 
   if (filter.bandwidth > 0.0) {
     // s̈ + √2 ω ṡ + ω² s = ω² f(z, d), with f affine in (z, d): probe it column by column.
@@ -174,11 +174,12 @@ LinearClosedLoop::State LinearClosedLoop::state(const Eigen::VectorXd& full, con
 {
   const Index r = T_.cols();
   const Eigen::VectorXd z = full.head(2 * r);
-  const Eigen::VectorXd zdot = A_.topLeftCorner(2 * r, 2 * r) * z + b_.head(2 * r) + E_.topRows(2 * r) * d;
+  // Only η̈ (the lower half of ż) is needed; the filter's rows do not feed the mechanics.
+  const Eigen::VectorXd eta_ddot = A_.block(r, 0, r, 2 * r) * z + b_.segment(r, r) + E_.middleRows(r, r) * d;
   State s;
-  s.q = T_ * (to_xi_ * z.head(r));
-  s.v = T_ * (to_xi_dot_ * z.tail(r));
-  s.a = T_ * (to_xi_dot_ * zdot.tail(r));
+  s.q = q_by_z_ * z.head(r);
+  s.v = v_by_z_ * z.tail(r);
+  s.a = v_by_z_ * eta_ddot;
   s.u = u0_ + u_by_q_ * s.q + u_by_v_ * s.v + u_by_a_ * s.a + u_by_d_ * d;
   Eigen::VectorXd force = system_.M * s.a + system_.K * s.q - system_.B * (s.u + d);
   if (system_.C.nonZeros() > 0) force += system_.C * s.v;

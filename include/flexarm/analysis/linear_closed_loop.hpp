@@ -63,6 +63,11 @@ class LinearClosedLoop {
   [[nodiscard]] Eigen::VectorXd rest(const Eigen::VectorXd& d) const;
   /// z at the closed-loop equilibrium under a constant disturbance d: −A⁻¹(b + E d).
   [[nodiscard]] Eigen::VectorXd equilibrium(const Eigen::VectorXd& d) const;
+  /// ż = A z + b + E d.
+  [[nodiscard]] Eigen::VectorXd rate(const Eigen::VectorXd& z, const Eigen::VectorXd& d) const
+  {
+    return A_ * z + b_ + E_ * d;
+  }
   /// The exact propagator over a time h.
   [[nodiscard]] Step step(double h) const;
   /// The closed loop at z under disturbance d.
@@ -85,7 +90,7 @@ class LinearClosedLoop {
   const dae::MechanicalSystem& system_;
   Eigen::MatrixXd T_;                 ///< null(G) basis
   Eigen::LDLT<Eigen::MatrixXd> gram_;  ///< of G Gᵀ, to recover λ
-  Eigen::MatrixXd to_xi_, to_xi_dot_;  ///< energy coordinates → ξ, ξ̇
+  Eigen::MatrixXd q_by_z_, v_by_z_;   ///< energy coordinates → q, v (and η̈ → v̇)
   Eigen::MatrixXd A_;                 ///< first-order system matrix
   Eigen::VectorXd b_;                 ///< constant forcing (the law's affine part)
   Eigen::MatrixXd E_;                 ///< disturbance input, one column per actuator
