@@ -150,3 +150,34 @@ TEST_CASE("The Lyapunov guard stops an unstable integration", "[simulate][guard]
                                                                   "solver.t_end=0.5", "output.interval=0.01"});
   CHECK_NOTHROW(run_model(ok.spec->build(), ok.simulation, [](const std::vector<double>&) {}));
 }
+
+TEST_CASE("Exact propagation holds for a nearly defective closed loop", "[simulate][exact]")
+{
+  // The slider model tuned to the edge of critical damping: the eigenvalue pair −σ ± iω_d
+  // with ω_d = 3.6e-4 rad/s next to σ ≈ 20 /s (the Endo closed loop has −4 ± 3.6e-4 i), so A
+  // is nearly defective and its eigenvector basis nearly singular. The augmented matrix
+  // exponential does not use that basis.
+  test_support::slider_contact::SliderContact spec;
+  const auto& p = spec.parameters;
+  const double mass = p.slider_mass + p.plate_mass;
+  const double wn = std::sqrt((p.plate_stiffness + spec.kp) / mass), wd = 3.6e-4;
+  const double sigma = std::sqrt(wn * wn - wd * wd);
+  spec.kd = 2 * sigma * mass;
+  const auto model = spec.build();
+  SimulationOptions options;
+  options.method = Method::exact;
+  options.t_end = 1.0;
+  options.output_interval = 0.01;
+  const Trace tr = test_support::run(model, options);
+  const double s_d = spec.desired_force / p.plate_stiffness;
+  const std::size_t t = tr.col("t"), s = tr.col("s");
+  double worst = 0.0;
+  for (const auto& r : tr.rows) {
+    // sin(ω_d t)/ω_d → t as ω_d → 0: evaluate it without cancellation.
+    const double x = wd * r[t], sinc = std::abs(x) < 1e-4 ? r[t] * (1 - x * x / 6) : std::sin(x) / wd;
+    const double exact = s_d * (1 - std::exp(-sigma * r[t]) * (std::cos(x) + sigma * sinc));
+    worst = std::max(worst, std::abs(r[s] - exact));
+  }
+  INFO("max |s - closed form| = " << worst << " m, s_d = " << s_d << " m");
+  CHECK(worst <= 1e-12 * s_d);
+}

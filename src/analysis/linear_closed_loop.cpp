@@ -160,8 +160,10 @@ void LinearClosedLoop::decompose() const
   if (eig.info() != Eigen::Success) throw Error("LinearClosedLoop: eigen-decomposition failed");
   lambda_ = eig.eigenvalues();
   V_ = eig.eigenvectors();
-  coefficients_ = V_.partialPivLu().solve((rest(d) - z_inf_).cast<std::complex<double>>());
-  decomposed_ = true;
+  const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(V_);
+  decomposed_ = true;  // the eigenvalues stand; only from_rest needs a well-conditioned basis
+  rcond_ = lu.rcond();
+  coefficients_ = lu.solve((rest(d) - z_inf_).cast<std::complex<double>>());
 }
 
 const Eigen::VectorXcd& LinearClosedLoop::eigenvalues() const
@@ -228,6 +230,10 @@ double LinearClosedLoop::read(const dae::Functional& f, const State& s)
 LinearClosedLoop::State LinearClosedLoop::from_rest(double t) const
 {
   decompose();
+  // A nearly defective A has a nearly singular eigenvector basis: then only step() is exact.
+  if (!(rcond_ > 1e-12))
+    throw Error("LinearClosedLoop::from_rest: the eigenvector basis is ill-conditioned (rcond " +
+                std::to_string(rcond_) + "); propagate with step() instead");
   const Eigen::VectorXcd modal = coefficients_.array() * (lambda_.array() * t).exp();
   const Eigen::VectorXd z = z_inf_ + (V_ * modal).real();
   return state(z, Eigen::VectorXd::Zero(E_.cols()));

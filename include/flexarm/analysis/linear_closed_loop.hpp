@@ -52,7 +52,9 @@ class LinearClosedLoop {
   /// Closed-loop eigenvalues (of A), unsorted [1/s] (computed on first use).
   [[nodiscard]] const Eigen::VectorXcd& eigenvalues() const;
   /// Response at t from rest (q = 0, v = 0, the filter at its initial reading), no
-  /// disturbance, from the eigen-decomposition of A (for well-conditioned A; see step()).
+  /// disturbance, from the eigen-decomposition of A; throws Error when the eigenvector basis
+  /// is ill-conditioned (reciprocal condition below 1e-12: A nearly defective), where step()
+  /// still holds.
   [[nodiscard]] State from_rest(double t) const;
   /// The equilibrium the response tends to, without disturbance.
   [[nodiscard]] State equilibrium() const;
@@ -105,6 +107,7 @@ class LinearClosedLoop {
   mutable Eigen::MatrixXcd V_;
   mutable Eigen::VectorXcd coefficients_;  ///< V⁻¹(z(0) − z_∞) for the start at rest
   mutable Eigen::VectorXd z_inf_;
+  mutable double rcond_ = 0.0;  ///< reciprocal condition estimate of V
 };
 
 }  // namespace flexarm::analysis
