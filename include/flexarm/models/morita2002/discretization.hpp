@@ -45,6 +45,12 @@ struct RayleighDamping {
 };
 
 struct MoritaDiscretizationOptions {
+  MoritaDiscretizationOptions() = default;
+  MoritaDiscretizationOptions(int n_elements, TorsionElement torsion_element = TorsionElement::quadratic)
+      : elements(n_elements), torsion(torsion_element)
+  {
+  }
+
   int elements = 16;  ///< N
   TorsionElement torsion = TorsionElement::quadratic;
   RayleighDamping damping;
@@ -83,7 +89,7 @@ struct MoritaDiscretization {
 [[nodiscard]] inline MoritaDiscretization assemble_morita(const MoritaArm& arm, int n_elements,
                                                           const MoritaSensors& sensors = {})
 {
-  return assemble_morita(arm, MoritaDiscretizationOptions{n_elements, TorsionElement::quadratic}, sensors);
+  return assemble_morita(arm, MoritaDiscretizationOptions(n_elements), sensors);
 }
 
 }  // namespace flexarm::models::morita2002
