@@ -89,16 +89,11 @@ TEST_CASE("Exact propagation of the second model matches its closed form", "[sim
   options.t_end = 1.0;
   options.output_interval = 0.01;
   const Trace tr = test_support::run(model, options);
-  const auto& p = spec.parameters;
-  const double mass = p.slider_mass + p.plate_mass, sigma = spec.kd / (2 * mass);
-  const double wn = std::sqrt((p.plate_stiffness + spec.kp) / mass), wd = std::sqrt(wn * wn - sigma * sigma);
-  const double s_d = spec.desired_force / p.plate_stiffness;
+  const test_support::slider_contact::ClosedForm exact(spec);
+  const double s_d = exact.s_d;
   const std::size_t t = tr.col("t"), s = tr.col("s");
   double worst = 0.0;
-  for (const auto& r : tr.rows) {
-    const double exact = s_d * (1 - std::exp(-sigma * r[t]) * (std::cos(wd * r[t]) + sigma / wd * std::sin(wd * r[t])));
-    worst = std::max(worst, std::abs(r[s] - exact));
-  }
+  for (const auto& r : tr.rows) worst = std::max(worst, std::abs(r[s] - exact.s(r[t])));
   INFO("max |s - closed form| = " << worst << " m, s_d = " << s_d << " m");
   CHECK(worst <= 1e-12 * s_d);
 }
@@ -169,15 +164,11 @@ TEST_CASE("Exact propagation holds for a nearly defective closed loop", "[simula
   options.t_end = 1.0;
   options.output_interval = 0.01;
   const Trace tr = test_support::run(model, options);
-  const double s_d = spec.desired_force / p.plate_stiffness;
+  const test_support::slider_contact::ClosedForm exact(spec);
+  const double s_d = exact.s_d;
   const std::size_t t = tr.col("t"), s = tr.col("s");
   double worst = 0.0;
-  for (const auto& r : tr.rows) {
-    // sin(ω_d t)/ω_d → t as ω_d → 0: evaluate it without cancellation.
-    const double x = wd * r[t], sinc = std::abs(x) < 1e-4 ? r[t] * (1 - x * x / 6) : std::sin(x) / wd;
-    const double exact = s_d * (1 - std::exp(-sigma * r[t]) * (std::cos(x) + sigma * sinc));
-    worst = std::max(worst, std::abs(r[s] - exact));
-  }
+  for (const auto& r : tr.rows) worst = std::max(worst, std::abs(r[s] - exact.s(r[t])));
   INFO("max |s - closed form| = " << worst << " m, s_d = " << s_d << " m");
   CHECK(worst <= 1e-12 * s_d);
 }

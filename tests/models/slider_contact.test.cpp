@@ -31,33 +31,7 @@ config::ModelTable with_slider()
   return table;
 }
 
-/// The closed loop reduces to (M + m_w) s̈ + k_d ṡ + (k_w + k_p) s = (k_w + k_p) s_d, an
-/// underdamped oscillator started at rest: s = s_d (1 − e^{−σt}(cos ω_d t + σ/ω_d sin ω_d t)),
-/// σ = k_d/(2(M + m_w)), ω_n² = (k_w + k_p)/(M + m_w), ω_d² = ω_n² − σ²; the contact force
-/// is f = k_w s + m_w s̈ from the plate's equation.
-struct Exact {
-  double sigma, omega_n, omega_d, s_d, k_w, m_w;
-  explicit Exact(const SliderContact& m)
-  {
-    const auto& p = m.parameters;
-    sigma = m.kd / (2 * (p.slider_mass + p.plate_mass));
-    omega_n = std::sqrt((p.plate_stiffness + m.kp) / (p.slider_mass + p.plate_mass));
-    omega_d = std::sqrt(omega_n * omega_n - sigma * sigma);
-    s_d = m.desired_force / p.plate_stiffness;
-    k_w = p.plate_stiffness;
-    m_w = p.plate_mass;
-  }
-  double s(double t) const
-  {
-    return s_d * (1 - std::exp(-sigma * t) * (std::cos(omega_d * t) + sigma / omega_d * std::sin(omega_d * t)));
-  }
-  double s_ddot(double t) const
-  {
-    const double w = omega_n * omega_n / omega_d;
-    return s_d * w * std::exp(-sigma * t) * (omega_d * std::cos(omega_d * t) - sigma * std::sin(omega_d * t));
-  }
-  double force(double t) const { return k_w * s(t) + m_w * s_ddot(t); }
-};
+using Exact = test_support::slider_contact::ClosedForm;
 
 }  // namespace
 

@@ -7,6 +7,7 @@
 // Controller: F = −k_p(s − s_d) − k_d ṡ + f_d, s_d = f_d/k_w (the plate's static deflection).
 // Config sections: slider {mass}, plate {mass, stiffness}, controller {kp, kd}, contact
 // {desired_force}.
+#include <cmath>
 #include <memory>
 
 #include "flexarm/config/load_scenario.hpp"
@@ -102,6 +103,40 @@ struct SliderContact final : flexarm::models::ModelSpec {
     m.equilibrium = {{"s_d", "m", s_d, fe.q[0]}, {"slider_force_d", "N", desired_force, fe.u[0]}};
     return m;
   }
+};
+
+/// The closed loop's response from rest, in closed form: it reduces to
+/// (M + m_w) s̈ + k_d ṡ + (k_w + k_p) s = (k_w + k_p) s_d, an underdamped oscillator:
+/// s = s_d (1 − e^{−σt}(cos ω_d t + σ/ω_d sin ω_d t)), σ = k_d/(2(M + m_w)),
+/// ω_n² = (k_w + k_p)/(M + m_w), ω_d² = ω_n² − σ² (> 0); the contact force is
+/// f = k_w s + m_w s̈ from the plate's equation.
+struct ClosedForm {
+  double sigma, omega_n, omega_d, s_d, k_w, m_w;
+  explicit ClosedForm(const SliderContact& m)
+  {
+    const auto& p = m.parameters;
+    sigma = m.kd / (2 * (p.slider_mass + p.plate_mass));
+    omega_n = std::sqrt((p.plate_stiffness + m.kp) / (p.slider_mass + p.plate_mass));
+    omega_d = std::sqrt(omega_n * omega_n - sigma * sigma);
+    s_d = m.desired_force / p.plate_stiffness;
+    k_w = p.plate_stiffness;
+    m_w = p.plate_mass;
+  }
+  /// sin(ω_d t)/ω_d without cancellation as ω_d → 0 (near critical damping).
+  double sinc(double t) const
+  {
+    const double x = omega_d * t;
+    return std::abs(x) < 1e-4 ? t * (1 - x * x / 6) : std::sin(x) / omega_d;
+  }
+  double s(double t) const
+  {
+    return s_d * (1 - std::exp(-sigma * t) * (std::cos(omega_d * t) + sigma * sinc(t)));
+  }
+  double s_ddot(double t) const
+  {
+    return s_d * omega_n * omega_n * std::exp(-sigma * t) * (std::cos(omega_d * t) - sigma * sinc(t));
+  }
+  double force(double t) const { return k_w * s(t) + m_w * s_ddot(t); }
 };
 
 /// The parser a ModelTable entry needs.
