@@ -11,6 +11,26 @@
 using namespace flexarm;
 using test_support::Trace;
 
+namespace {
+
+/// The slider model run by exact propagation for 1 s against its closed form, every row.
+void check_against_closed_form(const test_support::slider_contact::SliderContact& spec)
+{
+  SimulationOptions options;
+  options.method = Method::exact;
+  options.t_end = 1.0;
+  options.output_interval = 0.01;
+  const Trace tr = test_support::run(spec.build(), options);
+  const test_support::slider_contact::ClosedForm exact(spec);
+  const std::size_t t = tr.col("t"), s = tr.col("s");
+  double worst = 0.0;
+  for (const auto& r : tr.rows) worst = std::max(worst, std::abs(r[s] - exact.s(r[t])));
+  INFO("max |s - closed form| = " << worst << " m, s_d = " << exact.s_d << " m");
+  CHECK(worst <= 1e-12 * exact.s_d);
+}
+
+}  // namespace
+
 TEST_CASE("Exact propagation and tight IDA agree on the shipped scenarios", "[simulate][exact]")
 {
   struct Case {
@@ -83,19 +103,7 @@ TEST_CASE("Exact propagation of the second model matches its closed form", "[sim
   // The slider model's response is a damped oscillator (tests/models/slider_contact.test.cpp);
   // the propagator reproduces it to round-off at every row, including a pulse's partial steps.
   const test_support::slider_contact::SliderContact spec;
-  const auto model = spec.build();
-  SimulationOptions options;
-  options.method = Method::exact;
-  options.t_end = 1.0;
-  options.output_interval = 0.01;
-  const Trace tr = test_support::run(model, options);
-  const test_support::slider_contact::ClosedForm exact(spec);
-  const double s_d = exact.s_d;
-  const std::size_t t = tr.col("t"), s = tr.col("s");
-  double worst = 0.0;
-  for (const auto& r : tr.rows) worst = std::max(worst, std::abs(r[s] - exact.s(r[t])));
-  INFO("max |s - closed form| = " << worst << " m, s_d = " << s_d << " m");
-  CHECK(worst <= 1e-12 * s_d);
+  check_against_closed_form(spec);
 }
 
 TEST_CASE("A result that cannot be right is a solver failure, not a trace", "[simulate][guard]")
@@ -158,17 +166,5 @@ TEST_CASE("Exact propagation holds for a nearly defective closed loop", "[simula
   const double wn = std::sqrt((p.plate_stiffness + spec.kp) / mass), wd = 3.6e-4;
   const double sigma = std::sqrt(wn * wn - wd * wd);
   spec.kd = 2 * sigma * mass;
-  const auto model = spec.build();
-  SimulationOptions options;
-  options.method = Method::exact;
-  options.t_end = 1.0;
-  options.output_interval = 0.01;
-  const Trace tr = test_support::run(model, options);
-  const test_support::slider_contact::ClosedForm exact(spec);
-  const double s_d = exact.s_d;
-  const std::size_t t = tr.col("t"), s = tr.col("s");
-  double worst = 0.0;
-  for (const auto& r : tr.rows) worst = std::max(worst, std::abs(r[s] - exact.s(r[t])));
-  INFO("max |s - closed form| = " << worst << " m, s_d = " << s_d << " m");
-  CHECK(worst <= 1e-12 * s_d);
+  check_against_closed_form(spec);
 }
