@@ -68,7 +68,7 @@ class ExactStepper final : public Stepper {
   ExactStepper(dae::ClosedLoopDae& dae, const SimulationOptions& options)
       : dae_(dae), loop_(dae.system(), dae.controller(), dae.filter()), dt_(options.output_interval)
   {
-    if (!dae.controller().is_linear() || dae.controller().n_states() != 0)
+    if (!propagates_exactly(dae.controller()))
       throw ConfigError("solver.method: exact needs a stateless controller that declares itself linear; " +
                         dae.controller().name() + " does not (use solver.method: ida)");
     full_ = loop_.step(dt_);
@@ -124,7 +124,7 @@ class ExactStepper final : public Stepper {
 
 Method resolve_method(Method requested, const control::Controller& c, std::string& reason)
 {
-  const bool lti = c.is_linear() && c.n_states() == 0;
+  const bool lti = propagates_exactly(c);
   if (requested == Method::automatic) {
     reason = lti ? "auto: " + c.name() + " is linear and stateless, so the closed loop is LTI between breakpoints"
                  : "auto: " + c.name() + " does not declare itself linear and stateless";

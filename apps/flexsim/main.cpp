@@ -17,6 +17,7 @@
 #include "flexarm/error.hpp"
 #include "flexarm/models/model.hpp"
 #include "flexarm/scenario_runner.hpp"
+#include "flexarm/simulate.hpp"
 #include "flexarm/trace/csv_writer.hpp"
 #include "flexarm/version.hpp"
 
@@ -102,7 +103,7 @@ class Progress {
 void check_method(const Scenario& sc, const BuiltModel& model)
 {
   const auto& c = *model.controller;
-  if (sc.simulation.method == flexarm::Method::exact && (!c.is_linear() || c.n_states() != 0))
+  if (sc.simulation.method == flexarm::Method::exact && !flexarm::propagates_exactly(c))
     throw flexarm::ConfigError(sc.method_location + ": exact needs a stateless controller that declares itself " +
                                "linear; " + c.name() + " does not (use ida)");
 }

@@ -21,6 +21,13 @@ struct SimulationResult {
 /// Called at t = 0 and at every output time with the state there.
 using Observer = std::function<void(double t, const Eigen::VectorXd& y, const Eigen::VectorXd& yp)>;
 
+/// Whether `solver.method: exact` can run `controller`: it declares itself linear and has no
+/// internal states, so the closed loop is LTI between breakpoints.
+[[nodiscard]] inline bool propagates_exactly(const control::Controller& controller)
+{
+  return controller.is_linear() && controller.n_states() == 0;
+}
+
 /// The method a run of `controller` uses under `requested`, and why (in `reason`).
 [[nodiscard]] Method resolve_method(Method requested, const control::Controller& controller, std::string& reason);
 

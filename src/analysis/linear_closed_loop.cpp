@@ -183,6 +183,7 @@ LinearClosedLoop::State LinearClosedLoop::state(const Eigen::VectorXd& full, con
   s.v = v_by_z_ * z.tail(r);
   s.a = v_by_z_ * eta_ddot;
   s.u = u0_ + u_by_q_ * s.q + u_by_v_ * s.v + u_by_a_ * s.a + u_by_d_ * d;
+  s.d = d;
   Eigen::VectorXd force = system_.M * s.a + system_.K * s.q - system_.B * (s.u + d);
   if (system_.C.nonZeros() > 0) force += system_.C * s.v;
   s.lambda = gram_.solve(system_.G * force);
@@ -214,17 +215,7 @@ void LinearClosedLoop::to_dae(const Eigen::VectorXd& z, const Eigen::VectorXd& d
 
 double LinearClosedLoop::read(const dae::Functional& f, const State& s)
 {
-  double value = 0.0;
-  for (const auto& term : f.terms) {
-    switch (term.part) {
-      case dae::Part::q: value += term.coefficient * s.q[term.index]; break;
-      case dae::Part::v: value += term.coefficient * s.v[term.index]; break;
-      case dae::Part::a: value += term.coefficient * s.a[term.index]; break;
-      case dae::Part::input: value += term.coefficient * s.u[term.index]; break;
-      case dae::Part::multiplier: value += term.coefficient * s.lambda[term.index]; break;
-    }
-  }
-  return value;
+  return dae::evaluate(f, s.q, s.v, s.a, s.u + s.d, s.lambda);  // readings see the applied input
 }
 
 LinearClosedLoop::State LinearClosedLoop::from_rest(double t) const

@@ -8,17 +8,8 @@ namespace flexarm::analysis {
 
 double StaticSolution::read(const dae::Functional& f, const Eigen::VectorXd& lambda) const
 {
-  double value = 0.0;
-  for (const auto& term : f.terms) {
-    switch (term.part) {
-      case dae::Part::q: value += term.coefficient * q[term.index]; break;
-      case dae::Part::input: value += term.coefficient * u[term.index]; break;
-      case dae::Part::multiplier: value += term.coefficient * lambda[term.index]; break;
-      case dae::Part::v:
-      case dae::Part::a: break;
-    }
-  }
-  return value;
+  const Eigen::VectorXd rest = Eigen::VectorXd::Zero(q.size());  // v = v̇ = 0
+  return dae::evaluate(f, q, rest, rest, u, lambda);
 }
 
 StaticSolution static_solve(const dae::MechanicalSystem& S, const Eigen::VectorXd& lambda,

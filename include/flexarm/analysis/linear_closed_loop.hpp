@@ -29,10 +29,11 @@ namespace flexarm::analysis {
 /// Dense: n = 2(n_dofs − n_constraints) (+ 2 with the filter) states, O(n²) per row.
 class LinearClosedLoop {
  public:
-  /// The closed loop at one time, in the DAE's terms (no disturbance).
+  /// The closed loop at one time, in the DAE's terms.
   struct State {
     Eigen::VectorXd q, v, a;  ///< coordinates, velocities, accelerations
-    Eigen::VectorXd u;        ///< actuator inputs, one per system actuator
+    Eigen::VectorXd u;        ///< actuator commands, one per system actuator
+    Eigen::VectorXd d;        ///< the disturbance added to them
     Eigen::VectorXd lambda;   ///< constraint multipliers
     double filtered = 0.0;    ///< the output filter's reading (0 without one)
   };

@@ -32,6 +32,27 @@ struct Functional {
   }
 };
 
+/// f at explicit values of its parts: q, v, v̇, the applied input (u + d) and λ. (The DAE
+/// reads its own state layout in dae::ClosedLoopDae::read, without copies.)
+[[nodiscard]] inline double evaluate(const Functional& f, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                     const Eigen::Ref<const Eigen::VectorXd>& v,
+                                     const Eigen::Ref<const Eigen::VectorXd>& a,
+                                     const Eigen::Ref<const Eigen::VectorXd>& input,
+                                     const Eigen::Ref<const Eigen::VectorXd>& multiplier)
+{
+  double value = 0.0;
+  for (const auto& t : f.terms) {
+    switch (t.part) {
+      case Part::q: value += t.coefficient * q[t.index]; break;
+      case Part::v: value += t.coefficient * v[t.index]; break;
+      case Part::a: value += t.coefficient * a[t.index]; break;
+      case Part::input: value += t.coefficient * input[t.index]; break;
+      case Part::multiplier: value += t.coefficient * multiplier[t.index]; break;
+    }
+  }
+  return value;
+}
+
 /// A reading a model declares: a name controllers and traces bind to, its unit, its functional.
 struct Signal {
   std::string name;  ///< e.g. "theta"; unique within a model
