@@ -36,6 +36,7 @@ add_library(flexarm
   src/control/controller.cpp
   src/simulate.cpp
   src/trace/columns.cpp
+  src/trace/linear_rows.cpp
   src/trace/csv_writer.cpp
   src/trace/run_summary.cpp
   src/analysis/null_space.cpp

@@ -82,14 +82,11 @@ trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOpt
   trace::SummaryAccumulator summary(trace::header(model.columns), model.desired_force, model.summary_peaks);
   std::string reason;
   RowGuard guard(model, options, resolve_method(options.method, *model.controller, reason));
-  std::vector<double> row;
-  const SimulationResult result =
-      simulate(dae, options, [&](double t, const Eigen::VectorXd& y, const Eigen::VectorXd& yp) {
-        trace::evaluate(model.columns, dae, t, y, yp, row);
-        guard.check(row, dae.disturbance());
-        summary.add(row);
-        sink(row);
-      });
+  const SimulationResult result = simulate(dae, options, model.columns, [&](const std::vector<double>& row) {
+    guard.check(row, dae.disturbance());
+    summary.add(row);
+    sink(row);
+  });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   trace::RunSummary s = summary.finish(result.stats, wall);
   s.method = method_name(result.method);

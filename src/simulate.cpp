@@ -8,13 +8,15 @@
 
 #include "flexarm/analysis/linear_closed_loop.hpp"
 #include "flexarm/error.hpp"
+#include "flexarm/trace/linear_rows.hpp"
 
 namespace flexarm {
 
 namespace {
 
 /// How a method moves the closed loop: a start, a new interval (the input jumped), and an
-/// advance to a later time within the interval, after which y and yp hold the state there.
+/// advance to a later time within the interval, after which y and yp hold the state there
+/// and row() the trace row of the columns it was given.
 struct Stepper {
   virtual ~Stepper() = default;
   virtual void begin_interval(double a, double b) = 0;
@@ -22,6 +24,11 @@ struct Stepper {
   virtual void advance_to(double t, bool whole_row_interval) = 0;
   virtual const Eigen::VectorXd& y() const = 0;
   virtual const Eigen::VectorXd& yp() const = 0;
+  virtual void row(const dae::ClosedLoopDae& dae, const std::vector<trace::Column>& columns, double t,
+                   std::vector<double>& out) const
+  {
+    trace::evaluate(columns, dae, t, y(), yp(), out);
+  }
   [[nodiscard]] virtual integrator::IdaStats stats() const { return {}; }
 };
 
@@ -62,10 +69,11 @@ class IdaStepper final : public Stepper {
 };
 
 /// z(t + h) = Φ(h) z + Γ(h)(1, d): the full output interval's propagator is computed once,
-/// the partial ones at breakpoints as they come.
+/// the partial ones at breakpoints as they come. (y, ẏ) are formed only when asked for; rows
+/// of trace columns come straight from z (trace::LinearRows).
 class ExactStepper final : public Stepper {
  public:
-  ExactStepper(dae::ClosedLoopDae& dae, const SimulationOptions& options)
+  ExactStepper(dae::ClosedLoopDae& dae, const SimulationOptions& options, const std::vector<trace::Column>* columns)
       : dae_(dae), loop_(dae.system(), dae.controller(), dae.filter()), dt_(options.output_interval)
   {
     if (!propagates_exactly(dae.controller()))
@@ -76,12 +84,14 @@ class ExactStepper final : public Stepper {
     input_[0] = 1.0;
     input_.tail(dae.disturbance().size()) = dae.disturbance();
     z_ = options.start_at_equilibrium ? loop_.equilibrium(dae.disturbance()) : loop_.rest(dae.disturbance());
-    publish();
+    if (columns) rows_.emplace(loop_, dae, *columns);
+    check();
   }
   void begin_interval(double, double) override
   {
     input_.tail(dae_.disturbance().size()) = dae_.disturbance();  // z is continuous; u, λ follow d
-    publish();
+    if (rows_) rows_->update_disturbance();
+    formed_ = false;
   }
   void advance_to(double t, bool whole_row_interval) override
   {
@@ -89,7 +99,9 @@ class ExactStepper final : public Stepper {
     // differs from Δt by more than round-off of Δt.
     const double h = t - t_;
     if (whole_row_interval) {
-      z_ = full_.phi * z_ + full_.gamma * input_;
+      next_.noalias() = full_.phi * z_;
+      next_.noalias() += full_.gamma * input_;
+      z_.swap(next_);
     } else if (std::abs(h - dt_) <= 1e-6 * dt_) {
       // An interval within round-off of Δt (a row moved onto a breakpoint or t_end): the full
       // step and a first-order correction, exact to ((h − Δt)·|A|)², far below round-off.
@@ -100,23 +112,46 @@ class ExactStepper final : public Stepper {
       z_ = partial.phi * z_ + partial.gamma * input_;
     }
     t_ = t;
-    publish();
+    formed_ = false;
+    check();
   }
-  const Eigen::VectorXd& y() const override { return y_; }
-  const Eigen::VectorXd& yp() const override { return yp_; }
+  const Eigen::VectorXd& y() const override
+  {
+    form();
+    return y_;
+  }
+  const Eigen::VectorXd& yp() const override
+  {
+    form();
+    return yp_;
+  }
+  void row(const dae::ClosedLoopDae& dae, const std::vector<trace::Column>& columns, double t,
+           std::vector<double>& out) const override
+  {
+    if (rows_) rows_->evaluate(t, z_, out);
+    else Stepper::row(dae, columns, t, out);
+  }
 
  private:
-  void publish()
+  void check() const
   {
-    loop_.to_dae(z_, dae_.disturbance(), dae_.layout(), y_, yp_);
     if (!z_.allFinite()) throw SolverError(t_, "exact propagation: the state is not finite");
+  }
+  void form() const
+  {
+    if (formed_) return;
+    loop_.to_dae(z_, dae_.disturbance(), dae_.layout(), y_, yp_);
+    formed_ = true;
   }
 
   dae::ClosedLoopDae& dae_;
   analysis::LinearClosedLoop loop_;
   double dt_;
   analysis::LinearClosedLoop::Step full_;
-  Eigen::VectorXd input_, z_, y_, yp_;
+  std::optional<trace::LinearRows> rows_;  // with the columns it was given
+  Eigen::VectorXd input_, z_, next_;
+  mutable Eigen::VectorXd y_, yp_;
+  mutable bool formed_ = false;
   double t_ = 0.0;
 };
 
@@ -134,7 +169,11 @@ Method resolve_method(Method requested, const control::Controller& c, std::strin
   return requested;
 }
 
-SimulationResult simulate(dae::ClosedLoopDae& dae, const SimulationOptions& options, const Observer& observe)
+namespace {
+
+/// The time loop for both observers: `columns` is null when `observe_state` is the observer.
+SimulationResult run(dae::ClosedLoopDae& dae, const SimulationOptions& options, const std::vector<trace::Column>* columns,
+                     const Observer& observe_state, const RowObserver& observe_row)
 {
   const double t_end = options.t_end, dt = options.output_interval;
   if (!(t_end > 0.0) || !(dt > 0.0)) throw Error("simulate: t_end and output_interval must be positive");
@@ -157,9 +196,18 @@ SimulationResult simulate(dae::ClosedLoopDae& dae, const SimulationOptions& opti
   SimulationResult result;
   result.method = resolve_method(options.method, dae.controller(), result.method_reason);
   std::unique_ptr<Stepper> stepper;
-  if (result.method == Method::exact) stepper = std::make_unique<ExactStepper>(dae, options);
+  if (result.method == Method::exact) stepper = std::make_unique<ExactStepper>(dae, options, columns);
   else stepper = std::make_unique<IdaStepper>(dae, options);
-  observe(0.0, stepper->y(), stepper->yp());
+  std::vector<double> row;
+  auto observe = [&](double t) {
+    if (columns) {
+      stepper->row(dae, *columns, t, row);
+      observe_row(row);
+    } else {
+      observe_state(t, stepper->y(), stepper->yp());
+    }
+  };
+  observe(0.0);
   ++result.rows;
 
   const double eps = 1e-9 * dt;  // output times this close to a bound are the bound
@@ -178,7 +226,7 @@ SimulationResult simulate(dae::ClosedLoopDae& dae, const SimulationOptions& opti
       stepper->advance_to(t_out, on_grid && !at_bound);
       on_grid = !at_bound;
       t_reached = result.t_reached = t_out;
-      observe(t_out, stepper->y(), stepper->yp());
+      observe(t_out);
       ++result.rows;
     }
     if (t_reached < b) {
@@ -188,6 +236,19 @@ SimulationResult simulate(dae::ClosedLoopDae& dae, const SimulationOptions& opti
   }
   result.stats = stepper->stats();
   return result;
+}
+
+}  // namespace
+
+SimulationResult simulate(dae::ClosedLoopDae& dae, const SimulationOptions& options, const Observer& observe)
+{
+  return run(dae, options, nullptr, observe, {});
+}
+
+SimulationResult simulate(dae::ClosedLoopDae& dae, const SimulationOptions& options,
+                          const std::vector<trace::Column>& columns, const RowObserver& observe)
+{
+  return run(dae, options, &columns, {}, observe);
 }
 
 }  // namespace flexarm

@@ -1,48 +1,69 @@
-// The shipped configs' defaults against a reference with 4× the elements and no time error
-// at all (the exact solution of the semi-discrete closed loop, analysis::LinearClosedLoop):
-// a stricter reference than a run at 100× tighter tolerances, at a fraction of its cost.
+// The shipped step configs at their defaults (a modal arm of N elements, exact propagation)
+// against the full FE arm with 4N elements, also propagated exactly: the discretisation's
+// error alone, at every output row. The same for method ida at the shipped tolerances.
 #include <cmath>
 #include <iostream>
 
 #include <catch2/catch.hpp>
 
-#include "flexarm/analysis/linear_closed_loop.hpp"
 #include "support/morita.hpp"
 
 using namespace flexarm;
+using test_support::Trace;
 
-TEST_CASE("Shipped step configs are accurate at their default element count and tolerances", "[accuracy][long]")
+namespace {
+
+struct Errors {
+  double theta = 0, force = 0, filtered = 0, t_force = 0;
+};
+
+Errors against(const Trace& run, const Trace& reference)
+{
+  REQUIRE(run.rows.size() == reference.rows.size());
+  const std::size_t t = run.col("t"), theta = run.col("theta"), force = run.col("contact_force"),
+                    filtered = run.col("contact_force_filtered");
+  Errors e;
+  for (std::size_t k = 0; k < run.rows.size(); ++k) {
+    const auto &r = run.rows[k], &x = reference.rows[k];
+    REQUIRE(r[t] == x[t]);
+    e.theta = std::max(e.theta, std::abs(r[theta] - x[theta]));
+    if (std::abs(r[force] - x[force]) > e.force) {
+      e.force = std::abs(r[force] - x[force]);
+      e.t_force = r[t];
+    }
+    e.filtered = std::max(e.filtered, std::abs(r[filtered] - x[filtered]));
+  }
+  return e;
+}
+
+}  // namespace
+
+TEST_CASE("Shipped step configs agree with 4x the elements at every row", "[accuracy][long]")
 {
   for (const char* name : {"pds_step.yaml", "pd_step.yaml"}) {
     const config::Scenario sc = test_support::morita_scenario(name);
-    const int N = sc.model_as<models::morita2002::Morita2002>().discretization.elements;
-    const auto fine = test_support::morita_scenario(name, {"discretization.elements=" + std::to_string(4 * N)}).spec->build();
-    const analysis::LinearClosedLoop reference(fine.system, *fine.controller, fine.instrument);
-    const auto tr = test_support::run(sc.spec->build(), sc.simulation);
-    const auto& summary = tr.summary;
-    const std::size_t t = tr.col("t"), theta = tr.col("theta"), force = tr.col("contact_force"),
-                      filtered = tr.col("contact_force_filtered");
-    double dtheta = 0, dforce = 0, dfiltered = 0, t_force = 0;
-    for (const auto& r : tr.rows) {
-      const auto e = reference.from_rest(r[t]);
-      dtheta = std::max(dtheta, std::abs(r[theta] - reference.read("theta", e)));
-      const double df = std::abs(r[force] - reference.read("contact_force", e));
-      if (df > dforce) {
-        dforce = df;
-        t_force = r[t];
-      }
-      dfiltered = std::max(dfiltered, std::abs(r[filtered] - e.filtered));
-    }
-    std::cout << name << " (N = " << N << ", rtol = " << sc.simulation.ida.rtol << ", " << summary.wall_seconds
-              << " s wall) vs exact N = " << 4 * N << ": max |dtheta| = " << dtheta
-              << " rad, max |d contact_force| = " << dforce << " N (at t = " << t_force
-              << " s), max |d contact_force_filtered| = " << dfiltered << " N\n";
+    const auto& morita = sc.model_as<models::morita2002::Morita2002>();
+    const int N = morita.discretization.elements;
+    const Trace reference = test_support::run_morita(
+        name, {"discretization.modes=all", "discretization.elements=" + std::to_string(4 * N), "solver.method=exact"});
+    const Trace shipped = test_support::run(sc.spec->build(), sc.simulation);
+    const Trace ida = test_support::run_morita(name, {"solver.method=ida"});
+    const Errors e = against(shipped, reference), i = against(ida, reference);
+    std::cout << name << " (N = " << N << ", " << morita.discretization.modes << " modes, " << shipped.summary.method
+              << ") vs the full arm with N = " << 4 * N << ": max |dtheta| = " << e.theta
+              << " rad, max |d contact_force| = " << e.force << " N (at t = " << e.t_force
+              << " s), max |d contact_force_filtered| = " << e.filtered << " N; method ida (rtol "
+              << sc.simulation.ida.rtol << ", " << ida.summary.stats.steps << " steps): " << i.theta << " rad, " << i.force
+              << " N, " << i.filtered << " N\n";
     INFO(name);
-    CHECK(dtheta <= 1e-6);
-    CHECK(dfiltered <= 5e-3);
-    // The raw multiplier carries the undamped high modes of a step response; it converges
-    // like 1/N only (docs/validation.md: 2.3e-2 N at N = 16, 1e-2 at 32, 3e-3 at 64 vs 96).
-    // This guards the measured level; it is not the 5e-3 N the issue asked for.
-    CHECK(dforce <= 3e-2);
+    CHECK(shipped.summary.method == "exact");
+    // docs/validation.md §5: the raw multiplier carries every mode a step excites and
+    // converges like 1/N (2.3e-2 N at N = 16, 1.0e-2 at 32, 3.5e-3 at 64 for the full arm).
+    CHECK(e.force <= 5e-3);
+    CHECK(e.theta <= 1e-6);
+    CHECK(e.filtered <= 5e-3);
+    // IDA at the shipped tolerances: the accuracy the issue asked of it.
+    CHECK(i.theta <= 1e-6);
+    CHECK(i.filtered <= 5e-3);
   }
 }

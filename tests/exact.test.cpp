@@ -39,7 +39,7 @@ TEST_CASE("Exact propagation and tight IDA agree on the shipped scenarios", "[si
   };
   for (const Case c : {Case{"pd_step.yaml", 0.5}, Case{"pds_step.yaml", 0.5}, Case{"pd_disturbance.yaml", 1.2},
                        Case{"pds_disturbance.yaml", 1.2}}) {
-    const std::vector<std::string> common{"discretization.elements=6", "solver.t_end=" + std::to_string(c.t_end),
+    const std::vector<std::string> common{"discretization.modes=all", "discretization.modes=all", "discretization.elements=6", "solver.t_end=" + std::to_string(c.t_end),
                                           "output.interval=0.005"};
     auto with = [&](std::vector<std::string> extra) {
       extra.insert(extra.begin(), common.begin(), common.end());

@@ -29,7 +29,7 @@ double largest_rise(const Trace& tr, double from, double to)
 TEST_CASE("PD and PDS step runs: constraint exact, V non-increasing", "[simulate]")
 {
   for (const char* config : {"pd_step.yaml", "pds_step.yaml"}) {
-    const Trace tr = run_morita(config, {"solver.method=ida", "discretization.elements=6", "solver.t_end=0.4"});
+    const Trace tr = run_morita(config, {"solver.method=ida", "discretization.modes=all", "discretization.elements=6", "solver.t_end=0.4"});
     const auto& s = tr.summary;
     const auto& rows = tr.rows;
     const std::size_t V = tr.col("lyapunov");
@@ -50,7 +50,7 @@ TEST_CASE("PD and PDS step runs: constraint exact, V non-increasing", "[simulate
 
 TEST_CASE("Rows are written at t = k·Δt and disturbances are breakpoints", "[simulate]")
 {
-  const Trace tr = run_morita("pds_disturbance.yaml", {"solver.method=ida", "discretization.elements=4", "solver.t_end=1.2",
+  const Trace tr = run_morita("pds_disturbance.yaml", {"solver.method=ida", "discretization.modes=all", "discretization.elements=4", "solver.t_end=1.2",
                                                        "output.interval=0.01"});
   const auto& rows = tr.rows;
   const std::size_t t = tr.col("t"), V = tr.col("lyapunov"), d = tr.col("tau_disturbance"),
@@ -81,7 +81,7 @@ TEST_CASE("Strain-gauge and consistent root moments converge to each other as N 
   // FE curvature at the root converges at second order (printed rate).
   std::vector<double> gap;
   for (int N : {2, 4, 8, 16}) {
-    const Trace tr = run_morita("pds_step.yaml", {"solver.method=ida", "discretization.elements=" + std::to_string(N), "solver.t_end=0.2",
+    const Trace tr = run_morita("pds_step.yaml", {"solver.method=ida", "discretization.modes=all", "discretization.elements=" + std::to_string(N), "solver.t_end=0.2",
                                                   "output.interval=0.01"});
     const std::size_t t = tr.col("t"), gauge = tr.col("root_moment_gauge"), reaction = tr.col("root_moment_reaction");
     double g = 0.0;
@@ -100,7 +100,7 @@ TEST_CASE("A PDS step settles on the desired force within a minute", "[simulate]
   // The slowest closed-loop mode decays at 0.206 /s (analysis::LinearClosedLoop), so after
   // 60 s its share is e^{-12}. The high modes are barely damped (the hub hardly moves in
   // them): the raw multiplier keeps a ripple of a few mN, the low-passed reading settles.
-  const Trace tr = run_morita("pds_step.yaml", {"solver.method=ida", "discretization.elements=8", "solver.t_end=60", "output.interval=0.05"});
+  const Trace tr = run_morita("pds_step.yaml", {"solver.method=ida", "discretization.modes=all", "discretization.elements=8", "solver.t_end=60", "output.interval=0.05"});
   const auto& s = tr.summary;
   const auto& last = tr.rows.back();
   const double f = last[tr.col("contact_force")], filtered = last[tr.col("contact_force_filtered")],

@@ -28,7 +28,8 @@ disturbance:
   torque_pulses:
     - {start: 1.0, end: 1.05, torque: 2.0}   # [s], [s], [N m]
 discretization:
-  elements: 16
+  elements: 64                          # raw contact force within 5e-3 N of 256 elements (docs/validation.md §5)
+  modes: 16                             # modal arm: the 16 lowest hub-fixed modes (all: the full FE arm)
 solver:
   t_end: 5.0                            # [s]
   rtol: 1.0e-6

@@ -23,7 +23,8 @@ controller:
 sensors:
   root_moment: consistent_reaction
 discretization:
-  elements: 16
+  elements: 64                          # raw contact force within 5e-3 N of 256 elements (docs/validation.md §5)
+  modes: 16                             # modal arm: the 16 lowest hub-fixed modes (all: the full FE arm)
 solver:
   t_end: 5.0                            # [s]
   rtol: 1.0e-6

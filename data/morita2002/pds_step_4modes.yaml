@@ -26,7 +26,7 @@ controller:
 sensors:
   root_moment: consistent_reaction
 discretization:
-  elements: 16
+  elements: 64
   modes: 4                              # lowest modes with the hub fixed
 solver:
   t_end: 5.0                            # [s]

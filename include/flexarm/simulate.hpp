@@ -7,6 +7,7 @@
 
 #include "flexarm/dae/closed_loop_dae.hpp"
 #include "flexarm/simulation_options.hpp"
+#include "flexarm/trace/columns.hpp"
 
 namespace flexarm {
 
@@ -20,6 +21,8 @@ struct SimulationResult {
 
 /// Called at t = 0 and at every output time with the state there.
 using Observer = std::function<void(double t, const Eigen::VectorXd& y, const Eigen::VectorXd& yp)>;
+/// Called at t = 0 and at every output time with the row (t, columns) there.
+using RowObserver = std::function<void(const std::vector<double>& row)>;
 
 /// Whether `solver.method: exact` can run `controller`: it declares itself linear and has no
 /// internal states, so the closed loop is LTI between breakpoints.
@@ -40,5 +43,11 @@ using Observer = std::function<void(double t, const Eigen::VectorXd& y, const Ei
 /// before the failure has been passed to `observe`.
 SimulationResult simulate(dae::ClosedLoopDae& dae, const SimulationOptions& options,
                           const Observer& observe);
+
+/// The same, handing `observe` the trace row of `columns` at each output time instead of the
+/// state. The exact method then evaluates the columns on its own state (trace::LinearRows)
+/// and never forms (y, ẏ): a row costs O(n) per affine column, not O(n·n_dofs).
+SimulationResult simulate(dae::ClosedLoopDae& dae, const SimulationOptions& options,
+                          const std::vector<trace::Column>& columns, const RowObserver& observe);
 
 }  // namespace flexarm

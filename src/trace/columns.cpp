@@ -10,7 +10,8 @@ Column reading_column(const dae::MechanicalSystem& system, const std::string& re
   return {name.empty() ? s.name : std::move(name), s.unit,
           [f = s.functional](const dae::ClosedLoopDae& dae, const Eigen::VectorXd& y, const Eigen::VectorXd& yp) {
             return dae.read(f, y, yp);
-          }};
+          },
+          Column::Form::affine, nullptr};
 }
 
 Column command_column(const dae::MechanicalSystem& system, const std::string& actuator, std::string name)
@@ -19,7 +20,8 @@ Column command_column(const dae::MechanicalSystem& system, const std::string& ac
   return {name.empty() ? actuator : std::move(name), system.actuators[std::size_t(a)].unit,
           [a](const dae::ClosedLoopDae& dae, const Eigen::VectorXd& y, const Eigen::VectorXd&) {
             return y[dae.layout().u() + a];
-          }};
+          },
+          Column::Form::affine, nullptr};
 }
 
 Column disturbance_column(const dae::MechanicalSystem& system, const std::string& actuator, std::string name)
@@ -28,13 +30,15 @@ Column disturbance_column(const dae::MechanicalSystem& system, const std::string
   return {name.empty() ? actuator + "_disturbance" : std::move(name), system.actuators[std::size_t(a)].unit,
           [a](const dae::ClosedLoopDae& dae, const Eigen::VectorXd&, const Eigen::VectorXd&) {
             return dae.disturbance()[a];
-          }};
+          },
+          Column::Form::affine, nullptr};
 }
 
 Column filtered_column(std::string name, std::string unit)
 {
   return {std::move(name), std::move(unit),
-          [](const dae::ClosedLoopDae& dae, const Eigen::VectorXd& y, const Eigen::VectorXd&) { return dae.filtered(y); }};
+          [](const dae::ClosedLoopDae& dae, const Eigen::VectorXd& y, const Eigen::VectorXd&) { return dae.filtered(y); },
+          Column::Form::affine, nullptr};
 }
 
 Column position_residual_column(Eigen::Index row, double scale, std::string name, std::string unit)
@@ -43,7 +47,8 @@ Column position_residual_column(Eigen::Index row, double scale, std::string name
           [row, scale](const dae::ClosedLoopDae& dae, const Eigen::VectorXd& y, const Eigen::VectorXd&) {
             const auto& L = dae.layout();
             return (dae.system().G * y.segment(L.q(), L.n_q))[row] / scale;
-          }};
+          },
+          Column::Form::affine, nullptr};
 }
 
 Column velocity_residual_column(Eigen::Index row, double scale, std::string name, std::string unit)
@@ -52,7 +57,19 @@ Column velocity_residual_column(Eigen::Index row, double scale, std::string name
           [row, scale](const dae::ClosedLoopDae& dae, const Eigen::VectorXd& y, const Eigen::VectorXd&) {
             const auto& L = dae.layout();
             return (dae.system().G * y.segment(L.v(), L.n_q))[row] / scale;
-          }};
+          },
+          Column::Form::affine, nullptr};
+}
+
+Column energy_column(std::string name, std::string unit, Energy energy)
+{
+  auto e = std::make_shared<const Energy>(std::move(energy));
+  return {std::move(name), std::move(unit),
+          [e](const dae::ClosedLoopDae& dae, const Eigen::VectorXd& y, const Eigen::VectorXd&) {
+            const auto& L = dae.layout();
+            return (*e)(y.segment(L.q(), L.n_q), y.segment(L.v(), L.n_q));
+          },
+          Column::Form::energy, e};
 }
 
 std::vector<Column> default_columns(const dae::MechanicalSystem& system, const dae::OutputFilter& filter)

@@ -1,6 +1,7 @@
 #include "flexarm/trace/csv_writer.hpp"
 
 #include <cerrno>
+#include <charconv>
 #include <cstring>
 #include <filesystem>
 
@@ -30,7 +31,14 @@ void CsvWriter::write(const std::vector<double>& row)
 {
   if (row.size() != columns_.size()) throw Error("CsvWriter: a row has " + std::to_string(row.size()) + " values for " +
                                                  std::to_string(columns_.size()) + " columns");
-  for (std::size_t i = 0; i < row.size(); ++i) std::fprintf(file_, "%.17g%c", row[i], i + 1 < row.size() ? ',' : '\n');
+  // The shortest text that reads back as the same double (std::to_chars): exact, and several
+  // times faster than printf's %.17g, which dominated long runs.
+  char buffer[32];
+  for (std::size_t i = 0; i < row.size(); ++i) {
+    char* end = std::to_chars(buffer, buffer + sizeof buffer - 1, row[i]).ptr;
+    *end++ = i + 1 < row.size() ? ',' : '\n';
+    std::fwrite(buffer, 1, std::size_t(end - buffer), file_);
+  }
 }
 
 void CsvWriter::close()

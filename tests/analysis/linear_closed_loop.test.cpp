@@ -14,7 +14,7 @@ TEST_CASE("IDA runs agree with the exact solution of the semi-discrete closed lo
 {
   // The integrator's own error, separated from the discretisation's: same N, exact in time.
   for (const char* sensor : {"consistent_reaction", "strain_gauge"}) {
-    const auto sc = morita_scenario("pds_step.yaml", {"solver.method=ida", "discretization.elements=6", "solver.t_end=0.5",
+    const auto sc = morita_scenario("pds_step.yaml", {"solver.method=ida", "discretization.modes=all", "discretization.elements=6", "solver.t_end=0.5",
                                                       std::string("sensors.root_moment=") + sensor});
     const auto model = sc.spec->build();
     const analysis::LinearClosedLoop exact(model.system, *model.controller, model.instrument);
@@ -39,7 +39,7 @@ TEST_CASE("IDA runs agree with the exact solution of the semi-discrete closed lo
 TEST_CASE("Closed-loop spectrum: stable, and the equilibrium is the desired state", "[analysis]")
 {
   for (double ks : {0.0, 5.0}) {
-    const auto sc = morita_scenario("pds_step.yaml", {"discretization.elements=8", "controller.ks=" + std::to_string(ks)});
+    const auto sc = morita_scenario("pds_step.yaml", {"discretization.modes=all", "discretization.modes=all", "discretization.elements=8", "controller.ks=" + std::to_string(ks)});
     const auto model = sc.spec->build();
     const analysis::LinearClosedLoop lti(model.system, *model.controller);
     double slowest = -1e300, radius = 0;

@@ -39,7 +39,7 @@ done <"$root/tests/config/bad/expected.txt"
 
 # 3. A short run writes a complete trace with the documented columns, rows at kΔt.
 (cd "$work" && "$flexsim" run "$root/data/morita2002/pds_step.yaml" --set solver.t_end=0.05 \
-  --set discretization.elements=4 >"$work/summary")
+  --set discretization.elements=4 --set discretization.modes=all >"$work/summary")
 if [[ $? -eq 0 && -f "$work/pds_step.csv" ]]; then
   header=$(head -1 "$work/pds_step.csv")
   for col in t theta theta_dot tau contact_force root_moment w_tip phi_tip constraint_residual lyapunov; do
@@ -53,7 +53,7 @@ else
 fi
 
 # 4. Deterministic: the same run twice gives the same bytes.
-"$flexsim" run "$root/data/morita2002/pds_step.yaml" --set solver.t_end=0.05 --set discretization.elements=4 -q -o "$work/again.csv"
+"$flexsim" run "$root/data/morita2002/pds_step.yaml" --set solver.t_end=0.05 --set discretization.elements=4 --set discretization.modes=all -q -o "$work/again.csv"
 cmp -s "$work/pds_step.csv" "$work/again.csv" && pass || fail "two identical runs differ"
 
 # 5. A solver failure: exit 3, the time and the reason, the partial trace kept, no final file.

@@ -44,7 +44,7 @@ TEST_CASE("The shipped Morita configs load with the paper's parameters", "[confi
 
 TEST_CASE("Dotted-path overrides (flexsim run --set) replace any value", "[config]")
 {
-  const auto s = load_scenario(pds, {"discretization.elements=40", "solver.t_end=0.5", "solver.rtol=1e-6",
+  const auto s = load_scenario(pds, {"discretization.modes=all", "discretization.modes=all", "discretization.elements=40", "solver.t_end=0.5", "solver.rtol=1e-6",
                                      "solver.atol=1e-9", "output.interval=0.01", "initial.state=equilibrium"});
   CHECK(s.model_as<Morita2002>().discretization.elements == 40);
   CHECK(s.simulation.t_end == 0.5);

@@ -79,6 +79,9 @@ class LinearClosedLoop {
   /// controller is stateless), so that trace columns evaluate it as they do an IDA state.
   void to_dae(const Eigen::VectorXd& z, const Eigen::VectorXd& d, const dae::StateLayout& L, Eigen::VectorXd& y,
               Eigen::VectorXd& yp) const;
+  /// q = Q z and v = V z: the mechanical state as linear maps of z (n_dofs × size()).
+  [[nodiscard]] Eigen::MatrixXd q_map() const { return padded(q_by_z_, 0); }
+  [[nodiscard]] Eigen::MatrixXd v_map() const { return padded(v_by_z_, T_.cols()); }
   /// A linear reading of a state, e.g. system.reading("contact_force").functional.
   [[nodiscard]] static double read(const dae::Functional& f, const State& s);
   /// The system's reading called `name` (throws ConfigError if it has none).
@@ -89,6 +92,13 @@ class LinearClosedLoop {
 
  private:
   void decompose() const;
+  /// `block` placed at columns [first, first + block.cols()) of an n_dofs × size() matrix.
+  [[nodiscard]] Eigen::MatrixXd padded(const Eigen::MatrixXd& block, Eigen::Index first) const
+  {
+    Eigen::MatrixXd m = Eigen::MatrixXd::Zero(block.rows(), A_.rows());
+    m.middleCols(first, block.cols()) = block;
+    return m;
+  }
 
   const dae::MechanicalSystem& system_;
   Eigen::MatrixXd T_;                 ///< null(G) basis

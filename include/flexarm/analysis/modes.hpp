@@ -1,5 +1,6 @@
 #pragma once
-/// @file Natural frequencies of a constrained mechanical system with some coordinates locked.
+/// @file Natural frequencies of a constrained mechanical system with some coordinates locked,
+/// and damping defined on those modes.
 #include <vector>
 
 #include <Eigen/Core>
@@ -14,5 +15,13 @@ namespace flexarm::analysis {
 /// symmetric eigensolver: meant for verification sizes (n ≲ 2000).
 [[nodiscard]] std::vector<double> constrained_modes(const dae::MechanicalSystem& system,
                                                     const std::vector<Eigen::Index>& locked, int count);
+
+/// Modal damping: the damping matrix C (n × n, zero in the `locked` rows and columns) that
+/// gives every mode of constrained_modes(system, locked, ·) the damping ratio ζ and leaves
+/// them uncoupled: with T a basis of the constraints' null space on the free coordinates and
+/// Φ the modes there (ΦᵀTᵀMTΦ = I, ΦᵀTᵀKTΦ = Ω²), C_free = M T Φ (2ζΩ) Φᵀ Tᵀ M, so that
+/// Φᵀ(TᵀCT)Φ = 2ζΩ. Dense (n ≲ 2000): meant for reduced (modal) models. ζ ≥ 0.
+[[nodiscard]] Eigen::MatrixXd modal_damping(const dae::MechanicalSystem& system, const std::vector<Eigen::Index>& locked,
+                                            double zeta);
 
 }  // namespace flexarm::analysis

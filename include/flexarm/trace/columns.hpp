@@ -1,14 +1,29 @@
 #pragma once
 /// @file Trace columns: what each CSV column reads from the DAE state at an output time.
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/SparseCore>
 
 #include "flexarm/dae/closed_loop_dae.hpp"
 
 namespace flexarm::trace {
+
+/// An energy of the mechanical state, ½(q − q_ref)ᵀW_q(q − q_ref) + ½vᵀW_v v.
+struct Energy {
+  Eigen::SparseMatrix<double> wq, wv;  ///< symmetric weights
+  Eigen::VectorXd q_ref;
+
+  [[nodiscard]] double operator()(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                  const Eigen::Ref<const Eigen::VectorXd>& v) const
+  {
+    const Eigen::VectorXd dq = q - q_ref;
+    return 0.5 * dq.dot(wq * dq) + 0.5 * v.dot(wv * v);
+  }
+};
 
 /// One trace column: a name (the CSV header), its SI unit, and how to evaluate it from the
 /// state (y, ẏ) of the closed loop at an output time. Models build their column list from
@@ -16,9 +31,16 @@ namespace flexarm::trace {
 /// (Morita's Lyapunov function). Evaluated once per output row, never inside the integrator.
 struct Column {
   using Value = std::function<double(const dae::ClosedLoopDae&, const Eigen::VectorXd& y, const Eigen::VectorXd& yp)>;
+  /// How `value` depends on the state, so that the exact propagator can evaluate the column
+  /// on its own state z without forming (y, ẏ) (trace::LinearRows): `affine` in (y, ẏ) for
+  /// a fixed disturbance, an `energy` (then `energy` holds it), or `general`.
+  enum class Form { general, affine, energy };
+
   std::string name;
   std::string unit;
   Value value;
+  Form form = Form::general;
+  std::shared_ptr<const Energy> energy;  ///< for Form::energy
 };
 
 /// A declared reading, under its own name or `name`. Throws ConfigError if `system` lacks it.
@@ -35,6 +57,9 @@ struct Column {
 /// Constraint row `row` at position (G q) and velocity (G v) level, divided by `scale`.
 [[nodiscard]] Column position_residual_column(Eigen::Index row, double scale, std::string name, std::string unit);
 [[nodiscard]] Column velocity_residual_column(Eigen::Index row, double scale, std::string name, std::string unit);
+
+/// An energy of the mechanical state (Form::energy), e.g. a Lyapunov function.
+[[nodiscard]] Column energy_column(std::string name, std::string unit, Energy energy);
 
 /// Every reading, each actuator's command and disturbance (`<actuator>`,
 /// `<actuator>_disturbance`), the filtered reading (`<reading>_filtered`, if filtered), and

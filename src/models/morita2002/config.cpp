@@ -69,8 +69,14 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
                                   : TorsionElement::quadratic;
   // The arm's coordinates besides θ; one of them is the contact force's static shape.
   const MoritaDofMap dofs{s->discretization.elements, 1.0, s->discretization.torsion};
-  s->discretization.modes = int(disc.integer("modes", 0, 1, long(dofs.n_dofs() - 1)));
-  const config::Section damping = top.section("damping", {"rayleigh"});
+  // `all` (or absent): the full FE arm; k: the modal arm.
+  const YAML::Node modes = disc.node("modes");
+  const bool all_modes = modes.IsDefined() && modes.IsScalar() && modes.Scalar() == "all";
+  s->discretization.modes = all_modes ? 0 : int(disc.integer("modes", 0, 1, long(dofs.n_dofs() - 1)));
+  const config::Section damping = top.section("damping", {"rayleigh", "modal_ratio"});
+  s->discretization.modal_ratio = damping.real("modal_ratio", 0.0, non_negative, ">= 0");
+  if (s->discretization.modal_ratio > 0.0 && s->discretization.modes == 0)
+    damping.fail("modal_ratio", "needs a modal arm (discretization.modes: k); on the full FE arm use damping.rayleigh");
   const config::Section rayleigh = damping.section("rayleigh", {"alpha", "beta"});
   s->discretization.damping.alpha = rayleigh.real("alpha", 0.0, non_negative, ">= 0");
   s->discretization.damping.beta = rayleigh.real("beta", 0.0, non_negative, ">= 0");

@@ -4,21 +4,18 @@
 
 namespace flexarm::models::morita2002 {
 
-trace::Column lyapunov_column(Eigen::VectorXd q_desired, Eigen::Index th, double motor_inertia, LyapunovWeights w)
+trace::Column lyapunov_column(const dae::MechanicalSystem& system, Eigen::VectorXd q_desired, Eigen::Index th,
+                              double motor_inertia, LyapunovWeights w)
 {
-  return {"lyapunov", "J",
-          [qd = std::move(q_desired), th, motor_inertia, w](const dae::ClosedLoopDae& dae, const Eigen::VectorXd& y,
-                                                            const Eigen::VectorXd&) {
-            const auto& L = dae.layout();
-            const auto& S = dae.system();
-            const auto q = y.segment(L.q(), L.n_q), v = y.segment(L.v(), L.n_q);
-            const Eigen::VectorXd dq = q - qd;
-            const double kinetic = 0.5 * v.dot(S.M * v);
-            const double motor = 0.5 * motor_inertia * v[th] * v[th];
-            const double strain = 0.5 * dq.dot(S.K * dq);
-            const double dtheta = q[th] - qd[th];
-            return w.k1 * motor + w.k2 * (kinetic - motor + strain) + 0.5 * w.k3 * dtheta * dtheta;
-          }};
+  // k₁T_motor + k₂(T − T_motor + V̄) + ½k₃(θ − θ_d)², T = ½vᵀMv, V̄ = ½(q − q_d)ᵀK(q − q_d).
+  const Eigen::Index n = system.n_dofs();
+  Eigen::SparseMatrix<double> theta_theta(n, n);
+  theta_theta.insert(th, th) = 1.0;
+  trace::Energy e;
+  e.wq = w.k2 * system.K + w.k3 * theta_theta;
+  e.wv = w.k2 * system.M + (w.k1 - w.k2) * motor_inertia * theta_theta;
+  e.q_ref = std::move(q_desired);
+  return trace::energy_column("lyapunov", "J", std::move(e));
 }
 
 }  // namespace flexarm::models::morita2002

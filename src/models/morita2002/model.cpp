@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "flexarm/analysis/modes.hpp"
 #include "flexarm/analysis/reduction.hpp"
 #include "flexarm/analysis/statics.hpp"
 #include "flexarm/models/morita2002/closed_forms.hpp"
@@ -30,6 +31,11 @@ BuiltModel Morita2002::build() const
                                                             Eigen::MatrixXd(disc.system.G).transpose());
     disc.system = analysis::project(disc.system, V);
     root_moment_fe = analysis::project(root_moment_fe, V);
+    if (discretization.modal_ratio > 0.0) {
+      const Eigen::MatrixXd C = Eigen::MatrixXd(disc.system.C) +
+                                analysis::modal_damping(disc.system, {MoritaDofMap::theta}, discretization.modal_ratio);
+      disc.system.C = C.sparseView();
+    }
   }
   const dae::MechanicalSystem& S = disc.system;
   const Eigen::Index hub = S.actuator("hub_torque");
@@ -43,6 +49,7 @@ BuiltModel Morita2002::build() const
   if (discretization.modes > 0)
     m.discretization += ", reduced to " + std::to_string(S.n_dofs()) + " coordinates (" +
                         std::to_string(discretization.modes) + " modes)";
+  if (discretization.modal_ratio > 0.0) m.discretization += ", modal damping ratio " + format("%g", discretization.modal_ratio);
   m.discretization_brief = "N = " + std::to_string(N);
   m.notes = std::string("root moment from ") +
             (root_moment == RootMomentSensor::strain_gauge ? "strain_gauge" : "consistent_reaction");
@@ -67,7 +74,7 @@ BuiltModel Morita2002::build() const
                trace::reading_column(S, "phi_tip"),
                trace::position_residual_column(0, arm.length, "constraint_residual", "-"),
                trace::velocity_residual_column(0, arm.length, "velocity_residual", "1/s"),
-               lyapunov_column(fe.q, MoritaDofMap::theta, arm.motor_inertia, {1.0, 1.0 + gains.ks, gains.kp})};
+               lyapunov_column(S, fe.q, MoritaDofMap::theta, arm.motor_inertia, {1.0, 1.0 + gains.ks, gains.kp})};
   m.summary_peaks = {"phi_tip"};
   // dV/dt = −K_d θ̇² + θ̇ d exactly with the consistent reaction (docs/theory.md §4); with the
   // strain gauge only as N → ∞, so there the guard is left off.

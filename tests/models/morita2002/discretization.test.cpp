@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 
+#include "../../support/locked_hub.hpp"
 #include "../../support/morita.hpp"
 
 using flexarm::models::morita2002::assemble_morita;
@@ -126,20 +127,8 @@ TEST_CASE("Rayleigh damping: locked-hub modes have zeta = alpha/(2 omega) + beta
   // The rigid hub rotation is not damped through the coupling terms.
   CHECK(C.col(MoritaDofMap::theta).cwiseAbs().maxCoeff() == 0.0);
   CHECK((C - C.transpose()).norm() <= 1e-14 * C.norm());
-  // Motor locked, tip on the surface: M_r η̈ + C_r η̇ + K_r η = 0 on null(G) without θ.
-  const Eigen::Index n = d.dofs.n_dofs() - 1;
-  const Eigen::MatrixXd M = Eigen::MatrixXd(d.system.M).bottomRightCorner(n, n), K = Eigen::MatrixXd(d.system.K).bottomRightCorner(n, n);
-  const Eigen::MatrixXd G = Eigen::MatrixXd(d.system.G).rightCols(n);
-  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(G.transpose());
-  const Eigen::MatrixXd T = Eigen::MatrixXd(qr.householderQ()).rightCols(n - 1);
-  const Eigen::MatrixXd Mr = T.transpose() * M * T, Kr = T.transpose() * K * T,
-                        Cr = T.transpose() * C.bottomRightCorner(n, n) * T;
-  const Eigen::Index r = n - 1;
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * r, 2 * r);
-  A.topRightCorner(r, r).setIdentity();
-  A.bottomLeftCorner(r, r) = -Mr.ldlt().solve(Kr);
-  A.bottomRightCorner(r, r) = -Mr.ldlt().solve(Cr);
-  const Eigen::VectorXcd lambda = Eigen::EigenSolver<Eigen::MatrixXd>(A).eigenvalues();
+  // Motor locked, tip on the surface.
+  const Eigen::VectorXcd lambda = test_support::locked_hub_eigenvalues(d.system);
   int checked = 0;
   for (const auto& l : lambda) {
     if (l.imag() <= 0.0) continue;  // one of each conjugate pair
@@ -148,7 +137,7 @@ TEST_CASE("Rayleigh damping: locked-hub modes have zeta = alpha/(2 omega) + beta
     CHECK(zeta == Approx(options.damping.alpha / (2 * omega) + options.damping.beta * omega / 2).epsilon(1e-6));
     ++checked;
   }
-  CHECK(checked == r);  // every mode underdamped and checked
+  CHECK(checked == d.dofs.n_dofs() - 2);  // every mode underdamped and checked (θ locked, one constraint)
   // Negative coefficients are refused.
   options.damping = {-0.1, 0.0};
   CHECK_THROWS_AS(assemble_morita(arm, options), flexarm::ConfigError);

@@ -7,6 +7,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "../../support/locked_hub.hpp"
 #include "../../support/morita.hpp"
 
 using namespace flexarm;
@@ -93,10 +94,40 @@ TEST_CASE("A modal arm converges to the full FE model as modes are added", "[mod
 TEST_CASE("discretization.modes is checked against the arm", "[models][morita2002][modal][config]")
 {
   const std::string pds = std::string(FLEXARM_DATA_DIR) + "/morita2002/pds_step.yaml";
-  CHECK_THROWS_WITH(config::load_scenario(pds, {"discretization.modes=0"}),
+  const std::string sixteen = "discretization.elements=16";
+  CHECK_THROWS_WITH(config::load_scenario(pds, {sixteen, "discretization.modes=0"}),
                     Catch::Contains("--set discretization.modes: must be in [1, 64]"));
-  CHECK_THROWS_WITH(config::load_scenario(pds, {"discretization.modes=65"}), Catch::Contains("must be in [1, 64]"));
-  CHECK(config::load_scenario(pds, {"discretization.modes=64"}).model_as<Morita2002>().discretization.modes == 64);
+  CHECK_THROWS_WITH(config::load_scenario(pds, {sixteen, "discretization.modes=65"}), Catch::Contains("must be in [1, 64]"));
+  CHECK(config::load_scenario(pds, {sixteen, "discretization.modes=64"}).model_as<Morita2002>().discretization.modes == 64);
+  CHECK(config::load_scenario(pds, {"discretization.modes=all"}).model_as<Morita2002>().discretization.modes == 0);
+  CHECK_THROWS_WITH(config::load_scenario(pds, {"discretization.modes=some"}), Catch::Contains("expected an integer"));
   const auto four = test_support::morita_scenario("pds_step_4modes.yaml");
   CHECK(four.model_as<Morita2002>().discretization.modes == 4);
+}
+
+TEST_CASE("damping.modal_ratio: every locked-hub mode of the modal arm has that damping ratio",
+          "[models][morita2002][modal][damping]")
+{
+  const double zeta = 0.02;
+  const auto sc = test_support::morita_scenario(
+      "pds_step.yaml", {"discretization.elements=8", "discretization.modes=6", "damping.modal_ratio=0.02"});
+  const auto model = sc.spec->build();
+  const auto& S = model.system;
+  const Eigen::MatrixXd C(S.C);
+  // The hub is not damped: C has no θ row or column.
+  CHECK(C.col(MoritaDofMap::theta).cwiseAbs().maxCoeff() == 0.0);
+  CHECK(C.row(MoritaDofMap::theta).cwiseAbs().maxCoeff() == 0.0);
+  // Motor locked, tip on the surface.
+  const Eigen::VectorXcd lambda = test_support::locked_hub_eigenvalues(S);
+  int checked = 0;
+  for (const auto& l : lambda) {
+    if (l.imag() <= 0.0) continue;  // one of each conjugate pair
+    INFO("omega = " << std::abs(l) << " rad/s: zeta = " << -l.real() / std::abs(l));
+    CHECK(-l.real() / std::abs(l) == Approx(zeta).epsilon(1e-8));
+    ++checked;
+  }
+  CHECK(checked == S.n_dofs() - 2);  // θ locked, one constraint
+  // Undamped otherwise: without the key, C is zero.
+  const auto plain = test_support::morita_scenario("pds_step.yaml", {"discretization.elements=8", "discretization.modes=6"});
+  CHECK(plain.spec->build().system.C.nonZeros() == 0);
 }

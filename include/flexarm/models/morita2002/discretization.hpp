@@ -57,6 +57,9 @@ struct MoritaDiscretizationOptions {
   /// > 0: the model builder projects the arm on θ, the contact force's static shape and this
   /// many lowest modes with the hub fixed (analysis::craig_bampton_basis); 0: the full FE model.
   int modes = 0;
+  /// ζ ≥ 0 of every mode of the modal arm with the motor locked and the tip on the surface
+  /// (analysis::modal_damping, added by the model builder on top of `damping`); modal arm only.
+  double modal_ratio = 0.0;
 };
 
 struct MoritaSensors {

@@ -14,10 +14,11 @@ struct LyapunovWeights {
   double k3 = 0.0;
 };
 
-/// The column `lyapunov` [J]. V̄ = ½(q − q_d)ᵀK(q − q_d) uses the FE static state q_d (which
-/// equals (16)–(17) at the nodes, and between them, since cubic w_d and linear or quadratic
-/// φ_d lie in the element spaces); T_motor = ½J_m θ̇² with θ = q[theta_index].
-[[nodiscard]] trace::Column lyapunov_column(Eigen::VectorXd q_desired, Eigen::Index theta_index,
-                                            double motor_inertia, LyapunovWeights weights);
+/// The column `lyapunov` [J] of `system`, an energy column (trace::Energy). V̄ =
+/// ½(q − q_d)ᵀK(q − q_d) uses the FE static state q_d (which equals (16)–(17) at the nodes,
+/// and between them, since cubic w_d and linear or quadratic φ_d lie in the element spaces);
+/// T_motor = ½J_m θ̇² with θ = q[theta_index].
+[[nodiscard]] trace::Column lyapunov_column(const dae::MechanicalSystem& system, Eigen::VectorXd q_desired,
+                                            Eigen::Index theta_index, double motor_inertia, LyapunovWeights weights);
 
 }  // namespace flexarm::models::morita2002

@@ -1,0 +1,51 @@
+#pragma once
+/// @file Trace rows straight from the state of the exact propagator.
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "flexarm/analysis/linear_closed_loop.hpp"
+#include "flexarm/dae/closed_loop_dae.hpp"
+#include "flexarm/trace/columns.hpp"
+
+namespace flexarm::trace {
+
+/// The trace columns as functions of the state z of an analysis::LinearClosedLoop, so that a
+/// row costs O(n) per affine column instead of the several O(n·n_dofs) products of forming
+/// the DAE's (y, ẏ) first. Affine columns (Column::Form::affine: affine in y, ẏ and
+/// the disturbance d together) are one row of C z + c₀(d) each: C is found once by evaluating
+/// the column at unit states, c₀ at each new d, and both are checked at a random state (a
+/// column that is not affine throws Error).
+/// Energies are evaluated at q = Qz, v = Vz, O(n·n_dofs): as ½zᵀHz − gᵀz + c with
+/// H = QᵀW_qQ + VᵀW_vV they would cost as much and lose digits to the cancellation in W_qQ
+/// (K's entries are ω_max² times its smooth modes' energies). Other columns are evaluated
+/// from (y, ẏ) as in trace::evaluate.
+class LinearRows {
+ public:
+  /// `loop` and `dae` (the same closed loop, whose disturbance is the current one) and
+  /// `columns` must outlive this.
+  LinearRows(const analysis::LinearClosedLoop& loop, const dae::ClosedLoopDae& dae,
+             const std::vector<Column>& columns);
+
+  /// The DAE's disturbance changed (a new interval): the affine columns' constants follow.
+  void update_disturbance();
+
+  /// row = (t, columns at z); `row` is resized once and then reused.
+  void evaluate(double t, const Eigen::VectorXd& z, std::vector<double>& row) const;
+
+ private:
+  /// The DAE's (y, ẏ) at z under the current disturbance, into y_, yp_.
+  void form_dae_state(const Eigen::VectorXd& z) const;
+
+  const analysis::LinearClosedLoop& loop_;
+  const dae::ClosedLoopDae& dae_;
+  const std::vector<Column>& columns_;
+  std::vector<std::size_t> affine_, general_;  ///< column indices
+  Eigen::MatrixXd affine_by_z_;                ///< one row per affine column
+  Eigen::VectorXd affine_constant_;            ///< c₀ at the current disturbance
+  std::vector<std::size_t> energies_;
+  Eigen::MatrixXd q_by_z_, v_by_z_;
+  mutable Eigen::VectorXd affine_values_, y_, yp_, q_, v_;
+};
+
+}  // namespace flexarm::trace
