@@ -106,6 +106,54 @@ TEST_CASE("Exact propagation of the second model matches its closed form", "[sim
   check_against_closed_form(spec);
 }
 
+TEST_CASE("Exact rows come from the propagator's state: affine and energy columns by their form, others from (y, y')",
+          "[simulate][exact][trace]")
+{
+  // The slider model's plate_energy column is `general` (evaluated from y); add the same
+  // energy as an energy column and the plate deflection w as an affine one, and check all
+  // three against each other at every row: the form path and the fallback agree.
+  const test_support::slider_contact::SliderContact spec;
+  auto model = spec.build();
+  const Eigen::Index n = model.system.n_dofs();
+  trace::Energy plate;
+  plate.wq.resize(n, n);
+  plate.wq.insert(1, 1) = spec.parameters.plate_stiffness;
+  plate.wv.resize(n, n);
+  plate.q_ref = Eigen::VectorXd::Zero(n);
+  model.columns.push_back(trace::energy_column("plate_energy_form", "J", plate));
+  model.columns.push_back({"w", "m",
+                           [](const dae::ClosedLoopDae& dae, const Eigen::VectorXd& y, const Eigen::VectorXd&) {
+                             return y[dae.layout().q() + 1];
+                           },
+                           trace::Column::Form::affine, nullptr});
+  SimulationOptions options;
+  options.method = Method::exact;
+  options.t_end = 0.5;
+  options.output_interval = 0.01;
+  const Trace tr = test_support::run(model, options);
+  const std::size_t general = tr.col("plate_energy"), energy = tr.col("plate_energy_form"), w = tr.col("w");
+  double worst = 0.0, peak = 0.0;
+  for (const auto& r : tr.rows) {
+    const double direct = 0.5 * spec.parameters.plate_stiffness * r[w] * r[w];
+    worst = std::max({worst, std::abs(r[general] - direct), std::abs(r[energy] - direct)});
+    peak = std::max(peak, direct);
+  }
+  INFO("max difference " << worst << " J, peak energy " << peak << " J");
+  CHECK(peak > 0.01);
+  CHECK(worst <= 1e-13 * peak);
+
+  // A column that declares a form it does not have is refused before any row is written.
+  model.columns.push_back({"w_squared", "m^2",
+                           [](const dae::ClosedLoopDae& dae, const Eigen::VectorXd& y, const Eigen::VectorXd&) {
+                             return y[dae.layout().q() + 1] * y[dae.layout().q() + 1];
+                           },
+                           trace::Column::Form::affine, nullptr});
+  long rows = 0;
+  CHECK_THROWS_WITH(run_model(model, options, [&](const std::vector<double>&) { ++rows; }),
+                    Catch::Contains("w_squared is declared affine"));
+  CHECK(rows == 0);
+}
+
 TEST_CASE("A result that cannot be right is a solver failure, not a trace", "[simulate][guard]")
 {
   // A custom law that turns NaN after 50 ms: IDA cannot step past it, and run_model says so.

@@ -48,8 +48,11 @@ LinearRows::LinearRows(const analysis::LinearClosedLoop& loop, const dae::Closed
   }
 
   if (!energies_.empty()) {
-    q_by_z_ = loop.q_map();
-    v_by_z_ = loop.v_map();
+    const auto q = loop.q_map(), v = loop.v_map();
+    q_first_ = q.first;
+    v_first_ = v.first;
+    q_by_z_ = q.matrix;
+    v_by_z_ = v.matrix;
   }
   affine_values_.resize(Eigen::Index(affine_.size()));
   update_disturbance();
@@ -90,8 +93,8 @@ void LinearRows::evaluate(double t, const Eigen::VectorXd& z, std::vector<double
   for (std::size_t k = 0; k < affine_.size(); ++k)
     row[affine_[k] + 1] = affine_values_[Eigen::Index(k)] + affine_constant_[Eigen::Index(k)];
   if (!energies_.empty()) {
-    q_.noalias() = q_by_z_ * z;
-    v_.noalias() = v_by_z_ * z;
+    q_.noalias() = q_by_z_ * z.segment(q_first_, q_by_z_.cols());
+    v_.noalias() = v_by_z_ * z.segment(v_first_, v_by_z_.cols());
     for (std::size_t j : energies_) row[j + 1] = (*columns_[j].energy)(q_, v_);
   }
   if (general_.empty()) return;

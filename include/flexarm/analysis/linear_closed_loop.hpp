@@ -69,7 +69,7 @@ class LinearClosedLoop {
   /// ż = A z + b + E d.
   [[nodiscard]] Eigen::VectorXd rate(const Eigen::VectorXd& z, const Eigen::VectorXd& d) const
   {
-    return A_ * z + b_ + E_ * d;
+    return A_ * z + forcing(d);
   }
   /// The exact propagator over a time h.
   [[nodiscard]] Step step(double h) const;
@@ -79,9 +79,16 @@ class LinearClosedLoop {
   /// controller is stateless), so that trace columns evaluate it as they do an IDA state.
   void to_dae(const Eigen::VectorXd& z, const Eigen::VectorXd& d, const dae::StateLayout& L, Eigen::VectorXd& y,
               Eigen::VectorXd& yp) const;
-  /// q = Q z and v = V z: the mechanical state as linear maps of z (n_dofs × size()).
-  [[nodiscard]] Eigen::MatrixXd q_map() const { return padded(q_by_z_, 0); }
-  [[nodiscard]] Eigen::MatrixXd v_map() const { return padded(v_by_z_, T_.cols()); }
+  /// The mechanical state as linear maps of a segment of z: q = Q z.segment(first, Q.cols()).
+  struct Map {
+    Eigen::Index first;
+    const Eigen::MatrixXd& matrix;  ///< n_dofs × its segment
+  };
+  [[nodiscard]] Map q_map() const { return {0, q_by_z_}; }
+  [[nodiscard]] Map v_map() const { return {T_.cols(), v_by_z_}; }
+  /// ż = A z + f(d), f(d) = b + E d: the first-order system.
+  [[nodiscard]] const Eigen::MatrixXd& system_matrix() const { return A_; }
+  [[nodiscard]] Eigen::VectorXd forcing(const Eigen::VectorXd& d) const { return b_ + E_ * d; }
   /// A linear reading of a state, e.g. system.reading("contact_force").functional.
   [[nodiscard]] static double read(const dae::Functional& f, const State& s);
   /// The system's reading called `name` (throws ConfigError if it has none).
@@ -92,13 +99,6 @@ class LinearClosedLoop {
 
  private:
   void decompose() const;
-  /// `block` placed at columns [first, first + block.cols()) of an n_dofs × size() matrix.
-  [[nodiscard]] Eigen::MatrixXd padded(const Eigen::MatrixXd& block, Eigen::Index first) const
-  {
-    Eigen::MatrixXd m = Eigen::MatrixXd::Zero(block.rows(), A_.rows());
-    m.middleCols(first, block.cols()) = block;
-    return m;
-  }
 
   const dae::MechanicalSystem& system_;
   Eigen::MatrixXd T_;                 ///< null(G) basis

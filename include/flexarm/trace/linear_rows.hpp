@@ -33,6 +33,12 @@ class LinearRows {
   /// row = (t, columns at z); `row` is resized once and then reused.
   void evaluate(double t, const Eigen::VectorXd& z, std::vector<double>& row) const;
 
+  /// The affine columns as C z + c₀ at the current disturbance: their indices in `columns`,
+  /// C (one row each) and c₀ (for comparisons with other LTI tools, bench/).
+  [[nodiscard]] const std::vector<std::size_t>& affine_columns() const { return affine_; }
+  [[nodiscard]] const Eigen::MatrixXd& affine_by_z() const { return affine_by_z_; }
+  [[nodiscard]] const Eigen::VectorXd& affine_constant() const { return affine_constant_; }
+
  private:
   /// The DAE's (y, ẏ) at z under the current disturbance, into y_, yp_.
   void form_dae_state(const Eigen::VectorXd& z) const;
@@ -44,6 +50,7 @@ class LinearRows {
   Eigen::MatrixXd affine_by_z_;                ///< one row per affine column
   Eigen::VectorXd affine_constant_;            ///< c₀ at the current disturbance
   std::vector<std::size_t> energies_;
+  Eigen::Index q_first_ = 0, v_first_ = 0;  ///< q = Q z.segment(q_first_, ·), v likewise
   Eigen::MatrixXd q_by_z_, v_by_z_;
   mutable Eigen::VectorXd affine_values_, y_, yp_, q_, v_;
 };
