@@ -23,6 +23,7 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(spectra 1.0 REQUIRED CONFIG)  # header-only, private: the lowest modes of large arms
 include(cmake/flexarm_sundials.cmake)
 include(cmake/flexarm_warnings.cmake)
 
@@ -59,7 +60,7 @@ target_include_directories(flexarm PUBLIC
 set_target_properties(flexarm PROPERTIES EXPORT_NAME flexarm POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(flexarm
   PUBLIC Eigen3::Eigen
-  PRIVATE ${FLEXARM_SUNDIALS_TARGETS} $<BUILD_INTERFACE:flexarm_warnings>)
+  PRIVATE ${FLEXARM_SUNDIALS_TARGETS} $<BUILD_INTERFACE:Spectra::Spectra> $<BUILD_INTERFACE:flexarm_warnings>)
 
 # flexarm::config: strict YAML scenarios (yaml-cpp) and each model's config section.
 find_package(yaml-cpp REQUIRED)

@@ -3,6 +3,10 @@
 #include <algorithm>
 
 #include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
+#include <Spectra/MatOp/SparseSymMatProd.h>
+#include <Spectra/MatOp/SymShiftInvert.h>
+#include <Spectra/SymGEigsShiftSolver.h>
 
 #include "flexarm/error.hpp"
 
@@ -10,25 +14,79 @@ namespace flexarm::analysis {
 
 using Index = Eigen::Index;
 
+namespace {
+
+using Sparse = Eigen::SparseMatrix<double>;
+
+/// A(rows, cols) of a sparse matrix, `position[i]` the new index of old index i (−1: dropped).
+Sparse select(const Sparse& A, const std::vector<Index>& row_position, Index rows, const std::vector<Index>& col_position,
+              Index cols)
+{
+  std::vector<Eigen::Triplet<double>> t;
+  for (Index j = 0; j < A.outerSize(); ++j)
+    for (Sparse::InnerIterator it(A, j); it; ++it)
+      if (row_position[std::size_t(it.row())] >= 0 && col_position[std::size_t(it.col())] >= 0)
+        t.emplace_back(row_position[std::size_t(it.row())], col_position[std::size_t(it.col())], it.value());
+  Sparse out(rows, cols);
+  out.setFromTriplets(t.begin(), t.end());
+  return out;
+}
+
+/// The `count` lowest modes of K φ = ω² M φ (K, M symmetric positive definite), M-orthonormal,
+/// ascending. Large problems: shift-invert Lanczos at σ = 0 (Spectra), then Rayleigh–Ritz in
+/// the converged subspace so that the modes are M-orthonormal to round-off; small ones, or
+/// most of the spectrum: the dense generalised solver.
+Eigen::MatrixXd lowest_modes(const Sparse& K, const Sparse& M, int count)
+{
+  const Index n = K.rows();
+  if (count == 0) return Eigen::MatrixXd(n, 0);
+  if (n <= 200 || 3 * Index(count) + 40 >= n) {
+    const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig{Eigen::MatrixXd(K), Eigen::MatrixXd(M)};
+    if (eig.info() != Eigen::Success) throw Error("craig_bampton_basis: eigensolver failed");
+    return eig.eigenvectors().leftCols(count);
+  }
+  using Op = Spectra::SymShiftInvert<double, Eigen::Sparse, Eigen::Sparse>;
+  using BOp = Spectra::SparseSymMatProd<double>;
+  Op op(K, M);
+  BOp bop(M);
+  const Index nev = count, ncv = std::min(n, std::max(2 * nev + 1, nev + 20));
+  Spectra::SymGEigsShiftSolver<Op, BOp, Spectra::GEigsMode::ShiftInvert> lanczos(op, bop, nev, ncv, 0.0);
+  lanczos.init();
+  lanczos.compute(Spectra::SortRule::LargestMagn, 1000, 1e-12);
+  if (lanczos.info() != Spectra::CompInfo::Successful)
+    throw Error("craig_bampton_basis: shift-invert Lanczos did not converge for the " + std::to_string(count) +
+                " lowest modes");
+  const Eigen::MatrixXd X = lanczos.eigenvectors();
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ritz(X.transpose() * (K * X), X.transpose() * (M * X));
+  if (ritz.info() != Eigen::Success) throw Error("craig_bampton_basis: Rayleigh-Ritz step failed");
+  return X * ritz.eigenvectors();
+}
+
+}  // namespace
+
 Eigen::MatrixXd craig_bampton_basis(const dae::MechanicalSystem& S, const std::vector<Index>& boundary, int modes,
                                     const Eigen::MatrixXd& loads)
 {
   const Index n = S.n_dofs();
-  std::vector<Index> interior;
+  std::vector<Index> interior, interior_position(std::size_t(n), -1), boundary_position(std::size_t(n), -1);
+  for (Index j = 0; j < Index(boundary.size()); ++j) boundary_position[std::size_t(boundary[std::size_t(j)])] = j;
   for (Index i = 0; i < n; ++i)
-    if (std::find(boundary.begin(), boundary.end(), i) == boundary.end()) interior.push_back(i);
+    if (boundary_position[std::size_t(i)] < 0) {
+      interior_position[std::size_t(i)] = Index(interior.size());
+      interior.push_back(i);
+    }
   const Index ni = Index(interior.size()), nb = Index(boundary.size());
   if (modes < 0 || modes > ni) throw ConfigError("craig_bampton_basis: the interior has " + std::to_string(ni) + " modes");
   if (loads.rows() != n) throw Error("craig_bampton_basis: loads must have one row per coordinate");
-  const Eigen::MatrixXd Mf(S.M), Kf(S.K);
-  const Eigen::MatrixXd Mii = Mf(interior, interior), Kii = Kf(interior, interior), Kib = Kf(interior, boundary);
-  const Eigen::LLT<Eigen::MatrixXd> kii(Kii);
-  if (kii.info() != Eigen::Success) throw Error("craig_bampton_basis: the interior stiffness is not positive definite");
+  const Sparse Mii = select(S.M, interior_position, ni, interior_position, ni);
+  const Sparse Kii = select(S.K, interior_position, ni, interior_position, ni);
+  const Sparse Kib = select(S.K, interior_position, ni, boundary_position, nb);
+  const Eigen::SimplicialLDLT<Sparse> kii(Kii);
+  if (kii.info() != Eigen::Success || !(kii.vectorD().minCoeff() > 0.0))
+    throw Error("craig_bampton_basis: the interior stiffness is not positive definite");
 
-  // Fixed-boundary modes, M-orthonormal (the generalised solver returns them so).
-  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(Kii, Mii);
-  if (eig.info() != Eigen::Success) throw Error("craig_bampton_basis: eigensolver failed");
-  const Eigen::MatrixXd Phi = eig.eigenvectors().leftCols(modes);
+  // Fixed-boundary modes, M-orthonormal.
+  const Eigen::MatrixXd Phi = lowest_modes(Kii, Mii, modes);
 
   // Attachment shapes, M-orthogonal to the kept modes and to each other; dropped when spanned.
   std::vector<Eigen::VectorXd> attachment;
@@ -46,7 +104,7 @@ Eigen::MatrixXd craig_bampton_basis(const dae::MechanicalSystem& S, const std::v
 
   const Index m = nb + Index(attachment.size()) + modes;
   Eigen::MatrixXd V = Eigen::MatrixXd::Zero(n, m);
-  const Eigen::MatrixXd boundary_response = -kii.solve(Kib);
+  const Eigen::MatrixXd boundary_response = -kii.solve(Eigen::MatrixXd(Kib));
   for (Index j = 0; j < nb; ++j) {
     V(boundary[std::size_t(j)], j) = 1.0;
     V(interior, Eigen::indexing::all).col(j) = boundary_response.col(j);
@@ -84,17 +142,21 @@ dae::MechanicalSystem project(const dae::MechanicalSystem& S, const Eigen::Matri
 {
   if (V.rows() != S.n_dofs()) throw Error("project: V must have one row per coordinate");
   dae::MechanicalSystem r;
-  const Eigen::MatrixXd M(S.M), K(S.K), G(S.G);
-  auto symmetric = [&](const Eigen::MatrixXd& A) -> Eigen::SparseMatrix<double> {
-    const Eigen::MatrixXd P = V.transpose() * A * V;
-    return Eigen::MatrixXd(0.5 * (P + P.transpose())).sparseView();  // symmetric to the last bit
+  // VᵀAV in extended precision: K's entries are about ω_max² times the stiffness of a smooth
+  // shape, so K V loses log10(‖K‖ / k_shape) ≈ 6 digits to cancellation in double (the
+  // reduced statics were exact only to 1e-10 at N = 64); long double keeps 3 more.
+  using Extended = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+  const Extended Ve = V.cast<long double>();
+  auto symmetric = [&](const Eigen::SparseMatrix<double>& A) -> Eigen::SparseMatrix<double> {
+    const Extended P = Ve.transpose() * (A.cast<long double>() * Ve);  // O(nnz·m + n·m²): no dense n × n
+    return Eigen::MatrixXd((0.5L * (P + P.transpose())).cast<double>()).sparseView();  // symmetric to the last bit
   };
-  r.M = symmetric(M);
-  r.K = symmetric(K);
-  if (S.C.nonZeros() > 0) r.C = symmetric(Eigen::MatrixXd(S.C));
+  r.M = symmetric(S.M);
+  r.K = symmetric(S.K);
+  if (S.C.nonZeros() > 0) r.C = symmetric(S.C);
   else r.C.resize(V.cols(), V.cols());
   r.B = V.transpose() * S.B;
-  r.G = (G * V).sparseView();
+  r.G = Eigen::MatrixXd(S.G * V).sparseView();
   r.actuators = S.actuators;
   for (const auto& s : S.readings) r.readings.push_back({s.name, s.unit, project(s.functional, V)});
   return r;
