@@ -15,7 +15,7 @@ target_link_libraries(flexarm_per_call PRIVATE flexarm::flexarm benchmark::bench
 if(FLEXARM_BUILD_TESTS)
   add_test(NAME bench_per_call_reduced
            COMMAND flexarm_per_call --benchmark_min_time=0.001
-                   "--benchmark_filter=(Assembly|Residual|Jacobian)/(16|64)$|ExactRow/(8|16)$|MatrixExponential/8$|ModalBasis/8$")
+                   "--benchmark_filter=(Assembly|Residual|Jacobian)/(16|64)$|ExactRow/(8|16)$|MatrixExponential/8$|ModalBasis/64$")
   set_tests_properties(bench_per_call_reduced PROPERTIES LABELS quick)
 endif()
 # The whole-run comparison (bench/whole_run.py) in its reduced form, where its Python

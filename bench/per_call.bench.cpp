@@ -75,7 +75,7 @@ void ModalBasis(benchmark::State& state)
   const auto disc = assemble_morita(s.arm, s.discretization);
   const Eigen::MatrixXd loads = Eigen::MatrixXd(disc.system.G).transpose();
   for (auto _ : state)
-    benchmark::DoNotOptimize(analysis::craig_bampton_basis(disc.system, {MoritaDofMap::theta}, 4, loads).data());
+    benchmark::DoNotOptimize(analysis::craig_bampton_basis(disc.system, {MoritaDofMap::theta}, 16, loads).data());
   state.SetComplexityN(state.range(0));
 }
 
@@ -89,6 +89,7 @@ BENCHMARK(Jacobian)->RangeMultiplier(4)->Range(16, 16384)->Complexity(benchmark:
 // modal basis (a dense eigenproblem of the arm, n³).
 BENCHMARK(ExactRow)->RangeMultiplier(2)->Range(8, 64)->Complexity(benchmark::oNSquared);
 BENCHMARK(MatrixExponential)->RangeMultiplier(2)->Range(8, 64)->Complexity(benchmark::oNCubed)->Unit(benchmark::kMillisecond);
-BENCHMARK(ModalBasis)->RangeMultiplier(2)->Range(8, 128)->Complexity(benchmark::oNCubed)->Unit(benchmark::kMillisecond);
+// Sparse Cholesky and shift-invert Lanczos for the 16 lowest modes (dense below 200 unknowns).
+BENCHMARK(ModalBasis)->RangeMultiplier(4)->Range(64, 16384)->Complexity(benchmark::oN)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
