@@ -7,6 +7,7 @@ add_executable(flexarm_tests
   fe/hermite_beam.test.cpp
   fe/torsion_bar.test.cpp
   fe/element_contract.test.cpp
+  fe/timoshenko_beam.test.cpp
   dae/closed_loop_dae.test.cpp
   dae/allocation.test.cpp
   integrator/ida_integrator.test.cpp

@@ -18,7 +18,8 @@ namespace fe = flexarm::fe;
 constexpr double tol = 300 * std::numeric_limits<double>::epsilon();
 
 TEMPLATE_TEST_CASE("Element satisfies the element contract", "[fe][element_contract]",
-                   fe::HermiteBeam<double>, fe::TorsionBar<double>, fe::QuadraticTorsionBar<double>)
+                   fe::HermiteBeam<double>, fe::TorsionBar<double>, fe::QuadraticTorsionBar<double>,
+                   fe::TimoshenkoLinearBeam<double>, fe::TimoshenkoExactBeam<double>)
 {
   using E = TestType;
   using C = test_support::ElementContract<E>;

@@ -6,6 +6,7 @@
 
 #include "flexarm/fe/hermite_beam.hpp"
 #include "flexarm/fe/quadratic_torsion_bar.hpp"
+#include "flexarm/fe/timoshenko_beam.hpp"
 #include "flexarm/fe/torsion_bar.hpp"
 
 namespace test_support {
@@ -70,5 +71,30 @@ struct ElementContract<flexarm::fe::QuadraticTorsionBar<double>> {
   /// φ' = 1 everywhere: U = ½∫GJ (φ')² dx = ½GJ·h.
   static double uniform_strain_energy(double h) { return GJ * h / 2; }
 };
+
+/// Both Timoshenko elements share dofs (w_a, ψ_a, w_b, ψ_b) and their rigid and patch states.
+template <class E>
+struct TimoshenkoContract {
+  static constexpr int n_rigid_modes = 2;
+  // κGA/EI = 3.1e3 /m²: shear flexibility matters at h ~ 0.1 m, is negligible at 2.5 m.
+  static constexpr double EI = 5.43, kGA = 1.68e4, density = 0.307, rho_I = 2.9e-6;
+  static E make(double h) { return {h, {EI, kGA, density, rho_I}}; }
+  /// Translation w = 1, ψ = 0; rotation w = x, ψ = 1 (γ = 0): the Hermite element's modes.
+  static Eigen::Matrix<double, 4, 2> rigid_modes(double h)
+  {
+    return ElementContract<flexarm::fe::HermiteBeam<double>>::rigid_modes(h);
+  }
+  /// Pure bending, no shear: ψ = x, w = x²/2 (w' = ψ): (0, 0) at x = 0, (h²/2, h) at x = h.
+  static typename E::Vector uniform_strain_state(double h) { return {0, 0, h * h / 2, h}; }
+  /// ψ' = 1, γ = 0: U = ½EI·h.
+  static double uniform_strain_energy(double h) { return EI * h / 2; }
+};
+
+template <>
+struct ElementContract<flexarm::fe::TimoshenkoLinearBeam<double>>
+    : TimoshenkoContract<flexarm::fe::TimoshenkoLinearBeam<double>> {};
+template <>
+struct ElementContract<flexarm::fe::TimoshenkoExactBeam<double>>
+    : TimoshenkoContract<flexarm::fe::TimoshenkoExactBeam<double>> {};
 
 }  // namespace test_support
