@@ -138,9 +138,13 @@ SimulationResult simulate(dae::ClosedLoopDae& dae, const SimulationOptions& opti
 {
   const double t_end = options.t_end, dt = options.output_interval;
   if (!(t_end > 0.0) || !(dt > 0.0)) throw Error("simulate: t_end and output_interval must be positive");
+  // Rows are at t_k = kΔt, a product, never a sum. A time within rounding of a bound (a
+  // breakpoint, t_end) is that bound: one test decides it, so a row is either the bound's
+  // (its state is the bound's left limit, its time stays kΔt) or lies in one interval.
+  const auto tolerance = [dt](double t) { return time_tolerance(t, dt); };
   std::vector<double> bounds{0.0};
-  for (double b : options.disturbance.breakpoints())
-    if (b > 0.0 && b < t_end) bounds.push_back(b);
+  for (double b : options.disturbance.breakpoints())  // a breakpoint within rounding of another is that one
+    if (b - bounds.back() > tolerance(b) && t_end - b > tolerance(t_end)) bounds.push_back(b);
   bounds.push_back(t_end);
   std::vector<Eigen::Index> target;  // actuator of each pulse, bound once
   for (const auto& p : options.disturbance.pulses) target.push_back(dae.system().actuator(p.actuator));
@@ -162,26 +166,25 @@ SimulationResult simulate(dae::ClosedLoopDae& dae, const SimulationOptions& opti
   observe(0.0, stepper->y(), stepper->yp());
   ++result.rows;
 
-  const double eps = 1e-9 * dt;  // output times this close to a bound are the bound
   long k = 1;
   for (std::size_t s = 0; s + 1 < bounds.size(); ++s) {
-    const double a = bounds[s], b = bounds[s + 1];
+    const double a = bounds[s], b = bounds[s + 1], near_b = tolerance(b);
     if (s > 0) dae.set_disturbance(disturbance_on(a, b));
     stepper->begin_interval(a, b);
-    double t_reached = a;
+    double t_state = a;
     bool on_grid = s == 0;  // the last state is at an output time (k − 1)Δt
     for (;; ++k) {
-      double t_out = double(k) * dt;
-      if (t_out > b + eps) break;
-      const bool at_bound = std::abs(t_out - b) <= eps;
-      if (at_bound) t_out = b;
-      stepper->advance_to(t_out, on_grid && !at_bound);
+      const double t_row = double(k) * dt;
+      if (t_row > b + near_b) break;  // a later interval's (or past t_end)
+      const bool at_bound = t_row >= b - near_b;
+      const double t = at_bound ? b : t_row;
+      stepper->advance_to(t, on_grid && !at_bound);
       on_grid = !at_bound;
-      t_reached = result.t_reached = t_out;
-      observe(t_out, stepper->y(), stepper->yp());
+      t_state = result.t_reached = t;
+      observe(t_row, stepper->y(), stepper->yp());
       ++result.rows;
     }
-    if (t_reached < b) {
+    if (t_state < b) {
       stepper->advance_to(b, false);
       result.t_reached = b;
     }

@@ -1,11 +1,15 @@
 #include "flexarm/simulate.hpp"
 
 #include <cmath>
+#include <iomanip>
+#include <iterator>
+#include <random>
 #include <vector>
 
 #include <catch2/catch.hpp>
 
 #include "support/morita.hpp"
+#include "support/slider_contact.hpp"
 
 using namespace flexarm;
 using test_support::run_morita;
@@ -112,4 +116,48 @@ TEST_CASE("A PDS step settles on the desired force within a minute", "[simulate]
   CHECK(std::abs(theta - 0.0931462511363920) <= 1e-6);
   CHECK(s.peak_constraint_residual <= 1e-10);
   CHECK(largest_rise(tr, 0.0, 60.0) <= 1e-6 * tr.rows.front()[tr.col("lyapunov")]);
+}
+
+TEST_CASE("Property: every row is at exactly k·Δt, whatever t_end, Δt and pulse times near the grid", "[simulate]")
+{
+  // The slider model (two coordinates) is cheap enough for many runs with either method.
+  // Times are drawn a few units of round-off (or up to 1e-9 Δt) off grid points: where the
+  // two tests of the old loop disagreed, a run ended with "t_out is past the stop time".
+  const test_support::slider_contact::SliderContact spec;
+  const auto model = spec.build();
+  std::mt19937_64 random(20240607);
+  auto uniform = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(random); };
+  auto near = [&](double t, double dt) {
+    switch (random() % 4) {
+      case 0: return t;
+      case 1: return std::nextafter(t, 0.0);
+      case 2: return t * (1.0 + double(int(random() % 9) - 4) * 1e-16);
+      default: return t + uniform(-1.5e-9, 1.5e-9) * dt;
+    }
+  };
+  const double dts[] = {1e-3, 0.01, 0.003, 1.0 / 3.0 * 1e-2, 0.1, 7e-4};
+  for (int run = 0; run < 120; ++run) {
+    SimulationOptions options;
+    options.method = run % 3 == 0 ? Method::ida : Method::exact;
+    const double dt = dts[random() % std::size(dts)];
+    const long k_end = 5 + long(random() % 60);
+    options.output_interval = dt;
+    options.t_end = near(double(k_end) * dt, dt);
+    for (int p = 0, n = int(random() % 3); p < n; ++p) {
+      const long k0 = 1 + long(random() % std::size_t(k_end));
+      const double start = near(double(k0) * dt, dt);
+      const double end = random() % 2 ? near(double(k0 + 1 + long(random() % 5)) * dt, dt) : start + uniform(0.2, 3.0) * dt;
+      options.disturbance.pulses.push_back({"slider_force", start, end, uniform(-5.0, 5.0)});
+    }
+    INFO("run " << run << ": method " << method_name(options.method) << ", dt = " << dt << ", t_end = "
+                << std::setprecision(17) << options.t_end << ", pulses " << options.disturbance.pulses.size());
+    for (const auto& p : options.disturbance.pulses) INFO("pulse [" << p.start << ", " << p.end << ")");
+    test_support::Trace tr;
+    REQUIRE_NOTHROW(tr = test_support::run(model, options));
+    const std::size_t t = tr.col("t");
+    REQUIRE(long(tr.rows.size()) == output_rows(options.t_end, dt));
+    for (std::size_t k = 0; k < tr.rows.size(); ++k) REQUIRE(tr.rows[k][t] == double(k) * dt);
+    CHECK(tr.rows.back()[t] <= options.t_end + time_tolerance(options.t_end, dt));
+    CHECK(double(tr.rows.size()) * dt > options.t_end + time_tolerance(options.t_end, dt));  // none missing
+  }
 }

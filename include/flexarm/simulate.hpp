@@ -35,8 +35,9 @@ using Observer = std::function<void(double t, const Eigen::VectorXd& y, const Ei
 /// equilibrium) to t_end. Each pulse of the disturbance drives the actuator it names (a name
 /// the system lacks throws ConfigError before anything runs). The disturbance's
 /// jumps are stop times: at each one the integrator stops, the algebraic variables are
-/// re-solved with the new input, and IDA restarts. A row that falls on a breakpoint reports
-/// the left limit. Throws SolverError (with the time reached) when IDA fails; every row
+/// re-solved with the new input, and IDA restarts. Rows are at t = kΔt exactly (`observe`
+/// gets that product, never a sum), k = 0 … output_rows − 1; a row within time_tolerance of a
+/// breakpoint or of t_end reports the state there (a breakpoint's left limit) with its time kΔt. Throws SolverError (with the time reached) when IDA fails; every row
 /// before the failure has been passed to `observe`.
 SimulationResult simulate(dae::ClosedLoopDae& dae, const SimulationOptions& options,
                           const Observer& observe);

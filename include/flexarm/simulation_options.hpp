@@ -1,9 +1,35 @@
 #pragma once
 /// @file What a run needs besides the model: horizon, output times, integrator, inputs.
+#include <algorithm>
+#include <cfloat>
+#include <climits>
+#include <cmath>
+
 #include "flexarm/control/disturbance.hpp"
 #include "flexarm/integrator/ida_integrator.hpp"
 
 namespace flexarm {
+
+/// Two times nearer than this around t are one time for the output grid with step dt: a
+/// row kΔt this close to a breakpoint or to t_end is at it (its rounding: 1e-9 of Δt, or a
+/// few units of round-off of t, whichever is larger).
+[[nodiscard]] inline double time_tolerance(double t, double dt)
+{
+  return std::max(1e-9 * dt, 8.0 * DBL_EPSILON * std::abs(t));
+}
+
+/// Rows a run writes: t = kΔt for k = 0 … K, with KΔt ≤ t_end up to time_tolerance; a
+/// number too large to count (beyond 2^53) is returned as LONG_MAX.
+[[nodiscard]] inline long output_rows(double t_end, double dt)
+{
+  const double q = std::floor(t_end / dt);
+  if (!(q < 9e15)) return LONG_MAX;
+  auto k = static_cast<long>(q);
+  const double limit = t_end + time_tolerance(t_end, dt);
+  while (double(k + 1) * dt <= limit) ++k;
+  while (k > 0 && double(k) * dt > limit) --k;
+  return k + 1;
+}
 
 /// How the closed loop is advanced in time.
 enum class Method {
