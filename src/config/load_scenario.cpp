@@ -1,13 +1,19 @@
 #include "flexarm/config/load_scenario.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <optional>
 #include <set>
 #include <sstream>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <yaml-cpp/yaml.h>
 
@@ -18,28 +24,126 @@ namespace flexarm::config {
 
 namespace {
 
-/// Applies "a.b.c=value" to the tree; returns the dotted key.
+/// Configs are a few kB; this bounds the memory yaml-cpp takes (about 90 times the text).
+constexpr std::size_t max_config_bytes = std::size_t(4) << 20;
+/// Bounds for the walk over the tree (aliases may nest a node in itself, or multiply it).
+constexpr int max_depth = 64;
+constexpr long max_nodes = 1000000;
+
+std::string line_of(const YAML::Mark& mark) { return std::to_string(mark.line + 1); }
+
+std::string at(const std::string& file, const YAML::Mark& mark)
+{
+  return mark.line >= 0 ? file + ":" + line_of(mark) + ":" + std::to_string(mark.column + 1) : file;
+}
+
+std::string join_key(const std::string& prefix, const std::string& key)
+{
+  return prefix.empty() ? key : prefix + "." + key;
+}
+
+/// Throws ConfigError for a key given twice in one mapping, at any depth (yaml-cpp keeps
+/// both and reads the first, so an edit appended to a config would be silently ignored).
+void check_unique_keys(const YAML::Node& node, const std::string& file, const std::string& path, int depth,
+                       long& visited)
+{
+  if (++visited > max_nodes) throw ConfigError(file + ": the config expands to more than a million values (aliases?)");
+  if (depth > max_depth)
+    throw ConfigError(at(file, node.Mark()) + ": " + printable(path) + ": nested deeper than " +
+                      std::to_string(max_depth) + " levels (an alias inside itself?)");
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i)
+      check_unique_keys(node[i], file, path + "[" + std::to_string(i) + "]", depth + 1, visited);
+  } else if (node.IsMap()) {
+    std::vector<std::pair<std::string, YAML::Mark>> seen;
+    for (const auto& kv : node) {
+      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string();
+      if (kv.first.IsScalar()) {
+        for (const auto& [k, mark] : seen)
+          if (k == key)
+            throw ConfigError(at(file, kv.first.Mark()) + ": " + printable(join_key(path, key)) +
+                              ": duplicate key (first given at line " + line_of(mark) +
+                              "); give each key once");
+        seen.emplace_back(key, kv.first.Mark());
+      }
+      check_unique_keys(kv.second, file, join_key(path, key), depth + 1, visited);
+    }
+  }
+}
+
+/// The one YAML document of `text`; a second one is an error naming both.
+YAML::Node load_one_document(const std::string& text, const std::string& source)
+{
+  std::vector<YAML::Node> docs = YAML::LoadAll(text);
+  if (docs.size() > 1) {
+    // The second document starts at the "---" (or follows the "...") before its content.
+    std::vector<std::string> lines;
+    std::stringstream in(text);
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+    long first = -1, marker = -1;
+    const long content = docs[1].Mark().line >= 0 ? docs[1].Mark().line : long(lines.size()) - 1;
+    for (long i = 0; i < long(lines.size()) && i <= content; ++i) {
+      const std::string& l = lines[std::size_t(i)];
+      const bool is_marker = (l.rfind("---", 0) == 0 || l.rfind("...", 0) == 0) &&
+                             (l.size() == 3 || l[3] == ' ' || l[3] == '\t' || l[3] == '\r');
+      if (is_marker && first >= 0) marker = i;
+      const auto c = l.find_first_not_of(" \t\r");
+      if (first < 0 && c != std::string::npos && l[c] != '#' && !is_marker) first = i;
+    }
+    if (marker < 0) marker = content;
+    throw ConfigError(source + ":" + std::to_string(marker + 1) + ": a second YAML document starts here (the first " +
+                      "starts at line " + std::to_string(first + 1) + "); a config is one document: remove the " +
+                      "'---' and what follows, or merge it into the first");
+  }
+  return docs.empty() ? YAML::Node() : docs.front();
+}
+
+/// Whether `node` occurs more than once in the tree under `root` (an anchor and its aliases).
+bool shared(const YAML::Node& root, const YAML::Node& node)
+{
+  long count = 0, visited = 0;
+  std::function<void(const YAML::Node&, int)> walk = [&](const YAML::Node& n, int depth) {
+    if (count > 1 || depth > max_depth || ++visited > max_nodes) return;
+    if (n.is(node)) ++count;
+    if (n.IsMap()) {
+      for (const auto& kv : n) walk(kv.second, depth + 1);
+    } else if (n.IsSequence()) {
+      for (std::size_t i = 0; i < n.size(); ++i) walk(n[i], depth + 1);
+    }
+  };
+  walk(root, 0);
+  return count > 1;
+}
+
+/// Applies "a.b.c=value" to the tree; returns the dotted key. Copy-on-write: a section or
+/// list on the way that YAML aliases share with another place is copied first, so the edit
+/// changes this key only.
 std::string apply_override(YAML::Node& root, const std::string& assignment)
 {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw ConfigError("--set " + assignment + ": expected key.path=value");
+    throw ConfigError("--set " + printable(assignment) + ": expected key.path=value");
   const std::string key = assignment.substr(0, eq), value = assignment.substr(eq + 1);
+  const std::string shown = printable(key);
   std::vector<std::string> parts;
   std::stringstream ss(key);
   for (std::string p; std::getline(ss, p, '.');) {
-    if (p.empty()) throw ConfigError("--set " + assignment + ": empty component in key path");
+    if (p.empty()) throw ConfigError("--set " + shown + ": empty component in key path");
     parts.push_back(p);
   }
+  if (key.back() == '.') throw ConfigError("--set " + shown + ": empty component in key path");
   YAML::Node parsed;
   try {
-    parsed = YAML::Load(value);
+    parsed = load_one_document(value, "--set " + shown);
+    long visited = 0;
+    check_unique_keys(parsed, "--set " + shown, "", 0, visited);
   } catch (const YAML::Exception& e) {
-    throw ConfigError("--set " + key + ": cannot parse value '" + value + "': " + e.msg);
+    throw ConfigError("--set " + shown + ": cannot parse value '" + printable(value) + "': " + e.msg);
   }
+  if (!parsed.IsDefined() || parsed.IsNull())
+    throw ConfigError("--set " + shown + "=" + printable(value) + ": no value (an empty or null value would " +
+                      "silently mean the default: leave the --set out for that)");
   // A component is "name" or "name[i]" (an existing item of a list, e.g. a torque pulse).
-  // yaml-cpp's operator[] on non-const nodes creates keys, and assigning one Node to another
-  // overwrites the first one's content: walk by pushing copies (handles) instead.
   auto split = [&](const std::string& part) -> std::pair<std::string, long> {
     const auto open = part.find('[');
     if (open == std::string::npos) return {part, -1};
@@ -51,28 +155,81 @@ std::string apply_override(YAML::Node& root, const std::string& assignment)
       index = std::stol(part.substr(open + 1, close - open - 1), &used);
       if (used != close - open - 1 || index < 0) throw std::invalid_argument(part);
     } catch (const std::exception&) {
-      throw ConfigError("--set " + key + ": '" + part + "' is not name or name[index]");
+      throw ConfigError("--set " + shown + ": '" + printable(part) + "' is not name or name[index]");
     }
     return {part.substr(0, open), index};
   };
-  std::vector<YAML::Node> chain{root};
-  for (std::size_t i = 0; i < parts.size(); ++i) {
-    const auto [name, index] = split(parts[i]);
-    const bool last = i + 1 == parts.size();
-    if (chain.back().IsDefined() && !chain.back().IsNull() && !chain.back().IsMap())
-      throw ConfigError("--set " + key + ": the parent of '" + parts[i] + "' is not a section");
-    if (index < 0) {
-      if (last) chain.back()[name] = parsed;
-      else chain.push_back(chain.back()[name]);
-      continue;
+  // Where no alias shares a node on the way (the usual case), edit in place. yaml-cpp's
+  // operator[] on non-const nodes creates keys, and assigning one Node to another overwrites
+  // the first one's content (in every place an alias shares it): walk by pushing copies
+  // (handles) instead.
+  bool aliased = false;
+  {
+    std::vector<YAML::Node> path{root};  // handles, never assigned to (see below)
+    for (std::size_t i = 0; i < parts.size() && !aliased && path.back().IsDefined() && path.back().IsMap(); ++i) {
+      const auto [name, index] = split(parts[i]);
+      const YAML::Node& map = path.back();
+      path.push_back(map[name]);  // const: a missing key gives an undefined node
+      if (index >= 0 && path.back().IsDefined() && path.back().IsSequence() && std::size_t(index) < path.back().size()) {
+        aliased = shared(root, path.back());
+        const YAML::Node& list = path.back();
+        path.push_back(list[std::size_t(index)]);
+      }
+      aliased = aliased || (path.back().IsDefined() && shared(root, path.back()));
     }
-    chain.push_back(chain.back()[name]);
-    if (!chain.back().IsSequence() || std::size_t(index) >= chain.back().size())
-      throw ConfigError("--set " + key + ": '" + name + "' has no item " + std::to_string(index) +
-                        " (lists can be edited, not extended, with --set)");
-    if (last) chain.back()[std::size_t(index)] = parsed;
-    else chain.push_back(chain.back()[std::size_t(index)]);
   }
+  if (!aliased) {
+    std::vector<YAML::Node> chain{root};
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      const auto [name, index] = split(parts[i]);
+      const bool last = i + 1 == parts.size();
+      if (chain.back().IsDefined() && !chain.back().IsNull() && !chain.back().IsMap())
+        throw ConfigError("--set " + shown + ": the parent of '" + printable(parts[i]) + "' is not a section");
+      if (index < 0) {
+        if (last) chain.back()[name] = parsed;
+        else chain.push_back(chain.back()[name]);
+        continue;
+      }
+      chain.push_back(chain.back()[name]);
+      if (!chain.back().IsSequence() || std::size_t(index) >= chain.back().size())
+        throw ConfigError("--set " + shown + ": '" + printable(name) + "' has no item " + std::to_string(index) +
+                          " (lists can be edited, not extended, with --set)");
+      if (last) chain.back()[std::size_t(index)] = parsed;
+      else chain.push_back(chain.back()[std::size_t(index)]);
+    }
+    return key;
+  }
+  // Copy-on-write: rebuild the maps and lists on the path (keys and untouched values are the
+  // same nodes, with their marks), so the places the aliases share keep their values.
+  std::function<YAML::Node(const YAML::Node&, std::size_t)> edit = [&](const YAML::Node& node,
+                                                                        std::size_t i) -> YAML::Node {
+    if (i == parts.size()) return parsed;
+    const auto [name, index] = split(parts[i]);
+    if (node.IsDefined() && !node.IsNull() && !node.IsMap())
+      throw ConfigError("--set " + shown + ": the parent of '" + printable(parts[i]) + "' is not a section");
+    auto changed = [&](const YAML::Node& child) -> YAML::Node {
+      if (index < 0) return edit(child, i + 1);
+      if (!child.IsDefined() || !child.IsSequence() || std::size_t(index) >= child.size())
+        throw ConfigError("--set " + shown + ": '" + printable(name) + "' has no item " + std::to_string(index) +
+                          " (lists can be edited, not extended, with --set)");
+      YAML::Node list(YAML::NodeType::Sequence);
+      for (std::size_t j = 0; j < child.size(); ++j)
+        list.push_back(j == std::size_t(index) ? edit(child[j], i + 1) : child[j]);
+      return list;
+    };
+    YAML::Node map(YAML::NodeType::Map);
+    bool found = false;
+    if (node.IsMap()) {
+      for (const auto& kv : node) {
+        const bool match = !found && kv.first.IsScalar() && kv.first.Scalar() == name;
+        found = found || match;
+        map.force_insert(kv.first, match ? changed(kv.second) : kv.second);
+      }
+    }
+    if (!found) map.force_insert(name, changed(YAML::Node()));
+    return map;
+  };
+  root = edit(root, 0);
   return key;
 }
 
@@ -89,11 +246,28 @@ const ModelTable& builtin_models()
 
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides, const ModelTable& models)
 {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path + ": cannot open the config file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parse_scenario(buffer.str(), path, overrides, models);
+  const std::string shown = printable(path);
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw ConfigError(shown + ": cannot open the config file: " + std::strerror(errno));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) throw ConfigError(shown + ": is a directory, not a config file");
+  std::string content;
+  char chunk[65536];
+  for (;;) {  // read(2), not a stream: a pipe (flexsim run <(...)) works, and errors have a reason
+    const ssize_t n = ::read(fd, chunk, sizeof chunk);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw ConfigError(shown + ": cannot read the config file: " + std::strerror(errno));
+    if (n == 0) break;
+    content.append(chunk, std::size_t(n));
+    if (content.size() > max_config_bytes)
+      throw ConfigError(shown + ": larger than " + std::to_string(max_config_bytes >> 20) +
+                        " MiB; a config is a few kB (is this the right file?)");
+  }
+  return parse_scenario(content, path, overrides, models);
 }
 
 Scenario parse_scenario(const std::string& content, const std::string& path, const std::vector<std::string>& overrides,
@@ -106,7 +280,7 @@ Scenario parse_scenario(const std::string& content, const std::string& path, con
   } catch (const YAML::Exception& e) {  // a shape of input that parse() does not check for
     const std::string where =
         e.mark.line >= 0 ? ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) : "";
-    throw ConfigError(path + where + ": invalid config: " + e.msg);
+    throw ConfigError(printable(path) + where + ": invalid config: " + e.msg);
   }
 }
 
@@ -115,28 +289,43 @@ namespace {
 Scenario parse(const std::string& content, const std::string& path, const std::vector<std::string>& overrides,
                const ModelTable& models)
 {
-  if (models.empty()) throw ConfigError(path + ": no model parsers are registered");
-  if (content.find('\0') != std::string::npos) throw ConfigError(path + ": not a text file (contains NUL bytes)");
+  const std::string file = printable(path);
+  if (models.empty()) throw ConfigError(file + ": no model parsers are registered");
+  if (content.find('\0') != std::string::npos) throw ConfigError(file + ": not a text file (contains NUL bytes)");
+  if (content.size() > max_config_bytes)
+    throw ConfigError(file + ": larger than " + std::to_string(max_config_bytes >> 20) + " MiB; a config is a few kB");
+  // yaml-cpp does not take a bare CR as a line break: such a file would read as one line
+  // (a comment, if it starts with one: "empty").
+  for (std::size_t i = content.find('\r'); i != std::string::npos; i = content.find('\r', i + 1))
+    if (i + 1 == content.size() || content[i + 1] != '\n')
+      throw ConfigError(file + ":" + std::to_string(std::count(content.begin(), content.begin() + long(i), '\n') + 1) +
+                        ": a line ends with a bare CR (classic Mac line endings); convert the file to LF (or CRLF) "
+                        "line endings");
 
   YAML::Node root;
   try {
-    root = YAML::Load(content);
+    root = load_one_document(content, file);
   } catch (const YAML::ParserException& e) {
-    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+    throw ConfigError(file + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
                       ": malformed YAML: " + e.msg);
   } catch (const YAML::Exception& e) {
-    throw ConfigError(path + ": malformed YAML: " + e.msg);
+    throw ConfigError(file + ": malformed YAML: " + e.msg);
   }
+  long visited = 0;
+  check_unique_keys(root, file, "", 0, visited);
   if (!root.IsDefined() || root.IsNull()) {
-    if (overrides.empty()) throw ConfigError(path + ": the config is empty");
+    if (overrides.empty()) {
+      const bool blank = content.find_first_not_of(" \t\r\n") == std::string::npos;
+      throw ConfigError(file + (blank ? ": the config is empty" : ": the config has no settings (only comments)"));
+    }
     root = YAML::Node(YAML::NodeType::Map);
   }
-  if (!root.IsMap()) throw ConfigError(path + ":1:1: (top level): expected a mapping of sections");
+  if (!root.IsMap()) throw ConfigError(file + ":1:1: (top level): expected a mapping of sections");
 
   std::set<std::string> overridden;
   for (const auto& o : overrides) overridden.insert(apply_override(root, o));
 
-  const Reader reader(path, overridden);
+  const Reader reader(file, overridden);
   // The model decides which other top-level sections exist: peek at it before the key check
   // (an unknown or malformed name is reported by the choice() below, after that check).
   // The model decides which other top-level sections exist, so it is read first.
@@ -159,14 +348,8 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
   auto& sim = s.simulation;
   const std::string method = solver.choice("method", "auto", {"auto", "ida", "exact"});
   sim.method = method == "exact" ? Method::exact : method == "ida" ? Method::ida : Method::automatic;
-  s.method_location = solver.path("method");
-  if (overridden.count(s.method_location)) {
-    s.method_location = "--set " + s.method_location;
-  } else if (solver.has("method")) {
-    const YAML::Mark mark = solver.node("method").Mark();
-    s.method_location = path + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1) + ": " +
-                        s.method_location;
-  }
+  s.method_location = solver.has("method") ? reader.location(solver.node("method"), solver.path("method"))
+                                            : solver.path("method");
   sim.t_end = solver.real("t_end", 5.0, positive, "> 0");
   sim.ida.rtol = solver.real("rtol", 1e-6, [](double v) { return v > 0 && v < 1; }, "in (0, 1)");
   sim.ida.atol = solver.real("atol", 1e-8, positive, "> 0");
@@ -175,11 +358,24 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
   sim.ida.max_steps = solver.integer("max_steps", 100000, 1, 1000000000);
   sim.ida.max_step = solver.real("max_step", 0.0, non_negative, ">= 0 (0: no limit)");
 
-  const Section output = top.section("output", {"interval", "file"});
+  const Section output = top.section("output", {"interval", "file", "max_rows"});
   sim.output_interval = output.real("interval", 1e-3, positive, "> 0");
   if (sim.output_interval > sim.t_end) output.fail("interval", "must not exceed solver.t_end");
-  if (sim.t_end / sim.output_interval > 1e8) output.fail("interval", "gives more than 1e8 rows");
+  s.max_rows = output.integer("max_rows", s.max_rows, 1, 1000000000000L);
+  const long rows = output_rows(sim.t_end, sim.output_interval);
+  if (rows > s.max_rows) {
+    char what[200];
+    std::snprintf(what, sizeof what, "gives %ld rows to t_end = %g s (about %.3g GB of CSV), more than output.max_rows = %ld",
+                  rows, sim.t_end, double(rows) * 400e-9, s.max_rows);
+    output.fail("interval", std::string(what) + "; raise output.interval, or output.max_rows if the disk holds it");
+  }
   s.output_file = output.text("file", std::filesystem::path(path).stem().string() + ".csv");
+  if (output.has("file")) {
+    if (s.output_file.empty()) output.fail("file", "is empty; name the trace file");
+    s.output_location = reader.location(output.node("file"), output.path("file"));
+  } else {
+    s.output_location = "the default trace name (<config stem>.csv)";
+  }
 
   const Section initial = top.section("initial", {"state"});
   sim.start_at_equilibrium = initial.choice("state", "rest", {"rest", "equilibrium"}) == "equilibrium";
@@ -199,6 +395,31 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
       pulse.value = p.real("torque", std::nullopt);
       if (!(pulse.end > pulse.start)) p.fail("end", "must be greater than start");
       sim.disturbance.pulses.push_back(pulse);
+    }
+    // Every jump is a restart of the integrator; IDA cannot take steps much shorter than
+    // 1e-10 of t (measured: an interval of 1e-11 s at t = 0.5 s fails). Jumps within rounding
+    // of each other (time_tolerance) are one; others must lie resolvably far apart.
+    const double dt = sim.output_interval;
+    const auto resolvable = [dt](double t) { return std::max(1e-6 * dt, 1e-8 * std::abs(t)); };
+    std::vector<double> jumps{0.0};
+    for (double b : sim.disturbance.breakpoints())
+      if (b < sim.t_end) jumps.push_back(b);
+    jumps.push_back(sim.t_end);
+    for (std::size_t j = 1; j < jumps.size(); ++j) {
+      const double a = jumps[j - 1], b = jumps[j], gap = b - a;
+      if (gap <= time_tolerance(b, dt) || gap >= resolvable(b)) continue;
+      std::size_t which = 0;  // a pulse with this jump, for the message's line
+      for (std::size_t i = 0; i < sim.disturbance.pulses.size(); ++i)
+        if (sim.disturbance.pulses[i].start == b || sim.disturbance.pulses[i].end == b) which = i;
+      char what[400];
+      std::snprintf(what, sizeof what,
+                    "the input jumps at t = %.17g s and %.17g s, only %.3g s apart: the integrator cannot resolve "
+                    "intervals shorter than %.3g s (1e-6 of output.interval, or 1e-8 of t) between jumps, "
+                    "solver.t_end and 0; make the times equal or move them apart",
+                    a, b, gap, resolvable(b));
+      const Section p(reader, list[which], dist.path("torque_pulses") + "[" + std::to_string(which) + "]",
+                      {"start", "end", "torque"});
+      p.fail(sim.disturbance.pulses[which].end == b ? "end" : "start", what);
     }
   }
   return s;

@@ -1,6 +1,8 @@
 #include "flexarm/config/section.hpp"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdlib>
 #include <cmath>
 #include <sstream>
 #include <utility>
@@ -40,17 +42,31 @@ Reader::Reader(std::string file, std::set<std::string> overridden)
 {
 }
 
+std::string Reader::override_of(const std::string& key) const
+{
+  for (std::string k = key;;) {
+    if (overridden_.count(k)) return k;
+    const auto cut = k.find_last_of(".[");
+    if (cut == std::string::npos || cut == 0) return {};
+    k.resize(cut);
+  }
+}
+
+std::string Reader::location(const YAML::Node& node, const std::string& key) const
+{
+  const std::string shown = printable(key.empty() ? "(top level)" : key);
+  const std::string by = override_of(key);
+  if (!by.empty()) return "--set " + printable(by) + (by == key ? "" : ": " + shown);
+  std::ostringstream os;
+  os << file_;
+  if (node.IsDefined() && node.Mark().line >= 0) os << ':' << node.Mark().line + 1 << ':' << node.Mark().column + 1;
+  os << ": " << shown;
+  return os.str();
+}
+
 void Reader::fail(const YAML::Node& node, const std::string& key, const std::string& what) const
 {
-  std::ostringstream os;
-  if (overridden_.count(key)) {
-    os << "--set " << key << ": " << what;
-  } else {
-    os << file_;
-    if (node.IsDefined() && node.Mark().line >= 0) os << ':' << node.Mark().line + 1 << ':' << node.Mark().column + 1;
-    os << ": " << (key.empty() ? "(top level)" : key) << ": " << what;
-  }
-  throw ConfigError(os.str());
+  throw ConfigError(location(node, key) + ": " + what);
 }
 
 Section::Section(const Reader& reader, YAML::Node node, std::string path, std::vector<std::string> keys)
@@ -116,10 +132,10 @@ double Section::real(const std::string& key, std::optional<double> fallback, con
   try {
     v = n.as<double>();
   } catch (const YAML::Exception&) {
-    reader_.fail(n, path(key), "expected a number, got '" + n.Scalar() + "'");
+    reader_.fail(n, path(key), "expected a number, got '" + printable(n.Scalar()) + "'");
   }
-  if (!std::isfinite(v)) reader_.fail(n, path(key), "must be finite, got '" + n.Scalar() + "'");
-  if (ok && !ok(v)) reader_.fail(n, path(key), std::string("must be ") + range + ", got " + n.Scalar());
+  if (!std::isfinite(v)) reader_.fail(n, path(key), "must be finite, got '" + printable(n.Scalar()) + "'");
+  if (ok && !ok(v)) reader_.fail(n, path(key), std::string("must be ") + range + ", got " + printable(n.Scalar()));
   return v;
 }
 
@@ -127,16 +143,25 @@ long Section::integer(const std::string& key, long fallback, long min, long max)
 {
   if (!has(key)) return fallback;
   const YAML::Node n = node(key);
-  long v = 0;
-  try {
-    if (!n.IsScalar()) throw YAML::Exception(n.Mark(), "");
-    v = n.as<long>();
-  } catch (const YAML::Exception&) {
-    reader_.fail(n, path(key), "expected an integer, got '" + (n.IsScalar() ? n.Scalar() : "a collection") + "'");
+  if (!n.IsScalar()) reader_.fail(n, path(key), "expected an integer, got a collection");
+  // Decimal digits only: yaml-cpp (like YAML 1.1) would read 020 as octal 16 and 0x10 as 16.
+  const std::string text = n.Scalar();
+  const std::size_t sign = !text.empty() && (text[0] == '+' || text[0] == '-') ? 1 : 0;
+  const bool digits = text.size() > sign && std::all_of(text.begin() + long(sign), text.end(), [](char c) {
+                        return c >= '0' && c <= '9';
+                      });
+  if (!digits) reader_.fail(n, path(key), "expected an integer, got '" + printable(text) + "'");
+  const std::size_t first = text.find_first_not_of('0', sign);
+  if (text.size() - sign > 1 && text[sign] == '0') {
+    const std::string plain = text.substr(0, sign) + (first == std::string::npos ? "0" : text.substr(first));
+    reader_.fail(n, path(key), "'" + text + "': integers are decimal and a leading zero is not allowed (YAML 1.1 "
+                               "reads it as octal): write " + plain);
   }
-  if (v < min || v > max)
-    reader_.fail(n, path(key),
-                 "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " + std::to_string(v));
+  errno = 0;
+  const long v = std::strtol(text.c_str(), nullptr, 10);
+  if (errno == ERANGE || v < min || v > max)
+    reader_.fail(n, path(key), "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " +
+                                   printable(text));
   return v;
 }
 
@@ -160,7 +185,7 @@ std::string Section::choice(const std::string& key, const std::string& fallback,
   if (!n.IsScalar()) reader_.fail(n, path(key), "expected a string");
   const std::string v = n.Scalar();
   if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
-    std::string what = "unknown value '" + v + "'; allowed:";
+    std::string what = "unknown value '" + printable(v) + "'; allowed:";
     for (const auto& a : allowed) what += " " + a;
     reader_.fail(n, path(key), what);
   }

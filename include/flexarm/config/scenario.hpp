@@ -17,6 +17,10 @@ struct Scenario {
   std::shared_ptr<const models::ModelSpec> spec;
   SimulationOptions simulation;
   std::string output_file;  ///< trace path; default "<config stem>.csv"
+  /// Where output_file came from, for messages: "file:line:column: output.file", "--set
+  /// output.file", or "the default trace name (<config stem>.csv)".
+  std::string output_location;
+  long max_rows = 10000000;  ///< output.max_rows: the most rows a run may write
   std::string method_location;  ///< "file:line:column: solver.method" (or "--set solver.method"), for messages
 
   /// The model section as its concrete type; throws Error if it is another model's.

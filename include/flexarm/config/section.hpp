@@ -16,10 +16,15 @@ class Reader {
  public:
   Reader(std::string file, std::set<std::string> overridden);
 
-  /// Throws ConfigError "file:line:column: dotted.key: what" (or "--set key: what").
+  /// Throws ConfigError "file:line:column: dotted.key: what", or "--set key: what" for a key
+  /// an override supplied (or one inside a value it supplied: "--set key: inner.key: what").
   [[noreturn]] void fail(const YAML::Node& node, const std::string& key, const std::string& what) const;
+  /// "file:line:column: dotted.key", or "--set key", for messages.
+  [[nodiscard]] std::string location(const YAML::Node& node, const std::string& key) const;
 
  private:
+  /// The override that supplied `key` (itself or a section above it); empty if none.
+  [[nodiscard]] std::string override_of(const std::string& key) const;
   std::string file_;
   std::set<std::string> overridden_;
 };

@@ -16,6 +16,11 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
                                                   "bending_stiffness", "torsional_stiffness"});
   if (!top.has("arm")) top.fail("arm", "required section is missing");
   s->arm.length = arm.real("length", std::nullopt, positive, "> 0");
+  // Element matrices scale like powers of L/N up to the fourth: outside this range they
+  // overflow or underflow and the static system becomes singular in floating point.
+  if (s->arm.length < 1e-6 || s->arm.length > 1e6)
+    arm.fail("length", "must lie in [1e-6, 1e6] m (a flexible arm; the element matrices of a much shorter or "
+                       "longer one are not representable in floating point)");
   s->arm.mass_per_length = arm.real("mass_per_length", std::nullopt, positive, "> 0");
   s->arm.torsional_inertia_per_length = arm.real("torsional_inertia_per_length", std::nullopt, positive, "> 0");
   s->arm.bending_stiffness = arm.real("bending_stiffness", std::nullopt, positive, "> 0");

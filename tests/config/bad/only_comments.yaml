@@ -1,0 +1,2 @@
+# a config whose settings were all commented out
+# model: morita2002
