@@ -39,6 +39,10 @@ if(FLEXARM_BUILD_APPS)
   add_test(NAME flexsim_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/flexsim_cli.sh
                                     $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
   set_tests_properties(flexsim_cli PROPERTIES LABELS quick)
+  # Issue 7: outputs, interruption, the time grid, strict YAML, limits, messages.
+  add_test(NAME data_safety COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/data_safety.sh
+                                    $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(data_safety PROPERTIES LABELS quick)
 endif()
 
 # The installed package works from another project (configure, build, run a consumer).

@@ -1,14 +1,20 @@
 // flexsim: simulate and analyse force control of flexible arms from YAML configs.
 // Exit codes: 0 success, 1 internal error, 2 bad input (config or command line),
-// 3 solver failure (the rows computed so far are kept as <name>.partial.csv).
+// 3 solver or write failure (the rows computed so far are kept as <name>.partial.csv),
+// 130/143 interrupted by SIGINT/SIGTERM (the rows so far kept likewise).
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -23,8 +29,46 @@
 
 namespace {
 
+using flexarm::printable;
 using flexarm::config::Scenario;
 using flexarm::models::BuiltModel;
+
+// SIGINT/SIGTERM set this flag (all a handler may safely do); the run stops at its next row.
+volatile std::sig_atomic_t caught_signal = 0;
+extern "C" void on_signal(int signal) { caught_signal = signal; }
+
+/// Thrown from the row sink when a signal has arrived; unwinds the run.
+struct Interruption {
+  int signal;
+};
+
+/// A second signal of the same kind ends the process at once (SA_RESETHAND): the way out
+/// when a single step takes too long.
+void catch_signals()
+{
+  struct sigaction action {};
+  action.sa_handler = on_signal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESTART | SA_RESETHAND;
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+const char* signal_name(int signal) { return signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : "a signal"; }
+
+/// Flushes stdout: output that could not be written (a full disk, a closed pipe) is a
+/// failure, never exit 0.
+int finish_stdout(int code)
+{
+  errno = 0;
+  const bool flushed = std::fflush(stdout) == 0;  // first: std::cout's flush is this one, and
+  const int error = errno;                        // glibc drops the buffer of a failed write
+  std::cout.flush();
+  if (flushed && !std::ferror(stdout) && std::cout.good()) return code;
+  std::fprintf(stderr, "flexsim: cannot write to standard output: %s\n",
+               error != 0 ? std::strerror(error) : "a write failed");
+  return code == 0 ? 3 : code;
+}
 
 void print_summary(const Scenario& sc, const BuiltModel& model, const std::string& trace_path,
                    const flexarm::trace::RunSummary& s)
@@ -108,42 +152,90 @@ void check_method(const Scenario& sc, const BuiltModel& model)
                                "linear; " + c.name() + " does not (use ida)");
 }
 
-int run(const std::string& config, const std::string& output, const std::vector<std::string>& sets, bool quiet)
+/// Where a run's trace goes, and where that name came from (for messages).
+flexarm::trace::OutputTarget output_target(const Scenario& sc, const std::string& config,
+                                           const std::optional<std::string>& output)
 {
+  if (output) return flexarm::trace::check_output(*output, {config}, "-o");
+  return flexarm::trace::check_output(sc.output_file, {config}, sc.output_location);
+}
+
+int run(const std::string& config, const std::optional<std::string>& output, const std::vector<std::string>& sets,
+        bool quiet)
+{
+  catch_signals();
   const Scenario sc = flexarm::config::load_scenario(config, sets);
+  // Before any work: the trace must not replace the config, a directory or a device.
+  const flexarm::trace::OutputTarget target = output_target(sc, config, output);
   const BuiltModel model = sc.spec->build();
   check_method(sc, model);
-  const std::string path = output.empty() ? sc.output_file : output;
-  flexarm::trace::CsvWriter writer(path, flexarm::trace::header(model.columns));
+  (void)flexarm::check_resources(model, sc.simulation);
+  if (caught_signal) {
+    std::fprintf(stderr, "flexsim: interrupted by %s before the run started; nothing was written\n",
+                 signal_name(caught_signal));
+    return 128 + caught_signal;
+  }
+  flexarm::trace::CsvWriter writer(target, flexarm::trace::header(model.columns));
+  const std::string shown = printable(target.path);
   Progress progress(sc.simulation.t_end, !quiet);
+  double t_last = 0.0;
+  auto keep = [&](const char* what, bool to_t_last) {
+    progress.clear();
+    const std::string partial = printable(writer.keep_partial());
+    char to[64] = "";
+    if (to_t_last) std::snprintf(to, sizeof to, " (to t = %.9g s)", t_last);
+    std::fprintf(stderr, "flexsim: the %ld complete rows %s%s are in %s; %s was not written (a file of that "
+                 "name is left as it was)\n", writer.rows_on_disk(), what, to, partial.c_str(), shown.c_str());
+  };
+  flexarm::trace::RunSummary summary;
   try {
-    const auto summary = flexarm::run_model(model, sc.simulation, [&](const std::vector<double>& row) {
+    summary = flexarm::run_model(model, sc.simulation, [&](const std::vector<double>& row) {
       writer.write(row);
+      t_last = row[0];
+      if (caught_signal) throw Interruption{int(caught_signal)};
       progress.update(row[0]);
     });
     progress.clear();
     writer.commit();
-    if (!quiet) print_summary(sc, model, path, summary);
-    return 0;
   } catch (const flexarm::SolverError& e) {
     progress.clear();
-    const std::string partial = writer.keep_partial();
-    std::fprintf(stderr, "flexsim: solver failure at t = %.9g s: %s\n", e.time(), e.what());
-    std::fprintf(stderr, "flexsim: the rows computed before the failure are in %s\n", partial.c_str());
+    std::fprintf(stderr, "flexsim: solver failure at t = %.9g s: %s\n", e.time(), printable(e.what(), 4000).c_str());
+    keep("computed before the failure", true);
     return 3;
+  } catch (const flexarm::WriteError& e) {
+    progress.clear();
+    std::fprintf(stderr, "flexsim: %s\n", printable(e.what(), 4000).c_str());
+    keep("written before the failure", false);
+    return 3;
+  } catch (const Interruption& i) {
+    progress.clear();
+    std::fprintf(stderr, "flexsim: interrupted by %s at t = %.9g s; the run stopped\n", signal_name(i.signal), t_last);
+    keep("computed so far", true);
+    return 128 + i.signal;
   }
+  if (!quiet) print_summary(sc, model, shown, summary);
+  const int code = finish_stdout(0);
+  if (code != 0) std::fprintf(stderr, "flexsim: the trace %s is complete; only the summary is lost\n", shown.c_str());
+  return code;
 }
 
 int validate(const std::string& config, const std::vector<std::string>& sets)
 {
   const Scenario sc = flexarm::config::load_scenario(config, sets);
+  // What run would refuse: an output name that would destroy a file, a run too large.
+  (void)output_target(sc, config, std::nullopt);
   // Building the model checks what the types cannot (e.g. the static system is solvable).
   const BuiltModel model = sc.spec->build();
   check_method(sc, model);
-  std::printf("%s: valid (%s, %s, %ld generalised coordinates, t_end = %g s)\n", config.c_str(),
+  const flexarm::RunEstimate e = flexarm::check_resources(model, sc.simulation);
+  std::printf("%s: valid (%s, %s, %ld generalised coordinates, t_end = %g s)\n", printable(config).c_str(),
               model.controller->name().c_str(), model.discretization.c_str(), long(model.system.n_dofs()),
               sc.simulation.t_end);
-  return 0;
+  std::printf("  run: %s, %ld rows (about %.3g MB of CSV; output.max_rows = %ld), about %.3g MB of memory "
+              "(this machine allows %.3g MB)\n",
+              flexarm::method_name(e.method), e.rows, e.trace_bytes * 1e-6, sc.max_rows, e.memory_bytes * 1e-6,
+              e.memory_limit * 1e-6);
+  return finish_stdout(0);
 }
 
 int equilibrium(const std::string& config, const std::vector<std::string>& sets, const std::string& format)
@@ -153,6 +245,14 @@ int equilibrium(const std::string& config, const std::vector<std::string>& sets,
   if (model.equilibrium.empty())
     throw flexarm::ConfigError(config + ": model " + model.name + " has no closed-form statics to compare");
   const auto& rows = model.equilibrium;
+  // JSON has no NaN or infinity, and a non-finite static state answers nothing: the
+  // closed forms and the FE solve are functions of the input, so it is out of range.
+  for (const auto& r : rows)
+    for (const double v : {r.closed_form, r.fe})
+      if (!std::isfinite(v))
+        throw flexarm::ConfigError(printable(config) + ": the static state is not finite (" + r.key + " = " +
+                                   std::to_string(v) + "): an input is out of the range where it can be computed " +
+                                   "(e.g. contact.desired_force)");
   if (format == "json") {
     std::printf("{\n");
     for (const auto& r : rows) std::printf("  \"%s\": %.17g,\n", r.key.c_str(), r.closed_form);
@@ -161,9 +261,9 @@ int equilibrium(const std::string& config, const std::vector<std::string>& sets,
     for (std::size_t i = 0; i < rows.size(); ++i)
       std::printf("    \"%s\": %.17g%s\n", rows[i].key.c_str(), rows[i].fe, i + 1 < rows.size() ? "," : "");
     std::printf("  }\n}\n");
-    return 0;
+    return finish_stdout(0);
   }
-  std::printf("%s (%s, %s)\n", model.equilibrium_heading.c_str(), sc.source.c_str(),
+  std::printf("%s (%s, %s)\n", model.equilibrium_heading.c_str(), printable(sc.source).c_str(),
               model.discretization_brief.c_str());
   std::printf("  %-18s %-5s %22s %22s %10s\n", "quantity", "unit", model.closed_form_label.c_str(), "FE static solve",
               "rel. diff");
@@ -171,7 +271,7 @@ int equilibrium(const std::string& config, const std::vector<std::string>& sets,
     const double rel = std::abs(r.closed_form - r.fe) / std::max(std::abs(r.closed_form), 1e-300);
     std::printf("  %-18s %-5s %22.15g %22.15g %10.1e\n", r.key.c_str(), r.unit.c_str(), r.closed_form, r.fe, rel);
   }
-  return 0;
+  return finish_stdout(0);
 }
 
 }  // namespace
@@ -193,7 +293,8 @@ int main(int argc, char** argv)
   run_cmd->add_option("--set", sets, "override a config value: key.path=value (repeatable)");
   run_cmd->add_flag("-q,--quiet", quiet, "no progress line, no summary");
   run_cmd->footer("Every config key, its unit, default and range: docs/config.md. Exit codes: 0 ok, 2 bad input,\n"
-                  "3 solver failure (rows so far kept as <name>.partial.csv), 1 internal error.");
+                  "3 solver or write failure (rows so far kept as <name>.partial.csv), 130/143 interrupted by\n"
+                  "SIGINT/SIGTERM (rows so far kept likewise), 1 internal error.");
 
   auto* validate_cmd = app.add_subcommand("validate", "check a config (keys, types, ranges) without running it");
   validate_cmd->add_option("config", config, "scenario YAML file")->required();
@@ -208,20 +309,30 @@ int main(int argc, char** argv)
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+    return finish_stdout(code == 0 ? 0 : 2);
   }
+  // Messages echo what they were given (paths, values): escaped and cut to one line.
+  auto message = [](const std::exception& e) { return printable(e.what(), 4000); };
   try {
-    if (run_cmd->parsed()) return run(config, output, sets, quiet);
+    if (run_cmd->parsed()) {
+      return run(config, run_cmd->count("--output") ? std::optional<std::string>(output) : std::nullopt, sets, quiet);
+    }
     if (validate_cmd->parsed()) return validate(config, sets);
     return equilibrium(config, sets, format);
   } catch (const flexarm::ConfigError& e) {
-    std::fprintf(stderr, "flexsim: %s\n", e.what());
+    std::fprintf(stderr, "flexsim: %s\n", message(e).c_str());
     return 2;
   } catch (const flexarm::SolverError& e) {
-    std::fprintf(stderr, "flexsim: solver failure at t = %.9g s: %s\n", e.time(), e.what());
+    std::fprintf(stderr, "flexsim: solver failure at t = %.9g s: %s\n", e.time(), message(e).c_str());
     return 3;
+  } catch (const flexarm::WriteError& e) {
+    std::fprintf(stderr, "flexsim: %s\n", message(e).c_str());
+    return 3;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "flexsim: out of memory (the run's size check did not foresee it: please report)\n");
+    return 1;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "flexsim: internal error: %s\n", e.what());
+    std::fprintf(stderr, "flexsim: internal error: %s\n", message(e).c_str());
     return 1;
   }
 }
