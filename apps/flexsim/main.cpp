@@ -33,25 +33,43 @@ using flexarm::printable;
 using flexarm::config::Scenario;
 using flexarm::models::BuiltModel;
 
-// SIGINT/SIGTERM set this flag (all a handler may safely do); the run stops at its next row.
+// SIGINT/SIGTERM set this flag (all a handler may safely do besides write, unlink and raise);
+// the run stops at its next row. A second signal ends the process at once: it removes the
+// temporary trace (named here once it exists) and dies of the signal.
 volatile std::sig_atomic_t caught_signal = 0;
-extern "C" void on_signal(int signal) { caught_signal = signal; }
+char temporary_trace[4096] = "";
+
+extern "C" void on_signal(int signal)
+{
+  if (caught_signal == 0) {
+    caught_signal = signal;
+    static const char note[] = "\nflexsim: stopping at the next output row (send the signal again to stop at once)\n";
+    (void)!::write(STDERR_FILENO, note, sizeof note - 1);
+    return;
+  }
+  if (temporary_trace[0] != '\0') ::unlink(temporary_trace);
+  std::signal(signal, SIG_DFL);
+  std::raise(signal);
+}
 
 /// Thrown from the row sink when a signal has arrived; unwinds the run.
 struct Interruption {
   int signal;
 };
 
-/// A second signal of the same kind ends the process at once (SA_RESETHAND): the way out
-/// when a single step takes too long.
+/// A signal ignored when flexsim started (a background job of a script ignores SIGINT)
+/// stays ignored.
 void catch_signals()
 {
   struct sigaction action {};
   action.sa_handler = on_signal;
   sigemptyset(&action.sa_mask);
-  action.sa_flags = SA_RESTART | SA_RESETHAND;
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
+  action.sa_flags = SA_RESTART;
+  for (int signal : {SIGINT, SIGTERM}) {
+    struct sigaction before {};
+    if (sigaction(signal, nullptr, &before) == 0 && before.sa_handler == SIG_IGN) continue;
+    sigaction(signal, &action, nullptr);
+  }
 }
 
 const char* signal_name(int signal) { return signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : "a signal"; }
@@ -176,12 +194,22 @@ int run(const std::string& config, const std::optional<std::string>& output, con
     return 128 + caught_signal;
   }
   flexarm::trace::CsvWriter writer(target, flexarm::trace::header(model.columns));
+  if (writer.temporary().size() < sizeof temporary_trace) {  // for a second signal's handler
+    sigset_t block, old;
+    sigemptyset(&block);
+    sigaddset(&block, SIGINT);
+    sigaddset(&block, SIGTERM);
+    sigprocmask(SIG_BLOCK, &block, &old);
+    std::memcpy(temporary_trace, writer.temporary().c_str(), writer.temporary().size() + 1);
+    sigprocmask(SIG_SETMASK, &old, nullptr);
+  }
   const std::string shown = printable(target.path);
   Progress progress(sc.simulation.t_end, !quiet);
   double t_last = 0.0;
   auto keep = [&](const char* what, bool to_t_last) {
     progress.clear();
     const std::string partial = printable(writer.keep_partial());
+    temporary_trace[0] = '\0';
     char to[64] = "";
     if (to_t_last) std::snprintf(to, sizeof to, " (to t = %.9g s)", t_last);
     std::fprintf(stderr, "flexsim: the %ld complete rows %s%s are in %s; %s was not written (a file of that "
@@ -197,6 +225,7 @@ int run(const std::string& config, const std::optional<std::string>& output, con
     });
     progress.clear();
     writer.commit();
+    temporary_trace[0] = '\0';
   } catch (const flexarm::SolverError& e) {
     progress.clear();
     std::fprintf(stderr, "flexsim: solver failure at t = %.9g s: %s\n", e.time(), printable(e.what(), 4000).c_str());

@@ -164,6 +164,9 @@ echo "user's own" >m.csv.tmp && echo "old" >kept.csv && chmod 600 kept.csv
   fail "modes: $(stat -c '%n %a' m.csv kept.csv)"
 
 # ---------------------------------------------------------------- 2. interruption
+# Job control on: a background job of a script would otherwise start with SIGINT ignored
+# (and flexsim leaves an ignored signal ignored).
+set -m
 for sig in INT TERM; do
   fresh
   echo "old results" >long.csv && echo "user's own" >long.csv.tmp
@@ -183,6 +186,45 @@ for sig in INT TERM; do
     fail "SIG$sig: exit $rc, $(cat stderr); $(ls -a)"
   fi
 done
+
+# A second signal while a row is long in coming (exact propagation's set-up at N = 150 takes
+# seconds) ends the run at once: no temporary file, no partial trace, the old file kept.
+fresh
+echo "old results" >slow.csv
+"$flexsim" run c.yaml -q -o slow.csv --set solver.method=exact --set discretization.elements=150 2>stderr &
+pid=$!
+for _ in $(seq 100); do [[ -n "$(temps)" ]] && break; sleep 0.1; done
+sleep 0.3
+begin=$(date +%s.%N)
+kill -s INT $pid && sleep 0.3 && kill -s INT $pid
+wait $pid
+rc=$?
+took=$(awk -v a="$begin" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
+if [[ $rc -eq 130 && "$(cat stderr)" == *"stopping at the next output row"* && -z "$(temps)" && ! -e slow.partial.csv &&
+      "$(cat slow.csv)" == "old results" ]] && awk -v t="$took" 'BEGIN { exit !(t < 3) }'; then
+  ok "a second SIGINT: ends the run at once ($took s), temporary file removed, old file kept"
+else
+  fail "second SIGINT: exit $rc after $took s, $(cat stderr); $(ls -a)"
+fi
+
+# A background job that starts with SIGINT ignored keeps ignoring it (and SIGTERM works).
+fresh
+set +m
+"$flexsim" run c.yaml -q -o ign.csv --set solver.t_end=1000 --set solver.method=ida 2>stderr &
+pid=$!
+sleep 1
+kill -s INT $pid
+sleep 0.5
+if kill -0 $pid 2>/dev/null; then
+  kill -s TERM $pid
+  wait $pid
+  rc=$?
+  [[ $rc -eq 143 && -f ign.partial.csv ]] && ok "an inherited SIG_IGN for SIGINT is respected" ||
+    fail "inherited SIG_IGN: exit $rc"
+else
+  wait $pid
+  fail "a background job with SIGINT ignored was stopped by SIGINT"
+fi
 
 # ---------------------------------------------------------------- 3. the time grid
 fresh
@@ -213,18 +255,7 @@ done
 
 # ---------------------------------------------------------------- 4. YAML, --set
 fresh
-cat >alias.yaml <<'EOF'
-model: morita2002
-arm: {length: 0.85, mass_per_length: 0.307, torsional_inertia_per_length: 4.11e-5, bending_stiffness: 5.43,
-      torsional_stiffness: 7.61}
-motor: {inertia: 0.137}
-tip_body: {mass: 1.34, inertia_x: 4.5e-3, com_offset: -0.05, contact_offset: 0.13}
-controller: {type: pds, kp: &gain 20, kd: *gain, ks: 5}
-disturbance:
-  torque_pulses:
-    - &pulse {start: 1.0, end: 1.05, torque: 2.0}
-    - *pulse
-EOF
+cp "$root/tests/config/alias.yaml" alias.yaml  # kp: &gain 20, kd: *gain; pulses [&pulse {...}, *pulse]
 # Each edit through an alias changes its own key only: the other place keeps a valid value,
 # so the error names the key edited (before, both changed and the first was named).
 expect 2 "--set controller.kd: must be > 0" "alias kd" "$flexsim" validate alias.yaml --set controller.kd=0 &&

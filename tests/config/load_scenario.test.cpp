@@ -71,3 +71,30 @@ TEST_CASE("Errors name file, line, column and the dotted key", "[config]")
   CHECK_THROWS_AS(load_scenario(bad + "binary.yaml"), ConfigError);
   CHECK_THROWS_AS(load_scenario("/nonexistent/config.yaml"), ConfigError);
 }
+
+TEST_CASE("Overrides through YAML aliases change the key they name only (copy-on-write)", "[config]")
+{
+  // kp: &gain 20, kd: *gain, and two pulses, the second an alias of the first.
+  const std::string alias = std::string(FLEXARM_TEST_DIR) + "/config/alias.yaml";
+  CHECK(load_scenario(alias).model_as<Morita2002>().gains.kd == 20.0);
+  const auto s = load_scenario(alias, {"controller.kp=30", "disturbance.torque_pulses[1].torque=7"});
+  CHECK(s.model_as<Morita2002>().gains.kp == 30.0);
+  CHECK(s.model_as<Morita2002>().gains.kd == 20.0);  // the alias keeps the anchor's old value
+  REQUIRE(s.simulation.disturbance.pulses.size() == 2);
+  CHECK(s.simulation.disturbance.pulses[0].value == 2.0);
+  CHECK(s.simulation.disturbance.pulses[1].value == 7.0);
+  const auto t = load_scenario(alias, {"controller.kd=15"});
+  CHECK(t.model_as<Morita2002>().gains.kp == 20.0);
+  CHECK(t.model_as<Morita2002>().gains.kd == 15.0);
+  CHECK_THROWS_WITH(load_scenario(alias, {"solver.t_end=1", "motor.inertia=0"}),
+                    Catch::Contains("--set motor.inertia: must be > 0"));
+  CHECK_THROWS_WITH(load_scenario(alias, {"controller.kp=30", "tip_body.mass=-1"}), Catch::Contains("--set tip_body.mass"));
+}
+
+TEST_CASE("Messages escape control characters and cut long values", "[config]")
+{
+  CHECK(flexarm::printable("a\nb\tc\x01\x7f") == "a\\nb\\tc\\x01\\x7f");
+  CHECK(flexarm::printable("größe") == "größe");
+  const std::string cut = flexarm::printable(std::string(1000, 'x'));
+  CHECK(cut == std::string(200, 'x') + "… (1000 bytes)");
+}

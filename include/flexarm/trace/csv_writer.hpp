@@ -52,6 +52,8 @@ class CsvWriter {
   [[nodiscard]] long rows_on_disk() const { return rows_on_disk_; }
 
   [[nodiscard]] const std::string& path() const { return out_.path; }
+  /// The temporary file's name while it exists (empty after commit() or keep_partial()).
+  [[nodiscard]] const std::string& temporary() const { return temporary_; }
   [[nodiscard]] const OutputTarget& target() const { return out_; }
 
  private:
