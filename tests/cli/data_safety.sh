@@ -229,13 +229,16 @@ fi
 # ---------------------------------------------------------------- 3. the time grid
 fresh
 for method in exact ida; do
-  if "$flexsim" run c.yaml -q -o grid.csv --set solver.method=$method --set discretization.elements=2 \
-    --set solver.t_end=0.049999999999 2>stderr && grid_exact grid.csv 0.001; then
-    ok "$method: t_end = 0.049999999999 runs, every t is kΔt ($(($(wc -l <grid.csv) - 1)) rows)"
-  else
-    fail "$method: t_end just below a row: $(cat stderr)"
-  fi
-  for start in 0.009999999999 0.010000000001; do
+  for t_end in 0.049999999999 4.999999999999; do
+    if "$flexsim" run c.yaml -q -o grid.csv --set solver.method=$method --set discretization.elements=2 \
+      --set solver.t_end=$t_end 2>stderr && grid_exact grid.csv 0.001; then
+      ok "$method: t_end = $t_end runs, every t is kΔt ($(($(wc -l <grid.csv) - 1)) rows)"
+    else
+      fail "$method: t_end = $t_end, just below a row: $(cat stderr)"
+    fi
+  done
+  # 1e-12 and 5e-13 off the row t = 0.01: the old loop crashed, or stamped the row 0.0099999999995.
+  for start in 0.009999999999 0.0099999999995 0.0100000000005 0.010000000001; do
     if "$flexsim" run c.yaml -q -o grid.csv --set solver.method=$method --set discretization.elements=2 \
       --set solver.t_end=0.03 --set "disturbance.torque_pulses=[{start: $start, end: 0.02, torque: 1}]" 2>stderr &&
       grid_exact grid.csv 0.001 &&
