@@ -138,6 +138,25 @@ else
   fail "write error: exit $rc, $(cat stderr); $(ls -a)"
 fi
 
+# A full disk (ENOSPC) on a small tmpfs, where mounting one is permitted.
+fresh
+mkdir disk
+if mount -t tmpfs -o size=256k tmpfs disk 2>/dev/null; then
+  echo "old results" >disk/full.csv
+  "$flexsim" run c.yaml -q -o disk/full.csv --set solver.t_end=3 --set discretization.elements=2 >stdout 2>stderr
+  rc=$?
+  if [[ $rc -eq 3 && "$(cat stderr)" == *"'disk/full.csv': writing the trace failed: No space left on device"* &&
+        "$(cat disk/full.csv)" == "old results" && -z "$(cd disk && temps)" ]] && complete_rows disk/full.partial.csv &&
+    grid_exact disk/full.partial.csv 0.001; then
+    ok "disk full: exit 3 with the reason, old file untouched, $(($(wc -l <disk/full.partial.csv) - 1)) complete rows kept"
+  else
+    fail "disk full: exit $rc, $(cat stderr); $(ls -a disk)"
+  fi
+  umount disk
+else
+  echo "skip the full-disk check: mounting a tmpfs is not permitted here (the file-size limit above covers the path)"
+fi
+
 # Standard output that cannot be written is a failure in every verb.
 fresh
 for verb in "equilibrium c.yaml" "equilibrium c.yaml --format json" "validate c.yaml" "run c.yaml -o t.csv"; do
