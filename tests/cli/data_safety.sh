@@ -206,11 +206,11 @@ for sig in INT TERM; do
   fi
 done
 
-# A second signal while a row is long in coming (exact propagation's set-up at N = 150 takes
+# A second signal while a row is long in coming (exact propagation's set-up at N = 250 takes
 # seconds) ends the run at once: no temporary file, no partial trace, the old file kept.
 fresh
 echo "old results" >slow.csv
-"$flexsim" run c.yaml -q -o slow.csv --set solver.method=exact --set discretization.elements=150 2>stderr &
+"$flexsim" run c.yaml -q -o slow.csv --set solver.method=exact --set discretization.elements=250 2>stderr &
 pid=$!
 for _ in $(seq 100); do [[ -n "$(temps)" ]] && break; sleep 0.1; done
 sleep 0.3
