@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -167,11 +168,13 @@ void CsvWriter::write(const std::vector<double>& row)
   if (row.size() != columns_.size()) throw Error("CsvWriter: a row has " + std::to_string(row.size()) + " values for " +
                                                  std::to_string(columns_.size()) + " columns");
   if (failed_ || fd_ < 0) throw Error("CsvWriter::write: the trace is closed");
+  // The shortest text that reads back as the same double (std::to_chars): exact, and several
+  // times faster than printf's %.17g, which dominated long runs.
   char number[32];
   for (std::size_t i = 0; i < row.size(); ++i) {
-    const int n = std::snprintf(number, sizeof number, "%.17g", row[i]);
-    buffer_.append(number, std::size_t(n));
-    buffer_ += i + 1 < row.size() ? ',' : '\n';
+    char* end = std::to_chars(number, number + sizeof number - 1, row[i]).ptr;
+    *end++ = i + 1 < row.size() ? ',' : '\n';
+    buffer_.append(number, std::size_t(end - number));
   }
   ++buffered_rows_;
   if (buffer_.size() >= (std::size_t(1) << 20)) flush();

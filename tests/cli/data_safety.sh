@@ -13,7 +13,7 @@ passes=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 ok() { passes=$((passes + 1)); echo "ok   $*"; }
 pds="$root/data/morita2002/pds_step.yaml"
-short=(--set solver.t_end=0.01 --set discretization.elements=2)
+short=(--set solver.t_end=0.01 --set discretization.elements=2 --set discretization.modes=all)
 
 # A fresh directory with a copy of the config as c.yaml; `saved` keeps its bytes to compare.
 fresh() {
@@ -65,7 +65,7 @@ expect 2 "the default trace name (<config stem>.csv): 'x.csv' is the input 'x.cs
 
 fresh
 printf '  file: c.yaml\n' >>c.yaml && cp c.yaml saved.yaml
-expect 2 "c.yaml:34:9: output.file: 'c.yaml' is the input" "output.file = config" "$flexsim" run c.yaml "${short[@]}" &&
+expect 2 "c.yaml:$(wc -l <c.yaml):9: output.file: 'c.yaml' is the input" "output.file = config" "$flexsim" run c.yaml "${short[@]}" &&
   untouched && ok "output.file naming the config: refused with its line" || fail "output.file naming the config"
 
 fresh
@@ -127,7 +127,7 @@ echo "old results" >big.csv && echo "user's own" >big.csv.tmp
 (
   trap '' XFSZ
   ulimit -f 200
-  exec "$flexsim" run c.yaml -q -o big.csv --set solver.t_end=3 --set discretization.elements=2
+  exec "$flexsim" run c.yaml -q -o big.csv --set solver.t_end=3 --set discretization.elements=2 --set discretization.modes=all
 ) >stdout 2>stderr
 rc=$?
 if [[ $rc -eq 3 && "$(cat stderr)" == *"'big.csv': writing the trace failed: File too large"* &&
@@ -143,7 +143,7 @@ fresh
 mkdir disk
 if mount -t tmpfs -o size=256k tmpfs disk 2>/dev/null; then
   echo "old results" >disk/full.csv
-  "$flexsim" run c.yaml -q -o disk/full.csv --set solver.t_end=3 --set discretization.elements=2 >stdout 2>stderr
+  "$flexsim" run c.yaml -q -o disk/full.csv --set solver.t_end=3 --set discretization.elements=2 --set discretization.modes=all >stdout 2>stderr
   rc=$?
   if [[ $rc -eq 3 && "$(cat stderr)" == *"'disk/full.csv': writing the trace failed: No space left on device"* &&
         "$(cat disk/full.csv)" == "old results" && -z "$(cd disk && temps)" ]] && complete_rows disk/full.partial.csv &&
@@ -210,7 +210,7 @@ done
 # seconds) ends the run at once: no temporary file, no partial trace, the old file kept.
 fresh
 echo "old results" >slow.csv
-"$flexsim" run c.yaml -q -o slow.csv --set solver.method=exact --set discretization.elements=250 2>stderr &
+"$flexsim" run c.yaml -q -o slow.csv --set solver.method=exact --set discretization.elements=250 --set discretization.modes=all 2>stderr &
 pid=$!
 for _ in $(seq 100); do [[ -n "$(temps)" ]] && break; sleep 0.1; done
 sleep 0.3
@@ -249,7 +249,7 @@ fi
 fresh
 for method in exact ida; do
   for t_end in 0.049999999999 4.999999999999; do
-    if "$flexsim" run c.yaml -q -o grid.csv --set solver.method=$method --set discretization.elements=2 \
+    if "$flexsim" run c.yaml -q -o grid.csv --set solver.method=$method --set discretization.elements=2 --set discretization.modes=all \
       --set solver.t_end=$t_end 2>stderr && grid_exact grid.csv 0.001; then
       ok "$method: t_end = $t_end runs, every t is kΔt ($(($(wc -l <grid.csv) - 1)) rows)"
     else
@@ -258,7 +258,7 @@ for method in exact ida; do
   done
   # 1e-12 and 5e-13 off the row t = 0.01: the old loop crashed, or stamped the row 0.0099999999995.
   for start in 0.009999999999 0.0099999999995 0.0100000000005 0.010000000001; do
-    if "$flexsim" run c.yaml -q -o grid.csv --set solver.method=$method --set discretization.elements=2 \
+    if "$flexsim" run c.yaml -q -o grid.csv --set solver.method=$method --set discretization.elements=2 --set discretization.modes=all \
       --set solver.t_end=0.03 --set "disturbance.torque_pulses=[{start: $start, end: 0.02, torque: 1}]" 2>stderr &&
       grid_exact grid.csv 0.001 &&
       /usr/bin/python3 - grid.csv <<'PY'; then
@@ -299,14 +299,14 @@ expect 2 "--set discretization.elements: '020'" "--set octal" "$flexsim" validat
 fresh
 start=$(date +%s)
 for verb in validate run; do
-  expect 2 "of memory" "N = 1e6 $verb" "$flexsim" $verb c.yaml --set discretization.elements=1000000 &&
+  expect 2 "of memory" "N = 1e6 $verb" "$flexsim" $verb c.yaml --set discretization.elements=1000000 --set discretization.modes=all &&
     [[ ! -e c.csv && -z "$(temps)" ]] && ok "$verb N = 1e6: refused with the estimate: $(cut -c1-150 stderr)" ||
     fail "$verb N = 1e6"
 done
 (($(date +%s) - start < 60)) && ok "the N = 1e6 refusals take seconds" || fail "N = 1e6 refusals took over 60 s"
 # A lower limit (ulimit -v) is this machine's limit too.
 expect 2 "more than this machine allows" "ulimit" bash -c "ulimit -v 400000 && exec \"$flexsim\" validate c.yaml \
-  --set discretization.elements=300 --set solver.method=exact" && ok "ulimit -v: the exact N = 300 run is refused" ||
+  --set discretization.elements=300 --set discretization.modes=all --set solver.method=exact" && ok "ulimit -v: the exact N = 300 run is refused" ||
   fail "ulimit -v"
 expect 2 "more than output.max_rows = 10" "max_rows" "$flexsim" run c.yaml --set output.max_rows=10 "${short[@]}" -o r.csv &&
   [[ ! -e r.csv ]] && ok "output.max_rows refuses a longer trace" || fail "max_rows"

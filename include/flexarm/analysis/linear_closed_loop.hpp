@@ -69,7 +69,7 @@ class LinearClosedLoop {
   /// ż = A z + b + E d.
   [[nodiscard]] Eigen::VectorXd rate(const Eigen::VectorXd& z, const Eigen::VectorXd& d) const
   {
-    return A_ * z + b_ + E_ * d;
+    return A_ * z + forcing(d);
   }
   /// The exact propagator over a time h.
   [[nodiscard]] Step step(double h) const;
@@ -79,6 +79,16 @@ class LinearClosedLoop {
   /// controller is stateless), so that trace columns evaluate it as they do an IDA state.
   void to_dae(const Eigen::VectorXd& z, const Eigen::VectorXd& d, const dae::StateLayout& L, Eigen::VectorXd& y,
               Eigen::VectorXd& yp) const;
+  /// The mechanical state as linear maps of a segment of z: q = Q z.segment(first, Q.cols()).
+  struct Map {
+    Eigen::Index first;
+    const Eigen::MatrixXd& matrix;  ///< n_dofs × its segment
+  };
+  [[nodiscard]] Map q_map() const { return {0, q_by_z_}; }
+  [[nodiscard]] Map v_map() const { return {T_.cols(), v_by_z_}; }
+  /// ż = A z + f(d), f(d) = b + E d: the first-order system.
+  [[nodiscard]] const Eigen::MatrixXd& system_matrix() const { return A_; }
+  [[nodiscard]] Eigen::VectorXd forcing(const Eigen::VectorXd& d) const { return b_ + E_ * d; }
   /// A linear reading of a state, e.g. system.reading("contact_force").functional.
   [[nodiscard]] static double read(const dae::Functional& f, const State& s);
   /// The system's reading called `name` (throws ConfigError if it has none).

@@ -28,7 +28,8 @@ struct OutputTarget {
 /// keep_partial() renames its complete rows to the partial-trace name instead (a failed run
 /// never clobbers an existing trace, and no other file is ever touched). A failed write
 /// (disk full, I/O error) throws WriteError naming the file and the system's reason.
-/// Numbers are printed with 17 significant digits: the same run gives the same bytes.
+/// Numbers are printed in the shortest form that reads back as the same double
+/// (std::to_chars): the same run gives the same bytes.
 class CsvWriter {
  public:
   /// Writes the header row `columns` (trace::header); `path` is checked by check_output.
@@ -39,7 +40,7 @@ class CsvWriter {
   CsvWriter(const CsvWriter&) = delete;
   CsvWriter& operator=(const CsvWriter&) = delete;
 
-  /// One row, a value per column, printed with 17 significant digits.
+  /// One row, a value per column (shortest exact form).
   void write(const std::vector<double>& row);
   [[nodiscard]] const std::vector<std::string>& columns() const { return columns_; }
   /// Flushes, fsyncs and renames the trace onto its target; throws WriteError on failure
