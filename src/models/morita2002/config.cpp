@@ -78,6 +78,14 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
   const YAML::Node modes = disc.node("modes");
   const bool all_modes = modes.IsDefined() && modes.IsScalar() && modes.Scalar() == "all";
   s->discretization.modes = all_modes ? 0 : int(disc.integer("modes", 0, 1, long(dofs.n_dofs() - 1)));
+  // The modal basis factorises the interior stiffness, whose condition grows like N⁴: past
+  // about 3·10⁴ elements it is not positive definite in double precision (measured: 2·10⁴
+  // works, 5·10⁴ fails), and the lowest modes are converged to round-off long before.
+  constexpr int modal_limit = 20000;
+  if (s->discretization.modes > 0 && s->discretization.elements > modal_limit)
+    disc.fail("elements", "a modal arm (discretization.modes) takes at most " + std::to_string(modal_limit) +
+                              " elements: the interior stiffness it factorises has a condition number growing like "
+                              "N^4 (its lowest modes are converged to round-off at N ~ 10^3); use fewer elements or modes: all");
   const config::Section damping = top.section("damping", {"rayleigh", "modal_ratio"});
   s->discretization.modal_ratio = damping.real("modal_ratio", 0.0, non_negative, ">= 0");
   if (s->discretization.modal_ratio > 0.0 && s->discretization.modes == 0)
