@@ -303,11 +303,19 @@ for verb in validate run; do
     [[ ! -e c.csv && -z "$(temps)" ]] && ok "$verb N = 1e6: refused with the estimate: $(cut -c1-150 stderr)" ||
     fail "$verb N = 1e6"
 done
-(($(date +%s) - start < 60)) && ok "the N = 1e6 refusals take seconds" || fail "N = 1e6 refusals took over 60 s"
-# A lower limit (ulimit -v) is this machine's limit too.
-expect 2 "more than this machine allows" "ulimit" bash -c "ulimit -v 400000 && exec \"$flexsim\" validate c.yaml \
-  --set discretization.elements=300 --set discretization.modes=all --set solver.method=exact" && ok "ulimit -v: the exact N = 300 run is refused" ||
-  fail "ulimit -v"
+# Not a speed claim (benchmarks make those): a guard that the refusal comes before the work,
+# which would take over 8 GB and many minutes; generous for a loaded machine or a sanitizer build.
+(($(date +%s) - start < 300)) && ok "the N = 1e6 refusals come before the work" || fail "N = 1e6 refusals took over 300 s"
+# A lower limit (ulimit -v) is this machine's limit too. AddressSanitizer reserves terabytes of
+# address space for its shadow memory, so a limited address space cannot start it at all
+# (scripts/test-sanitizers.sh sets ASAN_OPTIONS): there the case is skipped.
+if [[ -n "${ASAN_OPTIONS:-}" ]]; then
+  echo "skip ulimit -v: AddressSanitizer cannot run in a limited address space"
+else
+  expect 2 "more than this machine allows" "ulimit" bash -c "ulimit -v 400000 && exec \"$flexsim\" validate c.yaml \
+    --set discretization.elements=300 --set discretization.modes=all --set solver.method=exact" &&
+    ok "ulimit -v: the exact N = 300 run is refused" || fail "ulimit -v"
+fi
 expect 2 "more than output.max_rows = 10" "max_rows" "$flexsim" run c.yaml --set output.max_rows=10 "${short[@]}" -o r.csv &&
   [[ ! -e r.csv ]] && ok "output.max_rows refuses a longer trace" || fail "max_rows"
 "$flexsim" run c.yaml -q --set output.max_rows=11 "${short[@]}" -o r.csv && [[ $(wc -l <r.csv) -eq 12 ]] &&
