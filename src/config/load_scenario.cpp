@@ -28,7 +28,7 @@ namespace {
 constexpr std::size_t max_config_bytes = std::size_t(4) << 20;
 /// Bounds for the walk over the tree (aliases may nest a node in itself, or multiply it).
 constexpr int max_depth = 64;
-constexpr long max_nodes = 1000000;
+constexpr long max_nodes = 100000;  // a config has about 50; a long pulse list a few thousand
 
 std::string line_of(const YAML::Mark& mark) { return std::to_string(mark.line + 1); }
 
@@ -47,7 +47,7 @@ std::string join_key(const std::string& prefix, const std::string& key)
 void check_unique_keys(const YAML::Node& node, const std::string& file, const std::string& path, int depth,
                        long& visited)
 {
-  if (++visited > max_nodes) throw ConfigError(file + ": the config expands to more than a million values (aliases?)");
+  if (++visited > max_nodes) throw ConfigError(file + ": the config expands to more than 100000 values (aliases?)");
   if (depth > max_depth)
     throw ConfigError(at(file, node.Mark()) + ": " + printable(path) + ": nested deeper than " +
                       std::to_string(max_depth) + " levels (an alias inside itself?)");
@@ -71,31 +71,32 @@ void check_unique_keys(const YAML::Node& node, const std::string& file, const st
   }
 }
 
-/// The one YAML document of `text`; a second one is an error naming both.
+/// The one YAML document of `text`; a second one is an error naming both. yaml-cpp's LoadAll
+/// can loop without end on malformed text after a first document (the fuzzer found 18 bytes
+/// that took 15 GB and did not return), so the first document is loaded alone and a second
+/// one is found in the text: a line starting with "---" or "..." after content, followed by
+/// more content. (Only a top-level block scalar could hold such a line, and a config is a
+/// mapping.)
 YAML::Node load_one_document(const std::string& text, const std::string& source)
 {
-  std::vector<YAML::Node> docs = YAML::LoadAll(text);
-  if (docs.size() > 1) {
-    // The second document starts at the "---" (or follows the "...") before its content.
-    std::vector<std::string> lines;
-    std::stringstream in(text);
-    for (std::string l; std::getline(in, l);) lines.push_back(l);
-    long first = -1, marker = -1;
-    const long content = docs[1].Mark().line >= 0 ? docs[1].Mark().line : long(lines.size()) - 1;
-    for (long i = 0; i < long(lines.size()) && i <= content; ++i) {
-      const std::string& l = lines[std::size_t(i)];
-      const bool is_marker = (l.rfind("---", 0) == 0 || l.rfind("...", 0) == 0) &&
-                             (l.size() == 3 || l[3] == ' ' || l[3] == '\t' || l[3] == '\r');
-      if (is_marker && first >= 0) marker = i;
-      const auto c = l.find_first_not_of(" \t\r");
-      if (first < 0 && c != std::string::npos && l[c] != '#' && !is_marker) first = i;
-    }
-    if (marker < 0) marker = content;
-    throw ConfigError(source + ":" + std::to_string(marker + 1) + ": a second YAML document starts here (the first " +
-                      "starts at line " + std::to_string(first + 1) + "); a config is one document: remove the " +
-                      "'---' and what follows, or merge it into the first");
+  YAML::Node doc = YAML::Load(text);
+  std::stringstream in(text);
+  long first = -1, marker = -1, i = 0;
+  for (std::string l; std::getline(in, l); ++i) {
+    const bool is_marker = (l.rfind("---", 0) == 0 || l.rfind("...", 0) == 0) &&
+                           (l.size() == 3 || l[3] == ' ' || l[3] == '\t' || l[3] == '\r');
+    const std::string rest = is_marker ? l.substr(3) : l;
+    const auto c = rest.find_first_not_of(" \t\r");
+    const bool content = c != std::string::npos && rest[c] != '#';
+    if (is_marker && first >= 0 && marker < 0) marker = i;
+    if (!content) continue;
+    if (first < 0) first = i;
+    else if (marker >= 0)
+      throw ConfigError(source + ":" + std::to_string(marker + 1) + ": a second YAML document starts here (the first " +
+                        "starts at line " + std::to_string(first + 1) + "); a config is one document: remove the " +
+                        "'---' and what follows, or merge it into the first");
   }
-  return docs.empty() ? YAML::Node() : docs.front();
+  return doc;
 }
 
 /// Whether `node` occurs more than once in the tree under `root` (an anchor and its aliases).
@@ -204,7 +205,11 @@ std::string apply_override(YAML::Node& root, const std::string& assignment)
   std::function<YAML::Node(const YAML::Node&, std::size_t)> edit = [&](const YAML::Node& node,
                                                                         std::size_t i) -> YAML::Node {
     if (i == parts.size()) return parsed;
-    const auto [name, index] = split(parts[i]);
+    // Plain variables, not a structured binding: lambdas may capture those only from C++20
+    // (clang 14, which builds the fuzzer, refuses it).
+    const auto name_and_index = split(parts[i]);
+    const auto& name = name_and_index.first;
+    const auto index = name_and_index.second;
     if (node.IsDefined() && !node.IsNull() && !node.IsMap())
       throw ConfigError("--set " + shown + ": the parent of '" + printable(parts[i]) + "' is not a section");
     auto changed = [&](const YAML::Node& child) -> YAML::Node {
