@@ -45,11 +45,16 @@ add_library(flexarm
   src/analysis/modes.cpp
   src/analysis/linear_closed_loop.cpp
   src/analysis/reduction.cpp
+  src/models/arm_options.cpp
   src/models/morita2002/discretization.cpp
   src/models/morita2002/closed_forms.cpp
   src/models/morita2002/exact_spectrum.cpp
   src/models/morita2002/lyapunov.cpp
   src/models/morita2002/model.cpp
+  src/models/endo/discretization.cpp
+  src/models/endo/closed_forms.cpp
+  src/models/endo/exact_spectrum.cpp
+  src/models/endo/model.cpp
   src/scenario_runner.cpp)
 add_library(flexarm::flexarm ALIAS flexarm)
 target_compile_features(flexarm PUBLIC cxx_std_17)
@@ -67,7 +72,9 @@ find_package(yaml-cpp REQUIRED)
 add_library(flexarm_config
   src/config/section.cpp
   src/config/load_scenario.cpp
-  src/models/morita2002/config.cpp)
+  src/config/arm_options.cpp
+  src/models/morita2002/config.cpp
+  src/models/endo/config.cpp)
 add_library(flexarm::config ALIAS flexarm_config)
 set_target_properties(flexarm_config PROPERTIES EXPORT_NAME config POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(flexarm_config PUBLIC flexarm yaml-cpp PRIVATE $<BUILD_INTERFACE:flexarm_warnings>)

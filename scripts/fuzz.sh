@@ -12,4 +12,4 @@ CXX=clang++ cmake -S . -B "$out" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLEXARM_BUI
 cmake --build "$out" -j"$(nproc)" --target fuzz_load_scenario >/dev/null
 mkdir -p "$out/corpus"
 "$out/fuzz/fuzz_load_scenario" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
-  -print_final_stats=1 "$out/corpus" tests/config/bad data/morita2002 2>&1 | tail -25
+  -print_final_stats=1 "$out/corpus" tests/config/bad data/morita2002 data/endo 2>&1 | tail -25

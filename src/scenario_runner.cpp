@@ -147,17 +147,70 @@ RunEstimate check_resources(const models::BuiltModel& model, const SimulationOpt
   return e;
 }
 
+std::vector<double> field_stations(const models::BuiltModel& model, int count, const std::vector<double>& given,
+                                   const std::string& where)
+{
+  if (model.field_quantities.empty() || !model.field_at)
+    throw ConfigError(where + ": model " + model.name + " has no field output");
+  const double l = model.field_length;
+  if (given.empty()) {
+    if (count < 2) throw ConfigError(where + ": need at least 2 stations");
+    std::vector<double> x(static_cast<std::size_t>(count));
+    for (int i = 0; i < count; ++i) x[std::size_t(i)] = i == count - 1 ? l : l * double(i) / double(count - 1);
+    return x;
+  }
+  for (double x : given)
+    if (!(x >= 0.0 && x <= l))
+      throw ConfigError(where + ": station x = " + number("%g", x) + " m is off the arm (0 <= x <= " + number("%g", l) + " m)");
+  return given;
+}
+
 trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOptions& options, const RowSink& sink)
+{
+  return run_model(model, options, sink, FieldSink{});
+}
+
+trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOptions& options, const RowSink& sink,
+                            const FieldSink& field)
 {
   const auto start = std::chrono::steady_clock::now();
   dae::ClosedLoopDae dae(model.system, *model.controller, model.instrument);
   trace::SummaryAccumulator summary(trace::header(model.columns), model.desired_force, model.summary_peaks);
   std::string reason;
   RowGuard guard(model, options, resolve_method(options.method, *model.controller, reason));
-  const SimulationResult result = simulate(dae, options, model.columns, [&](const std::vector<double>& row) {
-    guard.check(row, dae.disturbance());
-    summary.add(row);
-    sink(row);
+  // The field's columns ride behind the trace's (the exact propagator evaluates them as one
+  // product C z + c₀); each row is split into the trace row and the field rows.
+  std::vector<trace::Column> columns = model.columns;
+  const std::size_t n_trace = columns.size() + 1, n_quantities = model.field_quantities.size();
+  if (!field.stations.empty()) {
+    if (field.stride < 1) throw Error("run_model: field stride must be >= 1");
+    for (double x : field.stations)
+      for (std::size_t k = 0; k < n_quantities; ++k)
+        columns.push_back(trace::functional_column(model.field_quantities[k].name, model.field_quantities[k].unit,
+                                                   model.field_at(k, x)));
+  }
+  std::vector<double> trace_row(n_trace), field_row(2 + n_quantities);
+  long row_index = 0;
+  const SimulationResult result = simulate(dae, options, columns, [&](const std::vector<double>& row) {
+    std::copy(row.begin(), row.begin() + long(n_trace), trace_row.begin());
+    guard.check(trace_row, dae.disturbance());
+    summary.add(trace_row);
+    sink(trace_row);
+    if (!field.stations.empty() && row_index % field.stride == 0) {
+      field_row[0] = row[0];
+      for (std::size_t i = 0; i < field.stations.size(); ++i) {
+        field_row[1] = field.stations[i];
+        for (std::size_t k = 0; k < n_quantities; ++k) {
+          const double v = row[n_trace + i * n_quantities + k];
+          if (!std::isfinite(v))
+            throw SolverError(row[0], "the solution is not finite (field " + model.field_quantities[k].name + " at x = " +
+                                          number("%g", field.stations[i]) + " m)");
+          field_row[2 + k] = v;
+        }
+        field.sink(field_row);
+      }
+    }
+    ++row_index;
   });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   trace::RunSummary s = summary.finish(result.stats, wall);

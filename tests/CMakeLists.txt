@@ -18,6 +18,9 @@ add_executable(flexarm_tests
   models/morita2002/closed_forms.test.cpp
   models/morita2002/exact_spectrum.test.cpp
   models/morita2002/model.test.cpp
+  models/endo/model.test.cpp
+  models/endo/exact_spectrum.test.cpp
+  models/endo/discretization.test.cpp
   models/slider_contact.test.cpp
   simulate.test.cpp
   accuracy.test.cpp

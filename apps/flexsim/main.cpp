@@ -9,7 +9,9 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,6 +40,7 @@ using flexarm::models::BuiltModel;
 // temporary trace (named here once it exists) and dies of the signal.
 volatile std::sig_atomic_t caught_signal = 0;
 char temporary_trace[4096] = "";
+char temporary_field[4096] = "";
 
 extern "C" void on_signal(int signal)
 {
@@ -48,6 +51,7 @@ extern "C" void on_signal(int signal)
     return;
   }
   if (temporary_trace[0] != '\0') ::unlink(temporary_trace);
+  if (temporary_field[0] != '\0') ::unlink(temporary_field);
   std::signal(signal, SIG_DFL);
   std::raise(signal);
 }
@@ -107,6 +111,9 @@ void print_summary(const Scenario& sc, const BuiltModel& model, const std::strin
                 s.t_end, s.settling_time);
   else
     std::printf("  settling time     %.3f s (2 %% band)\n", s.settling_time);
+  if (!std::isnan(s.decay_rate))
+    std::printf("  error decay       rate %.3g 1/s (fit of ln|f - f_d| from 10 %% to 0.1 %% of f_d, t = %.3f-%.3f s)\n",
+                s.decay_rate, s.decay_from, s.decay_to);
   for (const auto& [column, peak] : s.peaks) {
     std::string unit;
     for (const auto& c : model.columns)
@@ -178,6 +185,40 @@ flexarm::trace::OutputTarget output_target(const Scenario& sc, const std::string
   return flexarm::trace::check_output(sc.output_file, {config}, sc.output_location);
 }
 
+/// Where the field output goes (output.field.file, or "<trace stem>_field.csv" beside the
+/// trace), checked like the trace and refused when it would be the trace or its partial.
+std::optional<flexarm::trace::OutputTarget> field_target(const Scenario& sc, const std::string& config,
+                                                         const flexarm::trace::OutputTarget& trace)
+{
+  if (!sc.field.enabled) return std::nullopt;
+  std::string path = sc.field.file;
+  if (path.empty()) {
+    std::filesystem::path p(trace.path);
+    p.replace_filename(p.stem().string() + "_field.csv");
+    path = p.string();
+  }
+  flexarm::trace::OutputTarget f = flexarm::trace::check_output(path, {config}, sc.field.file_location);
+  for (const std::string& taken : {trace.target, trace.partial})
+    for (const std::string& mine : {f.target, f.partial})
+      if (std::filesystem::weakly_canonical(taken) == std::filesystem::weakly_canonical(mine))
+        throw flexarm::ConfigError(sc.field.file_location + ": the field file " + printable(path) +
+                                   " would be the trace's (or its partial's) own file; give it another name");
+  return f;
+}
+
+/// The temporary file's name where a second signal's handler can unlink it.
+void remember_temporary(char* slot, std::size_t size, const std::string& name)
+{
+  if (name.size() >= size) return;
+  sigset_t block, old;
+  sigemptyset(&block);
+  sigaddset(&block, SIGINT);
+  sigaddset(&block, SIGTERM);
+  sigprocmask(SIG_BLOCK, &block, &old);
+  std::memcpy(slot, name.c_str(), name.size() + 1);
+  sigprocmask(SIG_SETMASK, &old, nullptr);
+}
+
 int run(const std::string& config, const std::optional<std::string>& output, const std::vector<std::string>& sets,
         bool quiet)
 {
@@ -185,23 +226,29 @@ int run(const std::string& config, const std::optional<std::string>& output, con
   const Scenario sc = flexarm::config::load_scenario(config, sets);
   // Before any work: the trace must not replace the config, a directory or a device.
   const flexarm::trace::OutputTarget target = output_target(sc, config, output);
+  const std::optional<flexarm::trace::OutputTarget> field_out = field_target(sc, config, target);
   const BuiltModel model = sc.spec->build();
   check_method(sc, model);
   (void)flexarm::check_resources(model, sc.simulation);
+  flexarm::FieldSink field;
+  if (field_out) {
+    field.stations = flexarm::field_stations(model, sc.field.station_count, sc.field.stations, sc.field.stations_location);
+    field.stride = sc.field.stride;
+  }
   if (caught_signal) {
     std::fprintf(stderr, "flexsim: interrupted by %s before the run started; nothing was written\n",
                  signal_name(caught_signal));
     return 128 + caught_signal;
   }
   flexarm::trace::CsvWriter writer(target, flexarm::trace::header(model.columns));
-  if (writer.temporary().size() < sizeof temporary_trace) {  // for a second signal's handler
-    sigset_t block, old;
-    sigemptyset(&block);
-    sigaddset(&block, SIGINT);
-    sigaddset(&block, SIGTERM);
-    sigprocmask(SIG_BLOCK, &block, &old);
-    std::memcpy(temporary_trace, writer.temporary().c_str(), writer.temporary().size() + 1);
-    sigprocmask(SIG_SETMASK, &old, nullptr);
+  remember_temporary(temporary_trace, sizeof temporary_trace, writer.temporary());
+  std::unique_ptr<flexarm::trace::CsvWriter> field_writer;
+  if (field_out) {
+    std::vector<std::string> columns{"t", "x"};
+    for (const auto& q : model.field_quantities) columns.push_back(q.name);
+    field_writer = std::make_unique<flexarm::trace::CsvWriter>(*field_out, columns);
+    remember_temporary(temporary_field, sizeof temporary_field, field_writer->temporary());
+    field.sink = [&](const std::vector<double>& row) { field_writer->write(row); };
   }
   const std::string shown = printable(target.path);
   Progress progress(sc.simulation.t_end, !quiet);
@@ -214,16 +261,29 @@ int run(const std::string& config, const std::optional<std::string>& output, con
     if (to_t_last) std::snprintf(to, sizeof to, " (to t = %.9g s)", t_last);
     std::fprintf(stderr, "flexsim: the %ld complete rows %s%s are in %s; %s was not written (a file of that "
                  "name is left as it was)\n", writer.rows_on_disk(), what, to, partial.c_str(), shown.c_str());
+    if (field_writer) {
+      const std::string field_partial = printable(field_writer->keep_partial());
+      temporary_field[0] = '\0';
+      std::fprintf(stderr, "flexsim: the field rows so far are in %s; %s was not written\n", field_partial.c_str(),
+                   printable(field_out->path).c_str());
+    }
   };
   flexarm::trace::RunSummary summary;
   try {
-    summary = flexarm::run_model(model, sc.simulation, [&](const std::vector<double>& row) {
-      writer.write(row);
-      t_last = row[0];
-      if (caught_signal) throw Interruption{int(caught_signal)};
-      progress.update(row[0]);
-    });
+    summary = flexarm::run_model(
+        model, sc.simulation,
+        [&](const std::vector<double>& row) {
+          writer.write(row);
+          t_last = row[0];
+          if (caught_signal) throw Interruption{int(caught_signal)};
+          progress.update(row[0]);
+        },
+        field);
     progress.clear();
+    if (field_writer) {
+      field_writer->commit();
+      temporary_field[0] = '\0';
+    }
     writer.commit();
     temporary_trace[0] = '\0';
   } catch (const flexarm::SolverError& e) {
@@ -242,7 +302,12 @@ int run(const std::string& config, const std::optional<std::string>& output, con
     keep("computed so far", true);
     return 128 + i.signal;
   }
-  if (!quiet) print_summary(sc, model, shown, summary);
+  if (!quiet) {
+    print_summary(sc, model, shown, summary);
+    if (field_writer)
+      std::printf("  field             %s (%zu stations, every %ld trace rows)\n", printable(field_out->path).c_str(),
+                  field.stations.size(), field.stride);
+  }
   const int code = finish_stdout(0);
   if (code != 0) std::fprintf(stderr, "flexsim: the trace %s is complete; only the summary is lost\n", shown.c_str());
   return code;
@@ -252,9 +317,11 @@ int validate(const std::string& config, const std::vector<std::string>& sets)
 {
   const Scenario sc = flexarm::config::load_scenario(config, sets);
   // What run would refuse: an output name that would destroy a file, a run too large.
-  (void)output_target(sc, config, std::nullopt);
+  (void)field_target(sc, config, output_target(sc, config, std::nullopt));
   // Building the model checks what the types cannot (e.g. the static system is solvable).
   const BuiltModel model = sc.spec->build();
+  if (sc.field.enabled)
+    (void)flexarm::field_stations(model, sc.field.station_count, sc.field.stations, sc.field.stations_location);
   check_method(sc, model);
   const flexarm::RunEstimate e = flexarm::check_resources(model, sc.simulation);
   std::printf("%s: valid (%s, %s, %ld generalised coordinates, t_end = %g s)\n", printable(config).c_str(),
@@ -329,7 +396,7 @@ int main(int argc, char** argv)
   validate_cmd->add_option("config", config, "scenario YAML file")->required();
   validate_cmd->add_option("--set", sets, "override a config value: key.path=value (repeatable)");
 
-  auto* eq_cmd = app.add_subcommand("equilibrium", "desired static state: closed forms (16)-(18) vs FE solve");
+  auto* eq_cmd = app.add_subcommand("equilibrium", "desired static state: the model's closed forms vs the FE static solve");
   eq_cmd->add_option("config", config, "scenario YAML file")->required();
   eq_cmd->add_option("--set", sets, "override a config value: key.path=value (repeatable)");
   eq_cmd->add_option("--format", format, "text or json")->check(CLI::IsMember({"text", "json"}))->capture_default_str();

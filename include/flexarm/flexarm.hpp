@@ -43,5 +43,11 @@
 #include "flexarm/models/morita2002/pds_controller.hpp"
 #include "flexarm/models/morita2002/lyapunov.hpp"
 #include "flexarm/models/morita2002/model.hpp"
+#include "flexarm/models/endo/parameters.hpp"
+#include "flexarm/models/endo/discretization.hpp"
+#include "flexarm/models/endo/closed_forms.hpp"
+#include "flexarm/models/endo/exact_spectrum.hpp"
+#include "flexarm/models/endo/boundary_controller.hpp"
+#include "flexarm/models/endo/model.hpp"
 
 #include "flexarm/scenario_runner.hpp"

@@ -40,4 +40,23 @@ RunEstimate check_resources(const models::BuiltModel& model, const SimulationOpt
 /// the sink. Throws ConfigError when a disturbance names an actuator the model lacks.
 trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOptions& options, const RowSink& sink);
 
+/// A run's field output (output.field): the model's field quantities at stations along the
+/// arm, evaluated with the trace's columns, every `stride`-th trace row.
+struct FieldSink {
+  std::vector<double> stations;  ///< x [m], each in [0, model.field_length]
+  long stride = 1;
+  /// Called once per station at each field time with (t, x, one value per field quantity).
+  RowSink sink;
+};
+
+/// The stations `count` (≥ 2, equally spaced from 0 to the arm's length) or `given`
+/// (checked to lie on the arm) describe; throws ConfigError "<where>: …" for a model with no
+/// field output or a station off the arm.
+[[nodiscard]] std::vector<double> field_stations(const models::BuiltModel& model, int count,
+                                                 const std::vector<double>& given, const std::string& where);
+
+/// run_model with a field output as well. A non-finite field value is a SolverError too.
+trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOptions& options, const RowSink& sink,
+                            const FieldSink& field);
+
 }  // namespace flexarm

@@ -1,5 +1,9 @@
 #include "flexarm/analysis/linear_closed_loop.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 #include <Eigen/Dense>
 #include <unsupported/Eigen/MatrixFunctions>
 
@@ -49,47 +53,71 @@ LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const co
   Eigen::VectorXd c0(nc);
   controller.command(0.0, zero_m, no_states, c0);
 
-  // u = W S (c0 + L Pq q + L Pv v + L Pa a), W = (I − S L Pu)⁻¹.
-  const Eigen::MatrixXd W = (Eigen::MatrixXd::Identity(na, na) - S * L * Pu).inverse();
-  u0_ = W * S * c0;
-  u_by_q_ = W * S * L * Pq;
-  u_by_v_ = W * S * L * Pv;
-  u_by_a_ = W * S * L * Pa;
-  u_by_d_ = W * S * L * Pu;  // the readings see the applied input u + d
-
   const Index m = G.rows();
   T_ = null_space(G);
   gram_.compute(G * G.transpose());
-  const Eigen::MatrixXd Mr = T_.transpose() * (M - B * u_by_a_) * T_;
-  const Eigen::MatrixXd Dr = T_.transpose() * (C - B * u_by_v_) * T_;
-  const Eigen::MatrixXd Kr = T_.transpose() * (K - B * u_by_q_) * T_;
-  const Eigen::VectorXd fr = T_.transpose() * B * u0_;
-  const Eigen::MatrixXd Er = T_.transpose() * B * (Eigen::MatrixXd::Identity(na, na) + u_by_d_);
   const Index r = n - m;
-  // Energy coordinates keep the first-order matrix nearly normal, so its eigen-decomposition
-  // is accurate to ε·|λ|max (in ξ, ξ̇ it is not: entries span ω_max² ≈ 1e12 and the high modes'
-  // tiny real parts come out with the wrong sign). Φ: the open-loop constrained modes,
-  // TᵀKT Φ = TᵀMT Φ Ω², ΦᵀTᵀMTΦ = I (TᵀKT is definite: a rigid rotation violates the
-  // contact); the control law is a low-rank perturbation. z = (Ω η, η̇), ξ = Φη.
   const Eigen::MatrixXd Ms = T_.transpose() * M * T_, Ks = T_.transpose() * K * T_;
+
+  // Modal coordinates of the open loop first: q = Tξ, ξ = Φη with TᵀKTΦ = TᵀMTΦΩ²,
+  // ΦᵀTᵀMTΦ = I, so η̈ = B_η(u + d) − C_η η̇ − Ω²η with Ω² diagonal by construction. Ω² is
+  // taken from the eigenvalues, not re-multiplied: on a rigid mode (an arm on a slider and a
+  // motor can turn about its contact point, so TᵀKT is only semi-definite and the controller
+  // holds that mode) ΦᵀKΦ would carry ε·ω_max² of elastic energy, more than the controller's
+  // stiffness there (measured: 5e-7 of the contact force).
   const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> modal(Ks, Ms);
-  if (modal.info() != Eigen::Success || modal.eigenvalues().minCoeff() <= 0.0)
-    throw Error("LinearClosedLoop: the constrained stiffness is not positive definite");
+  if (modal.info() != Eigen::Success) throw Error("LinearClosedLoop: the constrained modes failed");
+  // Eigenvalues are known to about ε·ω_max² absolutely: below 100ε·ω_max² a mode is rigid as
+  // far as double precision can tell, and zero is as good a value as the solver's.
+  const double top = std::max(modal.eigenvalues().maxCoeff(), 0.0);
+  const double rigid = 100 * std::numeric_limits<double>::epsilon() * top;
+  if (!(top > 0.0) || modal.eigenvalues().minCoeff() < -1e-9 * top)
+    throw Error("LinearClosedLoop: the constrained stiffness is not positive semi-definite");
   const Eigen::MatrixXd& Phi = modal.eigenvectors();
-  const Eigen::VectorXd omega = modal.eigenvalues().cwiseSqrt();
-  const Eigen::MatrixXd Mh = Phi.transpose() * Mr * Phi, Dh = Phi.transpose() * Dr * Phi;
-  const Eigen::MatrixXd Kh = Phi.transpose() * Kr * Phi;
-  const Eigen::PartialPivLU<Eigen::MatrixXd> Mlu(Mh);
+  const Eigen::VectorXd omega2 = modal.eigenvalues().unaryExpr([rigid](double e) { return e > rigid ? e : 0.0; });
+  const Eigen::MatrixXd TPhi = T_ * Phi;
+  const Eigen::MatrixXd Ceta = TPhi.transpose() * C * TPhi, Beta = TPhi.transpose() * B;
+  const Eigen::MatrixXd to_eta = Phi.transpose() * Ms * T_.transpose();  // η from q (Φ⁻¹ = ΦᵀMs)
+
+  // The law u = S(c0 + L(Pq q + Pv v + Pa a + Pu(u + d))) solved together with the dynamics:
+  // η̈ is eliminated first, so that a law that reads the hub's own reaction (M s̈ − F_s, which
+  // cancels F_s exactly and leaves I − S L Pu singular) is as well posed as it is physically.
+  // W = I − S L Pu − S L Pa TΦ B_η.
+  const Eigen::MatrixXd SL = S * L;
+  const Eigen::MatrixXd Pa_eta = SL * Pa * TPhi;
+  const Eigen::MatrixXd W = Eigen::MatrixXd::Identity(na, na) - SL * Pu - Pa_eta * Beta;
+  const Eigen::FullPivLU<Eigen::MatrixXd> Wlu(W);
+  if (!Wlu.isInvertible())
+    throw Error("LinearClosedLoop: the control law does not determine the actuator commands (an algebraic loop "
+                "without a solution)");
+  u0_ = Wlu.solve(S * c0);
+  const Eigen::MatrixXd Uq = Wlu.solve(SL * Pq * TPhi - Pa_eta * omega2.asDiagonal());
+  const Eigen::MatrixXd Uv = Wlu.solve(SL * Pv * TPhi - Pa_eta * Ceta);
+  u_by_q_ = Uq * to_eta;
+  u_by_v_ = Uv * to_eta;
+  u_by_a_ = Eigen::MatrixXd::Zero(na, n);
+  u_by_d_ = Wlu.solve(SL * Pu + Pa_eta * Beta);  // the readings see the applied input u + d
+  Eigen::MatrixXd Keta = -Beta * Uq;
+  Keta.diagonal() += omega2;
+  const Eigen::MatrixXd Deta = Ceta - Beta * Uv;
+
+  // Energy coordinates z = (σ η, η̇) keep the first-order matrix nearly normal, so its
+  // eigen-decomposition is accurate to ε·|λ|max (in ξ, ξ̇ it is not: entries span ω_max² ≈ 1e12
+  // and the high modes' tiny real parts come out with the wrong sign); the control law is a
+  // low-rank perturbation. σ = Ω, and on a rigid mode (any positive σ is exact there) the
+  // square root of its closed-loop stiffness, which puts its energy on the others' footing.
+  Eigen::VectorXd sigma(r);
+  for (Index i = 0; i < r; ++i) sigma[i] = std::sqrt(omega2[i] > 0.0 ? omega2[i] : std::max(std::abs(Keta(i, i)), rigid));
   A_ = Eigen::MatrixXd::Zero(2 * r, 2 * r);
-  A_.topRightCorner(r, r) = omega.asDiagonal();
-  A_.bottomLeftCorner(r, r) = -Mlu.solve(Kh * omega.cwiseInverse().asDiagonal());
-  A_.bottomRightCorner(r, r) = -Mlu.solve(Dh);
+  A_.topRightCorner(r, r) = sigma.asDiagonal();
+  A_.bottomLeftCorner(r, r) = -Keta * sigma.cwiseInverse().asDiagonal();
+  A_.bottomRightCorner(r, r) = -Deta;
   b_ = Eigen::VectorXd::Zero(2 * r);
-  b_.tail(r) = Mlu.solve(Phi.transpose() * fr);
+  b_.tail(r) = Beta * u0_;
   E_ = Eigen::MatrixXd::Zero(2 * r, na);
-  E_.bottomRows(r) = Mlu.solve(Phi.transpose() * Er);
-  q_by_z_ = T_ * (Phi * omega.cwiseInverse().asDiagonal());
-  v_by_z_ = T_ * Phi;
+  E_.bottomRows(r) = Beta * (Eigen::MatrixXd::Identity(na, na) + u_by_d_);
+  q_by_z_ = TPhi * sigma.cwiseInverse().asDiagonal();
+  v_by_z_ = TPhi;
 
   if (filter.bandwidth > 0.0) {
     // s̈ + √2 ω ṡ + ω² s = ω² f(z, d), with f affine in (z, d): probe it column by column.
@@ -137,7 +165,22 @@ Eigen::VectorXd LinearClosedLoop::rest(const Eigen::VectorXd& d) const
 
 Eigen::VectorXd LinearClosedLoop::equilibrium(const Eigen::VectorXd& d) const
 {
-  return -A_.partialPivLu().solve(b_ + E_ * d);
+  // One step of iterative refinement with the residual in long double: A spans the modes'
+  // frequencies and the hub loops' (10⁵ to 1 rad/s), and a contact force is a small
+  // difference of stiff positions, so the plain solve loses digits the refinement restores.
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(A_);
+  const Eigen::VectorXd f = b_ + E_ * d;
+  Eigen::VectorXd z = -lu.solve(f);
+  for (int pass = 0; pass < 2; ++pass) {
+    Eigen::VectorXd residual(z.size());
+    for (Index i = 0; i < A_.rows(); ++i) {
+      long double sum = f[i];
+      for (Index j = 0; j < A_.cols(); ++j) sum += static_cast<long double>(A_(i, j)) * z[j];
+      residual[i] = double(sum);
+    }
+    z -= lu.solve(residual);
+  }
+  return z;
 }
 
 LinearClosedLoop::Step LinearClosedLoop::step(double h) const

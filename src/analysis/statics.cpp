@@ -13,12 +13,13 @@ double StaticSolution::read(const dae::Functional& f, const Eigen::VectorXd& lam
 }
 
 StaticSolution static_solve(const dae::MechanicalSystem& S, const Eigen::VectorXd& lambda,
-                            const std::vector<Eigen::Index>& free_actuators)
+                            const std::vector<Eigen::Index>& free_actuators, const std::vector<HeldCoordinate>& held)
 {
   using Sparse = Eigen::SparseMatrix<double>;
   const Eigen::Index n = S.n_dofs(), nf = Eigen::Index(free_actuators.size()), nc = S.n_constraints();
+  const Eigen::Index nh = Eigen::Index(held.size());
   if (lambda.size() != nc) throw Error("static_solve: one multiplier per constraint");
-  // Unknowns (q, u_free); equations K q − B_free u_free = Gᵀλ, G q = 0.
+  // Unknowns (q, u_free); equations K q − B_free u_free = Gᵀλ, G q = 0, q_held = value.
   std::vector<Eigen::Triplet<double>> t;
   for (Eigen::Index j = 0; j < S.K.outerSize(); ++j)
     for (Sparse::InnerIterator it(S.K, j); it; ++it) t.emplace_back(it.row(), it.col(), it.value());
@@ -29,13 +30,18 @@ StaticSolution static_solve(const dae::MechanicalSystem& S, const Eigen::VectorX
     }
   for (Eigen::Index j = 0; j < S.G.outerSize(); ++j)
     for (Sparse::InnerIterator it(S.G, j); it; ++it) t.emplace_back(n + it.row(), it.col(), it.value());
-  const Eigen::Index size = n + nc;
-  if (n + nf != size) throw Error("static_solve: as many free actuators as constraints are needed");
+  for (Eigen::Index k = 0; k < nh; ++k) {
+    if (held[std::size_t(k)].index < 0 || held[std::size_t(k)].index >= n) throw Error("static_solve: held coordinate out of range");
+    t.emplace_back(n + nc + k, held[std::size_t(k)].index, 1.0);
+  }
+  const Eigen::Index size = n + nc + nh;
+  if (n + nf != size) throw Error("static_solve: as many free actuators as constraints and held coordinates are needed");
   Sparse A(size, size);
   A.setFromTriplets(t.begin(), t.end());
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(size);
   for (Eigen::Index j = 0; j < S.G.outerSize(); ++j)
     for (Sparse::InnerIterator it(S.G, j); it; ++it) rhs[it.col()] += it.value() * lambda[it.row()];
+  for (Eigen::Index k = 0; k < nh; ++k) rhs[n + nc + k] = held[std::size_t(k)].value;
   Eigen::SparseLU<Sparse> lu(A);
   if (lu.info() != Eigen::Success) throw Error("static_solve: singular static system");
   const Eigen::VectorXd x = lu.solve(rhs);

@@ -18,6 +18,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "flexarm/error.hpp"
+#include "flexarm/models/endo/config.hpp"
 #include "flexarm/models/morita2002/config.hpp"
 
 namespace flexarm::config {
@@ -245,7 +246,8 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
 
 const ModelTable& builtin_models()
 {
-  static const ModelTable table{{"morita2002", models::morita2002::config_parser()}};
+  static const ModelTable table{{"morita2002", models::morita2002::config_parser()},
+                                {"endo", models::endo::config_parser()}};
   return table;
 }
 
@@ -363,7 +365,7 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
   sim.ida.max_steps = solver.integer("max_steps", 100000, 1, 1000000000);
   sim.ida.max_step = solver.real("max_step", 0.0, non_negative, ">= 0 (0: no limit)");
 
-  const Section output = top.section("output", {"interval", "file", "max_rows"});
+  const Section output = top.section("output", {"interval", "file", "max_rows", "field"});
   sim.output_interval = output.real("interval", 1e-3, positive, "> 0");
   if (sim.output_interval > sim.t_end) output.fail("interval", "must not exceed solver.t_end");
   s.max_rows = output.integer("max_rows", s.max_rows, 1, 1000000000000L);
@@ -380,6 +382,48 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
     s.output_location = reader.location(output.node("file"), output.path("file"));
   } else {
     s.output_location = "the default trace name (<config stem>.csv)";
+  }
+  if (output.has("field")) {
+    const Section field = output.section("field", {"stations", "interval", "file"});
+    FieldOutput& f = s.field;
+    f.enabled = true;
+    if (!field.has("stations")) field.fail("stations", "required key is missing (a count n >= 2, or a list of x in m)");
+    const YAML::Node stations = field.node("stations");
+    f.stations_location = reader.location(stations, field.path("stations"));
+    if (stations.IsSequence()) {
+      if (stations.size() == 0 || stations.size() > 10000) field.fail("stations", "give 1 to 10000 positions x [m]");
+      for (std::size_t i = 0; i < stations.size(); ++i) {
+        const std::string where = field.path("stations") + "[" + std::to_string(i) + "]";
+        double x = 0.0;
+        if (!stations[i].IsScalar()) reader.fail(stations[i], where, "expected a number (a position x in m)");
+        try {
+          x = stations[i].as<double>();
+        } catch (const YAML::Exception&) {
+          reader.fail(stations[i], where, "expected a number, got '" + printable(stations[i].Scalar()) + "'");
+        }
+        if (!std::isfinite(x)) reader.fail(stations[i], where, "must be finite");
+        f.stations.push_back(x);
+      }
+    } else {
+      f.station_count = int(field.integer("stations", 0, 2, 10000));
+    }
+    const double interval = field.real("interval", sim.output_interval, positive, "> 0");
+    const double ratio = interval / sim.output_interval;
+    f.stride = long(std::llround(ratio));
+    if (f.stride < 1 || std::abs(ratio - double(f.stride)) > 1e-9 * ratio)
+    {
+      char what[160];
+      std::snprintf(what, sizeof what, "must be a whole multiple of output.interval (%g s): field rows fall on trace rows",
+                    sim.output_interval);
+      field.fail("interval", what);
+    }
+    if (field.has("file")) {
+      f.file = field.text("file", "");
+      if (f.file.empty()) field.fail("file", "is empty; name the field file");
+      f.file_location = reader.location(field.node("file"), field.path("file"));
+    } else {
+      f.file_location = "the default field name (<trace stem>_field.csv)";
+    }
   }
 
   const Section initial = top.section("initial", {"state"});

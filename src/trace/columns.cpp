@@ -4,14 +4,19 @@
 
 namespace flexarm::trace {
 
-Column reading_column(const dae::MechanicalSystem& system, const std::string& reading, std::string name)
+Column functional_column(std::string name, std::string unit, dae::Functional functional)
 {
-  const dae::Signal& s = system.reading(reading);
-  return {name.empty() ? s.name : std::move(name), s.unit,
-          [f = s.functional](const dae::ClosedLoopDae& dae, const Eigen::VectorXd& y, const Eigen::VectorXd& yp) {
+  return {std::move(name), std::move(unit),
+          [f = std::move(functional)](const dae::ClosedLoopDae& dae, const Eigen::VectorXd& y, const Eigen::VectorXd& yp) {
             return dae.read(f, y, yp);
           },
           Column::Form::affine, nullptr};
+}
+
+Column reading_column(const dae::MechanicalSystem& system, const std::string& reading, std::string name)
+{
+  const dae::Signal& s = system.reading(reading);
+  return functional_column(name.empty() ? s.name : std::move(name), s.unit, s.functional);
 }
 
 Column command_column(const dae::MechanicalSystem& system, const std::string& actuator, std::string name)

@@ -45,6 +45,20 @@ void SummaryAccumulator::add(const std::vector<double>& row)
     if (f < 0.0 && std::isnan(s_.first_pull_time)) s_.first_pull_time = t;
   }
   if (filtered_ != none) s_.final_force_filtered = row[filtered_];
+  if (force_ != none && s_.desired_force != 0.0) {
+    const double fd = s_.desired_force, e = std::abs(row[filtered_ != none ? filtered_ : force_] - fd) / std::abs(fd);
+    last_error_ = e;
+    if (std::isnan(fit_.t0) && e < 0.1) fit_.t0 = t;
+    if (!std::isnan(fit_.t0) && e < 0.1 && e >= 1e-3) {
+      const double x = t - fit_.t0, y = std::log(e);
+      fit_.n += 1;
+      fit_.st += x;
+      fit_.stt += x * x;
+      fit_.sy += y;
+      fit_.sty += x * y;
+      fit_.last = t;
+    }
+  }
   if (position_ != none) s_.peak_constraint_residual = std::max(s_.peak_constraint_residual, std::abs(row[position_]));
   if (velocity_ != none) s_.peak_velocity_residual = std::max(s_.peak_velocity_residual, std::abs(row[velocity_]));
   for (std::size_t k = 0; k < peak_index_.size(); ++k)
@@ -64,6 +78,13 @@ RunSummary SummaryAccumulator::finish(const integrator::IdaStats& stats, double 
   const double fd = s.desired_force;
   s.overshoot = force_ != none && fd != 0.0 ? std::max(0.0, (max_force_ - fd) / fd) : 0.0;
   s.settling_time = settled_since_;
+  const Fit& f = fit_;
+  const double denominator = f.n * f.stt - f.st * f.st;
+  if (f.n >= 5 && last_error_ < 1e-3 && denominator > 0.0) {
+    s.decay_rate = -(f.n * f.sty - f.st * f.sy) / denominator;
+    s.decay_from = f.t0;
+    s.decay_to = f.last;
+  }
   s.stats = stats;
   s.wall_seconds = wall_seconds;
   return s;

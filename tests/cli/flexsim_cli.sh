@@ -118,7 +118,42 @@ for cfg in "$root"/data/*/*.yaml; do
   fi
 done
 
-# 8. Version, help, a bad command line.
+# 8. Field output (output.field): a second CSV t,x,<quantities>, checked like the trace.
+endo="$root/data/endo/step.yaml"
+"$flexsim" run "$endo" --set solver.t_end=0.5 -q -o "$work/e.csv" 2>"$work/stderr"
+if [[ $? -eq 0 && -f "$work/e_field.csv" ]]; then pass; else fail "endo field run: $(cat "$work/stderr")"; fi
+/usr/bin/python3 - "$work/e.csv" "$work/e_field.csv" <<'PY' && pass || fail "field file content"
+import csv, sys
+trace = list(csv.DictReader(open(sys.argv[1])))
+rows = list(csv.reader(open(sys.argv[2])))
+assert rows[0] == ["t", "x", "w", "rotation"], rows[0]
+body = [[float(v) for v in r] for r in rows[1:]]
+assert len(body) == 51 * 21, len(body)               # t = 0, 0.01, ..., 0.5 at 21 stations
+assert [r[1] for r in body[:21]] == [i / 20 for i in range(21)], [r[1] for r in body[:21]]
+last = body[-1]                                       # x = l at t = 0.5: the trace's w_tip
+tip = [r for r in trace if float(r["t"]) == last[0]][0]
+assert abs(last[2] - float(tip["w_tip"])) <= 1e-12 * abs(float(tip["w_tip"])), (last, tip["w_tip"])
+assert abs(last[3] - float(tip["rotation_tip"])) <= 1e-12 * abs(float(tip["rotation_tip"]))
+assert all(r[2] == 0 and r[3] == 0 for r in body if r[1] == 0)   # clamped root
+PY
+"$flexsim" run "$root/data/morita2002/pds_step.yaml" --set solver.t_end=0.01 --set output.field.stations=3 -q -o "$work/m.csv"
+[[ "$(head -1 "$work/m_field.csv")" == "t,x,w,torsion" ]] && pass || fail "morita field header: $(head -1 "$work/m_field.csv")"
+for bad in "output.field.file=$work/e2.csv|the trace's" "output.field.stations=[0, 1.5]|off the arm" \
+           "output.field.interval=0.0015|whole multiple" "output.field.stations=1|output.field.stations" \
+           "output.field.file=$endo|output.field.file"; do
+  set_arg=${bad%%|*}; want=${bad#*|}
+  rm -f "$work/e2.csv" "$work/e2_field.csv"
+  "$flexsim" run "$endo" --set "$set_arg" -q -o "$work/e2.csv" 2>"$work/stderr"
+  if [[ $? -eq 2 && "$(cat "$work/stderr")" == *"$want"* && ! -e "$work/e2.csv" && ! -e "$work/e2_field.csv" ]]; then pass
+  else fail "bad field --set $set_arg: $(cat "$work/stderr")"; fi
+done
+# A failed run keeps the field rows so far beside the partial trace and leaves an old field file alone.
+echo "old field" >"$work/f_field.csv"
+"$flexsim" run "$root/data/endo/step_E105.yaml" --set sensors.cancellation=strain_gauge -q -o "$work/f.csv" 2>"$work/stderr"
+if [[ $? -eq 3 && -f "$work/f_field.partial.csv" && "$(cat "$work/f_field.csv")" == "old field" ]]; then pass
+else fail "failed run with field: $(cat "$work/stderr")"; fi
+
+# 9. Version, help, a bad command line.
 "$flexsim" --version | grep -q "flexsim [0-9]" && pass || fail "--version"
 "$flexsim" run --help | grep -q -- "--set" && pass || fail "run --help"
 "$flexsim" frobnicate >/dev/null 2>&1

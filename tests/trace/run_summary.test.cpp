@@ -83,3 +83,21 @@ TEST_CASE("The summary needs t, and the peak columns it is asked for", "[trace][
   CHECK(!s.has_lyapunov);
   CHECK(s.overshoot == 0.0);
 }
+
+TEST_CASE("The decay rate is the slope of ln|f - f_d| between 10 % and 0.1 % of f_d", "[trace][summary]")
+{
+  // f = f_d(1 − e^{−3t}): the error falls through 10 % at t = ln 10/3 ≈ 0.77 s and through
+  // 0.1 % at ln 1000/3 ≈ 2.3 s; the fit of an exact exponential is exact.
+  std::vector<std::vector<double>> rows;
+  for (int k = 0; k <= 400; ++k) {
+    const double t = 0.01 * k;
+    rows.push_back({t, 2.0 * (1.0 - std::exp(-3.0 * t)), 0, 0, 0});
+  }
+  const auto s = summarise(rows);
+  CHECK(s.decay_rate == Approx(3.0).epsilon(1e-9));
+  CHECK(s.decay_from == Approx(0.77).margin(0.01));
+  CHECK(s.decay_to == Approx(2.30).margin(0.01));
+  // An error that settles at an offset (here 5 %) has no decay rate.
+  for (auto& r : rows) r[1] = 2.0 * (0.95 - 0.95 * std::exp(-3.0 * r[0]));
+  CHECK(std::isnan(summarise(rows).decay_rate));
+}

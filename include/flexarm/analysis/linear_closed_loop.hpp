@@ -20,7 +20,8 @@ namespace flexarm::analysis {
 /// dae::ClosedLoopDae.
 ///
 /// Reduction: q = Tξ with T an orthonormal basis of null(G) removes λ; the law is solved for
-/// u (it may read v̇ and u itself, as the consistent root reaction does), giving
+/// u together with the dynamics (it may read v̇ and u itself, as a consistent hub reaction
+/// does, even one that cancels its own command), giving
 /// M_r ξ̈ + D_r ξ̇ + K_r ξ = f_r + E_r d, then in energy coordinates z (see the .cpp)
 /// ż = A z + b + E d, with d the input disturbance (one entry per actuator, constant between
 /// breakpoints). step(h) gives z(t + h) = Φ z(t) + Γ (1, d) from one matrix exponential of

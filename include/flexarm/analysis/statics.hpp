@@ -18,8 +18,18 @@ struct StaticSolution {
   [[nodiscard]] double read(const dae::Functional& f, const Eigen::VectorXd& lambda) const;
 };
 
-/// Solves the static saddle-point system by sparse LU; throws Error if it is singular.
+/// A coordinate held at a value in a static solve (e.g. the slider at its set point s_d).
+struct HeldCoordinate {
+  Eigen::Index index;
+  double value;
+};
+
+/// Solves the static saddle-point system by sparse LU; throws Error if it is singular. With
+/// `held` coordinates (each adds the equation q_i = value), one more free actuator per held
+/// coordinate: an arm with more drives than constraints has a family of equilibria for one
+/// contact force, and the held coordinates pick one.
 [[nodiscard]] StaticSolution static_solve(const dae::MechanicalSystem& system, const Eigen::VectorXd& lambda,
-                                          const std::vector<Eigen::Index>& free_actuators);
+                                          const std::vector<Eigen::Index>& free_actuators,
+                                          const std::vector<HeldCoordinate>& held = {});
 
 }  // namespace flexarm::analysis

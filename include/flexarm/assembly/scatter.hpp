@@ -28,6 +28,14 @@ void scatter_add(Triplets& out, const typename Element::Matrix& local,
   }
 }
 
+/// An n × m sparse matrix from triplets (duplicates summed).
+inline Eigen::SparseMatrix<double> from_triplets(Eigen::Index n, Eigen::Index m, const Triplets& t)
+{
+  Eigen::SparseMatrix<double> A(n, m);
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+
 /// Adds the symmetric pair (i, j), (j, i) with value `value` (once on the diagonal).
 inline void add_symmetric(Triplets& out, Eigen::Index i, Eigen::Index j, double value)
 {

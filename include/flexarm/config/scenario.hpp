@@ -2,12 +2,25 @@
 /// @file A simulation scenario as plain data: what a YAML config describes (docs/config.md).
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "flexarm/error.hpp"
 #include "flexarm/models/model.hpp"
 #include "flexarm/simulation_options.hpp"
 
 namespace flexarm::config {
+
+/// output.field: the arm's field (its model's field_quantities at stations along x) as a
+/// second CSV in long format, one row per (t, x) (docs/trace.md).
+struct FieldOutput {
+  bool enabled = false;
+  int station_count = 0;         ///< `stations: n`: n ≥ 2 stations x = 0, l/(n − 1), …, l
+  std::vector<double> stations;  ///< `stations: [x, …]`: given positions [m] (checked against l after the build)
+  long stride = 1;               ///< a field row every stride-th trace row (output.field.interval / output.interval)
+  std::string file;              ///< empty: "<trace stem>_field.csv" beside the trace
+  std::string file_location;     ///< "file:line:column: output.field.file", for messages
+  std::string stations_location; ///< "file:line:column: output.field.stations", for messages
+};
 
 /// The common part of a config (solver, output, initial state, disturbances) plus one model
 /// section, parsed by that model's parser into a ModelSpec.
@@ -21,6 +34,7 @@ struct Scenario {
   /// output.file", or "the default trace name (<config stem>.csv)".
   std::string output_location;
   long max_rows = 10000000;  ///< output.max_rows: the most rows a run may write
+  FieldOutput field;         ///< output.field
   std::string method_location;  ///< "file:line:column: solver.method" (or "--set solver.method"), for messages
 
   /// The model section as its concrete type; throws Error if it is another model's.

@@ -1,6 +1,7 @@
 #pragma once
 /// @file The extension point for models: a parsed model description (ModelSpec) builds one
 /// BuiltModel, which every verb and analysis takes. Nothing after it reads a dof map.
+#include <functional>
 #include <memory>
 #include <string>
 #include <utility>
@@ -22,6 +23,12 @@ struct EquilibriumRow {
   std::string unit;  ///< SI
   double closed_form = 0.0;
   double fe = 0.0;
+};
+
+/// One quantity of the arm's field output (output.field): e.g. w [m] along the arm.
+struct FieldQuantity {
+  std::string name;  ///< CSV column, e.g. "w", "rotation"
+  std::string unit;  ///< SI
 };
 
 /// Everything a scenario's model section builds. Movable; the DAE and traces are made from
@@ -48,6 +55,12 @@ struct BuiltModel {
   std::string closed_form_label;    ///< e.g. "closed form (16)-(18)"
   std::vector<EquilibriumRow> equilibrium;
   std::vector<std::pair<std::string, long>> equilibrium_counts;  ///< e.g. {"elements", 16}
+  /// Optional field output along the arm (empty: none): the quantities, the arm's length
+  /// (stations lie in [0, field_length]) and each quantity at x as a functional of `system`'s
+  /// coordinates (projected on the modal basis where the arm is modal).
+  std::vector<FieldQuantity> field_quantities;
+  double field_length = 0.0;
+  std::function<dae::Functional(std::size_t quantity, double x)> field_at;
 };
 
 /// A model section of a scenario, parsed and checked: plain data that builds the model.

@@ -46,6 +46,8 @@ struct Column {
 /// A declared reading, under its own name or `name`. Throws ConfigError if `system` lacks it.
 [[nodiscard]] Column reading_column(const dae::MechanicalSystem& system, const std::string& reading,
                                     std::string name = {});
+/// Any linear functional of (q, v, v̇, u + d, λ) as a column (affine), e.g. a field value w_h(x).
+[[nodiscard]] Column functional_column(std::string name, std::string unit, dae::Functional functional);
 /// The controller's command to a declared actuator (without the disturbance).
 [[nodiscard]] Column command_column(const dae::MechanicalSystem& system, const std::string& actuator,
                                     std::string name = {});

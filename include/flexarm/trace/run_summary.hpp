@@ -19,6 +19,12 @@ struct RunSummary {
   double final_force_filtered = nan;  ///< contact_force_filtered at the last row [N]
   double overshoot = 0.0;             ///< (max f − f_d)/f_d, ≥ 0 [-]
   double settling_time = nan;         ///< 2 % band; NaN: not settled [s]
+  /// σ of |f − f_d| ≈ C e^{−σt}: least-squares slope of ln|f − f_d| (the low-passed force if
+  /// the trace has it) over the rows where the error lies between 10 % and 0.1 % of |f_d|,
+  /// after it first fell below 10 %. NaN unless the last row's error is below 0.1 % (an error
+  /// that settles at an offset has no decay rate) and at least 5 rows were fitted [1/s].
+  double decay_rate = nan;
+  double decay_from = nan, decay_to = nan;  ///< the fitted rows' first and last t [s]
   double peak_constraint_residual = 0.0;  ///< max |constraint_residual|
   double peak_velocity_residual = 0.0;    ///< max |velocity_residual|
   std::vector<std::pair<std::string, double>> peaks;  ///< max |column| of the model's summary columns
@@ -51,6 +57,11 @@ class SummaryAccumulator {
   double max_force_ = -std::numeric_limits<double>::infinity();
   double min_v_ = std::numeric_limits<double>::infinity();
   double settled_since_ = std::numeric_limits<double>::quiet_NaN();
+  struct Fit {  ///< running sums of the decay fit, t shifted by t0 for conditioning
+    double t0 = std::numeric_limits<double>::quiet_NaN(), last = 0.0;
+    double n = 0, st = 0, stt = 0, sy = 0, sty = 0;
+  } fit_;
+  double last_error_ = std::numeric_limits<double>::quiet_NaN();
 };
 
 }  // namespace flexarm::trace

@@ -1,5 +1,6 @@
 #include "flexarm/models/morita2002/config.hpp"
 
+#include "flexarm/config/arm_options.hpp"
 #include "flexarm/models/morita2002/model.hpp"
 
 namespace flexarm::models::morita2002 {
@@ -74,25 +75,10 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
                                   : TorsionElement::quadratic;
   // The arm's coordinates besides θ; one of them is the contact force's static shape.
   const MoritaDofMap dofs{s->discretization.elements, 1.0, s->discretization.torsion};
-  // `all` (or absent): the full FE arm; k: the modal arm.
-  const YAML::Node modes = disc.node("modes");
-  const bool all_modes = modes.IsDefined() && modes.IsScalar() && modes.Scalar() == "all";
-  s->discretization.modes = all_modes ? 0 : int(disc.integer("modes", 0, 1, long(dofs.n_dofs() - 1)));
-  // The modal basis factorises the interior stiffness, whose condition grows like N⁴: past
-  // about 3·10⁴ elements it is not positive definite in double precision (measured: 2·10⁴
-  // works, 5·10⁴ fails), and the lowest modes are converged to round-off long before.
-  constexpr int modal_limit = 20000;
-  if (s->discretization.modes > 0 && s->discretization.elements > modal_limit)
-    disc.fail("elements", "a modal arm (discretization.modes) takes at most " + std::to_string(modal_limit) +
-                              " elements: the interior stiffness it factorises has a condition number growing like "
-                              "N^4 (its lowest modes are converged to round-off at N ~ 10^3); use fewer elements or modes: all");
-  const config::Section damping = top.section("damping", {"rayleigh", "modal_ratio"});
-  s->discretization.modal_ratio = damping.real("modal_ratio", 0.0, non_negative, ">= 0");
-  if (s->discretization.modal_ratio > 0.0 && s->discretization.modes == 0)
-    damping.fail("modal_ratio", "needs a modal arm (discretization.modes: k); on the full FE arm use damping.rayleigh");
-  const config::Section rayleigh = damping.section("rayleigh", {"alpha", "beta"});
-  s->discretization.damping.alpha = rayleigh.real("alpha", 0.0, non_negative, ">= 0");
-  s->discretization.damping.beta = rayleigh.real("beta", 0.0, non_negative, ">= 0");
+  const config::ArmReduction r = config::read_arm_reduction(top, disc, s->discretization.elements, long(dofs.n_dofs() - 1));
+  s->discretization.modes = r.modes;
+  s->discretization.modal_ratio = r.modal_ratio;
+  s->discretization.damping = r.damping;
   return s;
 }
 

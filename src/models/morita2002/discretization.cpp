@@ -12,19 +12,13 @@
 namespace flexarm::models::morita2002 {
 
 using assembly::add_symmetric;
+using assembly::from_triplets;
 using assembly::ElementDofs;
 using assembly::scatter_add;
 using assembly::Triplets;
 using dae::Part;
 
 namespace {
-
-Eigen::SparseMatrix<double> from_triplets(Eigen::Index n, Eigen::Index m, const Triplets& t)
-{
-  Eigen::SparseMatrix<double> A(n, m);
-  A.setFromTriplets(t.begin(), t.end());
-  return A;
-}
 
 template <class Bar>
 ElementDofs<Bar> torsion_dofs(const MoritaDofMap& dofs, int e)
@@ -81,15 +75,7 @@ MoritaDiscretization assemble(const MoritaArm& arm, const MoritaDofMap& dofs, co
   auto& sys = out.system;
   sys.M = from_triplets(n, n, m);
   sys.K = from_triplets(n, n, k);
-  sys.C.resize(n, n);
-  if (damping.alpha != 0.0 || damping.beta != 0.0) {
-    Triplets c;
-    c.reserve(m.size() + k.size());
-    for (const auto& e : m)
-      if (e.row() != th && e.col() != th) c.emplace_back(e.row(), e.col(), damping.alpha * e.value());
-    for (const auto& e : k) c.emplace_back(e.row(), e.col(), damping.beta * e.value());
-    sys.C = from_triplets(n, n, c);
-  }
+  sys.C = rayleigh_damping(n, m, k, th + 1, damping);  // θ is coordinate 0: not damped
   sys.B = Eigen::MatrixXd::Zero(n, 1);
   sys.B(th, 0) = 1.0;
   sys.actuators = {{"hub_torque", "N·m"}};
@@ -140,6 +126,45 @@ dae::Functional bending_moment_at(const MoritaDiscretization& disc, double r)
   for (int i = 0; i < 4; ++i)
     if (gd[i] >= 0) f.add(Part::q, gd[i], disc.arm.bending_stiffness * d2(i));
   return f;
+}
+
+dae::Functional displacement_at(const MoritaDiscretization& disc, double r)
+{
+  const MoritaDofMap& dofs = disc.dofs;
+  const double h = dofs.element_length();
+  const fe::HermiteBeam<double> beam{h, disc.arm.bending_stiffness, disc.arm.mass_per_length};
+  const int e = std::clamp(int(std::floor(r / h)), 0, dofs.n_elements - 1);
+  const fe::HermiteBeam<double>::Vector n = beam.shape(r - dofs.node_position(e));
+  const Eigen::Index gd[4] = {dofs.w(e), dofs.slope(e), dofs.w(e + 1), dofs.slope(e + 1)};
+  dae::Functional f;
+  for (int i = 0; i < 4; ++i)
+    if (gd[i] >= 0) f.add(Part::q, gd[i], n(i));
+  return f;
+}
+
+namespace {
+
+template <class Bar>
+dae::Functional torsion_on(const MoritaDiscretization& disc, double r)
+{
+  const MoritaDofMap& dofs = disc.dofs;
+  const double h = dofs.element_length();
+  const Bar bar{h, disc.arm.torsional_stiffness, disc.arm.torsional_inertia_per_length};
+  const int e = std::clamp(int(std::floor(r / h)), 0, dofs.n_elements - 1);
+  const typename Bar::Vector n = bar.shape(r - dofs.node_position(e));
+  const ElementDofs<Bar> td = torsion_dofs<Bar>(dofs, e);
+  dae::Functional f;
+  for (int i = 0; i < Bar::n_dofs; ++i)
+    if (td[std::size_t(i)] >= 0) f.add(Part::q, td[std::size_t(i)], n(i));
+  return f;
+}
+
+}  // namespace
+
+dae::Functional torsion_at(const MoritaDiscretization& disc, double r)
+{
+  if (disc.dofs.torsion == TorsionElement::linear) return torsion_on<fe::TorsionBar<double>>(disc, r);
+  return torsion_on<fe::QuadraticTorsionBar<double>>(disc, r);
 }
 
 MoritaDiscretization assemble_morita(const MoritaArm& arm, const MoritaDiscretizationOptions& options,

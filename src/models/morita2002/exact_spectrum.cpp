@@ -6,6 +6,8 @@
 
 #include <Eigen/Dense>
 
+#include "flexarm/analysis/bisect.hpp"
+
 namespace flexarm::models::morita2002 {
 
 namespace {
@@ -53,17 +55,7 @@ std::vector<double> exact_locked_motor_frequencies(const MoritaArm& arm, int cou
     if (fa == 0.0) {
       roots.push_back(a);
     } else if ((fa < 0) != (fb < 0)) {
-      double lo = a, hi = b, flo = fa;
-      for (int i = 0; i < 200 && hi - lo > 4 * std::numeric_limits<double>::epsilon() * hi; ++i) {
-        const double mid = 0.5 * (lo + hi), fm = f(mid);
-        if ((fm < 0) == (flo < 0)) {
-          lo = mid;
-          flo = fm;
-        } else {
-          hi = mid;
-        }
-      }
-      roots.push_back(0.5 * (lo + hi));
+      roots.push_back(analysis::bisect_sign_change(f, a, b, fa));
     }
     a = b;
     fa = fb;

@@ -1,8 +1,7 @@
 #include "flexarm/models/morita2002/model.hpp"
 
-#include <cstdio>
+#include <memory>
 
-#include "flexarm/analysis/modes.hpp"
 #include "flexarm/analysis/reduction.hpp"
 #include "flexarm/analysis/statics.hpp"
 #include "flexarm/models/morita2002/closed_forms.hpp"
@@ -10,32 +9,21 @@
 
 namespace flexarm::models::morita2002 {
 
-namespace {
-
-std::string format(const char* fmt, double value)
-{
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, fmt, value);
-  return buffer;
-}
-
-}  // namespace
-
 BuiltModel Morita2002::build() const
 {
   const DesiredState d = desired_state(arm, desired_force);
   MoritaDiscretization disc = assemble_morita(arm, discretization, sensors);
   dae::Functional root_moment_fe = bending_moment_at(disc, 0.0);  // the closed form's EI w_d''(0)
+  // The field output's functionals on the full mesh, carried through the modal basis if any.
+  auto mesh = std::make_shared<MoritaDiscretization>();
+  mesh->arm = disc.arm;
+  mesh->dofs = disc.dofs;
+  auto basis = std::make_shared<Eigen::MatrixXd>();
   if (discretization.modes > 0) {  // q = V η: θ, the contact force's static shape, the modes
-    const Eigen::MatrixXd V = analysis::craig_bampton_basis(disc.system, {MoritaDofMap::theta}, discretization.modes,
-                                                            Eigen::MatrixXd(disc.system.G).transpose());
-    disc.system = analysis::project(disc.system, V);
-    root_moment_fe = analysis::project(root_moment_fe, V);
-    if (discretization.modal_ratio > 0.0) {
-      const Eigen::MatrixXd C = Eigen::MatrixXd(disc.system.C) +
-                                analysis::modal_damping(disc.system, {MoritaDofMap::theta}, discretization.modal_ratio);
-      disc.system.C = C.sparseView();
-    }
+    ModalArm reduced = modal_arm(disc.system, {MoritaDofMap::theta}, discretization.modes, discretization.modal_ratio);
+    disc.system = std::move(reduced.system);
+    root_moment_fe = analysis::project(root_moment_fe, reduced.basis);
+    *basis = std::move(reduced.basis);
   }
   const dae::MechanicalSystem& S = disc.system;
   const Eigen::Index hub = S.actuator("hub_torque");
@@ -45,11 +33,8 @@ BuiltModel Morita2002::build() const
   BuiltModel m;
   m.name = "morita2002";
   const int N = discretization.elements;
-  m.discretization = "N = " + std::to_string(N) + " elements";
-  if (discretization.modes > 0)
-    m.discretization += ", reduced to " + std::to_string(S.n_dofs()) + " coordinates (" +
-                        std::to_string(discretization.modes) + " modes)";
-  if (discretization.modal_ratio > 0.0) m.discretization += ", modal damping ratio " + format("%g", discretization.modal_ratio);
+  m.discretization = describe_discretization("N = " + std::to_string(N) + " elements", S.n_dofs(), discretization.modes,
+                                             discretization.modal_ratio);
   m.discretization_brief = "N = " + std::to_string(N);
   m.notes = std::string("root moment from ") +
             (root_moment == RootMomentSensor::strain_gauge ? "strain_gauge" : "consistent_reaction");
@@ -81,7 +66,7 @@ BuiltModel Morita2002::build() const
   if (root_moment == RootMomentSensor::consistent_reaction) m.non_increasing = "lyapunov";
 
   auto read = [&](const dae::Functional& f) { return fe.read(f, lambda_d); };
-  m.equilibrium_heading = "desired static state for f_d = " + format("%g", desired_force) + " N";
+  m.equilibrium_heading = "desired static state for f_d = " + format_number("%g", desired_force) + " N";
   m.closed_form_label = "closed form (16)-(18)";
   m.equilibrium = {{"theta_d", "rad", d.theta_d, read(S.reading("theta").functional)},
                    {"root_moment_d", "N·m", d.root_moment_d, read(root_moment_fe)},
@@ -91,6 +76,12 @@ BuiltModel Morita2002::build() const
                    {"contact_force_d", "N", d.contact_force_d, read(S.reading("contact_force").functional)},
                    {"hub_torque_d", "N·m", d.root_moment_d, fe.u[hub]}};
   m.equilibrium_counts = {{"elements", N}};
+  m.field_quantities = {{"w", "m"}, {"torsion", "rad"}};
+  m.field_length = arm.length;
+  m.field_at = [mesh, basis](std::size_t quantity, double r) {
+    const dae::Functional f = quantity == 0 ? displacement_at(*mesh, r) : torsion_at(*mesh, r);
+    return basis->size() > 0 ? analysis::project(f, *basis) : f;
+  };
   m.system = std::move(disc.system);
   return m;
 }

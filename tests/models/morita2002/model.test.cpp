@@ -12,6 +12,7 @@
 
 using namespace flexarm;
 using namespace flexarm::models::morita2002;
+using test_support::max_difference;
 using test_support::Trace;
 
 namespace {
@@ -23,14 +24,6 @@ Trace run_exact(const Morita2002& spec, double t_end)
   options.t_end = t_end;
   options.output_interval = 1e-3;
   return test_support::run(spec.build(), options);
-}
-
-double max_difference(const Trace& a, const Trace& b, const char* column)
-{
-  const std::size_t c = a.col(column);
-  double worst = 0.0;
-  for (std::size_t k = 0; k < a.rows.size(); ++k) worst = std::max(worst, std::abs(a.rows[k][c] - b.rows[k][c]));
-  return worst;
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #pragma once
 /// @file Finite-element discretisation of the Morita arm into a dae::MechanicalSystem.
 #include "flexarm/dae/mechanical_system.hpp"
+#include "flexarm/models/arm_options.hpp"
 #include "flexarm/models/morita2002/parameters.hpp"
 
 namespace flexarm::models::morita2002 {
@@ -36,13 +37,8 @@ struct MoritaDofMap {
   [[nodiscard]] double node_position(int node) const { return length * node / n_elements; }
 };
 
-/// Structural damping C = α M_e + β K, with M_e the mass on the arm's elastic coordinates
-/// (M without θ's row and column): the rigid hub rotation is not damped through the coupling
-/// terms, and with the motor locked every mode has ζ = α/(2ω) + βω/2. Neither paper has any.
-struct RayleighDamping {
-  double alpha = 0.0;  ///< α [1/s], ≥ 0
-  double beta = 0.0;   ///< β [s], ≥ 0
-};
+/// Structural damping on the arm's elastic coordinates (all but θ): models::RayleighDamping.
+using RayleighDamping = models::RayleighDamping;
 
 struct MoritaDiscretizationOptions {
   MoritaDiscretizationOptions() = default;
@@ -87,6 +83,11 @@ struct MoritaDiscretization {
 /// EI w_h''(r) as a functional of q, on the element holding r (the one to its right at a
 /// node): what a strain gauge at r reads. 0 ≤ r ≤ L.
 [[nodiscard]] dae::Functional bending_moment_at(const MoritaDiscretization& disc, double r);
+
+/// w_h(r) and the torsion angle φ_h(r) as functionals of q (on the element holding r, the one
+/// to its right at a node), 0 ≤ r ≤ L: the field output.
+[[nodiscard]] dae::Functional displacement_at(const MoritaDiscretization& disc, double r);
+[[nodiscard]] dae::Functional torsion_at(const MoritaDiscretization& disc, double r);
 
 /// Same, with the default (quadratic) torsion element.
 [[nodiscard]] inline MoritaDiscretization assemble_morita(const MoritaArm& arm, int n_elements,

@@ -1,0 +1,118 @@
+#include "flexarm/models/endo/config.hpp"
+
+#include "flexarm/config/arm_options.hpp"
+#include "flexarm/models/endo/model.hpp"
+
+namespace flexarm::models::endo {
+
+namespace {
+
+using config::non_negative;
+using config::positive;
+
+config::Section required(const config::Section& top, const std::string& name, std::vector<std::string> keys)
+{
+  if (!top.has(name)) top.fail(name, "required section is missing");
+  return top.section(name, std::move(keys));
+}
+
+/// k1..k8 (the paper's k_i) or k1_tilde..k8_tilde (k̃_i = M k_i, J k_i), one form for all eight.
+BoundaryGains read_gains(const config::Section& ctl, double slider_mass, double motor_inertia, std::string& suffix)
+{
+  BoundaryGains k{};
+  bool plain = false, tilde = false;
+  for (int i = 1; i <= 8; ++i) {
+    plain = plain || ctl.has("k" + std::to_string(i));
+    tilde = tilde || ctl.has("k" + std::to_string(i) + "_tilde");
+  }
+  if (plain && tilde) ctl.fail("k1_tilde", "give the gains either as k1..k8 (per unit hub mass and inertia) or as k1_tilde..k8_tilde, not both");
+  if (!plain && !tilde) ctl.fail("k1", "required gains are missing: k1..k8 (the paper's k_i) or k1_tilde..k8_tilde");
+  suffix = tilde ? "_tilde" : "";
+  for (int i = 1; i <= 8; ++i) {
+    const std::string key = "k" + std::to_string(i) + (tilde ? "_tilde" : "");
+    if (!ctl.has(key)) ctl.fail(key, "required key is missing (the boundary controller needs all eight gains)");
+    const double value = ctl.real(key, std::nullopt);
+    k[std::size_t(i - 1)] = tilde ? value / (i <= 4 ? slider_mass : motor_inertia) : value;
+  }
+  return k;
+}
+
+std::shared_ptr<const ModelSpec> parse(const config::Section& top)
+{
+  auto s = std::make_shared<Endo>();
+  EndoArm& a = s->arm;
+
+  const config::Section arm =
+      required(top, "arm", {"length", "mass_per_length", "rotary_inertia_per_length", "youngs_modulus", "shear_modulus",
+                            "area", "second_moment_of_area", "shear_coefficient"});
+  a.length = arm.real("length", std::nullopt, positive, "> 0");
+  if (a.length < 1e-6 || a.length > 1e6)
+    arm.fail("length", "must lie in [1e-6, 1e6] m (the element matrices of a much shorter or longer arm are not "
+                       "representable in floating point)");
+  a.mass_per_length = arm.real("mass_per_length", std::nullopt, positive, "> 0");
+  a.rotary_inertia_per_length = arm.real("rotary_inertia_per_length", std::nullopt, positive, "> 0");
+  a.youngs_modulus = arm.real("youngs_modulus", std::nullopt, positive, "> 0");
+  a.shear_modulus = arm.real("shear_modulus", std::nullopt, positive, "> 0");
+  a.area = arm.real("area", std::nullopt, positive, "> 0");
+  a.second_moment = arm.real("second_moment_of_area", std::nullopt, positive, "> 0");
+  a.shear_coefficient = arm.real("shear_coefficient", std::nullopt, positive, "> 0");
+
+  a.slider_mass = required(top, "slider", {"mass"}).real("mass", std::nullopt, positive, "> 0");
+  a.motor_inertia = required(top, "motor", {"inertia"}).real("inertia", std::nullopt, positive, "> 0");
+  a.tip_mass = required(top, "tip_body", {"mass"}).real("mass", std::nullopt, non_negative, ">= 0");
+
+  const config::Section contact = top.section("contact", {"desired_force", "desired_slider_position"});
+  s->desired_force = contact.real("desired_force", 100.0);
+  s->desired_slider_position = contact.real("desired_slider_position", 0.1);
+
+  std::vector<std::string> keys{"type", "allow_unproven_gains", "youngs_modulus", "shear_modulus"};
+  for (int i = 1; i <= 8; ++i) {
+    keys.push_back("k" + std::to_string(i));
+    keys.push_back("k" + std::to_string(i) + "_tilde");
+  }
+  const config::Section ctl = required(top, "controller", keys);
+  const std::string type = ctl.choice("type", "", {"boundary"});
+  if (type.empty()) ctl.fail("type", "required key is missing (boundary)");
+  std::string suffix;
+  s->gains = read_gains(ctl, a.slider_mass, a.motor_inertia, suffix);
+  if (!ctl.boolean("allow_unproven_gains", false) && !satisfies_condition_16(s->gains)) {
+    const BoundaryGains& k = s->gains;
+    const std::string escape = " (Endo et al., Lemma 1: all k_i > 0, k1 k4 > k2 k3, k5 k8 > k6 k7; set "
+                               "allow_unproven_gains: true to run anyway)";
+    for (int i = 0; i < 8; ++i)
+      if (!(k[std::size_t(i)] > 0.0)) ctl.fail("k" + std::to_string(i + 1) + suffix, "must be > 0 for condition (16)" + escape);
+    if (!(k[0] * k[3] > k[1] * k[2])) ctl.fail("k4" + suffix, "violates condition (16): k1 k4 > k2 k3 does not hold" + escape);
+    ctl.fail("k8" + suffix, "violates condition (16): k5 k8 > k6 k7 does not hold" + escape);
+  }
+  s->controller_constants.youngs_modulus = ctl.real("youngs_modulus", a.youngs_modulus, positive, "> 0");
+  s->controller_constants.shear_modulus = ctl.real("shear_modulus", a.shear_modulus, positive, "> 0");
+
+  const config::Section sensors = top.section("sensors", {"cancellation", "force_filter_bandwidth"});
+  s->cancellation = sensors.choice("cancellation", "consistent_reaction", {"consistent_reaction", "strain_gauge"}) ==
+                            "strain_gauge"
+                        ? Cancellation::strain_gauge
+                        : Cancellation::consistent_reaction;
+  s->force_filter_bandwidth = sensors.real("force_filter_bandwidth", 200.0, positive, "> 0");
+
+  const config::Section disc = top.section("discretization", {"elements", "timoshenko_element", "modes"});
+  s->discretization.elements = int(disc.integer("elements", 16, 1, 1000000));
+  s->discretization.element = disc.choice("timoshenko_element", "exact", {"exact", "linear"}) == "linear"
+                                  ? BeamElement::linear
+                                  : BeamElement::exact;
+  // The beam's coordinates besides s and θ; one of them is the contact force's static shape.
+  const EndoDofMap dofs{s->discretization.elements, 1.0};
+  const config::ArmReduction r = config::read_arm_reduction(top, disc, s->discretization.elements, long(dofs.n_dofs() - 3));
+  s->discretization.modes = r.modes;
+  s->discretization.modal_ratio = r.modal_ratio;
+  s->discretization.damping = r.damping;
+  return s;
+}
+
+}  // namespace
+
+config::ModelParser config_parser()
+{
+  return {{"arm", "slider", "motor", "tip_body", "contact", "controller", "sensors", "discretization", "damping"}, parse};
+}
+
+}  // namespace flexarm::models::endo
