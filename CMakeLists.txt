@@ -32,6 +32,7 @@ configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/flexarm/versio
 # flexarm::flexarm, the core: Eigen (public) and SUNDIALS (private). No YAML.
 add_library(flexarm
   src/dae/mechanical_system.cpp
+  src/dae/motion.cpp
   src/dae/closed_loop_dae.cpp
   src/integrator/ida_integrator.cpp
   src/control/controller.cpp

@@ -111,7 +111,7 @@ RunEstimate estimate_run(const models::BuiltModel& model, const SimulationOption
 {
   RunEstimate e;
   std::string reason;
-  e.method = resolve_method(options.method, *model.controller, reason);
+  e.method = resolve_method(options.method, *model.controller, model.system, reason);
   e.rows = output_rows(options.t_end, options.output_interval);
   const double columns = double(trace::header(model.columns).size());
   e.trace_bytes = double(e.rows) * columns * 24.0;
@@ -177,7 +177,7 @@ trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOpt
   dae::ClosedLoopDae dae(model.system, *model.controller, model.instrument);
   trace::SummaryAccumulator summary(trace::header(model.columns), model.desired_force, model.summary_peaks);
   std::string reason;
-  RowGuard guard(model, options, resolve_method(options.method, *model.controller, reason));
+  RowGuard guard(model, options, resolve_method(options.method, *model.controller, model.system, reason));
   // The field's columns ride behind the trace's (the exact propagator evaluates them as one
   // product C z + c₀); each row is split into the trace row and the field rows.
   std::vector<trace::Column> columns = model.columns;

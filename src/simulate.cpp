@@ -157,10 +157,15 @@ class ExactStepper final : public Stepper {
 
 }  // namespace
 
-Method resolve_method(Method requested, const control::Controller& c, std::string& reason)
+Method resolve_method(Method requested, const control::Controller& c, const dae::MechanicalSystem& system,
+                      std::string& reason)
 {
   const bool lti = propagates_exactly(c);
   if (requested == Method::automatic) {
+    if (system.has_motions()) {
+      reason = "auto: a prescribed motion drives the constraints, a forcing exact propagation does not carry";
+      return Method::ida;
+    }
     reason = lti ? "auto: " + c.name() + " is linear and stateless, so the closed loop is LTI between breakpoints"
                  : "auto: " + c.name() + " does not declare itself linear and stateless";
     return lti ? Method::exact : Method::ida;
@@ -198,8 +203,11 @@ SimulationResult run(dae::ClosedLoopDae& dae, const SimulationOptions& options, 
 
   dae.set_disturbance(disturbance_on(bounds[0], bounds[1]));
   SimulationResult result;
-  result.method = resolve_method(options.method, dae.controller(), result.method_reason);
+  result.method = resolve_method(options.method, dae.controller(), dae.system(), result.method_reason);
   std::unique_ptr<Stepper> stepper;
+  if (result.method == Method::exact && dae.system().has_motions())
+    throw ConfigError("solver.method: exact cannot carry a prescribed motion (a time-dependent forcing of the "
+                      "constraints); use solver.method: ida or auto");
   if (result.method == Method::exact) stepper = std::make_unique<ExactStepper>(dae, options, columns);
   else stepper = std::make_unique<IdaStepper>(dae, options);
   std::vector<double> row;

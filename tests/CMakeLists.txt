@@ -10,6 +10,7 @@ add_executable(flexarm_tests
   fe/timoshenko_beam.test.cpp
   dae/closed_loop_dae.test.cpp
   dae/allocation.test.cpp
+  dae/motion.test.cpp
   integrator/ida_integrator.test.cpp
   control/controller.test.cpp
   trace/run_summary.test.cpp

@@ -95,21 +95,26 @@ int finish_stdout(int code)
 void print_summary(const Scenario& sc, const BuiltModel& model, const std::string& trace_path,
                    const flexarm::trace::RunSummary& s)
 {
-  std::printf("flexsim run %s: %s control, %s%s%s\n", sc.source.c_str(), model.controller->name().c_str(),
-              model.discretization.c_str(), model.notes.empty() ? "" : ", ", model.notes.c_str());
-  std::printf("  contact force     final %.6f N, desired %.6f N (error %+.3e N); low-passed %.6f N\n",
-              s.final_force, s.desired_force, s.final_force - s.desired_force, s.final_force_filtered);
-  std::printf("  overshoot         %.2f %%\n", 100.0 * s.overshoot);
+  const bool target = !std::isnan(s.desired_force);  // a run without control has none
+  std::printf("flexsim run %s: %s%s, %s%s%s\n", sc.source.c_str(), target ? model.controller->name().c_str() : "no",
+              " control", model.discretization.c_str(), model.notes.empty() ? "" : ", ", model.notes.c_str());
+  if (target)
+    std::printf("  contact force     final %.6f N, desired %.6f N (error %+.3e N); low-passed %.6f N\n",
+                s.final_force, s.desired_force, s.final_force - s.desired_force, s.final_force_filtered);
+  else
+    std::printf("  contact force     final %.6f N, range %.6g to %.6g N; low-passed %.6f N\n", s.final_force,
+                s.min_force, s.max_force, s.final_force_filtered);
+  if (target) std::printf("  overshoot         %.2f %%\n", 100.0 * s.overshoot);
   if (s.min_force < 0.0)
     std::printf("  note              f < 0 from t = %.4g s (min %.4g N): the model's contact is bilateral, so the\n"
                 "                    tip pulled the surface there; a real contact would have opened\n",
                 s.first_pull_time, s.min_force);
-  if (std::isnan(s.settling_time))
+  if (target && std::isnan(s.settling_time))
     std::printf("  settling time     not settled within 2 %% by t = %g s\n", s.t_end);
-  else if (s.settling_time > 0.9 * s.t_end)  // a streak this short says nothing yet
+  else if (target && s.settling_time > 0.9 * s.t_end)  // a streak this short says nothing yet
     std::printf("  settling time     not settled by t = %g s (inside the 2 %% band only since %.3f s; run longer)\n",
                 s.t_end, s.settling_time);
-  else
+  else if (target)
     std::printf("  settling time     %.3f s (2 %% band)\n", s.settling_time);
   if (!std::isnan(s.decay_rate))
     std::printf("  error decay       rate %.3g 1/s (fit of ln|f - f_d| from 10 %% to 0.1 %% of f_d, t = %.3f-%.3f s)\n",
@@ -175,6 +180,9 @@ void check_method(const Scenario& sc, const BuiltModel& model)
   if (sc.simulation.method == flexarm::Method::exact && !flexarm::propagates_exactly(c))
     throw flexarm::ConfigError(sc.method_location + ": exact needs a stateless controller that declares itself " +
                                "linear; " + c.name() + " does not (use ida)");
+  if (sc.simulation.method == flexarm::Method::exact && model.system.has_motions())
+    throw flexarm::ConfigError(sc.method_location + ": exact cannot carry a prescribed motion (a time-dependent "
+                               "forcing of the constraints); use ida or auto");
 }
 
 /// Where a run's trace goes, and where that name came from (for messages).

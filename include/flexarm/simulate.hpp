@@ -31,8 +31,11 @@ using RowObserver = std::function<void(const std::vector<double>& row)>;
   return controller.is_linear() && controller.n_states() == 0;
 }
 
-/// The method a run of `controller` uses under `requested`, and why (in `reason`).
-[[nodiscard]] Method resolve_method(Method requested, const control::Controller& controller, std::string& reason);
+/// The method a run of `controller` on `system` uses under `requested`, and why (in
+/// `reason`): exact where the controller propagates exactly and no constraint follows a
+/// prescribed motion (a time-dependent forcing the propagator does not carry).
+[[nodiscard]] Method resolve_method(Method requested, const control::Controller& controller,
+                                    const dae::MechanicalSystem& system, std::string& reason);
 
 /// Integrates `dae` from a consistent state at t = 0 (at rest, or at the closed-loop
 /// equilibrium) to t_end. Each pulse of the disturbance drives the actuator it names (a name

@@ -19,6 +19,8 @@ LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const co
     : system_(system)
 {
   if (controller.n_states() != 0) throw Error("LinearClosedLoop: the controller must be stateless");
+  if (system.has_motions())
+    throw Error("LinearClosedLoop: the system has a prescribed motion (time-dependent constraints); use IDA");
   const Index n = system.n_dofs(), na = system.n_actuators();
   const Eigen::MatrixXd M(system.M), K(system.K), G(system.G);
   const Eigen::MatrixXd C = system.C.nonZeros() > 0 ? Eigen::MatrixXd(system.C) : Eigen::MatrixXd::Zero(n, n);

@@ -158,6 +158,7 @@ dae::MechanicalSystem project(const dae::MechanicalSystem& S, const Eigen::Matri
   r.B = V.transpose() * S.B;
   r.G = Eigen::MatrixXd(S.G * V).sparseView();
   r.actuators = S.actuators;
+  r.motions = S.motions;
   for (const auto& s : S.readings) r.readings.push_back({s.name, s.unit, project(s.functional, V)});
   return r;
 }

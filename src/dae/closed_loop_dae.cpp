@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include <Eigen/Dense>
 #include <Eigen/SparseLU>
 
 #include "flexarm/error.hpp"
@@ -252,6 +253,11 @@ void ClosedLoopDae::residual(double t, const ConstVector& y, const ConstVector& 
   }
   r.segment(L.lambda(), nc).noalias() = S.G * q;
   r.segment(L.mu(), nc).noalias() = S.G * v;
+  for (std::size_t k = 0; k < S.motions.size(); ++k)  // G q = g(t), G v = ġ(t)
+    if (S.motions[k]) {
+      r[L.lambda() + Index(k)] -= S.motions[k]->value(t);
+      r[L.mu() + Index(k)] -= S.motions[k]->rate(t);
+    }
 }
 
 void ClosedLoopDae::jacobian_values(double t, double cj, const ConstVector& y, const ConstVector& yp,
@@ -387,6 +393,8 @@ void ClosedLoopDae::make_consistent(double t, Vector y, Vector yp) const
     Eigen::VectorXd f(nz);
     f.head(n + ns + nu) = r.segment(L.v(), n + ns + nu);
     f.tail(nc) = system_.G * yp.segment(L.v(), n);
+    for (std::size_t k = 0; k < system_.motions.size(); ++k)  // G v̇ = g̈(t)
+      if (system_.motions[k]) f[n + ns + nu + Index(k)] -= system_.motions[k]->acceleration(t);
 
     ScaledLu lu(std::move(A), t, "consistent initial conditions");
     const Eigen::VectorXd dz = lu.solve(f);
@@ -406,6 +414,25 @@ void ClosedLoopDae::initial_state(double t, Vector y, Vector yp) const
   y.setZero();
   yp.setZero();
   if (layout_.n_states > 0) controller_.initial_states(y.segment(layout_.x(), layout_.n_states));
+  if (system_.has_motions()) {
+    // At rest but where the motions start: the least-kinetic-energy q and v with G q = g(t),
+    // G v = ġ(t) (q = M⁻¹Gᵀ(GM⁻¹Gᵀ)⁻¹g); zero when the motions start at rest at zero.
+    const Index n = layout_.n_q, nc = layout_.n_constraints;
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(nc), gdot = g;
+    for (std::size_t k = 0; k < system_.motions.size(); ++k)
+      if (system_.motions[k]) {
+        g[Index(k)] = system_.motions[k]->value(t);
+        gdot[Index(k)] = system_.motions[k]->rate(t);
+      }
+    if (g.norm() > 0.0 || gdot.norm() > 0.0) {
+      const Eigen::SparseLU<Sparse> mass(system_.M);
+      const Eigen::MatrixXd MinvGt = mass.solve(Eigen::MatrixXd(system_.G.transpose()));
+      const Eigen::MatrixXd S = Eigen::MatrixXd(system_.G) * MinvGt;
+      const Eigen::PartialPivLU<Eigen::MatrixXd> Slu(S);
+      y.segment(layout_.q(), n) = MinvGt * Slu.solve(g);
+      y.segment(layout_.v(), n) = MinvGt * Slu.solve(gdot);
+    }
+  }
   make_consistent(t, y, yp);
   if (layout_.n_filter > 0) {  // the filter starts at rest at the initial reading
     y[layout_.s()] = read(*filter_input_, y, yp);
@@ -415,6 +442,9 @@ void ClosedLoopDae::initial_state(double t, Vector y, Vector yp) const
 
 Eigen::VectorXd ClosedLoopDae::steady_state(double t) const
 {
+  if (system_.has_motions())
+    throw ConfigError("a steady state needs time-independent constraints: this model has a prescribed motion "
+                      "(start from rest instead)");
   const Index N = layout_.size();
   Eigen::VectorXd y = Eigen::VectorXd::Zero(N), yp = Eigen::VectorXd::Zero(N), r(N);
   if (layout_.n_states > 0) controller_.initial_states(y.segment(layout_.x(), layout_.n_states));

@@ -39,13 +39,13 @@ void SummaryAccumulator::add(const std::vector<double>& row)
     s_.final_force = f;
     max_force_ = std::max(max_force_, f);
     // Settling time: start of the final streak of rows inside the 2 % band.
-    if (std::abs(f - fd) > 0.02 * std::abs(fd)) settled_since_ = std::numeric_limits<double>::quiet_NaN();
+    if (!(std::abs(f - fd) <= 0.02 * std::abs(fd))) settled_since_ = std::numeric_limits<double>::quiet_NaN();
     else if (std::isnan(settled_since_)) settled_since_ = t;
     s_.min_force = s_.rows == 0 ? f : std::min(s_.min_force, f);
     if (f < 0.0 && std::isnan(s_.first_pull_time)) s_.first_pull_time = t;
   }
   if (filtered_ != none) s_.final_force_filtered = row[filtered_];
-  if (force_ != none && s_.desired_force != 0.0) {
+  if (force_ != none && s_.desired_force != 0.0 && !std::isnan(s_.desired_force)) {
     const double fd = s_.desired_force, e = std::abs(row[filtered_ != none ? filtered_ : force_] - fd) / std::abs(fd);
     last_error_ = e;
     if (std::isnan(fit_.t0) && e < 0.1) fit_.t0 = t;
@@ -76,7 +76,8 @@ RunSummary SummaryAccumulator::finish(const integrator::IdaStats& stats, double 
 {
   RunSummary s = s_;
   const double fd = s.desired_force;
-  s.overshoot = force_ != none && fd != 0.0 ? std::max(0.0, (max_force_ - fd) / fd) : 0.0;
+  s.overshoot = force_ != none && fd != 0.0 && !std::isnan(fd) ? std::max(0.0, (max_force_ - fd) / fd) : 0.0;
+  if (force_ != none && s.rows > 0) s.max_force = max_force_;
   s.settling_time = settled_since_;
   const Fit& f = fit_;
   const double denominator = f.n * f.stt - f.st * f.st;

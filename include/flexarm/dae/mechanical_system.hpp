@@ -6,12 +6,15 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
+#include "flexarm/dae/motion.hpp"
 #include "flexarm/dae/signal.hpp"
 
 namespace flexarm::dae {
 
-/// M q̈ + C q̇ + K q = B u + Gᵀλ,  G q = 0, with the readings and actuators the model declares.
-/// Column j of B is actuators[j]; G has one row per bilateral constraint, λ its multipliers.
+/// M q̈ + C q̇ + K q = B u + Gᵀλ,  G q = g(t), with the readings and actuators the model declares.
+/// Column j of B is actuators[j]; G has one row per bilateral constraint, λ its multipliers;
+/// g is zero but for rows with a prescribed motion (a hub coordinate following a time
+/// history: its multiplier is the force or torque that imposes it).
 /// Controllers, disturbances, traces and analyses refer to readings and actuators by name.
 struct MechanicalSystem {
   using Sparse = Eigen::SparseMatrix<double>;
@@ -22,6 +25,16 @@ struct MechanicalSystem {
   Sparse G;           ///< n_constraints × n
   std::vector<ActuatorInfo> actuators;  ///< one per column of B
   std::vector<Signal> readings;         ///< what sensors (and traces) can read
+  /// Empty, or one per constraint row: g_k(t) of that row (nullptr: g_k = 0).
+  std::vector<MotionPtr> motions;
+
+  /// True when some constraint row follows a motion (G q = g(t) with g not all zero).
+  [[nodiscard]] bool has_motions() const
+  {
+    for (const auto& m : motions)
+      if (m) return true;
+    return false;
+  }
 
   [[nodiscard]] Eigen::Index n_dofs() const { return M.rows(); }
   [[nodiscard]] Eigen::Index n_constraints() const { return G.rows(); }

@@ -11,6 +11,11 @@
 
 namespace flexarm::models {
 
+/// The Timoshenko element (fe/timoshenko_beam.hpp): `exact`, interdependent interpolation with
+/// the exact static stiffness (static nodal values exact for any N), or `linear`, linear w and
+/// section rotation with one-point shear integration (errors O(h²)).
+enum class TimoshenkoVariant { exact, linear };
+
 /// Structural damping C = α M_e + β K, with M_e the mass on the arm's elastic coordinates (M
 /// without the hub coordinates' rows and columns): rigid hub motion is not damped through the
 /// coupling terms, and with the hub locked every mode has ζ = α/(2ω) + βω/2. Neither paper

@@ -29,6 +29,7 @@ struct RunSummary {
   double peak_velocity_residual = 0.0;    ///< max |velocity_residual|
   std::vector<std::pair<std::string, double>> peaks;  ///< max |column| of the model's summary columns
   double min_force = 0.0;                 ///< min f [N]; < 0: the bilateral contact pulled
+  double max_force = 0.0;                 ///< max f [N]
   double first_pull_time = nan;           ///< first row with f < 0 [s]
   bool has_lyapunov = false;              ///< the trace has a `lyapunov` column
   double peak_lyapunov_increase = 0.0;    ///< max over rows of V(t_k) − min_{j<k} V(t_j) [J]

@@ -1,5 +1,8 @@
 #include "flexarm/models/endo/config.hpp"
 
+#include <cmath>
+#include <utility>
+
 #include "flexarm/config/arm_options.hpp"
 #include "flexarm/models/endo/model.hpp"
 
@@ -37,6 +40,68 @@ BoundaryGains read_gains(const config::Section& ctl, double slider_mass, double 
   return k;
 }
 
+/// A hub's `drive` (actuated, locked, prescribed) and, when prescribed, its `motion`.
+HubDrive read_drive(const config::Section& hub)
+{
+  HubDrive d;
+  const std::string drive = hub.choice("drive", "actuated", {"actuated", "locked", "prescribed"});
+  d.drive = drive == "locked" ? Drive::locked : drive == "prescribed" ? Drive::prescribed : Drive::actuated;
+  if (d.drive != Drive::prescribed) {
+    if (hub.has("motion")) hub.fail("motion", "only a hub with drive: prescribed follows a motion");
+    return d;
+  }
+  if (!hub.has("motion")) hub.fail("motion", "required for drive: prescribed ({type: cosine_ramp, amplitude, omega}, ...)");
+  const config::Section m = hub.section("motion", {"type", "amplitude", "omega", "rate", "times", "values"});
+  const std::string type = m.choice("type", "", {"cosine_ramp", "sine", "ramp", "table", "step"});
+  auto allow = [&](std::initializer_list<const char*> used) {
+    for (const char* key : {"amplitude", "omega", "rate", "times", "values"}) {
+      bool ok = false;
+      for (const char* u : used) ok = ok || std::string(u) == key;
+      if (!ok && m.has(key)) m.fail(key, "does not belong to a " + type + " motion");
+    }
+  };
+  if (type.empty()) m.fail("type", "required key is missing (cosine_ramp, sine, ramp or table)");
+  if (type == "step")
+    m.fail("type", "a position step cannot be followed by a constraint (it needs an infinite velocity and an "
+                   "infinite force); use a cosine_ramp a (1 - cos w t)/2, which reaches a at t = pi/w, or a table");
+  if (type == "cosine_ramp" || type == "sine") {
+    allow({"amplitude", "omega"});
+    const double a = m.real("amplitude", std::nullopt), w = m.real("omega", std::nullopt, positive, "> 0");
+    d.motion = type == "sine" ? dae::sine(a, w) : dae::cosine_ramp(a, w);
+  } else if (type == "ramp") {
+    allow({"rate"});
+    d.motion = dae::ramp(m.real("rate", std::nullopt));
+  } else {
+    allow({"times", "values"});
+    std::vector<double> columns[2];
+    const char* names[2] = {"times", "values"};
+    for (int c = 0; c < 2; ++c) {
+      if (!m.has(names[c])) m.fail(names[c], "required key is missing (a list of numbers)");
+      const YAML::Node list = m.node(names[c]);
+      if (!list.IsSequence() || list.size() < 2 || list.size() > 100000)
+        m.fail(names[c], "expected a list of 2 to 100000 numbers");
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string where = m.path(names[c]) + "[" + std::to_string(i) + "]";
+        double v = 0.0;
+        try {
+          if (!list[i].IsScalar()) throw YAML::Exception(YAML::Mark(), "");
+          v = list[i].as<double>();
+        } catch (const YAML::Exception&) {
+          m.reader().fail(list[i], where, "expected a number");
+        }
+        if (!std::isfinite(v)) m.reader().fail(list[i], where, "must be finite");
+        columns[c].push_back(v);
+      }
+    }
+    if (columns[0].size() != columns[1].size()) m.fail("values", "needs one value per time");
+    if (columns[0][0] != 0.0) m.fail("times", "must start at 0");
+    for (std::size_t i = 1; i < columns[0].size(); ++i)
+      if (!(columns[0][i] > columns[0][i - 1])) m.fail("times", "must increase strictly");
+    d.motion = dae::table(columns[0], columns[1]);
+  }
+  return d;
+}
+
 std::shared_ptr<const ModelSpec> parse(const config::Section& top)
 {
   auto s = std::make_shared<Endo>();
@@ -57,8 +122,12 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
   a.second_moment = arm.real("second_moment_of_area", std::nullopt, positive, "> 0");
   a.shear_coefficient = arm.real("shear_coefficient", std::nullopt, positive, "> 0");
 
-  a.slider_mass = required(top, "slider", {"mass"}).real("mass", std::nullopt, positive, "> 0");
-  a.motor_inertia = required(top, "motor", {"inertia"}).real("inertia", std::nullopt, positive, "> 0");
+  const config::Section slider = required(top, "slider", {"mass", "drive", "motion"});
+  const config::Section motor = required(top, "motor", {"inertia", "drive", "motion"});
+  a.slider_mass = slider.real("mass", std::nullopt, positive, "> 0");
+  a.motor_inertia = motor.real("inertia", std::nullopt, positive, "> 0");
+  s->discretization.slider = read_drive(slider);
+  s->discretization.motor = read_drive(motor);
   a.tip_mass = required(top, "tip_body", {"mass"}).real("mass", std::nullopt, non_negative, ">= 0");
 
   const config::Section contact = top.section("contact", {"desired_force", "desired_slider_position"});
@@ -71,21 +140,35 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
     keys.push_back("k" + std::to_string(i) + "_tilde");
   }
   const config::Section ctl = required(top, "controller", keys);
-  const std::string type = ctl.choice("type", "", {"boundary"});
-  if (type.empty()) ctl.fail("type", "required key is missing (boundary)");
-  std::string suffix;
-  s->gains = read_gains(ctl, a.slider_mass, a.motor_inertia, suffix);
-  if (!ctl.boolean("allow_unproven_gains", false) && !satisfies_condition_16(s->gains)) {
-    const BoundaryGains& k = s->gains;
-    const std::string escape = " (Endo et al., Lemma 1: all k_i > 0, k1 k4 > k2 k3, k5 k8 > k6 k7; set "
-                               "allow_unproven_gains: true to run anyway)";
-    for (int i = 0; i < 8; ++i)
-      if (!(k[std::size_t(i)] > 0.0)) ctl.fail("k" + std::to_string(i + 1) + suffix, "must be > 0 for condition (16)" + escape);
-    if (!(k[0] * k[3] > k[1] * k[2])) ctl.fail("k4" + suffix, "violates condition (16): k1 k4 > k2 k3 does not hold" + escape);
-    ctl.fail("k8" + suffix, "violates condition (16): k5 k8 > k6 k7 does not hold" + escape);
+  const std::string type = ctl.choice("type", "", {"boundary", "none"});
+  if (type.empty()) ctl.fail("type", "required key is missing (boundary or none)");
+  if (type == "none") {
+    s->boundary_control = false;
+    for (const auto& key : keys)
+      if (key != "type" && ctl.has(key)) ctl.fail(key, "controller type none takes no other keys");
+  } else {
+    // The boundary controller commands both hubs: neither may be locked or prescribed.
+    for (const auto& [section, drive] : {std::pair{&slider, &s->discretization.slider}, std::pair{&motor, &s->discretization.motor}})
+      if (drive->drive != Drive::actuated)
+        section->fail("drive", "this hub is " + std::string(drive->drive == Drive::locked ? "locked" : "prescribed") +
+                                   ", but the boundary controller commands it (slider_force and hub_torque): use "
+                                   "drive: actuated, or controller.type: none");
   }
-  s->controller_constants.youngs_modulus = ctl.real("youngs_modulus", a.youngs_modulus, positive, "> 0");
-  s->controller_constants.shear_modulus = ctl.real("shear_modulus", a.shear_modulus, positive, "> 0");
+  if (s->boundary_control) {
+    std::string suffix;
+    s->gains = read_gains(ctl, a.slider_mass, a.motor_inertia, suffix);
+    if (!ctl.boolean("allow_unproven_gains", false) && !satisfies_condition_16(s->gains)) {
+      const BoundaryGains& k = s->gains;
+      const std::string escape = " (Endo et al., Lemma 1: all k_i > 0, k1 k4 > k2 k3, k5 k8 > k6 k7; set "
+                                 "allow_unproven_gains: true to run anyway)";
+      for (int i = 0; i < 8; ++i)
+        if (!(k[std::size_t(i)] > 0.0)) ctl.fail("k" + std::to_string(i + 1) + suffix, "must be > 0 for condition (16)" + escape);
+      if (!(k[0] * k[3] > k[1] * k[2])) ctl.fail("k4" + suffix, "violates condition (16): k1 k4 > k2 k3 does not hold" + escape);
+      ctl.fail("k8" + suffix, "violates condition (16): k5 k8 > k6 k7 does not hold" + escape);
+    }
+    s->controller_constants.youngs_modulus = ctl.real("youngs_modulus", a.youngs_modulus, positive, "> 0");
+    s->controller_constants.shear_modulus = ctl.real("shear_modulus", a.shear_modulus, positive, "> 0");
+  }
 
   const config::Section sensors = top.section("sensors", {"cancellation", "force_filter_bandwidth"});
   s->cancellation = sensors.choice("cancellation", "consistent_reaction", {"consistent_reaction", "strain_gauge"}) ==

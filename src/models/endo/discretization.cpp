@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 #include <type_traits>
 
 #include "flexarm/assembly/scatter.hpp"
@@ -52,7 +53,8 @@ dae::Functional on_element(const EndoDiscretization& disc, int e, const typename
 }
 
 template <class Beam>
-EndoDiscretization assemble(const EndoArm& arm, const EndoDofMap& dofs, BeamElement kind, const RayleighDamping& damping)
+EndoDiscretization assemble(const EndoArm& arm, const EndoDofMap& dofs, BeamElement kind, const RayleighDamping& damping,
+                            const HubDrive& slider, const HubDrive& motor)
 {
   const int N = dofs.n_elements;
   const Eigen::Index n = dofs.n_dofs(), s = EndoDofMap::s, th = EndoDofMap::theta;
@@ -108,7 +110,18 @@ EndoDiscretization assemble(const EndoArm& arm, const EndoDofMap& dofs, BeamElem
   g.emplace_back(0, s, 1.0);
   g.emplace_back(0, th, l);
   g.emplace_back(0, wN, 1.0);
-  sys.G = from_triplets(1, n, g);
+  // Locked and prescribed hubs: one row each, q_hub = g(t).
+  std::vector<dae::MotionPtr> motions{nullptr};
+  Eigen::Index slider_row = -1, motor_row = -1;
+  for (const auto& [drive, coordinate, row] :
+       {std::tuple{&slider, s, &slider_row}, std::tuple{&motor, th, &motor_row}}) {
+    if (drive->drive == Drive::actuated) continue;
+    *row = Eigen::Index(motions.size());
+    g.emplace_back(*row, coordinate, 1.0);
+    motions.push_back(drive->drive == Drive::prescribed ? drive->motion : dae::hold());
+  }
+  sys.G = from_triplets(Eigen::Index(motions.size()), n, g);
+  if (motions.size() > 1) sys.motions = motions;
 
   auto reading = [&](const char* name, const char* unit, dae::Functional f) {
     sys.readings.push_back({name, unit, std::move(f)});
@@ -131,6 +144,8 @@ EndoDiscretization assemble(const EndoArm& arm, const EndoDofMap& dofs, BeamElem
           dae::Functional{}.add(Part::a, th, arm.motor_inertia).add(Part::input, 1, -1.0));
   reading("w_tip", "m", dae::Functional{}.add(Part::q, wN, 1.0));
   reading("rotation_tip", "rad", dae::Functional{}.add(Part::q, dofs.phi(N), 1.0));
+  if (slider_row >= 0) reading("slider_force_reaction", "N", dae::Functional{}.add(Part::multiplier, slider_row, 1.0));
+  if (motor_row >= 0) reading("hub_torque_reaction", "N·m", dae::Functional{}.add(Part::multiplier, motor_row, 1.0));
   return out;
 }
 
@@ -162,10 +177,14 @@ EndoDiscretization assemble_endo(const EndoArm& arm, const EndoDiscretizationOpt
   if (options.elements < 1) throw ConfigError("assemble_endo: need at least 1 element");
   if (!(options.damping.alpha >= 0.0 && options.damping.beta >= 0.0))
     throw ConfigError("assemble_endo: Rayleigh damping coefficients must be >= 0");
+  for (const HubDrive* d : {&options.slider, &options.motor})
+    if (d->drive == Drive::prescribed && !d->motion) throw ConfigError("assemble_endo: a prescribed hub needs its motion");
   const EndoDofMap dofs{options.elements, arm.length};
   if (options.element == BeamElement::linear)
-    return assemble<fe::TimoshenkoLinearBeam<double>>(arm, dofs, options.element, options.damping);
-  return assemble<fe::TimoshenkoExactBeam<double>>(arm, dofs, options.element, options.damping);
+    return assemble<fe::TimoshenkoLinearBeam<double>>(arm, dofs, options.element, options.damping, options.slider,
+                                                      options.motor);
+  return assemble<fe::TimoshenkoExactBeam<double>>(arm, dofs, options.element, options.damping, options.slider,
+                                                   options.motor);
 }
 
 }  // namespace flexarm::models::endo

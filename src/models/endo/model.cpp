@@ -1,12 +1,29 @@
 #include "flexarm/models/endo/model.hpp"
 
+#include <limits>
 #include <memory>
 
 #include "flexarm/analysis/reduction.hpp"
+#include "flexarm/control/no_control.hpp"
 #include "flexarm/analysis/statics.hpp"
 #include "flexarm/models/endo/closed_forms.hpp"
 
 namespace flexarm::models::endo {
+
+namespace {
+
+/// "slider locked, motor θ(t) = 0.001 (1 - cos 600 t)/2", for the summary.
+std::string drives(const EndoDiscretizationOptions& o)
+{
+  auto one = [](const char* hub, const char* q, const HubDrive& d) {
+    if (d.drive == Drive::actuated) return std::string(hub) + " unactuated";
+    if (d.drive == Drive::locked) return std::string(hub) + " locked";
+    return std::string(hub) + " " + q + "(t) = " + d.motion->describe();
+  };
+  return one("slider", "s", o.slider) + ", " + one("motor", "θ", o.motor);
+}
+
+}  // namespace
 
 BuiltModel Endo::build() const
 {
@@ -34,8 +51,9 @@ BuiltModel Endo::build() const
   const dae::MechanicalSystem& S = disc.system;
   const Eigen::Index slider = S.actuator("slider_force"), motor = S.actuator("hub_torque");
   const Eigen::VectorXd lambda = Eigen::VectorXd::Constant(1, lambda_d);
-  const analysis::StaticSolution fe =
-      analysis::static_solve(S, lambda, {slider, motor}, {{EndoDofMap::s, desired_slider_position}});
+  analysis::StaticSolution fe{Eigen::VectorXd::Zero(S.n_dofs()), Eigen::VectorXd::Zero(S.n_actuators())};
+  if (boundary_control)
+    fe = analysis::static_solve(S, lambda, {slider, motor}, {{EndoDofMap::s, desired_slider_position}});
 
   BuiltModel m;
   m.name = "endo";
@@ -60,11 +78,12 @@ BuiltModel Endo::build() const
   target.length = arm.length;
   target.shear_scale = believed.shear_stiffness() / arm.shear_stiffness();
   target.moment_scale = believed.bending_stiffness() / arm.bending_stiffness();
-  m.controller = std::make_unique<BoundaryController>(tilde, target, cancellation);
+  if (boundary_control) m.controller = std::make_unique<BoundaryController>(tilde, target, cancellation);
+  else m.controller = std::make_unique<control::NoControl>();
   m.instrument = {"contact_force", force_filter_bandwidth};
   m.q_static = fe.q;
   m.u_static = fe.u;
-  m.desired_force = desired_force;
+  m.desired_force = boundary_control ? desired_force : std::numeric_limits<double>::quiet_NaN();
 
   // docs/trace.md, in this order.
   m.columns = {trace::reading_column(S, "s"),
@@ -87,7 +106,21 @@ BuiltModel Endo::build() const
                trace::reading_column(S, "rotation_tip"),
                trace::position_residual_column(0, arm.length, "constraint_residual", "-"),
                trace::velocity_residual_column(0, arm.length, "velocity_residual", "1/s")};
+  for (const char* reaction : {"slider_force_reaction", "hub_torque_reaction"})
+    if (S.find_reading(reaction) >= 0) m.columns.push_back(trace::reading_column(S, reaction));
   m.summary_peaks = {"rotation_tip"};
+  m.field_quantities = {{"w", "m"}, {"rotation", "rad"}};  // Endo's φ: a section rotation
+  m.field_length = arm.length;
+  m.field_at = [mesh, basis](std::size_t quantity, double x) {
+    const dae::Functional f = quantity == 0 ? displacement_at(*mesh, x) : rotation_at(*mesh, x);
+    return basis->size() > 0 ? analysis::project(f, *basis) : f;
+  };
+  m.equilibrium_counts = {{"elements", N}};
+  if (!boundary_control) {
+    m.notes = drives(discretization);
+    m.system = std::move(disc.system);
+    return m;
+  }
 
   auto read = [&](const std::string& name) { return fe.read(S.reading(name).functional, lambda); };
   m.equilibrium_heading = "desired static state for f_d = " + format_number("%g", desired_force) + " N, s_d = " +
@@ -102,13 +135,6 @@ BuiltModel Endo::build() const
                    {"contact_force_d", "N", desired_force, read("contact_force")},
                    {"slider_force_d", "N", -lambda_d, fe.u[slider]},
                    {"hub_torque_d", "N·m", -lambda_d * arm.length, fe.u[motor]}};
-  m.equilibrium_counts = {{"elements", N}};
-  m.field_quantities = {{"w", "m"}, {"rotation", "rad"}};  // Endo's φ: a section rotation
-  m.field_length = arm.length;
-  m.field_at = [mesh, basis](std::size_t quantity, double x) {
-    const dae::Functional f = quantity == 0 ? displacement_at(*mesh, x) : rotation_at(*mesh, x);
-    return basis->size() > 0 ? analysis::project(f, *basis) : f;
-  };
   m.system = std::move(disc.system);
   return m;
 }

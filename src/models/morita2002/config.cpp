@@ -14,7 +14,8 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
   auto s = std::make_shared<Morita2002>();
 
   const config::Section arm = top.section("arm", {"length", "mass_per_length", "torsional_inertia_per_length",
-                                                  "bending_stiffness", "torsional_stiffness"});
+                                                  "bending_stiffness", "torsional_stiffness", "shear_stiffness",
+                                                  "rotary_inertia_per_length"});
   if (!top.has("arm")) top.fail("arm", "required section is missing");
   s->arm.length = arm.real("length", std::nullopt, positive, "> 0");
   // Element matrices scale like powers of L/N up to the fourth: outside this range they
@@ -68,7 +69,24 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
   if (s->sensors.gauge_position < 0 || s->sensors.gauge_position > s->arm.length)
     sensors.fail("gauge_position", "must lie on the arm, 0 <= r_g <= arm.length");
 
-  const config::Section disc = top.section("discretization", {"elements", "torsion_element", "modes"});
+  const config::Section disc =
+      top.section("discretization", {"elements", "torsion_element", "modes", "beam", "timoshenko_element"});
+  s->discretization.beam = disc.choice("beam", "euler_bernoulli", {"euler_bernoulli", "timoshenko"}) == "timoshenko"
+                               ? BeamTheory::timoshenko
+                               : BeamTheory::euler_bernoulli;
+  if (s->discretization.beam == BeamTheory::timoshenko) {
+    if (!arm.has("shear_stiffness")) arm.fail("shear_stiffness", "required key is missing (kappa G A, for beam: timoshenko)");
+    s->arm.shear_stiffness = arm.real("shear_stiffness", std::nullopt, positive, "> 0");
+    s->arm.rotary_inertia_per_length = arm.real("rotary_inertia_per_length", 0.0, non_negative, ">= 0");
+    s->discretization.timoshenko = disc.choice("timoshenko_element", "exact", {"exact", "linear"}) == "linear"
+                                       ? TimoshenkoVariant::linear
+                                       : TimoshenkoVariant::exact;
+  } else {
+    for (const char* key : {"shear_stiffness", "rotary_inertia_per_length"})
+      if (arm.has(key)) arm.fail(key, "belongs to a Timoshenko beam: set discretization.beam: timoshenko or remove it");
+    if (disc.has("timoshenko_element"))
+      disc.fail("timoshenko_element", "belongs to a Timoshenko beam: set discretization.beam: timoshenko or remove it");
+  }
   s->discretization.elements = int(disc.integer("elements", 16, 1, 1000000));
   s->discretization.torsion = disc.choice("torsion_element", "quadratic", {"quadratic", "linear"}) == "linear"
                                   ? TorsionElement::linear

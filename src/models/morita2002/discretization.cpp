@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "flexarm/assembly/scatter.hpp"
 #include "flexarm/error.hpp"
 #include "flexarm/fe/hermite_beam.hpp"
+#include "flexarm/fe/timoshenko_beam.hpp"
 #include "flexarm/fe/quadratic_torsion_bar.hpp"
 #include "flexarm/fe/torsion_bar.hpp"
 
@@ -27,9 +29,26 @@ ElementDofs<Bar> torsion_dofs(const MoritaDofMap& dofs, int e)
   else return {dofs.phi(e), dofs.phi_mid(e), dofs.phi(e + 1)};
 }
 
-template <class Bar>
+/// The bending element of the arm: Hermite (Euler–Bernoulli) or Timoshenko, same dof layout.
+template <class Beam>
+Beam bending_element(const MoritaArm& arm, double h)
+{
+  if constexpr (std::is_same_v<Beam, fe::HermiteBeam<double>>) return Beam{h, arm.bending_stiffness, arm.mass_per_length};
+  else
+    return Beam{h, {arm.bending_stiffness, arm.shear_stiffness, arm.mass_per_length, arm.rotary_inertia_per_length}};
+}
+
+/// EI × the curvature shape functions at x: w'' (Hermite) or ψ' (Timoshenko).
+template <class Beam>
+typename Beam::Vector bending_curvature(const Beam& beam, double x)
+{
+  if constexpr (std::is_same_v<Beam, fe::HermiteBeam<double>>) return beam.shape_d2(x);
+  else return beam.curvature_shape(x);
+}
+
+template <class Bar, class Beam>
 MoritaDiscretization assemble(const MoritaArm& arm, const MoritaDofMap& dofs, const RayleighDamping& damping,
-                              const MoritaSensors& sensors)
+                              const MoritaSensors& sensors, BeamTheory theory, TimoshenkoVariant variant)
 {
   const int n_elements = dofs.n_elements;
   const Eigen::Index n = dofs.n_dofs();
@@ -38,10 +57,18 @@ MoritaDiscretization assemble(const MoritaArm& arm, const MoritaDofMap& dofs, co
   const double L = arm.length, h = dofs.element_length();
   const auto& tip = arm.tip;
 
-  using Beam = fe::HermiteBeam<double>;
-  const Beam beam{h, arm.bending_stiffness, arm.mass_per_length};
+  const Beam beam = bending_element<Beam>(arm, h);
   const Bar bar{h, arm.torsional_stiffness, arm.torsional_inertia_per_length};
-  const Beam::Matrix Mb = beam.mass(), Kb = beam.stiffness();
+  const typename Beam::Matrix Mb = beam.mass(), Kb = beam.stiffness();
+  using Rule = fe::GaussLegendre<double, 4>;  // exact for the cubic w times r
+  const typename Beam::Vector moment = fe::integrate<typename Beam::Vector, Rule>(
+      h, [&](double x) -> typename Beam::Vector { return arm.mass_per_length * x * beam.shape(x); });
+  const typename Beam::Vector translation = fe::integrate<typename Beam::Vector, Rule>(
+      h, [&](double x) -> typename Beam::Vector { return arm.mass_per_length * beam.shape(x); });
+  typename Beam::Vector section_turn = Beam::Vector::Zero();
+  if constexpr (!std::is_same_v<Beam, fe::HermiteBeam<double>>)
+    section_turn = fe::integrate<typename Beam::Vector, Rule>(
+        h, [&](double x) -> typename Beam::Vector { return arm.rotary_inertia_per_length * beam.rotation_shape(x); });
   const typename Bar::Matrix Mt = bar.mass(), Kt = bar.stiffness();
 
   Triplets m, k;
@@ -54,15 +81,17 @@ MoritaDiscretization assemble(const MoritaArm& arm, const MoritaDofMap& dofs, co
     scatter_add<Beam>(k, Kb, bd);
     scatter_add<Bar>(m, Mt, td);
     scatter_add<Bar>(k, Kt, td);
-    // T_arm = ½∫ρ(rθ̇ − ẇ)²: the cross term −θ̇∫ρ r ẇ couples θ with the bending dofs.
-    const Beam::Vector coupling = beam.first_moment(dofs.node_position(e));
+    // T_arm = ½∫ρ(rθ̇ − ẇ)² (+ ½∫ρI(θ̇ − ψ̇)² on a Timoshenko beam): the cross terms
+    // −θ̇∫ρ r ẇ (− θ̇∫ρI ψ̇) couple θ with the bending dofs.
+    const typename Beam::Vector coupling = moment + dofs.node_position(e) * translation + section_turn;
     for (int i = 0; i < 4; ++i)
       if (bd[i] >= 0) add_symmetric(m, th, bd[i], -coupling(i));
   }
   // Tip body: ½m(Lθ̇ − ẇ_E − e_zφ̇_E)² + ½J_xφ̇_E²; arm rigid rotation ½(ρL³/3)θ̇²; motor ½J_mθ̇².
   const Eigen::Index wE = dofs.w(N), pE = dofs.phi(N);
   const double ez = tip.com_offset;
-  add_symmetric(m, th, th, arm.motor_inertia + arm.mass_per_length * L * L * L / 3 + tip.mass * L * L);
+  const double section_inertia = theory == BeamTheory::timoshenko ? arm.rotary_inertia_per_length * L : 0.0;
+  add_symmetric(m, th, th, arm.motor_inertia + arm.mass_per_length * L * L * L / 3 + section_inertia + tip.mass * L * L);
   add_symmetric(m, th, wE, -tip.mass * L);
   add_symmetric(m, th, pE, -tip.mass * L * ez);
   add_symmetric(m, wE, wE, tip.mass);
@@ -72,6 +101,8 @@ MoritaDiscretization assemble(const MoritaArm& arm, const MoritaDofMap& dofs, co
   MoritaDiscretization out;
   out.arm = arm;
   out.dofs = dofs;
+  out.beam = theory;
+  out.timoshenko = variant;
   auto& sys = out.system;
   sys.M = from_triplets(n, n, m);
   sys.K = from_triplets(n, n, k);
@@ -113,34 +144,38 @@ MoritaDiscretization assemble(const MoritaArm& arm, const MoritaDofMap& dofs, co
 
 }  // namespace
 
-dae::Functional bending_moment_at(const MoritaDiscretization& disc, double r)
-{
-  const MoritaDofMap& dofs = disc.dofs;
-  const int N = dofs.n_elements;
-  const double h = dofs.element_length();
-  const fe::HermiteBeam<double> beam{h, disc.arm.bending_stiffness, disc.arm.mass_per_length};
-  const int e = std::min(N - 1, int(std::floor(r / h)));
-  const fe::HermiteBeam<double>::Vector d2 = beam.shape_d2(r - dofs.node_position(e));
-  const Eigen::Index gd[4] = {dofs.w(e), dofs.slope(e), dofs.w(e + 1), dofs.slope(e + 1)};
-  dae::Functional f;
-  for (int i = 0; i < 4; ++i)
-    if (gd[i] >= 0) f.add(Part::q, gd[i], disc.arm.bending_stiffness * d2(i));
-  return f;
-}
+namespace {
 
-dae::Functional displacement_at(const MoritaDiscretization& disc, double r)
+/// `scale` × the element's `shape`-functions at r (w: displacement, else EI × curvature).
+template <class Beam>
+dae::Functional bending_at(const MoritaDiscretization& disc, double r, bool curvature)
 {
   const MoritaDofMap& dofs = disc.dofs;
   const double h = dofs.element_length();
-  const fe::HermiteBeam<double> beam{h, disc.arm.bending_stiffness, disc.arm.mass_per_length};
+  const Beam beam = bending_element<Beam>(disc.arm, h);
   const int e = std::clamp(int(std::floor(r / h)), 0, dofs.n_elements - 1);
-  const fe::HermiteBeam<double>::Vector n = beam.shape(r - dofs.node_position(e));
+  const double x = r - dofs.node_position(e);
+  const typename Beam::Vector n = curvature ? typename Beam::Vector(disc.arm.bending_stiffness * bending_curvature(beam, x))
+                                            : beam.shape(x);
   const Eigen::Index gd[4] = {dofs.w(e), dofs.slope(e), dofs.w(e + 1), dofs.slope(e + 1)};
   dae::Functional f;
   for (int i = 0; i < 4; ++i)
     if (gd[i] >= 0) f.add(Part::q, gd[i], n(i));
   return f;
 }
+
+dae::Functional bending(const MoritaDiscretization& disc, double r, bool curvature)
+{
+  if (disc.beam == BeamTheory::euler_bernoulli) return bending_at<fe::HermiteBeam<double>>(disc, r, curvature);
+  if (disc.timoshenko == TimoshenkoVariant::linear) return bending_at<fe::TimoshenkoLinearBeam<double>>(disc, r, curvature);
+  return bending_at<fe::TimoshenkoExactBeam<double>>(disc, r, curvature);
+}
+
+}  // namespace
+
+dae::Functional bending_moment_at(const MoritaDiscretization& disc, double r) { return bending(disc, r, true); }
+
+dae::Functional displacement_at(const MoritaDiscretization& disc, double r) { return bending(disc, r, false); }
 
 namespace {
 
@@ -176,9 +211,20 @@ MoritaDiscretization assemble_morita(const MoritaArm& arm, const MoritaDiscretiz
   const MoritaDofMap dofs{options.elements, arm.length, options.torsion};
   if (!(options.damping.alpha >= 0.0 && options.damping.beta >= 0.0))
     throw ConfigError("assemble_morita: Rayleigh damping coefficients must be >= 0");
-  if (options.torsion == TorsionElement::linear)
-    return assemble<fe::TorsionBar<double>>(arm, dofs, options.damping, sensors);
-  return assemble<fe::QuadraticTorsionBar<double>>(arm, dofs, options.damping, sensors);
+  if (options.beam == BeamTheory::timoshenko && !(arm.shear_stiffness > 0.0 && arm.rotary_inertia_per_length >= 0.0))
+    throw ConfigError("assemble_morita: a Timoshenko beam needs shear_stiffness > 0 and rotary_inertia_per_length >= 0");
+  using fe::HermiteBeam, fe::TimoshenkoExactBeam, fe::TimoshenkoLinearBeam, fe::TorsionBar, fe::QuadraticTorsionBar;
+  const bool linear_torsion = options.torsion == TorsionElement::linear;
+  const auto with = [&](auto bar, auto beam) {
+    return assemble<decltype(bar), decltype(beam)>(arm, dofs, options.damping, sensors, options.beam, options.timoshenko);
+  };
+  if (options.beam == BeamTheory::euler_bernoulli)
+    return linear_torsion ? with(TorsionBar<double>{}, HermiteBeam<double>{}) : with(QuadraticTorsionBar<double>{}, HermiteBeam<double>{});
+  if (options.timoshenko == TimoshenkoVariant::linear)
+    return linear_torsion ? with(TorsionBar<double>{}, TimoshenkoLinearBeam<double>{})
+                          : with(QuadraticTorsionBar<double>{}, TimoshenkoLinearBeam<double>{});
+  return linear_torsion ? with(TorsionBar<double>{}, TimoshenkoExactBeam<double>{})
+                        : with(QuadraticTorsionBar<double>{}, TimoshenkoExactBeam<double>{});
 }
 
 }  // namespace flexarm::models::morita2002

@@ -33,8 +33,11 @@ BuiltModel Morita2002::build() const
   BuiltModel m;
   m.name = "morita2002";
   const int N = discretization.elements;
-  m.discretization = describe_discretization("N = " + std::to_string(N) + " elements", S.n_dofs(), discretization.modes,
-                                             discretization.modal_ratio);
+  std::string elements = "N = " + std::to_string(N) + " elements";
+  if (discretization.beam == BeamTheory::timoshenko)
+    elements += std::string(" (Timoshenko bending, ") +
+                (discretization.timoshenko == TimoshenkoVariant::exact ? "exact-stiffness" : "linear") + " elements)";
+  m.discretization = describe_discretization(elements, S.n_dofs(), discretization.modes, discretization.modal_ratio);
   m.discretization_brief = "N = " + std::to_string(N);
   m.notes = std::string("root moment from ") +
             (root_moment == RootMomentSensor::strain_gauge ? "strain_gauge" : "consistent_reaction");

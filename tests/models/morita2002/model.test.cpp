@@ -124,3 +124,35 @@ TEST_CASE("damping.modal_ratio: every locked-hub mode of the modal arm has that 
   const auto plain = test_support::morita_scenario("pds_step.yaml", {"discretization.elements=8", "discretization.modes=6"});
   CHECK(plain.spec->build().system.C.nonZeros() == 0);
 }
+
+TEST_CASE("A Timoshenko arm of huge shear stiffness reproduces Morita's Euler-Bernoulli results",
+          "[models][morita2002][timoshenko]")
+{
+  // The exact-stiffness Timoshenko element with φ = 12EI/(κGA h²) → 0 and no rotary inertia
+  // is the Hermite element (its w shape functions and its stiffness tend to Hermite's), so
+  // the whole closed loop must agree to O(φ): here φ = 1e-8.
+  Morita2002 eb;
+  eb.discretization.elements = 8;
+  Morita2002 tim = eb;
+  const double h = eb.arm.length / 8;
+  tim.discretization.beam = BeamTheory::timoshenko;
+  tim.arm.shear_stiffness = 12 * eb.arm.bending_stiffness / (1e-8 * h * h);
+  tim.arm.rotary_inertia_per_length = 0.0;
+  const Trace a = run_exact(eb, 1.0), b = run_exact(tim, 1.0);
+  for (const char* column : {"theta", "contact_force", "root_moment_gauge", "root_moment_reaction", "torsion_moment",
+                             "w_tip", "phi_tip", "lyapunov"}) {
+    const double scale = std::max(1e-3, std::abs(a.rows.back()[a.col(column)]));
+    INFO(column << ": max |Euler-Bernoulli - Timoshenko| = " << max_difference(a, b, column) << " (scale " << scale << ")");
+    CHECK(max_difference(a, b, column) <= 1e-6 * scale);
+  }
+  // A real shear stiffness changes the answer (the check above is not vacuous): κGA = 100 EI/L².
+  Morita2002 soft = tim;
+  soft.arm.shear_stiffness = 100 * eb.arm.bending_stiffness / (eb.arm.length * eb.arm.length);
+  const Trace c = run_exact(soft, 1.0);
+  CHECK(max_difference(a, c, "theta") > 1e-4 * std::abs(a.rows.back()[a.col("theta")]));
+  // Its statics are still exact at the nodes: the closed forms (16)-(18) with the shear term.
+  for (const auto& row : soft.build().equilibrium) {
+    INFO(row.key << ": closed form " << row.closed_form << ", FE " << row.fe);
+    CHECK(row.fe == Approx(row.closed_form).epsilon(1e-10).margin(1e-15));
+  }
+}

@@ -7,10 +7,8 @@
 
 namespace flexarm::models::endo {
 
-/// The Timoshenko element (include/flexarm/fe/timoshenko_beam.hpp): `exact`, interdependent
-/// interpolation with the exact static stiffness (static nodal values exact for any N), or
-/// `linear`, linear w and φ with one-point shear integration (errors O(h²)).
-enum class BeamElement { exact, linear };
+/// The Timoshenko element variant of the arm (models::TimoshenkoVariant).
+using BeamElement = TimoshenkoVariant;
 
 /// Where each unknown lives in q = [s, θ, then per node i = 1..N: w_i, φ_i]. Node 0 is
 /// clamped to the hub (w = φ = 0); nodes at x_i = i l/N.
@@ -27,6 +25,17 @@ struct EndoDofMap {
   [[nodiscard]] double node_position(int node) const { return length * node / n_elements; }
 };
 
+/// How a hub coordinate (s or θ) moves: driven by its actuator (the controller's command), held
+/// at zero, or following a prescribed time history. Locked and prescribed coordinates are
+/// constraint rows G q = g(t) after the contact row; their multipliers are the drive's force
+/// or torque (readings `slider_force_reaction`, `hub_torque_reaction`).
+enum class Drive { actuated, locked, prescribed };
+
+struct HubDrive {
+  Drive drive = Drive::actuated;
+  dae::MotionPtr motion;  ///< for Drive::prescribed
+};
+
 struct EndoDiscretizationOptions {
   int elements = 16;  ///< N ≥ 1
   BeamElement element = BeamElement::exact;
@@ -36,6 +45,8 @@ struct EndoDiscretizationOptions {
   int modes = 0;
   /// ζ ≥ 0 of every locked-hub mode of the modal arm (analysis::modal_damping); modal arm only.
   double modal_ratio = 0.0;
+  HubDrive slider;  ///< s
+  HubDrive motor;   ///< θ
 };
 
 struct EndoDiscretization {
@@ -58,7 +69,8 @@ struct EndoDiscretization {
 ///   root_shear_reaction = M s̈ − F_s [N] and root_moment_reaction = J θ̈ − τ_m [N·m]: the
 ///   loads the discrete arm exerts on the slider and the motor (Endo's Kw'(0), EIφ'(0) by
 ///   eq. (1); equal to root_shear and root_moment in statics),
-///   w_tip = w(l) [m], rotation_tip = φ(l) [rad].
+///   w_tip = w(l) [m], rotation_tip = φ(l) [rad], and for a locked or prescribed hub
+///   slider_force_reaction [N] or hub_torque_reaction [N·m], the multiplier of its row.
 /// Cost and storage linear in N. Throws ConfigError for N < 1 or negative damping.
 [[nodiscard]] EndoDiscretization assemble_endo(const EndoArm& arm, const EndoDiscretizationOptions& options);
 

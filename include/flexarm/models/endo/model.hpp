@@ -23,10 +23,13 @@ struct Endo final : ModelSpec {
   BoundaryGains gains{};                ///< the paper's k_i (k̃_i = M k_i, J k_i)
   ControllerConstants controller_constants;
   Cancellation cancellation = Cancellation::consistent_reaction;
+  /// false: `controller: {type: none}`, no control law (every hub locked, prescribed or free).
+  bool boundary_control = true;
   double force_filter_bandwidth = 200.0;  ///< ω_c of contact_force_filtered [rad/s]
 
   /// The FE model (assemble_endo), its desired statics (eq. (3) and FE, slider held at s_d),
   /// the boundary controller, the force instrument and the trace columns of docs/trace.md.
+  /// Without control (type none): no target and no statics; the hubs' reactions are columns.
   [[nodiscard]] BuiltModel build() const override;
 };
 

@@ -8,7 +8,8 @@ namespace flexarm::models::morita2002 {
 ///   w_d(r) = (3Lr² − r³) f_d / (6EI),  φ_d(r) = l_z r f_d / GJ,
 ///   θ_d = h₀ f_d / (3 EI GJ), h₀ = GJ L² + 3 EI l_z².
 /// Derived values: root moment EI w_d''(0) = L f_d (the motor's feedforward torque),
-/// torsion moment GJ φ_d'(0) = l_z f_d.
+/// torsion moment GJ φ_d'(0) = l_z f_d. On a Timoshenko arm (shear_stiffness > 0) the shear
+/// adds f_d r/κGA to w_d (so f_d/κGA to w_d' and θ_d); moments are unchanged.
 struct DesiredState {
   double contact_force_d = 0.0;   ///< f_d [N]
   double theta_d = 0.0;           ///< [rad]

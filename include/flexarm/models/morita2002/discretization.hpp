@@ -11,7 +11,8 @@ namespace flexarm::models::morita2002 {
 enum class TorsionElement { linear, quadratic };
 
 /// Where each unknown lives in q. Nodes 0..N at r_i = iL/N; node 0 is clamped
-/// (w = w' = φ = 0). q = [θ, then per element e = 0..N−1: (φ at the element's midpoint if
+/// (w = w' = φ = 0). slope() is w' on the Euler–Bernoulli beam, the section rotation ψ on a
+/// Timoshenko beam. q = [θ, then per element e = 0..N−1: (φ at the element's midpoint if
 /// quadratic), w, w', φ of node e + 1]: interleaving keeps the beam part banded; θ couples to
 /// every bending dof through the mass.
 struct MoritaDofMap {
@@ -40,6 +41,12 @@ struct MoritaDofMap {
 /// Structural damping on the arm's elastic coordinates (all but θ): models::RayleighDamping.
 using RayleighDamping = models::RayleighDamping;
 
+/// The bending beam: Morita's Euler–Bernoulli (Hermite cubic elements, dofs w and w' per
+/// node) or a Timoshenko beam (fe/timoshenko_beam.hpp, dofs w and the section rotation ψ in
+/// the same places; κGA and ρI from MoritaArm). With κGA → ∞ and ρI = 0 the exact
+/// Timoshenko element is the Hermite element.
+enum class BeamTheory { euler_bernoulli, timoshenko };
+
 struct MoritaDiscretizationOptions {
   MoritaDiscretizationOptions() = default;
   MoritaDiscretizationOptions(int n_elements, TorsionElement torsion_element = TorsionElement::quadratic)
@@ -49,6 +56,8 @@ struct MoritaDiscretizationOptions {
 
   int elements = 16;  ///< N
   TorsionElement torsion = TorsionElement::quadratic;
+  BeamTheory beam = BeamTheory::euler_bernoulli;
+  TimoshenkoVariant timoshenko = TimoshenkoVariant::exact;  ///< with BeamTheory::timoshenko
   RayleighDamping damping;
   /// > 0: the model builder projects the arm on θ, the contact force's static shape and this
   /// many lowest modes with the hub fixed (analysis::craig_bampton_basis); 0: the full FE model.
@@ -65,10 +74,13 @@ struct MoritaSensors {
 struct MoritaDiscretization {
   MoritaArm arm;
   MoritaDofMap dofs;
+  BeamTheory beam = BeamTheory::euler_bernoulli;
+  TimoshenkoVariant timoshenko = TimoshenkoVariant::exact;
   dae::MechanicalSystem system;
 };
 
-/// Galerkin projection of the energies (5)–(6) on N Hermite bending and N torsion elements:
+/// Galerkin projection of the energies (5)–(6) on N Hermite bending (or Timoshenko, with its
+/// shear energy ½∫κGA(w' − ψ)² and rotary inertia ½∫ρI(θ̇ − ψ̇)²) and N torsion elements:
 /// M is the exact mass of T (motor, arm with its rigid–flexible coupling −∫ρ r N dr, tip
 /// body), K of the strain energy, B the motor torque (actuator `hub_torque`, N·m), G the
 /// contact row Lθ − w_E − l_zφ_E. Cost and storage are linear in N. Declared readings:
@@ -80,8 +92,8 @@ struct MoritaDiscretization {
 [[nodiscard]] MoritaDiscretization assemble_morita(const MoritaArm& arm,
                                                    const MoritaDiscretizationOptions& options,
                                                    const MoritaSensors& sensors = {});
-/// EI w_h''(r) as a functional of q, on the element holding r (the one to its right at a
-/// node): what a strain gauge at r reads. 0 ≤ r ≤ L.
+/// EI w_h''(r) (EI ψ_h'(r) on a Timoshenko beam) as a functional of q, on the element holding
+/// r (the one to its right at a node): what a strain gauge at r reads. 0 ≤ r ≤ L.
 [[nodiscard]] dae::Functional bending_moment_at(const MoritaDiscretization& disc, double r);
 
 /// w_h(r) and the torsion angle φ_h(r) as functionals of q (on the element holding r, the one

@@ -22,6 +22,10 @@ struct MoritaArm {
   double torsional_stiffness = 0.0;  ///< GJ [N·m²], > 0
   double motor_inertia = 0.0;        ///< J_m [kg·m²], > 0
   TipBody tip;
+  /// For a Timoshenko bending beam only (discretization.beam: timoshenko): κGA [N], > 0, and
+  /// the sections' rotary inertia ρI [kg·m], ≥ 0 (Morita's Euler–Bernoulli arm has neither).
+  double shear_stiffness = 0.0;
+  double rotary_inertia_per_length = 0.0;
 };
 
 /// The arm of Morita et al. (2002), Section 5 (the parameters of data/morita2002/*.yaml).
