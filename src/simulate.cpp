@@ -157,13 +157,22 @@ class ExactStepper final : public Stepper {
 
 }  // namespace
 
+bool motions_propagate_exactly(const dae::MechanicalSystem& system)
+{
+  for (const auto& m : system.motions) {
+    dae::Exosystem e;
+    if (m && !m->exosystem(e)) return false;
+  }
+  return true;
+}
+
 Method resolve_method(Method requested, const control::Controller& c, const dae::MechanicalSystem& system,
                       std::string& reason)
 {
   const bool lti = propagates_exactly(c);
   if (requested == Method::automatic) {
-    if (system.has_motions()) {
-      reason = "auto: a prescribed motion drives the constraints, a forcing exact propagation does not carry";
+    if (!motions_propagate_exactly(system)) {
+      reason = "auto: a prescribed motion (a spline table) has no linear generator for exact propagation";
       return Method::ida;
     }
     reason = lti ? "auto: " + c.name() + " is linear and stateless, so the closed loop is LTI between breakpoints"
@@ -205,9 +214,9 @@ SimulationResult run(dae::ClosedLoopDae& dae, const SimulationOptions& options, 
   SimulationResult result;
   result.method = resolve_method(options.method, dae.controller(), dae.system(), result.method_reason);
   std::unique_ptr<Stepper> stepper;
-  if (result.method == Method::exact && dae.system().has_motions())
-    throw ConfigError("solver.method: exact cannot carry a prescribed motion (a time-dependent forcing of the "
-                      "constraints); use solver.method: ida or auto");
+  if (result.method == Method::exact && !motions_propagate_exactly(dae.system()))
+    throw ConfigError("solver.method: exact cannot carry a spline-table motion (it has no linear generator); use "
+                      "solver.method: ida or auto");
   if (result.method == Method::exact) stepper = std::make_unique<ExactStepper>(dae, options, columns);
   else stepper = std::make_unique<IdaStepper>(dae, options);
   std::vector<double> row;

@@ -6,6 +6,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "flexarm/config/load_scenario.hpp"
 #include "support/morita.hpp"
 
 using namespace flexarm;
@@ -66,4 +67,30 @@ TEST_CASE("Shipped step configs agree with 4x the elements at every row", "[accu
     CHECK(i.theta <= 1e-6);
     CHECK(i.filtered <= 5e-3);
   }
+}
+
+TEST_CASE("The shipped Endo step agrees with 4x the elements at every row", "[accuracy][long][endo]")
+{
+  // data/endo/step.yaml (64 elements on 16 modes, exact) against the full arm with 256
+  // elements, exact: the issue's target is s and θ within 1e-6 at every row.
+  const std::string config = std::string(FLEXARM_DATA_DIR) + "/endo/step.yaml";
+  const config::Scenario sc = config::load_scenario(config);
+  const config::Scenario fine =
+      config::load_scenario(config, {"discretization.modes=all", "discretization.elements=256", "solver.method=exact"});
+  const Trace shipped = test_support::run(sc.spec->build(), sc.simulation);
+  const Trace reference = test_support::run(fine.spec->build(), fine.simulation);
+  REQUIRE(shipped.rows.size() == reference.rows.size());
+  const double ds = test_support::max_difference(shipped, reference, "s");
+  const double dtheta = test_support::max_difference(shipped, reference, "theta");
+  const double dforce = test_support::max_difference(shipped, reference, "contact_force");
+  const double dfiltered = test_support::max_difference(shipped, reference, "contact_force_filtered");
+  std::cout << "endo step.yaml (" << shipped.summary.method << ", " << shipped.summary.wall_seconds
+            << " s) vs 256 full elements: max |ds| = " << ds << " m, |dtheta| = " << dtheta
+            << " rad, |d contact_force| = " << dforce << " N, |d contact_force_filtered| = " << dfiltered << " N\n";
+  CHECK(shipped.summary.method == "exact");
+  CHECK(ds <= 1e-6);
+  CHECK(dtheta <= 1e-6);
+  // The raw force rings at kHz with ζ ~ 1e-5 (docs/validation.md §9): its phase drifts with
+  // any change of the model, so only the low-passed force is compared row by row.
+  CHECK(dfiltered <= 1e-2);
 }

@@ -180,9 +180,9 @@ void check_method(const Scenario& sc, const BuiltModel& model)
   if (sc.simulation.method == flexarm::Method::exact && !flexarm::propagates_exactly(c))
     throw flexarm::ConfigError(sc.method_location + ": exact needs a stateless controller that declares itself " +
                                "linear; " + c.name() + " does not (use ida)");
-  if (sc.simulation.method == flexarm::Method::exact && model.system.has_motions())
-    throw flexarm::ConfigError(sc.method_location + ": exact cannot carry a prescribed motion (a time-dependent "
-                               "forcing of the constraints); use ida or auto");
+  if (sc.simulation.method == flexarm::Method::exact && !flexarm::motions_propagate_exactly(model.system))
+    throw flexarm::ConfigError(sc.method_location + ": exact cannot carry a spline-table motion (it has no linear "
+                               "generator); use ida or auto");
 }
 
 /// Where a run's trace goes, and where that name came from (for messages).

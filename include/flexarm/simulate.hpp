@@ -31,9 +31,13 @@ using RowObserver = std::function<void(const std::vector<double>& row)>;
   return controller.is_linear() && controller.n_states() == 0;
 }
 
+/// Whether every prescribed motion of `system` has a linear generator (dae::Exosystem: cosine
+/// ramps, sines, ramps, holds do; a spline table does not), so exact propagation carries it.
+[[nodiscard]] bool motions_propagate_exactly(const dae::MechanicalSystem& system);
+
 /// The method a run of `controller` on `system` uses under `requested`, and why (in
-/// `reason`): exact where the controller propagates exactly and no constraint follows a
-/// prescribed motion (a time-dependent forcing the propagator does not carry).
+/// `reason`): exact where the controller propagates exactly and every prescribed motion has
+/// a linear generator.
 [[nodiscard]] Method resolve_method(Method requested, const control::Controller& controller,
                                     const dae::MechanicalSystem& system, std::string& reason);
 

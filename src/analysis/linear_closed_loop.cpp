@@ -19,8 +19,6 @@ LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const co
     : system_(system)
 {
   if (controller.n_states() != 0) throw Error("LinearClosedLoop: the controller must be stateless");
-  if (system.has_motions())
-    throw Error("LinearClosedLoop: the system has a prescribed motion (time-dependent constraints); use IDA");
   const Index n = system.n_dofs(), na = system.n_actuators();
   const Eigen::MatrixXd M(system.M), K(system.K), G(system.G);
   const Eigen::MatrixXd C = system.C.nonZeros() > 0 ? Eigen::MatrixXd(system.C) : Eigen::MatrixXd::Zero(n, n);
@@ -59,14 +57,58 @@ LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const co
   T_ = null_space(G);
   gram_.compute(G * G.transpose());
   const Index r = n - m;
+  r_ = r;
   const Eigen::MatrixXd Ms = T_.transpose() * M * T_, Ks = T_.transpose() * K * T_;
 
+  // Prescribed motions G q = g(t) as exosystem states w (ẇ = S_w w, g = C_g w): q = Tξ + Q_w w
+  // with a particular solution G Q_w = C_g, v = Tξ̇ + V_w w, a = Tξ̈ + A_w w.
+  std::vector<dae::Exosystem> exo;
+  std::vector<Index> exo_row;
+  for (std::size_t k = 0; k < system.motions.size(); ++k) {
+    if (!system.motions[k]) continue;
+    dae::Exosystem e;
+    if (!system.motions[k]->exosystem(e))
+      throw Error("LinearClosedLoop: the motion " + system.motions[k]->describe() +
+                  " has no linear generator (exosystem); use IDA");
+    if (e.c.cwiseAbs().maxCoeff() == 0.0) continue;  // g = 0: a locked coordinate
+    exo.push_back(e);
+    exo_row.push_back(Index(k));
+  }
+  nw_ = 0;
+  for (const auto& e : exo) nw_ += e.S.rows();
+  const Index nw = nw_;
+  Eigen::MatrixXd Sw = Eigen::MatrixXd::Zero(nw, nw), Cg = Eigen::MatrixXd::Zero(m, nw);
+  w0_ = Eigen::VectorXd::Zero(nw);
+  for (std::size_t j = 0, at = 0; j < exo.size(); at += std::size_t(exo[j].S.rows()), ++j) {
+    const Index size = exo[j].S.rows(), first = Index(at);
+    Sw.block(first, first, size, size) = exo[j].S;
+    Cg.block(exo_row[j], first, 1, size) = exo[j].c;
+    w0_.segment(first, size) = exo[j].w0;
+  }
+  // The particular solution is the (nearly) static one, argmin ½qᵀ(K + cM)q s.t. Gq = g with
+  // c = 1e-8 ‖K‖/‖M‖: its elastic forces are the physical ones. (The least-squares Gᵀ(GGᵀ)⁻¹g
+  // displaces the contact dof alone, K Q_w is then ~1e9 N per radian, and the matrix
+  // exponential's scaling to that norm costs the exosystem 7 digits: measured.)
+  Eigen::MatrixXd Qw = Eigen::MatrixXd::Zero(n, nw);
+  if (nw > 0) {
+    const double c = 1e-8 * K.norm() / M.norm();
+    Eigen::MatrixXd saddle = Eigen::MatrixXd::Zero(n + m, n + m);
+    saddle.topLeftCorner(n, n) = K + c * M;
+    saddle.topRightCorner(n, m) = G.transpose();
+    saddle.bottomLeftCorner(m, n) = G;
+    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n + m, nw);
+    rhs.bottomRows(m) = Cg;
+    Qw = saddle.partialPivLu().solve(rhs).topRows(n);
+    Qw += G.transpose() * gram_.solve(Cg - G * Qw);  // G Q_w = C_g to round-off, not to cond(saddle)·ε
+  }
+  const Eigen::MatrixXd Vw = Qw * Sw, Aw = Vw * Sw;
+
   // Modal coordinates of the open loop first: q = Tξ, ξ = Φη with TᵀKTΦ = TᵀMTΦΩ²,
-  // ΦᵀTᵀMTΦ = I, so η̈ = B_η(u + d) − C_η η̇ − Ω²η with Ω² diagonal by construction. Ω² is
-  // taken from the eigenvalues, not re-multiplied: on a rigid mode (an arm on a slider and a
-  // motor can turn about its contact point, so TᵀKT is only semi-definite and the controller
-  // holds that mode) ΦᵀKΦ would carry ε·ω_max² of elastic energy, more than the controller's
-  // stiffness there (measured: 5e-7 of the contact force).
+  // ΦᵀTᵀMTΦ = I, so η̈ = B_η(u + d) − C_η η̇ − Ω²η − F_w w with Ω² diagonal by construction.
+  // Ω² is taken from the eigenvalues, not re-multiplied: on a rigid mode (an arm on a slider
+  // and a motor can turn about its contact point, so TᵀKT is only semi-definite and the
+  // controller holds that mode) ΦᵀKΦ would carry ε·ω_max² of elastic energy, more than the
+  // controller's stiffness there (measured: 5e-7 of the contact force).
   const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> modal(Ks, Ms);
   if (modal.info() != Eigen::Success) throw Error("LinearClosedLoop: the constrained modes failed");
   // Eigenvalues are known to about ε·ω_max² absolutely: below 100ε·ω_max² a mode is rigid as
@@ -79,7 +121,7 @@ LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const co
   const Eigen::VectorXd omega2 = modal.eigenvalues().unaryExpr([rigid](double e) { return e > rigid ? e : 0.0; });
   const Eigen::MatrixXd TPhi = T_ * Phi;
   const Eigen::MatrixXd Ceta = TPhi.transpose() * C * TPhi, Beta = TPhi.transpose() * B;
-  const Eigen::MatrixXd to_eta = Phi.transpose() * Ms * T_.transpose();  // η from q (Φ⁻¹ = ΦᵀMs)
+  const Eigen::MatrixXd Fw = TPhi.transpose() * (M * Aw + C * Vw + K * Qw);
 
   // The law u = S(c0 + L(Pq q + Pv v + Pa a + Pu(u + d))) solved together with the dynamics:
   // η̈ is eliminated first, so that a law that reads the hub's own reaction (M s̈ − F_s, which
@@ -95,40 +137,56 @@ LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const co
   u0_ = Wlu.solve(S * c0);
   const Eigen::MatrixXd Uq = Wlu.solve(SL * Pq * TPhi - Pa_eta * omega2.asDiagonal());
   const Eigen::MatrixXd Uv = Wlu.solve(SL * Pv * TPhi - Pa_eta * Ceta);
-  u_by_q_ = Uq * to_eta;
-  u_by_v_ = Uv * to_eta;
-  u_by_a_ = Eigen::MatrixXd::Zero(na, n);
+  const Eigen::MatrixXd Uw = Wlu.solve(SL * (Pq * Qw + Pv * Vw + Pa * Aw) - Pa_eta * Fw);
   u_by_d_ = Wlu.solve(SL * Pu + Pa_eta * Beta);  // the readings see the applied input u + d
   Eigen::MatrixXd Keta = -Beta * Uq;
   Keta.diagonal() += omega2;
   const Eigen::MatrixXd Deta = Ceta - Beta * Uv;
 
-  // Energy coordinates z = (σ η, η̇) keep the first-order matrix nearly normal, so its
+  // Energy coordinates z = (σ η, w, η̇) keep the first-order matrix nearly normal, so its
   // eigen-decomposition is accurate to ε·|λ|max (in ξ, ξ̇ it is not: entries span ω_max² ≈ 1e12
   // and the high modes' tiny real parts come out with the wrong sign); the control law is a
   // low-rank perturbation. σ = Ω, and on a rigid mode (any positive σ is exact there) the
   // square root of its closed-loop stiffness, which puts its energy on the others' footing.
+  // The exosystem states w sit between the halves, so that q and v are maps of contiguous
+  // segments of z (q_map, v_map).
   Eigen::VectorXd sigma(r);
   for (Index i = 0; i < r; ++i) sigma[i] = std::sqrt(omega2[i] > 0.0 ? omega2[i] : std::max(std::abs(Keta(i, i)), rigid));
-  A_ = Eigen::MatrixXd::Zero(2 * r, 2 * r);
-  A_.topRightCorner(r, r) = sigma.asDiagonal();
-  A_.bottomLeftCorner(r, r) = -Keta * sigma.cwiseInverse().asDiagonal();
-  A_.bottomRightCorner(r, r) = -Deta;
-  b_ = Eigen::VectorXd::Zero(2 * r);
-  b_.tail(r) = Beta * u0_;
-  E_ = Eigen::MatrixXd::Zero(2 * r, na);
-  E_.bottomRows(r) = Beta * (Eigen::MatrixXd::Identity(na, na) + u_by_d_);
-  q_by_z_ = TPhi * sigma.cwiseInverse().asDiagonal();
-  v_by_z_ = TPhi;
+  const Index nz = 2 * r + nw, z2 = r + nw;
+  A_ = Eigen::MatrixXd::Zero(nz, nz);
+  A_.block(0, z2, r, r) = sigma.asDiagonal();
+  A_.block(r, r, nw, nw) = Sw;
+  A_.block(z2, 0, r, r) = -Keta * sigma.cwiseInverse().asDiagonal();
+  // z holds γw: the motion's forcing block is balanced against the elastic one (the matrix
+  // exponential's scaling follows the largest block; an unbalanced forcing costs digits).
+  const Eigen::MatrixXd forcing_w = -(Fw - Beta * Uw);
+  const double elastic = A_.block(z2, 0, r, r).norm();
+  const double gamma = nw > 0 && forcing_w.norm() > elastic && elastic > 0.0 ? forcing_w.norm() / elastic : 1.0;
+  A_.block(z2, r, r, nw) = forcing_w / gamma;
+  w0_ *= gamma;
+  A_.block(z2, z2, r, r) = -Deta;
+  b_ = Eigen::VectorXd::Zero(nz);
+  b_.segment(z2, r) = Beta * u0_;
+  E_ = Eigen::MatrixXd::Zero(nz, na);
+  E_.middleRows(z2, r) = Beta * (Eigen::MatrixXd::Identity(na, na) + u_by_d_);
+  q_by_z_.resize(n, r + nw);
+  q_by_z_ << TPhi * sigma.cwiseInverse().asDiagonal(), Qw / gamma;
+  v_by_z_.resize(n, nw + r);
+  v_by_z_ << Vw / gamma, TPhi;
+  a_by_w_ = Aw / gamma;
+  u_by_z_.resize(na, nz);
+  u_by_z_ << Uq * sigma.cwiseInverse().asDiagonal(), Uw / gamma, Uv;
 
   if (filter.bandwidth > 0.0) {
     // s̈ + √2 ω ṡ + ω² s = ω² f(z, d), with f affine in (z, d): probe it column by column.
     const double w = filter.bandwidth;
     const dae::Functional& input = system.reading(filter.reading).functional;
-    Eigen::VectorXd e = Eigen::VectorXd::Zero(2 * r), d = Eigen::VectorXd::Zero(na);
+    Eigen::VectorXd e = rest_mechanics(), d = Eigen::VectorXd::Zero(na);
+    // Probed about z = 0 (f affine): the constant part at z = 0, then each unit column.
+    e.setZero();
     filter_f0_ = read(input, state(e, d));
-    filter_by_z_.resize(2 * r);
-    for (Index i = 0; i < 2 * r; ++i) {
+    filter_by_z_.resize(nz);
+    for (Index i = 0; i < nz; ++i) {
       e[i] = 1.0;
       filter_by_z_[i] = read(input, state(e, d)) - filter_f0_;
       e[i] = 0.0;
@@ -139,18 +197,18 @@ LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const co
       filter_by_d_[j] = read(input, state(e, d)) - filter_f0_;
       d[j] = 0.0;
     }
-    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * r + 2, 2 * r + 2);
-    A.topLeftCorner(2 * r, 2 * r) = A_;
-    A(2 * r, 2 * r + 1) = 1.0;
-    A(2 * r + 1, 2 * r) = -w * w;
-    A(2 * r + 1, 2 * r + 1) = -std::sqrt(2.0) * w;
-    A.block(2 * r + 1, 0, 1, 2 * r) = w * w * filter_by_z_;
-    Eigen::VectorXd b = Eigen::VectorXd::Zero(2 * r + 2);
-    b.head(2 * r) = b_;
-    b[2 * r + 1] = w * w * filter_f0_;
-    Eigen::MatrixXd E = Eigen::MatrixXd::Zero(2 * r + 2, na);
-    E.topRows(2 * r) = E_;
-    E.row(2 * r + 1) = w * w * filter_by_d_;
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(nz + 2, nz + 2);
+    A.topLeftCorner(nz, nz) = A_;
+    A(nz, nz + 1) = 1.0;
+    A(nz + 1, nz) = -w * w;
+    A(nz + 1, nz + 1) = -std::sqrt(2.0) * w;
+    A.block(nz + 1, 0, 1, nz) = w * w * filter_by_z_;
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(nz + 2);
+    b.head(nz) = b_;
+    b[nz + 1] = w * w * filter_f0_;
+    Eigen::MatrixXd E = Eigen::MatrixXd::Zero(nz + 2, na);
+    E.topRows(nz) = E_;
+    E.row(nz + 1) = w * w * filter_by_d_;
     A_ = A;
     b_ = b;
     E_ = E;
@@ -158,15 +216,27 @@ LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const co
   }
 }
 
+Eigen::VectorXd LinearClosedLoop::rest_mechanics() const
+{
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(2 * r_ + nw_);
+  z.segment(r_, nw_) = w0_;  // the motions at their start
+  return z;
+}
+
 Eigen::VectorXd LinearClosedLoop::rest(const Eigen::VectorXd& d) const
 {
   Eigen::VectorXd z = Eigen::VectorXd::Zero(A_.rows());
-  if (filtered_) z[z.size() - 2] = filter_f0_ + filter_by_d_.dot(d);  // at rest at the initial reading
+  z.head(2 * r_ + nw_) = rest_mechanics();
+  if (filtered_) {  // at rest at the initial reading
+    z[z.size() - 2] = filter_f0_ + filter_by_z_.dot(rest_mechanics()) + filter_by_d_.dot(d);
+  }
   return z;
 }
 
 Eigen::VectorXd LinearClosedLoop::equilibrium(const Eigen::VectorXd& d) const
 {
+  if (nw_ > 0)
+    throw ConfigError("a loop driven by a prescribed motion has no equilibrium: start from rest (initial.state: rest)");
   // One step of iterative refinement with the residual in long double: A spans the modes'
   // frequencies and the hub loops' (10⁵ to 1 rad/s), and a contact force is a small
   // difference of stiff positions, so the plain solve loses digits the refinement restores.
@@ -199,6 +269,20 @@ LinearClosedLoop::Step LinearClosedLoop::step(double h) const
 void LinearClosedLoop::decompose() const
 {
   if (decomposed_) return;
+  if (nw_ > 0) {  // the closed loop's own spectrum: A without the exosystem's rows and columns
+    std::vector<Index> keep;
+    for (Index i = 0; i < A_.rows(); ++i)
+      if (i < r_ || i >= r_ + nw_) keep.push_back(i);
+    Eigen::MatrixXd Ac(Index(keep.size()), Index(keep.size()));
+    for (std::size_t i = 0; i < keep.size(); ++i)
+      for (std::size_t j = 0; j < keep.size(); ++j) Ac(Index(i), Index(j)) = A_(keep[i], keep[j]);
+    const Eigen::EigenSolver<Eigen::MatrixXd> eig(Ac, false);
+    if (eig.info() != Eigen::Success) throw Error("LinearClosedLoop: eigen-decomposition failed");
+    lambda_ = eig.eigenvalues();
+    decomposed_ = true;
+    rcond_ = 0.0;  // from_rest does not apply to a driven loop
+    return;
+  }
   const Eigen::VectorXd d = Eigen::VectorXd::Zero(E_.cols());
   z_inf_ = equilibrium(d);
   const Eigen::EigenSolver<Eigen::MatrixXd> eig(A_);
@@ -219,20 +303,20 @@ const Eigen::VectorXcd& LinearClosedLoop::eigenvalues() const
 
 LinearClosedLoop::State LinearClosedLoop::state(const Eigen::VectorXd& full, const Eigen::VectorXd& d) const
 {
-  const Index r = T_.cols();
-  const Eigen::VectorXd z = full.head(2 * r);
-  // Only η̈ (the lower half of ż) is needed; the filter's rows do not feed the mechanics.
-  const Eigen::VectorXd eta_ddot = A_.block(r, 0, r, 2 * r) * z + b_.segment(r, r) + E_.middleRows(r, r) * d;
+  const Index r = r_, nw = nw_, nz = 2 * r + nw, z2 = r + nw;
+  const Eigen::VectorXd z = full.head(nz);
+  // Only η̈ (the rows of ż for η̇) is needed; the filter's rows do not feed the mechanics.
+  const Eigen::VectorXd eta_ddot = A_.block(z2, 0, r, nz) * z + b_.segment(z2, r) + E_.middleRows(z2, r) * d;
   State s;
-  s.q = q_by_z_ * z.head(r);
-  s.v = v_by_z_ * z.tail(r);
-  s.a = v_by_z_ * eta_ddot;
-  s.u = u0_ + u_by_q_ * s.q + u_by_v_ * s.v + u_by_a_ * s.a + u_by_d_ * d;
+  s.q = q_by_z_ * z.head(r + nw);
+  s.v = v_by_z_ * z.segment(r, nw + r);
+  s.a = v_by_z_.rightCols(r) * eta_ddot + a_by_w_ * z.segment(r, nw);
+  s.u = u0_ + u_by_z_ * z + u_by_d_ * d;
   s.d = d;
   Eigen::VectorXd force = system_.M * s.a + system_.K * s.q - system_.B * (s.u + d);
   if (system_.C.nonZeros() > 0) force += system_.C * s.v;
   s.lambda = gram_.solve(system_.G * force);
-  s.filtered = full.size() > 2 * r ? full[2 * r] : 0.0;
+  s.filtered = full.size() > nz ? full[nz] : 0.0;
   return s;
 }
 

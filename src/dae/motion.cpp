@@ -22,7 +22,21 @@ struct Hold final : Motion {
   double rate(double) const override { return 0.0; }
   double acceleration(double) const override { return 0.0; }
   std::string describe() const override { return "locked"; }
+  bool exosystem(Exosystem& out) const override
+  {
+    out = {Eigen::MatrixXd::Zero(1, 1), Eigen::RowVectorXd::Zero(1), Eigen::VectorXd::Zero(1)};
+    return true;
+  }
 };
+
+/// w = (1, cos ωt, sin ωt): ẇ = S w, the harmonic oscillator (and a constant).
+Exosystem oscillator(double omega, Eigen::RowVectorXd c)
+{
+  Exosystem e{Eigen::MatrixXd::Zero(3, 3), std::move(c), Eigen::Vector3d(1.0, 1.0, 0.0)};
+  e.S(1, 2) = -omega;
+  e.S(2, 1) = omega;
+  return e;
+}
 
 struct CosineRamp final : Motion {
   double a, w;
@@ -31,6 +45,11 @@ struct CosineRamp final : Motion {
   double rate(double t) const override { return 0.5 * a * w * std::sin(w * t); }
   double acceleration(double t) const override { return 0.5 * a * w * w * std::cos(w * t); }
   std::string describe() const override { return number(a) + " (1 - cos " + number(w) + " t)/2"; }
+  bool exosystem(Exosystem& out) const override
+  {
+    out = oscillator(w, Eigen::RowVector3d(0.5 * a, -0.5 * a, 0.0));
+    return true;
+  }
 };
 
 struct Sine final : Motion {
@@ -40,6 +59,11 @@ struct Sine final : Motion {
   double rate(double t) const override { return a * w * std::cos(w * t); }
   double acceleration(double t) const override { return -a * w * w * std::sin(w * t); }
   std::string describe() const override { return number(a) + " sin " + number(w) + " t"; }
+  bool exosystem(Exosystem& out) const override
+  {
+    out = oscillator(w, Eigen::RowVector3d(0.0, 0.0, a));
+    return true;
+  }
 };
 
 struct Ramp final : Motion {
@@ -49,6 +73,12 @@ struct Ramp final : Motion {
   double rate(double) const override { return c; }
   double acceleration(double) const override { return 0.0; }
   std::string describe() const override { return number(c) + " t"; }
+  bool exosystem(Exosystem& out) const override
+  {
+    out = {Eigen::MatrixXd::Zero(2, 2), Eigen::RowVector2d(0.0, c), Eigen::Vector2d(1.0, 0.0)};
+    out.S(1, 0) = 1.0;  // w = (1, t)
+    return true;
+  }
 };
 
 /// Clamped cubic spline (zero end slopes) in the second-derivative form.

@@ -86,7 +86,7 @@ class LinearClosedLoop {
     const Eigen::MatrixXd& matrix;  ///< n_dofs × its segment
   };
   [[nodiscard]] Map q_map() const { return {0, q_by_z_}; }
-  [[nodiscard]] Map v_map() const { return {T_.cols(), v_by_z_}; }
+  [[nodiscard]] Map v_map() const { return {r_, v_by_z_}; }
   /// ż = A z + f(d), f(d) = b + E d: the first-order system.
   [[nodiscard]] const Eigen::MatrixXd& system_matrix() const { return A_; }
   [[nodiscard]] Eigen::VectorXd forcing(const Eigen::VectorXd& d) const { return b_ + E_ * d; }
@@ -100,15 +100,21 @@ class LinearClosedLoop {
 
  private:
   void decompose() const;
+  /// (σ η, w, η̇) at rest: zero but for the motions' exosystem at w(0).
+  [[nodiscard]] Eigen::VectorXd rest_mechanics() const;
 
   const dae::MechanicalSystem& system_;
   Eigen::MatrixXd T_;                 ///< null(G) basis
   Eigen::LDLT<Eigen::MatrixXd> gram_;  ///< of G Gᵀ, to recover λ
-  Eigen::MatrixXd q_by_z_, v_by_z_;   ///< energy coordinates → q, v (and η̈ → v̇)
+  Eigen::Index r_ = 0;                ///< reduced coordinates ξ (= η)
+  Eigen::Index nw_ = 0;               ///< exosystem states w of the prescribed motions
+  Eigen::VectorXd w0_;                ///< w(0)
+  /// z = (σ η, γw, η̇): q = Q (σ η, γw), v = V (γw, η̇), v̇ = V_η η̈ + A_w γw.
+  Eigen::MatrixXd q_by_z_, v_by_z_, a_by_w_;
   Eigen::MatrixXd A_;                 ///< first-order system matrix
   Eigen::VectorXd b_;                 ///< constant forcing (the law's affine part)
   Eigen::MatrixXd E_;                 ///< disturbance input, one column per actuator
-  Eigen::MatrixXd u_by_q_, u_by_v_, u_by_a_, u_by_d_;  ///< u = u0 + U_q q + U_v v + U_a a + U_d d
+  Eigen::MatrixXd u_by_z_, u_by_d_;  ///< u = u0 + U_z z + U_d d
   Eigen::VectorXd u0_;
   bool filtered_ = false;
   Eigen::RowVectorXd filter_by_z_, filter_by_d_;  ///< the filter's input f = f0 + c z + g d

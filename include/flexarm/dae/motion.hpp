@@ -5,7 +5,17 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 namespace flexarm::dae {
+
+/// A linear generator of a motion: ẇ = S w, w(0) = w0, g = c w (so ġ = c S w, g̈ = c S² w):
+/// how exact propagation carries a prescribed motion, as more states of the LTI system.
+struct Exosystem {
+  Eigen::MatrixXd S;
+  Eigen::RowVectorXd c;
+  Eigen::VectorXd w0;
+};
 
 /// A smooth time history with its first two derivatives (the DAE enforces G q = g and
 /// G v = ġ, and its consistent start G v̇ = g̈).
@@ -16,6 +26,12 @@ class Motion {
   [[nodiscard]] virtual double rate(double t) const = 0;
   [[nodiscard]] virtual double acceleration(double t) const = 0;
   [[nodiscard]] virtual std::string describe() const = 0;  ///< e.g. "0.001 (1 - cos 600 t)/2"
+  /// The motion's exosystem, if it has one (a spline table has none: it runs on IDA only).
+  [[nodiscard]] virtual bool exosystem(Exosystem& out) const
+  {
+    (void)out;
+    return false;
+  }
 };
 
 using MotionPtr = std::shared_ptr<const Motion>;

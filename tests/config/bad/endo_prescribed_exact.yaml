@@ -19,7 +19,7 @@ slider:
 motor:
   inertia: 0.5                          # J [kg m^2] (enters nothing: the angle is prescribed)
   drive: prescribed
-  motion: {type: cosine_ramp, amplitude: 1.0e-3, omega: 600}   # a (1 - cos w t)/2 [rad]
+  motion: {type: table, times: [0, 0.01, 0.02], values: [0, 1.0e-3, 0]}   # a (1 - cos w t)/2 [rad]
 tip_body:
   mass: 0.5                             # m [kg]
 controller:

@@ -229,29 +229,38 @@ TEST_CASE("endo: a prescribed hub rotation is followed exactly; slowly, it gives
   // Slider locked, tip on the surface, θ(t) = a(1 − cos ωt)/2. The constraint lθ + w(l) = 0
   // bends the beam; at ω far below the first mode (5804 rad/s) the force is the static one,
   // f = −λ = lθ/c with c = l(1/K + l²/(3EI)) (eq. (3)), and the motor holds τ = l f. The
-  // tip does not move; the beam's inertia adds ρl²θ̈-sized terms (~0.02 N), and the start's
-  // step in θ̈ (aω²/2) rings the undamped modes by ~0.1 N: 1e-4 of the 1974 N peak.
+  // tip does not move; the beam's inertia adds ρl²θ̈-sized terms (~0.02 N).
   Endo spec = paper_spec(16, 8);
   spec.boundary_control = false;
   spec.discretization.slider.drive = Drive::locked;
   spec.discretization.motor.drive = Drive::prescribed;
   const double a = 1e-3, omega = 6.0;
   spec.discretization.motor.motion = dae::cosine_ramp(a, omega);
-  const Trace tr = run(spec, 1.0, Method::automatic);
-  CHECK(tr.summary.method == "ida");
   const EndoArm& arm = spec.arm;
   const double l = arm.length, c = l * (1 / arm.shear_stiffness() + l * l / (3 * arm.bending_stiffness()));
-  double worst_theta = 0.0, worst_force = 0.0, worst_torque = 0.0;
-  for (const auto& row : tr.rows) {
-    const double t = row[0], theta = 0.5 * a * (1 - std::cos(omega * t)), f = l * theta / c;
-    worst_theta = std::max(worst_theta, std::abs(row[tr.col("theta")] - theta));
-    worst_force = std::max(worst_force, std::abs(row[tr.col("contact_force")] - f));
-    worst_torque = std::max(worst_torque, std::abs(row[tr.col("hub_torque_reaction")] - l * f));
-    CHECK(row[tr.col("s")] == 0.0);
+  // auto: exact (the cosine ramp has a linear generator, carried as three more states).
+  const Trace exact = run(spec, 1.0, Method::automatic), ida = run(spec, 1.0, Method::ida);
+  CHECK(exact.summary.method == "exact");
+  for (const Trace* tr : {&exact, &ida}) {
+    double worst_theta = 0.0, worst_s = 0.0, worst_force = 0.0, worst_torque = 0.0;
+    for (const auto& row : tr->rows) {
+      const double t = row[0], theta = 0.5 * a * (1 - std::cos(omega * t)), f = l * theta / c;
+      worst_theta = std::max(worst_theta, std::abs(row[tr->col("theta")] - theta));
+      worst_s = std::max(worst_s, std::abs(row[tr->col("s")]));
+      worst_force = std::max(worst_force, std::abs(row[tr->col("contact_force")] - f));
+      worst_torque = std::max(worst_torque, std::abs(row[tr->col("hub_torque_reaction")] - l * f));
+    }
+    std::cout << "endo prescribed slow rotation (" << tr->summary.method << "): max |theta - prescribed| "
+              << worst_theta << " rad, |s| " << worst_s << " m, |f - l theta/c| " << worst_force << " N (peak "
+              << l * a / c << " N), |tau - l f| " << worst_torque << " N m\n";
+    INFO(tr->summary.method);
+    // Exact: θ to the exponential's round-off (1.4e-11 rad measured), f within the beam's
+    // inertia of the static force; IDA: θ to 1e-18 (a constraint row), f to its tolerances
+    // (atol 1e-8 m at a 2e6 N/m tip stiffness is 0.02 N; the ringing it lets through, 0.13 N).
+    CHECK(worst_theta <= (tr == &exact ? 1e-10 : 1e-15));
+    CHECK(worst_s <= 1e-15);
+    CHECK(worst_force <= (tr == &exact ? 0.02 : 0.2));
+    CHECK(worst_torque <= 0.05);
   }
-  std::cout << "endo prescribed slow rotation: max |theta - prescribed| " << worst_theta << " rad, |f - l theta/c| "
-            << worst_force << " N (peak " << l * a / c << " N), |tau - l f| " << worst_torque << " N m\n";
-  CHECK(worst_theta <= 1e-12);
-  CHECK(worst_force <= 0.2);
-  CHECK(worst_torque <= 0.05);
+  CHECK(max_difference(exact, ida, "contact_force") <= 0.2);
 }
