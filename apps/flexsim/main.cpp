@@ -180,6 +180,9 @@ void check_method(const Scenario& sc, const BuiltModel& model)
   if (sc.simulation.method == flexarm::Method::exact && !flexarm::propagates_exactly(c))
     throw flexarm::ConfigError(sc.method_location + ": exact needs a stateless controller that declares itself " +
                                "linear; " + c.name() + " does not (use ida)");
+  if (sc.simulation.start_at_equilibrium && model.system.has_motions())
+    throw flexarm::ConfigError(printable(sc.source) + ": initial.state: equilibrium: a loop driven by a prescribed "
+                               "motion has no equilibrium; start from rest (initial.state: rest)");
   if (sc.simulation.method == flexarm::Method::exact && !flexarm::motions_propagate_exactly(model.system))
     throw flexarm::ConfigError(sc.method_location + ": exact cannot carry a spline-table motion (it has no linear "
                                "generator); use ida or auto");

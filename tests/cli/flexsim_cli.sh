@@ -153,6 +153,13 @@ echo "old field" >"$work/f_field.csv"
 if [[ $? -eq 3 && -f "$work/f_field.partial.csv" && "$(cat "$work/f_field.csv")" == "old field" ]]; then pass
 else fail "failed run with field: $(cat "$work/stderr")"; fi
 
+# A driven loop has no equilibrium to start from: exit 2 naming the key, nothing written.
+"$flexsim" run "$root/data/endo/prescribed_rotation.yaml" --set initial.state=equilibrium -q -o "$work/pe.csv" 2>"$work/stderr"
+[[ $? -eq 2 && "$(cat "$work/stderr")" == *"initial.state"* && ! -e "$work/pe.csv" ]] && pass || fail "prescribed + equilibrium: $(cat "$work/stderr")"
+# The prescribed rotation runs exactly (its cosine ramp has a linear generator).
+"$flexsim" run "$root/data/endo/prescribed_rotation.yaml" --set solver.t_end=0.1 -o "$work/pr.csv" >"$work/summary" 2>"$work/stderr"
+grep -q "method *exact" "$work/summary" && head -1 "$work/pr.csv" | grep -q "hub_torque_reaction" && pass || fail "prescribed rotation: $(cat "$work/stderr")"
+
 # 9. Version, help, a bad command line.
 "$flexsim" --version | grep -q "flexsim [0-9]" && pass || fail "--version"
 "$flexsim" run --help | grep -q -- "--set" && pass || fail "run --help"

@@ -24,7 +24,10 @@ namespace flexarm::analysis {
 /// does, even one that cancels its own command), giving
 /// M_r ξ̈ + D_r ξ̇ + K_r ξ = f_r + E_r d, then in energy coordinates z (see the .cpp)
 /// ż = A z + b + E d, with d the input disturbance (one entry per actuator, constant between
-/// breakpoints). step(h) gives z(t + h) = Φ z(t) + Γ (1, d) from one matrix exponential of
+/// breakpoints). Prescribed motions of constraint rows (dae::Motion with an exosystem: cosine
+/// ramps, sines, ramps) join z as their generators' states w, so a driven loop is exact too
+/// (it then has no equilibrium, and from_rest() does not apply). step(h) gives
+/// z(t + h) = Φ z(t) + Γ (1, d) from one matrix exponential of
 /// the augmented matrix [A, (b E); 0, 0] (scaling and squaring: no eigenvector basis, so
 /// non-normal and nearly defective A are fine). λ is recovered from the full equations.
 /// Dense: n = 2(n_dofs − n_constraints) (+ 2 with the filter) states, O(n²) per row.
