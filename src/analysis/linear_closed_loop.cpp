@@ -101,7 +101,10 @@ LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const co
     Qw = saddle.partialPivLu().solve(rhs).topRows(n);
     Qw += G.transpose() * gram_.solve(Cg - G * Qw);  // G Q_w = C_g to round-off, not to cond(saddle)·ε
   }
-  const Eigen::MatrixXd Vw = Qw * Sw, Aw = Vw * Sw;
+  // (Empty when nw = 0: every product and solve below with a w factor is skipped then, since
+  // Eigen's triangular solve of a zero-column right-hand side binds a null reference.)
+  const Eigen::MatrixXd Vw = nw > 0 ? Eigen::MatrixXd(Qw * Sw) : Eigen::MatrixXd(n, 0);
+  const Eigen::MatrixXd Aw = nw > 0 ? Eigen::MatrixXd(Vw * Sw) : Eigen::MatrixXd(n, 0);
 
   // Modal coordinates of the open loop first: q = Tξ, ξ = Φη with TᵀKTΦ = TᵀMTΦΩ²,
   // ΦᵀTᵀMTΦ = I, so η̈ = B_η(u + d) − C_η η̇ − Ω²η − F_w w with Ω² diagonal by construction.
@@ -121,7 +124,8 @@ LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const co
   const Eigen::VectorXd omega2 = modal.eigenvalues().unaryExpr([rigid](double e) { return e > rigid ? e : 0.0; });
   const Eigen::MatrixXd TPhi = T_ * Phi;
   const Eigen::MatrixXd Ceta = TPhi.transpose() * C * TPhi, Beta = TPhi.transpose() * B;
-  const Eigen::MatrixXd Fw = TPhi.transpose() * (M * Aw + C * Vw + K * Qw);
+  const Eigen::MatrixXd Fw =
+      nw > 0 ? Eigen::MatrixXd(TPhi.transpose() * (M * Aw + C * Vw + K * Qw)) : Eigen::MatrixXd(r, 0);
 
   // The law u = S(c0 + L(Pq q + Pv v + Pa a + Pu(u + d))) solved together with the dynamics:
   // η̈ is eliminated first, so that a law that reads the hub's own reaction (M s̈ − F_s, which
@@ -137,7 +141,8 @@ LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const co
   u0_ = Wlu.solve(S * c0);
   const Eigen::MatrixXd Uq = Wlu.solve(SL * Pq * TPhi - Pa_eta * omega2.asDiagonal());
   const Eigen::MatrixXd Uv = Wlu.solve(SL * Pv * TPhi - Pa_eta * Ceta);
-  const Eigen::MatrixXd Uw = Wlu.solve(SL * (Pq * Qw + Pv * Vw + Pa * Aw) - Pa_eta * Fw);
+  const Eigen::MatrixXd Uw = nw > 0 ? Eigen::MatrixXd(Wlu.solve(SL * (Pq * Qw + Pv * Vw + Pa * Aw) - Pa_eta * Fw))
+                                    : Eigen::MatrixXd(na, 0);
   u_by_d_ = Wlu.solve(SL * Pu + Pa_eta * Beta);  // the readings see the applied input u + d
   Eigen::MatrixXd Keta = -Beta * Uq;
   Keta.diagonal() += omega2;
@@ -155,27 +160,36 @@ LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const co
   const Index nz = 2 * r + nw, z2 = r + nw;
   A_ = Eigen::MatrixXd::Zero(nz, nz);
   A_.block(0, z2, r, r) = sigma.asDiagonal();
-  A_.block(r, r, nw, nw) = Sw;
   A_.block(z2, 0, r, r) = -Keta * sigma.cwiseInverse().asDiagonal();
   // z holds γw: the motion's forcing block is balanced against the elastic one (the matrix
   // exponential's scaling follows the largest block; an unbalanced forcing costs digits).
-  const Eigen::MatrixXd forcing_w = -(Fw - Beta * Uw);
+  const Eigen::MatrixXd forcing_w = nw > 0 ? Eigen::MatrixXd(-(Fw - Beta * Uw)) : Eigen::MatrixXd(r, 0);
   const double elastic = A_.block(z2, 0, r, r).norm();
   const double gamma = nw > 0 && forcing_w.norm() > elastic && elastic > 0.0 ? forcing_w.norm() / elastic : 1.0;
-  A_.block(z2, r, r, nw) = forcing_w / gamma;
-  w0_ *= gamma;
+  if (nw > 0) {
+    A_.block(r, r, nw, nw) = Sw;
+    A_.block(z2, r, r, nw) = forcing_w / gamma;
+    w0_ *= gamma;
+  }
   A_.block(z2, z2, r, r) = -Deta;
   b_ = Eigen::VectorXd::Zero(nz);
   b_.segment(z2, r) = Beta * u0_;
   E_ = Eigen::MatrixXd::Zero(nz, na);
   E_.middleRows(z2, r) = Beta * (Eigen::MatrixXd::Identity(na, na) + u_by_d_);
-  q_by_z_.resize(n, r + nw);
-  q_by_z_ << TPhi * sigma.cwiseInverse().asDiagonal(), Qw / gamma;
-  v_by_z_.resize(n, nw + r);
-  v_by_z_ << Vw / gamma, TPhi;
-  a_by_w_ = Aw / gamma;
-  u_by_z_.resize(na, nz);
-  u_by_z_ << Uq * sigma.cwiseInverse().asDiagonal(), Uw / gamma, Uv;
+  q_by_z_ = Eigen::MatrixXd::Zero(n, r + nw);
+  q_by_z_.leftCols(r) = TPhi * sigma.cwiseInverse().asDiagonal();
+  v_by_z_ = Eigen::MatrixXd::Zero(n, nw + r);
+  v_by_z_.rightCols(r) = TPhi;
+  u_by_z_ = Eigen::MatrixXd::Zero(na, nz);
+  u_by_z_.leftCols(r) = Uq * sigma.cwiseInverse().asDiagonal();
+  u_by_z_.rightCols(r) = Uv;
+  a_by_w_ = Eigen::MatrixXd::Zero(n, nw);
+  if (nw > 0) {
+    q_by_z_.rightCols(nw) = Qw / gamma;
+    v_by_z_.leftCols(nw) = Vw / gamma;
+    u_by_z_.middleCols(r, nw) = Uw / gamma;
+    a_by_w_ = Aw / gamma;
+  }
 
   if (filter.bandwidth > 0.0) {
     // s̈ + √2 ω ṡ + ω² s = ω² f(z, d), with f affine in (z, d): probe it column by column.
@@ -219,7 +233,7 @@ LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const co
 Eigen::VectorXd LinearClosedLoop::rest_mechanics() const
 {
   Eigen::VectorXd z = Eigen::VectorXd::Zero(2 * r_ + nw_);
-  z.segment(r_, nw_) = w0_;  // the motions at their start
+  if (nw_ > 0) z.segment(r_, nw_) = w0_;  // the motions at their start
   return z;
 }
 
@@ -310,7 +324,8 @@ LinearClosedLoop::State LinearClosedLoop::state(const Eigen::VectorXd& full, con
   State s;
   s.q = q_by_z_ * z.head(r + nw);
   s.v = v_by_z_ * z.segment(r, nw + r);
-  s.a = v_by_z_.rightCols(r) * eta_ddot + a_by_w_ * z.segment(r, nw);
+  s.a = v_by_z_.rightCols(r) * eta_ddot;
+  if (nw > 0) s.a += a_by_w_ * z.segment(r, nw);
   s.u = u0_ + u_by_z_ * z + u_by_d_ * d;
   s.d = d;
   Eigen::VectorXd force = system_.M * s.a + system_.K * s.q - system_.B * (s.u + d);

@@ -82,9 +82,9 @@ HubDrive read_drive(const config::Section& hub)
         m.fail(names[c], "expected a list of 2 to 100000 numbers");
       for (std::size_t i = 0; i < list.size(); ++i) {
         const std::string where = m.path(names[c]) + "[" + std::to_string(i) + "]";
+        if (!list[i].IsScalar()) m.reader().fail(list[i], where, "expected a number");
         double v = 0.0;
         try {
-          if (!list[i].IsScalar()) throw YAML::Exception(YAML::Mark(), "");
           v = list[i].as<double>();
         } catch (const YAML::Exception&) {
           m.reader().fail(list[i], where, "expected a number");
