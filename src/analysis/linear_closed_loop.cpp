@@ -101,10 +101,7 @@ LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const co
     Qw = saddle.partialPivLu().solve(rhs).topRows(n);
     Qw += G.transpose() * gram_.solve(Cg - G * Qw);  // G Q_w = C_g to round-off, not to cond(saddle)·ε
   }
-  // (Empty when nw = 0: every product and solve below with a w factor is skipped then, since
-  // Eigen's triangular solve of a zero-column right-hand side binds a null reference.)
-  const Eigen::MatrixXd Vw = nw > 0 ? Eigen::MatrixXd(Qw * Sw) : Eigen::MatrixXd(n, 0);
-  const Eigen::MatrixXd Aw = nw > 0 ? Eigen::MatrixXd(Vw * Sw) : Eigen::MatrixXd(n, 0);
+  const Eigen::MatrixXd Vw = Qw * Sw, Aw = Vw * Sw;  // n × 0 without motions
 
   // Modal coordinates of the open loop first: q = Tξ, ξ = Φη with TᵀKTΦ = TᵀMTΦΩ²,
   // ΦᵀTᵀMTΦ = I, so η̈ = B_η(u + d) − C_η η̇ − Ω²η − F_w w with Ω² diagonal by construction.
@@ -122,10 +119,17 @@ LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const co
     throw Error("LinearClosedLoop: the constrained stiffness is not positive semi-definite");
   const Eigen::MatrixXd& Phi = modal.eigenvectors();
   const Eigen::VectorXd omega2 = modal.eigenvalues().unaryExpr([rigid](double e) { return e > rigid ? e : 0.0; });
+  // ΦᵀKΦ as computed (its off-diagonal round-off matches Φ's), with the rigid modes' rows and
+  // columns exactly zero.
+  Eigen::MatrixXd Kphi = Phi.transpose() * Ks * Phi;
+  for (Index i = 0; i < r; ++i)
+    if (omega2[i] == 0.0) {
+      Kphi.row(i).setZero();
+      Kphi.col(i).setZero();
+    }
   const Eigen::MatrixXd TPhi = T_ * Phi;
   const Eigen::MatrixXd Ceta = TPhi.transpose() * C * TPhi, Beta = TPhi.transpose() * B;
-  const Eigen::MatrixXd Fw =
-      nw > 0 ? Eigen::MatrixXd(TPhi.transpose() * (M * Aw + C * Vw + K * Qw)) : Eigen::MatrixXd(r, 0);
+  const Eigen::MatrixXd Fw = TPhi.transpose() * (M * Aw + C * Vw + K * Qw);
 
   // The law u = S(c0 + L(Pq q + Pv v + Pa a + Pu(u + d))) solved together with the dynamics:
   // η̈ is eliminated first, so that a law that reads the hub's own reaction (M s̈ − F_s, which
@@ -139,13 +143,13 @@ LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const co
     throw Error("LinearClosedLoop: the control law does not determine the actuator commands (an algebraic loop "
                 "without a solution)");
   u0_ = Wlu.solve(S * c0);
-  const Eigen::MatrixXd Uq = Wlu.solve(SL * Pq * TPhi - Pa_eta * omega2.asDiagonal());
+  const Eigen::MatrixXd Uq = Wlu.solve(SL * Pq * TPhi - Pa_eta * Kphi);
   const Eigen::MatrixXd Uv = Wlu.solve(SL * Pv * TPhi - Pa_eta * Ceta);
+  // (Eigen's triangular solve of a zero-column right-hand side binds a null reference: UBSan.)
   const Eigen::MatrixXd Uw = nw > 0 ? Eigen::MatrixXd(Wlu.solve(SL * (Pq * Qw + Pv * Vw + Pa * Aw) - Pa_eta * Fw))
                                     : Eigen::MatrixXd(na, 0);
   u_by_d_ = Wlu.solve(SL * Pu + Pa_eta * Beta);  // the readings see the applied input u + d
-  Eigen::MatrixXd Keta = -Beta * Uq;
-  Keta.diagonal() += omega2;
+  const Eigen::MatrixXd Keta = Kphi - Beta * Uq;
   const Eigen::MatrixXd Deta = Ceta - Beta * Uv;
 
   // Energy coordinates z = (σ η, w, η̇) keep the first-order matrix nearly normal, so its
@@ -163,7 +167,7 @@ LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const co
   A_.block(z2, 0, r, r) = -Keta * sigma.cwiseInverse().asDiagonal();
   // z holds γw: the motion's forcing block is balanced against the elastic one (the matrix
   // exponential's scaling follows the largest block; an unbalanced forcing costs digits).
-  const Eigen::MatrixXd forcing_w = nw > 0 ? Eigen::MatrixXd(-(Fw - Beta * Uw)) : Eigen::MatrixXd(r, 0);
+  const Eigen::MatrixXd forcing_w = -(Fw - Beta * Uw);
   const double elastic = A_.block(z2, 0, r, r).norm();
   const double gamma = nw > 0 && forcing_w.norm() > elastic && elastic > 0.0 ? forcing_w.norm() / elastic : 1.0;
   if (nw > 0) {

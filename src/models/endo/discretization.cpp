@@ -7,6 +7,7 @@
 
 #include "flexarm/assembly/scatter.hpp"
 #include "flexarm/error.hpp"
+#include "flexarm/fe/hub_coupling.hpp"
 #include "flexarm/fe/timoshenko_beam.hpp"
 
 namespace flexarm::models::endo {
@@ -62,14 +63,7 @@ EndoDiscretization assemble(const EndoArm& arm, const EndoDofMap& dofs, BeamElem
   const double Irho = arm.rotary_inertia_per_length, m = arm.tip_mass;
   const Beam beam = element_of<Beam>(arm, h);
   const typename Beam::Matrix Me = beam.mass(), Ke = beam.stiffness();
-  using Rule = fe::GaussLegendre<double, 4>;  // exact for the cubic w times x
-  const typename Beam::Vector translation =
-      fe::integrate<typename Beam::Vector, Rule>(h, [&](double x) -> typename Beam::Vector { return rho * beam.shape(x); });
-  const typename Beam::Vector first_moment =
-      fe::integrate<typename Beam::Vector, Rule>(h, [&](double x) -> typename Beam::Vector { return rho * x * beam.shape(x); });
-  const typename Beam::Vector section_turn = fe::integrate<typename Beam::Vector, Rule>(
-      h, [&](double x) -> typename Beam::Vector { return Irho * beam.rotation_shape(x); });
-
+  const fe::HubCoupling<Beam> hub(beam, rho, Irho);
   Triplets tm, tk;
   tm.reserve(std::size_t(N) * 24 + 16);
   tk.reserve(std::size_t(N) * 16);
@@ -78,10 +72,10 @@ EndoDiscretization assemble(const EndoArm& arm, const EndoDofMap& dofs, BeamElem
     scatter_add<Beam>(tm, Me, d);
     scatter_add<Beam>(tk, Ke, d);
     // ρ∫(xθ̇ + ẇ + ṡ)² and I_ρ∫(θ̇ + φ̇)²: the hub's motion couples with every beam dof.
-    const typename Beam::Vector by_theta = first_moment + dofs.node_position(e) * translation + section_turn;
+    const typename Beam::Vector by_theta = hub.by_rotation(dofs.node_position(e));
     for (int i = 0; i < Beam::n_dofs; ++i) {
       if (d[std::size_t(i)] < 0) continue;
-      if (translation(i) != 0.0) add_symmetric(tm, s, d[std::size_t(i)], translation(i));
+      if (hub.by_translation(i) != 0.0) add_symmetric(tm, s, d[std::size_t(i)], hub.by_translation(i));
       if (by_theta(i) != 0.0) add_symmetric(tm, th, d[std::size_t(i)], by_theta(i));
     }
   }

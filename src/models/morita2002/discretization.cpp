@@ -7,6 +7,7 @@
 #include "flexarm/assembly/scatter.hpp"
 #include "flexarm/error.hpp"
 #include "flexarm/fe/hermite_beam.hpp"
+#include "flexarm/fe/hub_coupling.hpp"
 #include "flexarm/fe/timoshenko_beam.hpp"
 #include "flexarm/fe/quadratic_torsion_bar.hpp"
 #include "flexarm/fe/torsion_bar.hpp"
@@ -60,15 +61,8 @@ MoritaDiscretization assemble(const MoritaArm& arm, const MoritaDofMap& dofs, co
   const Beam beam = bending_element<Beam>(arm, h);
   const Bar bar{h, arm.torsional_stiffness, arm.torsional_inertia_per_length};
   const typename Beam::Matrix Mb = beam.mass(), Kb = beam.stiffness();
-  using Rule = fe::GaussLegendre<double, 4>;  // exact for the cubic w times r
-  const typename Beam::Vector moment = fe::integrate<typename Beam::Vector, Rule>(
-      h, [&](double x) -> typename Beam::Vector { return arm.mass_per_length * x * beam.shape(x); });
-  const typename Beam::Vector translation = fe::integrate<typename Beam::Vector, Rule>(
-      h, [&](double x) -> typename Beam::Vector { return arm.mass_per_length * beam.shape(x); });
-  typename Beam::Vector section_turn = Beam::Vector::Zero();
-  if constexpr (!std::is_same_v<Beam, fe::HermiteBeam<double>>)
-    section_turn = fe::integrate<typename Beam::Vector, Rule>(
-        h, [&](double x) -> typename Beam::Vector { return arm.rotary_inertia_per_length * beam.rotation_shape(x); });
+  const double rotary = theory == BeamTheory::timoshenko ? arm.rotary_inertia_per_length : 0.0;
+  const fe::HubCoupling<Beam> hub(beam, arm.mass_per_length, rotary);
   const typename Bar::Matrix Mt = bar.mass(), Kt = bar.stiffness();
 
   Triplets m, k;
@@ -83,15 +77,14 @@ MoritaDiscretization assemble(const MoritaArm& arm, const MoritaDofMap& dofs, co
     scatter_add<Bar>(k, Kt, td);
     // T_arm = ½∫ρ(rθ̇ − ẇ)² (+ ½∫ρI(θ̇ − ψ̇)² on a Timoshenko beam): the cross terms
     // −θ̇∫ρ r ẇ (− θ̇∫ρI ψ̇) couple θ with the bending dofs.
-    const typename Beam::Vector coupling = moment + dofs.node_position(e) * translation + section_turn;
+    const typename Beam::Vector coupling = hub.by_rotation(dofs.node_position(e));
     for (int i = 0; i < 4; ++i)
       if (bd[i] >= 0) add_symmetric(m, th, bd[i], -coupling(i));
   }
   // Tip body: ½m(Lθ̇ − ẇ_E − e_zφ̇_E)² + ½J_xφ̇_E²; arm rigid rotation ½(ρL³/3)θ̇²; motor ½J_mθ̇².
   const Eigen::Index wE = dofs.w(N), pE = dofs.phi(N);
   const double ez = tip.com_offset;
-  const double section_inertia = theory == BeamTheory::timoshenko ? arm.rotary_inertia_per_length * L : 0.0;
-  add_symmetric(m, th, th, arm.motor_inertia + arm.mass_per_length * L * L * L / 3 + section_inertia + tip.mass * L * L);
+  add_symmetric(m, th, th, arm.motor_inertia + arm.mass_per_length * L * L * L / 3 + rotary * L + tip.mass * L * L);
   add_symmetric(m, th, wE, -tip.mass * L);
   add_symmetric(m, th, pE, -tip.mass * L * ez);
   add_symmetric(m, wE, wE, tip.mass);
