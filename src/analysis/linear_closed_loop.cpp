@@ -104,11 +104,12 @@ LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const co
   const Eigen::MatrixXd Vw = Qw * Sw, Aw = Vw * Sw;  // n × 0 without motions
 
   // Modal coordinates of the open loop first: q = Tξ, ξ = Φη with TᵀKTΦ = TᵀMTΦΩ²,
-  // ΦᵀTᵀMTΦ = I, so η̈ = B_η(u + d) − C_η η̇ − Ω²η − F_w w with Ω² diagonal by construction.
-  // Ω² is taken from the eigenvalues, not re-multiplied: on a rigid mode (an arm on a slider
-  // and a motor can turn about its contact point, so TᵀKT is only semi-definite and the
-  // controller holds that mode) ΦᵀKΦ would carry ε·ω_max² of elastic energy, more than the
-  // controller's stiffness there (measured: 5e-7 of the contact force).
+  // ΦᵀTᵀMTΦ = I, so η̈ = B_η(u + d) − C_η η̇ − ΦᵀKΦ η − F_w w with ΦᵀKΦ ≈ Ω². A rigid mode's
+  // row and column of ΦᵀKΦ are set to zero: on an arm that can turn about its contact point
+  // (TᵀKT only semi-definite, the controller holds that mode) they would carry ε·ω_max² of
+  // elastic energy, more than the controller's stiffness there (measured: 5e-7 of the contact
+  // force). The elastic entries stay as computed: Ω² from the eigenvalues alone moved Morita's
+  // 256-element arm by 4e-8 rad in θ.
   const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> modal(Ks, Ms);
   if (modal.info() != Eigen::Success) throw Error("LinearClosedLoop: the constrained modes failed");
   // Eigenvalues are known to about ε·ω_max² absolutely: below 100ε·ω_max² a mode is rigid as
