@@ -47,6 +47,8 @@ add_library(flexarm
   src/analysis/linear_closed_loop.cpp
   src/analysis/reduction.cpp
   src/models/arm_options.cpp
+  src/models/arm/discretization.cpp
+  src/models/arm/model.cpp
   src/models/morita2002/discretization.cpp
   src/models/morita2002/closed_forms.cpp
   src/models/morita2002/exact_spectrum.cpp
@@ -75,7 +77,8 @@ add_library(flexarm_config
   src/config/load_scenario.cpp
   src/config/arm_options.cpp
   src/models/morita2002/config.cpp
-  src/models/endo/config.cpp)
+  src/models/endo/config.cpp
+  src/models/arm/config.cpp)
 add_library(flexarm::config ALIAS flexarm_config)
 set_target_properties(flexarm_config PROPERTIES EXPORT_NAME config POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(flexarm_config PUBLIC flexarm yaml-cpp PRIVATE $<BUILD_INTERFACE:flexarm_warnings>)

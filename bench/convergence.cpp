@@ -32,12 +32,12 @@ void statics(int max_n)
   for (int N = 1; N <= max_n; N *= 2) {
     const auto disc = assemble_morita(arm, N);
     const auto s = analysis::static_solve(disc.system, Eigen::VectorXd::Constant(1, -2.0), {0});
-    double worst = std::abs(s.q[MoritaDofMap::theta] - d.theta_d) / d.theta_d;
+    double worst = std::abs(s.q[disc.dofs.theta()] - d.theta_d) / d.theta_d;
     for (int i = 1; i <= N; ++i) {
       const double r = disc.dofs.node_position(i);
       worst = std::max(worst, std::abs(s.q[disc.dofs.w(i)] - d.w(r)) / d.w_tip_d);
       worst = std::max(worst, std::abs(s.q[disc.dofs.slope(i)] - d.slope(r)) / d.slope(arm.length));
-      worst = std::max(worst, std::abs(s.q[disc.dofs.phi(i)] - d.phi(r)) / d.phi_tip_d);
+      worst = std::max(worst, std::abs(s.q[disc.dofs.twist(i)] - d.phi(r)) / d.phi_tip_d);
     }
     std::printf("%4d   %.2e\n", N, worst);
   }
@@ -56,7 +56,7 @@ void spectra(int max_n, TorsionElement torsion, const char* label)
   std::printf("\n");
   std::vector<double> prev;
   for (int N = 2; N <= max_n; N *= 2) {
-    const auto fe = analysis::constrained_modes(assemble_morita(arm, {N, torsion}).system, {MoritaDofMap::theta}, n_modes);
+    const auto fe = analysis::constrained_modes(assemble_morita(arm, {N, torsion}).system, {0 /* θ */}, n_modes);
     std::printf("%4d", N);
     std::vector<double> err;
     for (int i = 0; i < n_modes; ++i) {

@@ -75,7 +75,7 @@ void ModalBasis(benchmark::State& state)
   const auto disc = assemble_morita(s.arm, s.discretization);
   const Eigen::MatrixXd loads = Eigen::MatrixXd(disc.system.G).transpose();
   for (auto _ : state)
-    benchmark::DoNotOptimize(analysis::craig_bampton_basis(disc.system, {MoritaDofMap::theta}, 16, loads).data());
+    benchmark::DoNotOptimize(analysis::craig_bampton_basis(disc.system, {disc.dofs.theta()}, 16, loads).data());
   state.SetComplexityN(state.range(0));
 }
 

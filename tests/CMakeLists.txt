@@ -22,6 +22,7 @@ add_executable(flexarm_tests
   models/endo/model.test.cpp
   models/endo/exact_spectrum.test.cpp
   models/endo/discretization.test.cpp
+  models/arm/arm.test.cpp
   models/slider_contact.test.cpp
   simulate.test.cpp
   accuracy.test.cpp

@@ -1,5 +1,9 @@
 #include "flexarm/config/arm_options.hpp"
 
+#include <cmath>
+
+#include <yaml-cpp/yaml.h>
+
 namespace flexarm::config {
 
 ArmReduction read_arm_reduction(const Section& top, const Section& disc, int elements, long max_modes)
@@ -26,6 +30,68 @@ ArmReduction read_arm_reduction(const Section& top, const Section& disc, int ele
   r.damping.alpha = rayleigh.real("alpha", 0.0, non_negative, ">= 0");
   r.damping.beta = rayleigh.real("beta", 0.0, non_negative, ">= 0");
   return r;
+}
+
+/// A hub's `drive` (actuated, locked, prescribed) and, when prescribed, its `motion`.
+models::arm::HubDrive read_hub_drive(const Section& hub)
+{
+  models::arm::HubDrive d;
+  const std::string drive = hub.choice("drive", "actuated", {"actuated", "locked", "prescribed"});
+  d.drive = drive == "locked" ? models::arm::Drive::locked : drive == "prescribed" ? models::arm::Drive::prescribed : models::arm::Drive::actuated;
+  if (d.drive != models::arm::Drive::prescribed) {
+    if (hub.has("motion")) hub.fail("motion", "only a hub with drive: prescribed follows a motion");
+    return d;
+  }
+  if (!hub.has("motion")) hub.fail("motion", "required for drive: prescribed ({type: cosine_ramp, amplitude, omega}, ...)");
+  const Section m = hub.section("motion", {"type", "amplitude", "omega", "rate", "times", "values"});
+  const std::string type = m.choice("type", "", {"cosine_ramp", "sine", "ramp", "table", "step"});
+  auto allow = [&](std::initializer_list<const char*> used) {
+    for (const char* key : {"amplitude", "omega", "rate", "times", "values"}) {
+      bool ok = false;
+      for (const char* u : used) ok = ok || std::string(u) == key;
+      if (!ok && m.has(key)) m.fail(key, "does not belong to a " + type + " motion");
+    }
+  };
+  if (type.empty()) m.fail("type", "required key is missing (cosine_ramp, sine, ramp or table)");
+  if (type == "step")
+    m.fail("type", "a position step cannot be followed by a constraint (it needs an infinite velocity and an "
+                   "infinite force); use a cosine_ramp a (1 - cos w t)/2, which reaches a at t = pi/w, or a table");
+  if (type == "cosine_ramp" || type == "sine") {
+    allow({"amplitude", "omega"});
+    const double a = m.real("amplitude", std::nullopt), w = m.real("omega", std::nullopt, positive, "> 0");
+    d.motion = type == "sine" ? dae::sine(a, w) : dae::cosine_ramp(a, w);
+  } else if (type == "ramp") {
+    allow({"rate"});
+    d.motion = dae::ramp(m.real("rate", std::nullopt));
+  } else {
+    allow({"times", "values"});
+    std::vector<double> columns[2];
+    const char* names[2] = {"times", "values"};
+    for (int c = 0; c < 2; ++c) {
+      if (!m.has(names[c])) m.fail(names[c], "required key is missing (a list of numbers)");
+      const YAML::Node list = m.node(names[c]);
+      if (!list.IsSequence() || list.size() < 2 || list.size() > 100000)
+        m.fail(names[c], "expected a list of 2 to 100000 numbers");
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string where = m.path(names[c]) + "[" + std::to_string(i) + "]";
+        if (!list[i].IsScalar()) m.reader().fail(list[i], where, "expected a number");
+        double v = 0.0;
+        try {
+          v = list[i].as<double>();
+        } catch (const YAML::Exception&) {
+          m.reader().fail(list[i], where, "expected a number");
+        }
+        if (!std::isfinite(v)) m.reader().fail(list[i], where, "must be finite");
+        columns[c].push_back(v);
+      }
+    }
+    if (columns[0].size() != columns[1].size()) m.fail("values", "needs one value per time");
+    if (columns[0][0] != 0.0) m.fail("times", "must start at 0");
+    for (std::size_t i = 1; i < columns[0].size(); ++i)
+      if (!(columns[0][i] > columns[0][i - 1])) m.fail("times", "must increase strictly");
+    d.motion = dae::table(columns[0], columns[1]);
+  }
+  return d;
 }
 
 }  // namespace flexarm::config

@@ -18,6 +18,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "flexarm/error.hpp"
+#include "flexarm/models/arm/config.hpp"
 #include "flexarm/models/endo/config.hpp"
 #include "flexarm/models/morita2002/config.hpp"
 
@@ -247,7 +248,8 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
 const ModelTable& builtin_models()
 {
   static const ModelTable table{{"morita2002", models::morita2002::config_parser()},
-                                {"endo", models::endo::config_parser()}};
+                                {"endo", models::endo::config_parser()},
+                                {"arm", models::arm::config_parser()}};
   return table;
 }
 

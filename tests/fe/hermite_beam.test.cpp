@@ -63,6 +63,7 @@ TEST_CASE("HermiteBeam interpolates cubics exactly", "[fe][hermite_beam]")
   const HermiteBeam<double>::Vector a(w(0), dw(0), w(h), dw(h));
   for (double x : {0.0, 0.1, 0.35, 0.6, 0.7}) {
     CHECK(e.shape(x).dot(a) == Approx(w(x)).margin(1e-14));
+    CHECK(e.shape_d1(x).dot(a) == Approx(dw(x)).margin(1e-13));
     CHECK(e.shape_d2(x).dot(a) == Approx(d2w(x)).margin(1e-13));
   }
   CHECK(e.shape_d3().dot(a) == Approx(-4.8));

@@ -53,7 +53,7 @@ TEST_CASE("A second model loads from YAML through its own parser", "[models][sli
                     Catch::Contains("plate.mass: required key is missing"));
   // The built-in table does not know it.
   CHECK_THROWS_WITH(config::parse_scenario(config_text, "slider.yaml"),
-                    Catch::Contains("model: unknown value 'slider_contact'; allowed: endo morita2002"));
+                    Catch::Contains("model: unknown value 'slider_contact'; allowed: arm endo morita2002"));
 }
 
 TEST_CASE("The second model's signals, trace columns and statics", "[models][slider_contact]")

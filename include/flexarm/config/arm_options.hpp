@@ -1,7 +1,8 @@
 #pragma once
-/// @file The config keys every arm model shares: discretization.modes and the damping section
-/// (docs/config.md); part of flexarm::config.
+/// @file The config keys every arm model shares: discretization.modes, the damping section and
+/// a hub's drive (docs/config.md); part of flexarm::config.
 #include "flexarm/config/section.hpp"
+#include "flexarm/models/arm/description.hpp"
 #include "flexarm/models/arm_options.hpp"
 
 namespace flexarm::config {
@@ -16,5 +17,10 @@ struct ArmReduction {
 /// `damping.modal_ratio` (modal arm only), checked; a modal arm takes at most 20 000 elements.
 [[nodiscard]] ArmReduction read_arm_reduction(const Section& top, const Section& discretization, int elements,
                                               long max_modes);
+
+/// A hub section's `drive` (actuated, locked, prescribed) and, when prescribed, its `motion`
+/// ({type: cosine_ramp | sine, amplitude, omega}, {type: ramp, rate}, {type: table, times,
+/// values}); a `step` is refused (a constraint cannot follow it).
+[[nodiscard]] models::arm::HubDrive read_hub_drive(const Section& hub);
 
 }  // namespace flexarm::config

@@ -34,6 +34,13 @@ struct HermiteBeam {
                   3 * s * s - 2 * s * s * s, h * (s * s * s - s * s));
   }
 
+  /// Slopes N'(x): w'(x) = N'(x)ᵀ a.
+  [[nodiscard]] Vector shape_d1(Scalar x) const
+  {
+    const Scalar h = length, s = x / h;
+    return Vector((-6 * s + 6 * s * s) / h, 1 - 4 * s + 3 * s * s, (6 * s - 6 * s * s) / h, 3 * s * s - 2 * s);
+  }
+
   /// Curvatures N''(x): w''(x) = N''(x)ᵀ a for element dofs a.
   [[nodiscard]] Vector shape_d2(Scalar x) const
   {

@@ -19,89 +19,6 @@ config::Section required(const config::Section& top, const std::string& name, st
   return top.section(name, std::move(keys));
 }
 
-/// k1..k8 (the paper's k_i) or k1_tilde..k8_tilde (k̃_i = M k_i, J k_i), one form for all eight.
-BoundaryGains read_gains(const config::Section& ctl, double slider_mass, double motor_inertia, std::string& suffix)
-{
-  BoundaryGains k{};
-  bool plain = false, tilde = false;
-  for (int i = 1; i <= 8; ++i) {
-    plain = plain || ctl.has("k" + std::to_string(i));
-    tilde = tilde || ctl.has("k" + std::to_string(i) + "_tilde");
-  }
-  if (plain && tilde) ctl.fail("k1_tilde", "give the gains either as k1..k8 (per unit hub mass and inertia) or as k1_tilde..k8_tilde, not both");
-  if (!plain && !tilde) ctl.fail("k1", "required gains are missing: k1..k8 (the paper's k_i) or k1_tilde..k8_tilde");
-  suffix = tilde ? "_tilde" : "";
-  for (int i = 1; i <= 8; ++i) {
-    const std::string key = "k" + std::to_string(i) + (tilde ? "_tilde" : "");
-    if (!ctl.has(key)) ctl.fail(key, "required key is missing (the boundary controller needs all eight gains)");
-    const double value = ctl.real(key, std::nullopt);
-    k[std::size_t(i - 1)] = tilde ? value / (i <= 4 ? slider_mass : motor_inertia) : value;
-  }
-  return k;
-}
-
-/// A hub's `drive` (actuated, locked, prescribed) and, when prescribed, its `motion`.
-HubDrive read_drive(const config::Section& hub)
-{
-  HubDrive d;
-  const std::string drive = hub.choice("drive", "actuated", {"actuated", "locked", "prescribed"});
-  d.drive = drive == "locked" ? Drive::locked : drive == "prescribed" ? Drive::prescribed : Drive::actuated;
-  if (d.drive != Drive::prescribed) {
-    if (hub.has("motion")) hub.fail("motion", "only a hub with drive: prescribed follows a motion");
-    return d;
-  }
-  if (!hub.has("motion")) hub.fail("motion", "required for drive: prescribed ({type: cosine_ramp, amplitude, omega}, ...)");
-  const config::Section m = hub.section("motion", {"type", "amplitude", "omega", "rate", "times", "values"});
-  const std::string type = m.choice("type", "", {"cosine_ramp", "sine", "ramp", "table", "step"});
-  auto allow = [&](std::initializer_list<const char*> used) {
-    for (const char* key : {"amplitude", "omega", "rate", "times", "values"}) {
-      bool ok = false;
-      for (const char* u : used) ok = ok || std::string(u) == key;
-      if (!ok && m.has(key)) m.fail(key, "does not belong to a " + type + " motion");
-    }
-  };
-  if (type.empty()) m.fail("type", "required key is missing (cosine_ramp, sine, ramp or table)");
-  if (type == "step")
-    m.fail("type", "a position step cannot be followed by a constraint (it needs an infinite velocity and an "
-                   "infinite force); use a cosine_ramp a (1 - cos w t)/2, which reaches a at t = pi/w, or a table");
-  if (type == "cosine_ramp" || type == "sine") {
-    allow({"amplitude", "omega"});
-    const double a = m.real("amplitude", std::nullopt), w = m.real("omega", std::nullopt, positive, "> 0");
-    d.motion = type == "sine" ? dae::sine(a, w) : dae::cosine_ramp(a, w);
-  } else if (type == "ramp") {
-    allow({"rate"});
-    d.motion = dae::ramp(m.real("rate", std::nullopt));
-  } else {
-    allow({"times", "values"});
-    std::vector<double> columns[2];
-    const char* names[2] = {"times", "values"};
-    for (int c = 0; c < 2; ++c) {
-      if (!m.has(names[c])) m.fail(names[c], "required key is missing (a list of numbers)");
-      const YAML::Node list = m.node(names[c]);
-      if (!list.IsSequence() || list.size() < 2 || list.size() > 100000)
-        m.fail(names[c], "expected a list of 2 to 100000 numbers");
-      for (std::size_t i = 0; i < list.size(); ++i) {
-        const std::string where = m.path(names[c]) + "[" + std::to_string(i) + "]";
-        if (!list[i].IsScalar()) m.reader().fail(list[i], where, "expected a number");
-        double v = 0.0;
-        try {
-          v = list[i].as<double>();
-        } catch (const YAML::Exception&) {
-          m.reader().fail(list[i], where, "expected a number");
-        }
-        if (!std::isfinite(v)) m.reader().fail(list[i], where, "must be finite");
-        columns[c].push_back(v);
-      }
-    }
-    if (columns[0].size() != columns[1].size()) m.fail("values", "needs one value per time");
-    if (columns[0][0] != 0.0) m.fail("times", "must start at 0");
-    for (std::size_t i = 1; i < columns[0].size(); ++i)
-      if (!(columns[0][i] > columns[0][i - 1])) m.fail("times", "must increase strictly");
-    d.motion = dae::table(columns[0], columns[1]);
-  }
-  return d;
-}
-
 std::shared_ptr<const ModelSpec> parse(const config::Section& top)
 {
   auto s = std::make_shared<Endo>();
@@ -126,8 +43,8 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
   const config::Section motor = required(top, "motor", {"inertia", "drive", "motion"});
   a.slider_mass = slider.real("mass", std::nullopt, positive, "> 0");
   a.motor_inertia = motor.real("inertia", std::nullopt, positive, "> 0");
-  s->discretization.slider = read_drive(slider);
-  s->discretization.motor = read_drive(motor);
+  s->discretization.slider = config::read_hub_drive(slider);
+  s->discretization.motor = config::read_hub_drive(motor);
   a.tip_mass = required(top, "tip_body", {"mass"}).real("mass", std::nullopt, non_negative, ">= 0");
 
   const config::Section contact = top.section("contact", {"desired_force", "desired_slider_position"});
@@ -155,17 +72,7 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
                                    "drive: actuated, or controller.type: none");
   }
   if (s->boundary_control) {
-    std::string suffix;
-    s->gains = read_gains(ctl, a.slider_mass, a.motor_inertia, suffix);
-    if (!ctl.boolean("allow_unproven_gains", false) && !satisfies_condition_16(s->gains)) {
-      const BoundaryGains& k = s->gains;
-      const std::string escape = " (Endo et al., Lemma 1: all k_i > 0, k1 k4 > k2 k3, k5 k8 > k6 k7; set "
-                                 "allow_unproven_gains: true to run anyway)";
-      for (int i = 0; i < 8; ++i)
-        if (!(k[std::size_t(i)] > 0.0)) ctl.fail("k" + std::to_string(i + 1) + suffix, "must be > 0 for condition (16)" + escape);
-      if (!(k[0] * k[3] > k[1] * k[2])) ctl.fail("k4" + suffix, "violates condition (16): k1 k4 > k2 k3 does not hold" + escape);
-      ctl.fail("k8" + suffix, "violates condition (16): k5 k8 > k6 k7 does not hold" + escape);
-    }
+    s->gains = read_boundary_gains(ctl, a.slider_mass, a.motor_inertia);
     s->controller_constants.youngs_modulus = ctl.real("youngs_modulus", a.youngs_modulus, positive, "> 0");
     s->controller_constants.shear_modulus = ctl.real("shear_modulus", a.shear_modulus, positive, "> 0");
   }
@@ -183,7 +90,7 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
                                   ? BeamElement::linear
                                   : BeamElement::exact;
   // The beam's coordinates besides s and θ; one of them is the contact force's static shape.
-  const EndoDofMap dofs{s->discretization.elements, 1.0};
+  const arm::ArmDofMap dofs{s->discretization.elements, 1.0, true, true, false};
   const config::ArmReduction r = config::read_arm_reduction(top, disc, s->discretization.elements, long(dofs.n_dofs() - 3));
   s->discretization.modes = r.modes;
   s->discretization.modal_ratio = r.modal_ratio;
@@ -192,6 +99,36 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
 }
 
 }  // namespace
+
+/// k1..k8 (the paper's k_i) or k1_tilde..k8_tilde (k̃_i = M k_i, J k_i), one form for all eight.
+BoundaryGains read_boundary_gains(const config::Section& ctl, double slider_mass, double motor_inertia)
+{
+  std::string suffix;
+  BoundaryGains k{};
+  bool plain = false, tilde = false;
+  for (int i = 1; i <= 8; ++i) {
+    plain = plain || ctl.has("k" + std::to_string(i));
+    tilde = tilde || ctl.has("k" + std::to_string(i) + "_tilde");
+  }
+  if (plain && tilde) ctl.fail("k1_tilde", "give the gains either as k1..k8 (per unit hub mass and inertia) or as k1_tilde..k8_tilde, not both");
+  if (!plain && !tilde) ctl.fail("k1", "required gains are missing: k1..k8 (the paper's k_i) or k1_tilde..k8_tilde");
+  suffix = tilde ? "_tilde" : "";
+  for (int i = 1; i <= 8; ++i) {
+    const std::string key = "k" + std::to_string(i) + (tilde ? "_tilde" : "");
+    if (!ctl.has(key)) ctl.fail(key, "required key is missing (the boundary controller needs all eight gains)");
+    const double value = ctl.real(key, std::nullopt);
+    k[std::size_t(i - 1)] = tilde ? value / (i <= 4 ? slider_mass : motor_inertia) : value;
+  }
+  if (!ctl.boolean("allow_unproven_gains", false) && !satisfies_condition_16(k)) {
+    const std::string escape = " (Endo et al., Lemma 1: all k_i > 0, k1 k4 > k2 k3, k5 k8 > k6 k7; set "
+                               "allow_unproven_gains: true to run anyway)";
+    for (int i = 0; i < 8; ++i)
+      if (!(k[std::size_t(i)] > 0.0)) ctl.fail("k" + std::to_string(i + 1) + suffix, "must be > 0 for condition (16)" + escape);
+    if (!(k[0] * k[3] > k[1] * k[2])) ctl.fail("k4" + suffix, "violates condition (16): k1 k4 > k2 k3 does not hold" + escape);
+    ctl.fail("k8" + suffix, "violates condition (16): k5 k8 > k6 k7 does not hold" + escape);
+  }
+  return k;
+}
 
 config::ModelParser config_parser()
 {

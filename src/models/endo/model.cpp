@@ -35,13 +35,14 @@ BuiltModel Endo::build() const
   if (controller_constants.shear_modulus > 0.0) believed.shear_modulus = controller_constants.shear_modulus;
   const DesiredState dc = desired_state(believed, lambda_d, desired_slider_position);
 
-  EndoDiscretization disc = assemble_endo(arm, discretization);
-  const std::vector<Eigen::Index> hub{EndoDofMap::s, EndoDofMap::theta};
+  arm::ArmDiscretization disc = assemble_endo(arm, discretization);
+  const std::vector<Eigen::Index> hub = arm::hub_coordinates(disc.dofs);
+  const Eigen::Index s_index = disc.dofs.s();
   // The field output's functionals on the full mesh, carried through the modal basis if any.
-  auto mesh = std::make_shared<EndoDiscretization>();
+  auto mesh = std::make_shared<arm::ArmDiscretization>();
   mesh->arm = disc.arm;
   mesh->dofs = disc.dofs;
-  mesh->element = disc.element;
+  mesh->timoshenko = disc.timoshenko;
   auto basis = std::make_shared<Eigen::MatrixXd>();
   if (discretization.modes > 0) {  // q = V η: s, θ, the contact force's static shape, the modes
     ModalArm reduced = modal_arm(disc.system, hub, discretization.modes, discretization.modal_ratio);
@@ -53,7 +54,7 @@ BuiltModel Endo::build() const
   const Eigen::VectorXd lambda = Eigen::VectorXd::Constant(1, lambda_d);
   analysis::StaticSolution fe{Eigen::VectorXd::Zero(S.n_dofs()), Eigen::VectorXd::Zero(S.n_actuators())};
   if (boundary_control)
-    fe = analysis::static_solve(S, lambda, {slider, motor}, {{EndoDofMap::s, desired_slider_position}});
+    fe = analysis::static_solve(S, lambda, {slider, motor}, {{s_index, desired_slider_position}});
 
   BuiltModel m;
   m.name = "endo";
@@ -112,7 +113,7 @@ BuiltModel Endo::build() const
   m.field_quantities = {{"w", "m"}, {"rotation", "rad"}};  // Endo's φ: a section rotation
   m.field_length = arm.length;
   m.field_at = [mesh, basis](std::size_t quantity, double x) {
-    const dae::Functional f = quantity == 0 ? displacement_at(*mesh, x) : rotation_at(*mesh, x);
+    const dae::Functional f = quantity == 0 ? arm::displacement_at(*mesh, x) : arm::rotation_at(*mesh, x);
     return basis->size() > 0 ? analysis::project(f, *basis) : f;
   };
   m.equilibrium_counts = {{"elements", N}};

@@ -46,18 +46,7 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
   const config::Section ctl = top.section("controller", {"type", "kp", "kd", "ks", "allow_unproven_gains"});
   const std::string type = ctl.choice("type", "", {"pd", "pds"});
   if (type.empty()) ctl.fail("type", "required key is missing (pd or pds)");
-  const bool pd = type == "pd";
-  s->gains.kp = ctl.real("kp", std::nullopt);
-  s->gains.kd = ctl.real("kd", std::nullopt);
-  s->gains.ks = ctl.real("ks", pd ? std::optional<double>(0.0) : std::nullopt);
-  if (pd && s->gains.ks != 0.0) ctl.fail("ks", "a pd controller has no strain feedback: remove ks or use type: pds");
-  // The Lyapunov proof's conditions: k₂ = 1 + K_s > 0, k₃ = K_p > 0, k₄ = K_d > 0.
-  if (!ctl.boolean("allow_unproven_gains", false)) {
-    const char* escape = " for the Lyapunov proof (set allow_unproven_gains: true to run anyway)";
-    if (!(s->gains.kp > 0)) ctl.fail("kp", std::string("must be > 0") + escape);
-    if (!(s->gains.kd > 0)) ctl.fail("kd", std::string("must be > 0") + escape);
-    if (!(1.0 + s->gains.ks > 0)) ctl.fail("ks", std::string("must be > -1 (k2 = 1 + ks > 0)") + escape);
-  }
+  s->gains = read_pds_gains(ctl, type == "pd");
 
   const config::Section sensors = top.section("sensors", {"root_moment", "gauge_position", "force_filter_bandwidth"});
   s->root_moment = sensors.choice("root_moment", "consistent_reaction", {"consistent_reaction", "strain_gauge"}) ==
@@ -92,7 +81,7 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
                                   ? TorsionElement::linear
                                   : TorsionElement::quadratic;
   // The arm's coordinates besides θ; one of them is the contact force's static shape.
-  const MoritaDofMap dofs{s->discretization.elements, 1.0, s->discretization.torsion};
+  const arm::ArmDofMap dofs{s->discretization.elements, 1.0, false, true, true, s->discretization.torsion};
   const config::ArmReduction r = config::read_arm_reduction(top, disc, s->discretization.elements, long(dofs.n_dofs() - 1));
   s->discretization.modes = r.modes;
   s->discretization.modal_ratio = r.modal_ratio;
@@ -101,6 +90,23 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
 }
 
 }  // namespace
+
+PdsGains read_pds_gains(const config::Section& ctl, bool pd)
+{
+  PdsGains g;
+  g.kp = ctl.real("kp", std::nullopt);
+  g.kd = ctl.real("kd", std::nullopt);
+  g.ks = ctl.real("ks", pd ? std::optional<double>(0.0) : std::nullopt);
+  if (pd && g.ks != 0.0) ctl.fail("ks", "a pd controller has no strain feedback: remove ks or use type: pds");
+  // The Lyapunov proof's conditions: k₂ = 1 + K_s > 0, k₃ = K_p > 0, k₄ = K_d > 0.
+  if (!ctl.boolean("allow_unproven_gains", false)) {
+    const char* escape = " for the Lyapunov proof (set allow_unproven_gains: true to run anyway)";
+    if (!(g.kp > 0)) ctl.fail("kp", std::string("must be > 0") + escape);
+    if (!(g.kd > 0)) ctl.fail("kd", std::string("must be > 0") + escape);
+    if (!(1.0 + g.ks > 0)) ctl.fail("ks", std::string("must be > -1 (k2 = 1 + ks > 0)") + escape);
+  }
+  return g;
+}
 
 config::ModelParser config_parser()
 {

@@ -12,15 +12,17 @@ namespace flexarm::models::morita2002 {
 BuiltModel Morita2002::build() const
 {
   const DesiredState d = desired_state(arm, desired_force);
-  MoritaDiscretization disc = assemble_morita(arm, discretization, sensors);
-  dae::Functional root_moment_fe = bending_moment_at(disc, 0.0);  // the closed form's EI w_d''(0)
+  arm::ArmDiscretization disc = assemble_morita(arm, discretization, sensors);
+  const Eigen::Index theta = disc.dofs.theta();
+  dae::Functional root_moment_fe = arm::bending_moment_at(disc, 0.0);  // the closed form's EI w_d''(0)
   // The field output's functionals on the full mesh, carried through the modal basis if any.
-  auto mesh = std::make_shared<MoritaDiscretization>();
+  auto mesh = std::make_shared<arm::ArmDiscretization>();
   mesh->arm = disc.arm;
   mesh->dofs = disc.dofs;
+  mesh->timoshenko = disc.timoshenko;
   auto basis = std::make_shared<Eigen::MatrixXd>();
   if (discretization.modes > 0) {  // q = V η: θ, the contact force's static shape, the modes
-    ModalArm reduced = modal_arm(disc.system, {MoritaDofMap::theta}, discretization.modes, discretization.modal_ratio);
+    ModalArm reduced = modal_arm(disc.system, {theta}, discretization.modes, discretization.modal_ratio);
     disc.system = std::move(reduced.system);
     root_moment_fe = analysis::project(root_moment_fe, reduced.basis);
     *basis = std::move(reduced.basis);
@@ -62,7 +64,7 @@ BuiltModel Morita2002::build() const
                trace::reading_column(S, "phi_tip"),
                trace::position_residual_column(0, arm.length, "constraint_residual", "-"),
                trace::velocity_residual_column(0, arm.length, "velocity_residual", "1/s"),
-               lyapunov_column(S, fe.q, MoritaDofMap::theta, arm.motor_inertia, {1.0, 1.0 + gains.ks, gains.kp})};
+               lyapunov_column(S, fe.q, theta, arm.motor_inertia, {1.0, 1.0 + gains.ks, gains.kp})};
   m.summary_peaks = {"phi_tip"};
   // dV/dt = −K_d θ̇² + θ̇ d exactly with the consistent reaction (docs/theory.md §4); with the
   // strain gauge only as N → ∞, so there the guard is left off.
@@ -82,7 +84,7 @@ BuiltModel Morita2002::build() const
   m.field_quantities = {{"w", "m"}, {"torsion", "rad"}};
   m.field_length = arm.length;
   m.field_at = [mesh, basis](std::size_t quantity, double r) {
-    const dae::Functional f = quantity == 0 ? displacement_at(*mesh, r) : torsion_at(*mesh, r);
+    const dae::Functional f = quantity == 0 ? arm::displacement_at(*mesh, r) : arm::twist_at(*mesh, r);
     return basis->size() > 0 ? analysis::project(f, *basis) : f;
   };
   m.system = std::move(disc.system);

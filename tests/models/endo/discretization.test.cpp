@@ -15,7 +15,7 @@ using namespace flexarm::models::endo;
 
 namespace {
 
-EndoDiscretization assemble(int N, BeamElement element)
+models::arm::ArmDiscretization assemble(int N, BeamElement element)
 {
   EndoDiscretizationOptions o;
   o.elements = N;
@@ -37,9 +37,9 @@ TEST_CASE("endo: the mass matrix is the kinetic energy of Section II.A", "[model
                             0.2369268850561891};
   for (BeamElement element : {BeamElement::exact, BeamElement::linear})
     for (int N : {1, 3, 8}) {
-      const EndoDiscretization d = assemble(N, element);
+      const models::arm::ArmDiscretization d = assemble(N, element);
       const Eigen::MatrixXd M(d.system.M);
-      const Eigen::Index n = d.dofs.n_dofs(), s = EndoDofMap::s, th = EndoDofMap::theta;
+      const Eigen::Index n = d.dofs.n_dofs(), s = d.dofs.s(), th = d.dofs.theta();
       CHECK(M(s, s) == Approx(a.slider_mass + rho * l + m).epsilon(1e-15));
       CHECK(M(s, th) == Approx(rho * l * l / 2 + m * l).epsilon(1e-15));
       CHECK(M(th, th) == Approx(a.motor_inertia + rho * l * l * l / 3 + Ir * l + m * l * l).epsilon(1e-15));
@@ -51,8 +51,8 @@ TEST_CASE("endo: the mass matrix is the kinetic energy of Section II.A", "[model
         for (int g = 0; g < 5; ++g) {
           const double x = (e + 0.5 * (1 + gauss[g])) * h, wgt = 0.5 * h * weight[g];
           const Eigen::VectorXd none = Eigen::VectorXd::Zero(n), no_input = Eigen::VectorXd::Zero(2);
-          const double w = dae::evaluate(displacement_at(d, x), beam, none, none, no_input, Eigen::VectorXd::Zero(1));
-          const double phi = dae::evaluate(rotation_at(d, x), beam, none, none, no_input, Eigen::VectorXd::Zero(1));
+          const double w = dae::evaluate(models::arm::displacement_at(d, x), beam, none, none, no_input, Eigen::VectorXd::Zero(1));
+          const double phi = dae::evaluate(models::arm::rotation_at(d, x), beam, none, none, no_input, Eigen::VectorXd::Zero(1));
           by_s += wgt * rho * w;
           by_theta += wgt * (rho * x * w + Ir * phi);
         }
@@ -71,9 +71,9 @@ TEST_CASE("endo: locked-hub FE frequencies converge to the exact spectrum", "[mo
     const char* name = element == BeamElement::exact ? "exact" : "linear";
     std::vector<double> previous;
     for (int N : {2, 4, 8, 16, 32, 64}) {
-      const EndoDiscretization d = assemble(N, element);
+      const models::arm::ArmDiscretization d = assemble(N, element);
       const std::vector<double> fe =
-          analysis::constrained_modes(d.system, {EndoDofMap::s, EndoDofMap::theta}, std::min(count, 2 * N - 1));
+          analysis::constrained_modes(d.system, models::arm::hub_coordinates(d.dofs), std::min(count, 2 * N - 1));
       std::printf("endo %s element, N = %2d: relative frequency errors", name, N);
       std::vector<double> errors;
       for (std::size_t k = 0; k < fe.size(); ++k) {

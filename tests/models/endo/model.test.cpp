@@ -64,18 +64,18 @@ StaticError static_error(int elements, BeamElement element)
   EndoDiscretizationOptions o;
   o.elements = elements;
   o.element = element;
-  const EndoDiscretization disc = assemble_endo(arm, o);
+  const models::arm::ArmDiscretization disc = assemble_endo(arm, o);
   const double lambda_d = -100.0, s_d = 0.1;
   const analysis::StaticSolution fe =
-      analysis::static_solve(disc.system, Eigen::VectorXd::Constant(1, lambda_d), {0, 1}, {{EndoDofMap::s, s_d}});
+      analysis::static_solve(disc.system, Eigen::VectorXd::Constant(1, lambda_d), {0, 1}, {{disc.dofs.s(), s_d}});
   const DesiredState d = desired_state(arm, lambda_d, s_d);
   StaticError e;
   for (int i = 1; i <= elements; ++i) {
     const double x = disc.dofs.node_position(i);
     e.w = std::max(e.w, std::abs(fe.q[disc.dofs.w(i)] - d.w(x)) / std::abs(d.w_tip_d));
-    e.phi = std::max(e.phi, std::abs(fe.q[disc.dofs.phi(i)] - d.phi(x)) / std::abs(d.rotation_tip_d));
+    e.phi = std::max(e.phi, std::abs(fe.q[disc.dofs.slope(i)] - d.phi(x)) / std::abs(d.rotation_tip_d));
   }
-  e.theta = std::abs(fe.q[EndoDofMap::theta] - d.theta_d) / std::abs(d.theta_d);
+  e.theta = std::abs(fe.q[disc.dofs.theta()] - d.theta_d) / std::abs(d.theta_d);
   return e;
 }
 

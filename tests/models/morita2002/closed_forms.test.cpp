@@ -46,7 +46,7 @@ TEST_CASE("FE static solution equals (16)-(18) at every node for any N", "[model
       const double r = disc.dofs.node_position(i);
       worst = std::max(worst, rel(s.q[disc.dofs.w(i)], d.w(r), d.w_tip_d));
       worst = std::max(worst, rel(s.q[disc.dofs.slope(i)], d.slope(r), d.slope(arm.length)));
-      worst = std::max(worst, rel(s.q[disc.dofs.phi(i)], d.phi(r), d.phi_tip_d));
+      worst = std::max(worst, rel(s.q[disc.dofs.twist(i)], d.phi(r), d.phi_tip_d));
     }
     worst = std::max(worst, rel(theta, d.theta_d, d.theta_d));
     worst = std::max(worst, rel(s.u[0], d.root_moment_d, d.root_moment_d));

@@ -10,7 +10,6 @@
 #include "../../support/morita.hpp"
 
 using flexarm::models::morita2002::assemble_morita;
-using flexarm::models::morita2002::MoritaDofMap;
 
 TEST_CASE("Assembled M is symmetric positive definite and K has only the motor's null space",
           "[models][morita2002][discretization]")
@@ -54,13 +53,13 @@ TEST_CASE("Assembled M reproduces the kinetic energy (5) of an exactly represent
   for (int N : {1, 3, 8}) {
     const auto d = assemble_morita(arm, {N, torsion});
     Eigen::VectorXd v = Eigen::VectorXd::Zero(d.dofs.n_dofs());
-    v[MoritaDofMap::theta] = 1.0;
+    v[d.dofs.theta()] = 1.0;
     for (int i = 1; i <= N; ++i) {
       const double r = d.dofs.node_position(i);
       v[d.dofs.w(i)] = a * r * r + b * r * r * r;
       v[d.dofs.slope(i)] = 2 * a * r + 3 * b * r * r;
-      v[d.dofs.phi(i)] = c * r;
-      if (d.dofs.phi_mid(i - 1) >= 0) v[d.dofs.phi_mid(i - 1)] = c * (r - 0.5 * d.dofs.element_length());
+      v[d.dofs.twist(i)] = c * r;
+      if (d.dofs.twist_mid(i - 1) >= 0) v[d.dofs.twist_mid(i - 1)] = c * (r - 0.5 * d.dofs.element_length());
     }
     INFO("N = " << N);
     CHECK(0.5 * v.dot(d.system.M * v) == Approx(T).epsilon(1e-13));
@@ -72,21 +71,21 @@ TEST_CASE("Contact row and sensors follow the paper's conventions", "[models][mo
   const auto arm = test_support::morita_arm();
   const auto d = assemble_morita(arm, 4);
   const Eigen::MatrixXd G(d.system.G);
-  CHECK(G(0, MoritaDofMap::theta) == Approx(arm.length));
+  CHECK(G(0, d.dofs.theta()) == Approx(arm.length));
   CHECK(G(0, d.dofs.w(4)) == Approx(-1.0));
-  CHECK(G(0, d.dofs.phi(4)) == Approx(-arm.tip.contact_offset));
+  CHECK(G(0, d.dofs.twist(4)) == Approx(-arm.tip.contact_offset));
   CHECK(G.cwiseAbs().sum() == Approx(arm.length + 1.0 + arm.tip.contact_offset));
-  CHECK(d.system.B(MoritaDofMap::theta, 0) == 1.0);
+  CHECK(d.system.B(d.dofs.theta(), 0) == 1.0);
   CHECK(d.system.B.cwiseAbs().sum() == 1.0);
   REQUIRE(d.system.actuators.size() == 1);
   CHECK(d.system.actuators[0].name == "hub_torque");
   // Every reading of docs/trace.md is declared once, and reads what its name says.
   for (const char* name : {"theta", "theta_dot", "contact_force", "root_moment_gauge", "root_moment_reaction",
-                           "torsion_moment", "w_tip", "phi_tip"}) {
+                           "torsion_moment", "w_tip", "rotation_tip", "phi_tip"}) {
     INFO(name);
     CHECK(d.system.find_reading(name) >= 0);
   }
-  CHECK(d.system.readings.size() == 8);
+  CHECK(d.system.readings.size() == 9);
   const auto& w_tip = d.system.reading("w_tip").functional.terms;
   REQUIRE(w_tip.size() == 1);
   CHECK(w_tip[0].index == d.dofs.w(4));
@@ -125,7 +124,7 @@ TEST_CASE("Rayleigh damping: locked-hub modes have zeta = alpha/(2 omega) + beta
   const auto d = assemble_morita(arm, options);
   const Eigen::MatrixXd C(d.system.C);
   // The rigid hub rotation is not damped through the coupling terms.
-  CHECK(C.col(MoritaDofMap::theta).cwiseAbs().maxCoeff() == 0.0);
+  CHECK(C.col(d.dofs.theta()).cwiseAbs().maxCoeff() == 0.0);
   CHECK((C - C.transpose()).norm() <= 1e-14 * C.norm());
   // Motor locked, tip on the surface.
   const Eigen::VectorXcd lambda = test_support::locked_hub_eigenvalues(d.system);

@@ -16,7 +16,7 @@ namespace {
 /// FE frequencies with the motor locked (θ = 0) and the tip on the surface.
 std::vector<double> locked_motor_fe(const MoritaArm& arm, int N, TorsionElement torsion, int count)
 {
-  return analysis::constrained_modes(assemble_morita(arm, {N, torsion}).system, {MoritaDofMap::theta}, count);
+  return analysis::constrained_modes(assemble_morita(arm, {N, torsion}).system, {0}  /* θ */, count);
 }
 
 }  // namespace

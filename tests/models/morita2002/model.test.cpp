@@ -108,8 +108,8 @@ TEST_CASE("damping.modal_ratio: every locked-hub mode of the modal arm has that 
   const auto& S = model.system;
   const Eigen::MatrixXd C(S.C);
   // The hub is not damped: C has no θ row or column.
-  CHECK(C.col(MoritaDofMap::theta).cwiseAbs().maxCoeff() == 0.0);
-  CHECK(C.row(MoritaDofMap::theta).cwiseAbs().maxCoeff() == 0.0);
+  CHECK(C.col(0 /* θ */).cwiseAbs().maxCoeff() == 0.0);
+  CHECK(C.row(0 /* θ */).cwiseAbs().maxCoeff() == 0.0);
   // Motor locked, tip on the surface.
   const Eigen::VectorXcd lambda = test_support::locked_hub_eigenvalues(S);
   int checked = 0;

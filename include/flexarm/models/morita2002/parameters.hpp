@@ -1,16 +1,12 @@
 #pragma once
 /// @file Physical parameters of the Morita et al. (2002) arm: motor, uniform arm, rigid tip body.
+#include "flexarm/models/arm/description.hpp"
 
 namespace flexarm::models::morita2002 {
 
-/// Rigid body at the arm tip (Morita Fig. 1). Offsets are measured from the tip O₂ along
-/// the Z₂ axis: the body's centre of gravity Q at e_z, the contact point R at l_z.
-struct TipBody {
-  double mass = 0.0;            ///< m [kg], > 0
-  double inertia_x = 0.0;       ///< J_x, about the X₄ axis through Q [kg·m²], ≥ 0
-  double com_offset = 0.0;      ///< e_z = |O₃Q| [m] (signed)
-  double contact_offset = 0.0;  ///< l_z = |O₃R| [m] (signed)
-};
+/// Rigid body at the arm tip (Morita Fig. 1): arm::TipBody. Offsets are measured from the
+/// tip O₂ along the Z₂ axis: the body's centre of gravity Q at e_z, the contact point R at l_z.
+using TipBody = arm::TipBody;
 
 /// One-link arm clamped on a motor shaft, bending (Euler–Bernoulli) and torsion, rigid tip
 /// body, tip point R held on the surface Y = 0 (Morita eq. (4): Lθ − w_E − l_z φ_E = 0).

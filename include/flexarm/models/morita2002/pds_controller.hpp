@@ -17,7 +17,10 @@ struct PdsGains {
 
 /// τ = −K_p(θ − θ_d) − K_d θ̇ − K_s(M_root − M_root,d) + M_root,d   (eq. (51))
 ///
-/// Reads `theta`, `theta_dot` and the root-moment reading it is given (`root_moment_reaction`,
+/// M_root is the load torque the arm takes from the motor (τ − J_m θ̈ at the consistent
+/// reaction), M_root = load_sign × the reading: +1 on Morita's arm, whose root moment reading
+/// is that torque; −1 on an arm whose w is counted along the rotation (arm::Deflection), whose
+/// readings are the moment the arm exerts on the hub. Reads `theta`, `theta_dot` and the root-moment reading it is given (`root_moment_reaction`,
 /// the consistent reaction τ − J_m θ̈, or `root_moment_gauge`, the strain gauge EI w''(r_g));
 /// commands `hub_torque`. θ_d and M_root,d = EI w_d''(0) are the desired static values
 /// (16)–(18). The paper proves asymptotic stability for k₁ = 1, k₂ = 1 + K_s, k₃ = K_p,
@@ -25,8 +28,12 @@ struct PdsGains {
 class PdsController final : public control::Controller {
  public:
   PdsController(PdsGains gains, double theta_d, double root_moment_d,
-                std::string root_moment_reading = "root_moment_reaction")
-      : gains_(gains), theta_d_(theta_d), root_moment_d_(root_moment_d), root_moment_(std::move(root_moment_reading))
+                std::string root_moment_reading = "root_moment_reaction", double load_sign = 1.0)
+      : gains_(gains),
+        theta_d_(theta_d),
+        root_moment_d_(root_moment_d),
+        root_moment_(std::move(root_moment_reading)),
+        load_sign_(load_sign)
   {
   }
 
@@ -35,7 +42,7 @@ class PdsController final : public control::Controller {
 
   void command(double /*t*/, const ConstVector& m, const ConstVector& /*x*/, Vector u) const override
   {
-    u[0] = -gains_.kp * (m[0] - theta_d_) - gains_.kd * m[1] - gains_.ks * (m[2] - root_moment_d_) + root_moment_d_;
+    u[0] = -gains_.kp * (m[0] - theta_d_) - gains_.kd * m[1] - gains_.ks * (load_sign_ * m[2] - root_moment_d_) + root_moment_d_;
   }
 
   void linearize(double /*t*/, const ConstVector& /*m*/, const ConstVector& /*x*/,
@@ -43,7 +50,7 @@ class PdsController final : public control::Controller {
   {
     lin.command_by_reading(0, 0) = -gains_.kp;
     lin.command_by_reading(0, 1) = -gains_.kd;
-    lin.command_by_reading(0, 2) = -gains_.ks;
+    lin.command_by_reading(0, 2) = -gains_.ks * load_sign_;
   }
 
   [[nodiscard]] bool is_linear() const override { return true; }
@@ -59,6 +66,7 @@ class PdsController final : public control::Controller {
   double theta_d_;
   double root_moment_d_;
   std::string root_moment_;
+  double load_sign_;
 };
 
 }  // namespace flexarm::models::morita2002

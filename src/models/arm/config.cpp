@@ -1,0 +1,208 @@
+#include "flexarm/models/arm/config.hpp"
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "flexarm/config/arm_options.hpp"
+#include "flexarm/models/arm/model.hpp"
+#include "flexarm/models/endo/config.hpp"
+#include "flexarm/models/morita2002/config.hpp"
+
+namespace flexarm::models::arm {
+
+namespace {
+
+using config::non_negative;
+using config::positive;
+
+/// A stiffness given directly (`direct`) or as the product of its factors, not both.
+double stiffness(const config::Section& arm, const char* direct, std::vector<const char*> factors, const char* what)
+{
+  bool any_factor = false;
+  for (const char* f : factors) any_factor = any_factor || arm.has(f);
+  if (arm.has(direct) && any_factor)
+    arm.fail(direct, std::string("give ") + what + " either as " + direct + " or by its factors, not both");
+  if (arm.has(direct) || !any_factor) {
+    if (!arm.has(direct)) arm.fail(direct, std::string("required key is missing (") + what + ")");
+    return arm.real(direct, std::nullopt, positive, "> 0");
+  }
+  double product = 1.0;
+  for (const char* f : factors) {
+    if (!arm.has(f)) arm.fail(f, std::string("required key is missing (a factor of ") + what + ")");
+    product *= arm.real(f, std::nullopt, positive, "> 0");
+  }
+  return product;
+}
+
+void read_hub(const config::Section& top, const char* name, const char* inertia_key, Hub& hub)
+{
+  if (!top.has(name)) return;
+  const config::Section s = top.section(name, {inertia_key, "drive", "motion"});
+  hub.present = true;
+  if (!s.has(inertia_key)) s.fail(inertia_key, "required key is missing");
+  hub.inertia = s.real(inertia_key, std::nullopt, positive, "> 0");
+  hub.drive = config::read_hub_drive(s);
+}
+
+std::shared_ptr<const ModelSpec> parse(const config::Section& top)
+{
+  auto spec = std::make_shared<ArmModel>();
+  ArmDescription& a = spec->arm;
+  a.deflection = Deflection::along_rotation;
+
+  if (!top.has("arm")) top.fail("arm", "required section is missing");
+  const config::Section arm = top.section(
+      "arm", {"length", "mass_per_length", "bending_stiffness", "youngs_modulus", "second_moment_of_area",
+              "shear_stiffness", "shear_modulus", "area", "shear_coefficient", "rotary_inertia_per_length",
+              "torsional_stiffness", "torsional_inertia_per_length"});
+  const config::Section disc =
+      top.section("discretization", {"elements", "beam", "timoshenko_element", "torsion_element", "modes"});
+  a.beam.length = arm.real("length", std::nullopt, positive, "> 0");
+  if (a.beam.length < 1e-6 || a.beam.length > 1e6)
+    arm.fail("length", "must lie in [1e-6, 1e6] m (the element matrices of a much shorter or longer arm are not "
+                       "representable in floating point)");
+  a.beam.mass_per_length = arm.real("mass_per_length", std::nullopt, positive, "> 0");
+  a.beam.bending_stiffness = stiffness(arm, "bending_stiffness", {"youngs_modulus", "second_moment_of_area"}, "EI");
+  a.beam.theory = disc.choice("beam", "euler_bernoulli", {"euler_bernoulli", "timoshenko"}) == "timoshenko"
+                      ? BeamTheory::timoshenko
+                      : BeamTheory::euler_bernoulli;
+  if (a.beam.theory == BeamTheory::timoshenko) {
+    a.beam.shear_stiffness = stiffness(arm, "shear_stiffness", {"shear_coefficient", "shear_modulus", "area"}, "kappa G A");
+    a.beam.rotary_inertia_per_length = arm.real("rotary_inertia_per_length", 0.0, non_negative, ">= 0");
+    spec->discretization.timoshenko = disc.choice("timoshenko_element", "exact", {"exact", "linear"}) == "linear"
+                                          ? TimoshenkoVariant::linear
+                                          : TimoshenkoVariant::exact;
+  } else {
+    for (const char* key : {"shear_stiffness", "shear_modulus", "area", "shear_coefficient", "rotary_inertia_per_length"})
+      if (arm.has(key)) arm.fail(key, "belongs to a Timoshenko beam: set discretization.beam: timoshenko or remove it");
+    if (disc.has("timoshenko_element"))
+      disc.fail("timoshenko_element", "belongs to a Timoshenko beam: set discretization.beam: timoshenko or remove it");
+  }
+  // Torsion: on when its stiffness is given.
+  a.torsion.present = arm.has("torsional_stiffness");
+  if (a.torsion.present) {
+    a.torsion.stiffness = arm.real("torsional_stiffness", std::nullopt, positive, "> 0");
+    if (!arm.has("torsional_inertia_per_length"))
+      arm.fail("torsional_inertia_per_length", "required key is missing (with torsional_stiffness)");
+    a.torsion.inertia_per_length = arm.real("torsional_inertia_per_length", std::nullopt, positive, "> 0");
+    spec->discretization.torsion = disc.choice("torsion_element", "quadratic", {"quadratic", "linear"}) == "linear"
+                                       ? TorsionElement::linear
+                                       : TorsionElement::quadratic;
+  } else {
+    if (arm.has("torsional_inertia_per_length"))
+      arm.fail("torsional_inertia_per_length", "belongs to torsion: give arm.torsional_stiffness too, or remove it");
+    if (disc.has("torsion_element")) disc.fail("torsion_element", "belongs to torsion: give arm.torsional_stiffness");
+  }
+
+  read_hub(top, "slider", "mass", a.slider);
+  read_hub(top, "motor", "inertia", a.motor);
+
+  const config::Section tip = top.section("tip_body", {"mass", "inertia_x", "com_offset", "contact_offset"});
+  a.tip.mass = tip.real("mass", 0.0, non_negative, ">= 0");
+  a.tip.inertia_x = tip.real("inertia_x", 0.0, non_negative, ">= 0");
+  a.tip.com_offset = tip.real("com_offset", 0.0);
+  a.tip.contact_offset = tip.real("contact_offset", 0.0);
+  if (!a.torsion.present)
+    for (const char* key : {"inertia_x", "com_offset", "contact_offset"})
+      if (tip.has(key) && tip.real(key, 0.0) != 0.0)
+        tip.fail(key, "turns the tip body about the beam's axis: needs torsion (arm.torsional_stiffness)");
+
+  // The controller and what it needs of the arm.
+  std::vector<std::string> keys{"type", "allow_unproven_gains", "kp", "kd", "ks"};
+  for (int i = 1; i <= 8; ++i) {
+    keys.push_back("k" + std::to_string(i));
+    keys.push_back("k" + std::to_string(i) + "_tilde");
+  }
+  if (!top.has("controller")) top.fail("controller", "required section is missing");
+  const config::Section ctl = top.section("controller", keys);
+  const std::string type = ctl.choice("type", "", {"none", "pd", "pds", "boundary"});
+  if (type.empty()) ctl.fail("type", "required key is missing (none, pd, pds or boundary)");
+  auto refuse_keys = [&](auto belongs) {
+    for (const auto& key : keys)
+      if (key != "type" && key != "allow_unproven_gains" && !belongs(key) && ctl.has(key))
+        ctl.fail(key, "does not belong to controller type " + type);
+  };
+  auto hub_must_be_actuated = [&](const char* section, const Hub& hub, const char* actuator) {
+    if (!hub.present) top.fail(section, "required section is missing (controller " + type + " commands " + actuator + ")");
+    if (hub.drive.drive != Drive::actuated)
+      top.section(section, {"inertia", "mass", "drive", "motion"})
+          .fail("drive", std::string("this hub is ") + (hub.drive.drive == Drive::locked ? "locked" : "prescribed") +
+                             ", but controller " + type + " commands it (" + actuator + "): use drive: actuated");
+  };
+  const config::Section contact = top.section("contact", {"desired_force", "desired_slider_position"});
+  const config::Section sensors =
+      top.section("sensors", {"root_moment", "gauge_position", "cancellation", "force_filter_bandwidth"});
+  spec->force_filter_bandwidth = sensors.real("force_filter_bandwidth", 200.0, positive, "> 0");
+  if (type == "none") {
+    spec->control = Control::none;
+    refuse_keys([](const std::string&) { return false; });
+    for (const char* key : {"desired_force", "desired_slider_position"})
+      if (contact.has(key)) contact.fail(key, "belongs to a controller (controller.type is none)");
+  } else {
+    if (!top.has("contact")) top.fail("contact", "required section is missing (contact.desired_force, the force to hold)");
+    if (!contact.has("desired_force")) contact.fail("desired_force", "required key is missing (the force to hold) [N]");
+    spec->desired_force = contact.real("desired_force", std::nullopt);
+  }
+  if (type == "pd" || type == "pds") {
+    spec->control = Control::pds;
+    refuse_keys([](const std::string& k) { return k == "kp" || k == "kd" || k == "ks"; });
+    hub_must_be_actuated("motor", a.motor, "hub_torque");
+    if (a.slider.present && a.slider.drive.drive != Drive::locked)
+      top.section("slider", {"mass", "drive", "motion"})
+          .fail("drive", "controller " + type + " commands the motor only: the slider must be locked (drive: locked) "
+                         "or left out");
+    if (contact.has("desired_slider_position"))
+      contact.fail("desired_slider_position", "belongs to controller type boundary");
+    spec->pds_gains = morita2002::read_pds_gains(ctl, type == "pd");
+    spec->moment_sensor = sensors.choice("root_moment", "consistent_reaction", {"consistent_reaction", "strain_gauge"}) ==
+                                  "strain_gauge"
+                              ? MomentSensor::strain_gauge
+                              : MomentSensor::consistent_reaction;
+  } else if (sensors.has("root_moment")) {
+    sensors.fail("root_moment", "belongs to controller type pd or pds");
+  }
+  if (type == "boundary") {
+    spec->control = Control::boundary;
+    refuse_keys([](const std::string& k) { return k.size() >= 2 && k[0] == 'k' && k[1] >= '1' && k[1] <= '8'; });
+    hub_must_be_actuated("slider", a.slider, "slider_force");
+    hub_must_be_actuated("motor", a.motor, "hub_torque");
+    if (!contact.has("desired_slider_position"))
+      contact.fail("desired_slider_position", "required key is missing (s_d, where the slider should come to rest) [m]");
+    spec->desired_slider_position = contact.real("desired_slider_position", std::nullopt);
+    spec->boundary_gains = endo::read_boundary_gains(ctl, a.slider.inertia, a.motor.inertia);
+    spec->cancellation = sensors.choice("cancellation", "consistent_reaction", {"consistent_reaction", "strain_gauge"}) ==
+                                 "strain_gauge"
+                             ? endo::Cancellation::strain_gauge
+                             : endo::Cancellation::consistent_reaction;
+  } else if (sensors.has("cancellation")) {
+    sensors.fail("cancellation", "belongs to controller type boundary");
+  }
+  if (sensors.has("gauge_position")) {
+    spec->discretization.gauge_position = sensors.real("gauge_position", std::nullopt);
+    if (*spec->discretization.gauge_position < 0 || *spec->discretization.gauge_position > a.beam.length)
+      sensors.fail("gauge_position", "must lie on the arm, 0 <= r_g <= arm.length");
+  } else if (spec->moment_sensor == MomentSensor::strain_gauge) {
+    spec->discretization.gauge_position = 0.0;  // the strain at the root
+  }
+
+  spec->discretization.elements = int(disc.integer("elements", 16, 1, 1000000));
+  const ArmDofMap dofs{spec->discretization.elements, 1.0, a.slider.present, a.motor.present, a.torsion.present,
+                       spec->discretization.torsion};
+  // The beam's coordinates besides the hubs'; one of them is the contact force's static shape.
+  const config::ArmReduction r =
+      config::read_arm_reduction(top, disc, spec->discretization.elements, long(dofs.n_dofs() - dofs.n_hub() - 1));
+  spec->modes = r.modes;
+  spec->modal_ratio = r.modal_ratio;
+  spec->discretization.damping = r.damping;
+  return spec;
+}
+
+}  // namespace
+
+config::ModelParser config_parser()
+{
+  return {{"arm", "slider", "motor", "tip_body", "contact", "controller", "sensors", "discretization", "damping"}, parse};
+}
+
+}  // namespace flexarm::models::arm

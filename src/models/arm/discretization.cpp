@@ -1,0 +1,332 @@
+#include "flexarm/models/arm/discretization.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+#include <type_traits>
+
+#include "flexarm/assembly/scatter.hpp"
+#include "flexarm/error.hpp"
+#include "flexarm/fe/hermite_beam.hpp"
+#include "flexarm/fe/hub_coupling.hpp"
+#include "flexarm/fe/quadratic_torsion_bar.hpp"
+#include "flexarm/fe/timoshenko_beam.hpp"
+#include "flexarm/fe/torsion_bar.hpp"
+
+namespace flexarm::models::arm {
+
+using assembly::add_symmetric;
+using assembly::ElementDofs;
+using assembly::from_triplets;
+using assembly::scatter_add;
+using assembly::Triplets;
+using dae::Part;
+
+namespace {
+
+/// The torsion element's place when the arm has no torsion.
+struct NoTorsion {};
+
+using Hermite = fe::HermiteBeam<double>;
+using TimoshenkoExact = fe::TimoshenkoExactBeam<double>;
+using TimoshenkoLinear = fe::TimoshenkoLinearBeam<double>;
+
+template <class Beam>
+constexpr bool is_hermite = std::is_same_v<Beam, Hermite>;
+
+template <class Beam>
+Beam bending_element(const arm::Beam& b, double h)
+{
+  if constexpr (is_hermite<Beam>) return Beam{h, b.bending_stiffness, b.mass_per_length};
+  else return Beam{h, {b.bending_stiffness, b.shear_stiffness, b.mass_per_length, b.rotary_inertia_per_length}};
+}
+
+template <class Beam>
+ElementDofs<Beam> bending_dofs(const ArmDofMap& dofs, int e)
+{
+  return {dofs.w(e), dofs.slope(e), dofs.w(e + 1), dofs.slope(e + 1)};
+}
+
+template <class Bar>
+ElementDofs<Bar> torsion_dofs(const ArmDofMap& dofs, int e)
+{
+  if constexpr (Bar::n_nodes == 2) return {dofs.twist(e), dofs.twist(e + 1)};
+  else return {dofs.twist(e), dofs.twist_mid(e), dofs.twist(e + 1)};
+}
+
+/// The element's slope (w' or ψ), curvature (w'' or ψ') and shear force per unit stiffness:
+/// γ = w' − ψ at the point its stiffness sees (the linear element's midpoint; the exact
+/// element's is constant), or −w''' / (EI/κGA → the Hermite limit) scaled by EI / K.
+template <class Beam>
+typename Beam::Vector slope_shape(const Beam& beam, double x)
+{
+  if constexpr (is_hermite<Beam>) return beam.shape_d1(x);
+  else return beam.rotation_shape(x);
+}
+template <class Beam>
+typename Beam::Vector curvature_shape(const Beam& beam, double x)
+{
+  if constexpr (is_hermite<Beam>) return beam.shape_d2(x);
+  else return beam.curvature_shape(x);
+}
+/// The root shear force of the element as a functional of its dofs [N per unit dof].
+template <class Beam>
+typename Beam::Vector shear_force_shape(const Beam& beam, const arm::Beam& b)
+{
+  if constexpr (is_hermite<Beam>) return typename Beam::Vector(-b.bending_stiffness * beam.shape_d3());
+  else if constexpr (std::is_same_v<Beam, TimoshenkoLinear>) return b.shear_stiffness * beam.shear_shape(beam.length / 2);
+  else return b.shear_stiffness * beam.shear_shape(0.0);
+}
+
+template <class Element, class Dofs>
+dae::Functional on_dofs(const Dofs& d, const typename Element::Vector& shape, Part part = Part::q)
+{
+  dae::Functional f;
+  for (int i = 0; i < Element::n_dofs; ++i)
+    if (d[std::size_t(i)] >= 0 && shape(i) != 0.0) f.add(part, d[std::size_t(i)], shape(i));
+  return f;
+}
+
+template <class Beam, class Bar>
+ArmDiscretization assemble(const ArmDescription& arm, const ArmDofMap& dofs, const ArmDiscretizationOptions& options)
+{
+  const int N = dofs.n_elements;
+  const Eigen::Index n = dofs.n_dofs(), s = dofs.s(), th = dofs.theta();
+  const arm::Beam& b = arm.beam;
+  const double l = b.length, h = dofs.element_length(), rho = b.mass_per_length, sigma = arm.sign();
+  const double rotary = is_hermite<Beam> ? 0.0 : b.rotary_inertia_per_length;
+  const TipBody& tip = arm.tip;
+  constexpr bool twisting = !std::is_same_v<Bar, NoTorsion>;
+
+  const Beam beam = bending_element<Beam>(b, h);
+  const typename Beam::Matrix Mb = beam.mass(), Kb = beam.stiffness();
+  const fe::HubCoupling<Beam> hub(beam, rho, rotary);
+  Triplets tm, tk;
+  tm.reserve(std::size_t(N) * 36 + 24);
+  tk.reserve(std::size_t(N) * 25);
+  for (int e = 0; e < N; ++e) {
+    const ElementDofs<Beam> d = bending_dofs<Beam>(dofs, e);
+    scatter_add<Beam>(tm, Mb, d);
+    scatter_add<Beam>(tk, Kb, d);
+    if constexpr (twisting) {
+      const Bar bar{h, arm.torsion.stiffness, arm.torsion.inertia_per_length};
+      const ElementDofs<Bar> td = torsion_dofs<Bar>(dofs, e);
+      scatter_add<Bar>(tm, bar.mass(), td);
+      scatter_add<Bar>(tk, bar.stiffness(), td);
+    }
+    // ∫ρ(xθ̇ + ṡ + σẇ)² and ∫ρI(θ̇ + σψ̇)²: the hubs' motion couples with every bending dof.
+    const typename Beam::Vector by_theta = hub.by_rotation(dofs.node_position(e));
+    for (int i = 0; i < Beam::n_dofs; ++i) {
+      const Eigen::Index k = d[std::size_t(i)];
+      if (k < 0) continue;
+      if (s >= 0 && hub.by_translation(i) != 0.0) add_symmetric(tm, s, k, sigma * hub.by_translation(i));
+      if (th >= 0 && by_theta(i) != 0.0) add_symmetric(tm, th, k, sigma * by_theta(i));
+    }
+  }
+  // Rigid motion of hubs, beam and tip: Mṡ², Jθ̇², ρ∫(xθ̇ + ṡ)², ρI l θ̇², and the tip's
+  // m(lθ̇ + ṡ + σ(ẇ_E + e_zφ̇_E))² + J_xφ̇_E².
+  const Eigen::Index wE = dofs.w(N), pE = dofs.twist(N);
+  const double m = tip.mass, ez = tip.com_offset;
+  if (s >= 0) add_symmetric(tm, s, s, arm.slider.inertia + rho * l + m);
+  if (s >= 0 && th >= 0) add_symmetric(tm, s, th, rho * l * l / 2 + m * l);
+  if (th >= 0) add_symmetric(tm, th, th, arm.motor.inertia + rho * l * l * l / 3 + rotary * l + m * l * l);
+  for (const auto& [hub_dof, arm_length] : {std::pair{s, 1.0}, std::pair{th, l}}) {
+    if (hub_dof < 0) continue;
+    add_symmetric(tm, hub_dof, wE, sigma * m * arm_length);
+    if (pE >= 0) add_symmetric(tm, hub_dof, pE, sigma * m * arm_length * ez);
+  }
+  add_symmetric(tm, wE, wE, m);
+  if (pE >= 0) {
+    add_symmetric(tm, wE, pE, m * ez);
+    add_symmetric(tm, pE, pE, m * ez * ez + tip.inertia_x);
+  }
+
+  ArmDiscretization out;
+  out.arm = arm;
+  out.dofs = dofs;
+  out.timoshenko = options.timoshenko;
+  auto& sys = out.system;
+  sys.M = from_triplets(n, n, tm);
+  sys.K = from_triplets(n, n, tk);
+  sys.C = rayleigh_damping(n, tm, tk, dofs.n_hub(), options.damping);  // hubs: not damped
+  // Every hub has its actuator, slider first; on a locked or prescribed hub its force goes into
+  // the drive's reaction (a controller may still command it).
+  sys.B = Eigen::MatrixXd::Zero(n, Eigen::Index(s >= 0) + Eigen::Index(th >= 0));
+  Eigen::Index slider_input = -1, motor_input = -1;
+  if (s >= 0) {
+    slider_input = Eigen::Index(sys.actuators.size());
+    sys.B(s, slider_input) = 1.0;
+    sys.actuators.push_back({"slider_force", "N"});
+  }
+  if (th >= 0) {
+    motor_input = Eigen::Index(sys.actuators.size());
+    sys.B(th, motor_input) = 1.0;
+    sys.actuators.push_back({"hub_torque", "N·m"});
+  }
+
+  Triplets g;
+  if (s >= 0) g.emplace_back(0, s, 1.0);
+  if (th >= 0) g.emplace_back(0, th, l);
+  g.emplace_back(0, wE, sigma);
+  if (pE >= 0 && tip.contact_offset != 0.0) g.emplace_back(0, pE, sigma * tip.contact_offset);
+  // Locked and prescribed hubs: one row each, q_hub = g(t).
+  std::vector<dae::MotionPtr> motions{nullptr};
+  Eigen::Index slider_row = -1, motor_row = -1;
+  for (const auto& [hub_of, coordinate, row] :
+       {std::tuple{&arm.slider, s, &slider_row}, std::tuple{&arm.motor, th, &motor_row}}) {
+    if (coordinate < 0 || hub_of->drive.drive == Drive::actuated) continue;
+    *row = Eigen::Index(motions.size());
+    g.emplace_back(*row, coordinate, 1.0);
+    motions.push_back(hub_of->drive.drive == Drive::prescribed ? hub_of->drive.motion : dae::hold());
+  }
+  sys.G = from_triplets(Eigen::Index(motions.size()), n, g);
+  if (motions.size() > 1) sys.motions = motions;
+
+  // Readings, in the order of the header's list.
+  auto reading = [&](const char* name, const char* unit, dae::Functional f) {
+    sys.readings.push_back({name, unit, std::move(f)});
+  };
+  const ElementDofs<Beam> root = bending_dofs<Beam>(dofs, 0);
+  const typename Beam::Vector shear = shear_force_shape(beam, b);
+  const typename Beam::Vector moment = b.bending_stiffness * curvature_shape(beam, 0.0);
+  if (s >= 0) {
+    reading("s", "m", dae::Functional{}.add(Part::q, s, 1.0));
+    reading("s_dot", "m/s", dae::Functional{}.add(Part::v, s, 1.0));
+  }
+  if (th >= 0) {
+    reading("theta", "rad", dae::Functional{}.add(Part::q, th, 1.0));
+    reading("theta_dot", "rad/s", dae::Functional{}.add(Part::v, th, 1.0));
+  }
+  reading("contact_force", "N", dae::Functional{}.add(Part::multiplier, 0, -1.0));
+  if (options.root_strain_readings) {
+    reading("root_shear", "N", on_dofs<Beam>(root, shear));
+    reading("root_shear_rate", "N/s", on_dofs<Beam>(root, shear, Part::v));
+    reading("root_moment", "N·m", on_dofs<Beam>(root, moment));
+    reading("root_moment_rate", "N·m/s", on_dofs<Beam>(root, moment, Part::v));
+  }
+  if (options.gauge_position) reading("root_moment_gauge", "N·m", bending_moment_at(out, *options.gauge_position));
+  // The hubs' own balances M s̈ = F_s + μ_s + σ·(shear), J θ̈ = τ + μ_θ + σ·(moment), read
+  // backwards (μ: a locked or prescribed drive's multiplier).
+  if (s >= 0) {
+    dae::Functional f;
+    f.add(Part::a, s, sigma * arm.slider.inertia);
+    f.add(Part::input, slider_input, -sigma);
+    if (slider_row >= 0) f.add(Part::multiplier, slider_row, -sigma);  // the drive's force
+    reading("root_shear_reaction", "N", std::move(f));
+  }
+  if (th >= 0) {
+    dae::Functional f;
+    f.add(Part::input, motor_input, -sigma);
+    f.add(Part::a, th, sigma * arm.motor.inertia);
+    if (motor_row >= 0) f.add(Part::multiplier, motor_row, -sigma);  // the drive's torque
+    reading("root_moment_reaction", "N·m", std::move(f));
+  }
+  if constexpr (twisting) {
+    const Bar bar{h, arm.torsion.stiffness, arm.torsion.inertia_per_length};
+    typename Bar::Vector d1;
+    if constexpr (Bar::n_nodes == 2) d1 = bar.shape_d1();
+    else d1 = bar.shape_d1(0.0);
+    reading("torsion_moment", "N·m", on_dofs<Bar>(torsion_dofs<Bar>(dofs, 0), arm.torsion.stiffness * d1));
+  }
+  reading("w_tip", "m", dae::Functional{}.add(Part::q, wE, 1.0));
+  reading("rotation_tip", "rad", dae::Functional{}.add(Part::q, dofs.slope(N), 1.0));
+  if (pE >= 0) reading("phi_tip", "rad", dae::Functional{}.add(Part::q, pE, 1.0));
+  if (slider_row >= 0) reading("slider_force_reaction", "N", dae::Functional{}.add(Part::multiplier, slider_row, 1.0));
+  if (motor_row >= 0) reading("hub_torque_reaction", "N·m", dae::Functional{}.add(Part::multiplier, motor_row, 1.0));
+  return out;
+}
+
+enum class Field { displacement, rotation, moment };
+
+template <class Beam>
+dae::Functional bending_field(const ArmDiscretization& disc, double x, Field field)
+{
+  const ArmDofMap& dofs = disc.dofs;
+  const double h = dofs.element_length();
+  const Beam beam = bending_element<Beam>(disc.arm.beam, h);
+  const int e = std::clamp(int(std::floor(x / h)), 0, dofs.n_elements - 1);
+  const double local = x - dofs.node_position(e);
+  const typename Beam::Vector shape = field == Field::displacement ? beam.shape(local)
+                                      : field == Field::rotation
+                                          ? slope_shape(beam, local)
+                                          : typename Beam::Vector(disc.arm.beam.bending_stiffness * curvature_shape(beam, local));
+  return on_dofs<Beam>(bending_dofs<Beam>(dofs, e), shape);
+}
+
+void check_station(const ArmDiscretization& disc, double x)
+{
+  if (!(x >= 0.0 && x <= disc.arm.beam.length)) throw ConfigError("arm: a field station must lie on the arm, 0 <= x <= l");
+}
+
+dae::Functional bending(const ArmDiscretization& disc, double x, Field field)
+{
+  check_station(disc, x);
+  if (disc.arm.beam.theory == BeamTheory::euler_bernoulli) return bending_field<Hermite>(disc, x, field);
+  if (disc.timoshenko == TimoshenkoVariant::linear) return bending_field<TimoshenkoLinear>(disc, x, field);
+  return bending_field<TimoshenkoExact>(disc, x, field);
+}
+
+template <class Bar>
+dae::Functional twist_on(const ArmDiscretization& disc, double x)
+{
+  const ArmDofMap& dofs = disc.dofs;
+  const double h = dofs.element_length();
+  const Bar bar{h, disc.arm.torsion.stiffness, disc.arm.torsion.inertia_per_length};
+  const int e = std::clamp(int(std::floor(x / h)), 0, dofs.n_elements - 1);
+  return on_dofs<Bar>(torsion_dofs<Bar>(dofs, e), bar.shape(x - dofs.node_position(e)));
+}
+
+}  // namespace
+
+dae::Functional displacement_at(const ArmDiscretization& disc, double x) { return bending(disc, x, Field::displacement); }
+dae::Functional rotation_at(const ArmDiscretization& disc, double x) { return bending(disc, x, Field::rotation); }
+dae::Functional bending_moment_at(const ArmDiscretization& disc, double x) { return bending(disc, x, Field::moment); }
+
+dae::Functional twist_at(const ArmDiscretization& disc, double x)
+{
+  check_station(disc, x);
+  if (!disc.dofs.torsion) throw ConfigError("arm: this arm has no torsion");
+  if (disc.dofs.torsion_element == TorsionElement::linear) return twist_on<fe::TorsionBar<double>>(disc, x);
+  return twist_on<fe::QuadraticTorsionBar<double>>(disc, x);
+}
+
+std::vector<Eigen::Index> hub_coordinates(const ArmDofMap& dofs)
+{
+  std::vector<Eigen::Index> hub;
+  if (dofs.s() >= 0) hub.push_back(dofs.s());
+  if (dofs.theta() >= 0) hub.push_back(dofs.theta());
+  return hub;
+}
+
+ArmDiscretization assemble_arm(const ArmDescription& arm, const ArmDiscretizationOptions& options)
+{
+  if (options.elements < 1) throw ConfigError("assemble_arm: need at least 1 element");
+  if (options.gauge_position && !(*options.gauge_position >= 0.0 && *options.gauge_position <= arm.beam.length))
+    throw ConfigError("assemble_arm: the strain gauge must lie on the arm, 0 <= r_g <= l");
+  if (!(options.damping.alpha >= 0.0 && options.damping.beta >= 0.0))
+    throw ConfigError("assemble_arm: Rayleigh damping coefficients must be >= 0");
+  const bool timoshenko = arm.beam.theory == BeamTheory::timoshenko;
+  if (timoshenko && !(arm.beam.shear_stiffness > 0.0 && arm.beam.rotary_inertia_per_length >= 0.0))
+    throw ConfigError("assemble_arm: a Timoshenko beam needs shear_stiffness > 0 and rotary_inertia_per_length >= 0");
+  for (const Hub* hub : {&arm.slider, &arm.motor})
+    if (hub->present && hub->drive.drive == Drive::prescribed && !hub->drive.motion)
+      throw ConfigError("assemble_arm: a prescribed hub needs its motion");
+  if (!arm.torsion.present &&
+      (arm.tip.inertia_x != 0.0 || arm.tip.com_offset != 0.0 || arm.tip.contact_offset != 0.0))
+    throw ConfigError("assemble_arm: a tip body with offsets or J_x needs torsion (nothing else turns it)");
+  const ArmDofMap dofs{options.elements, arm.beam.length, arm.slider.present, arm.motor.present, arm.torsion.present,
+                       options.torsion};
+  const bool linear_torsion = options.torsion == TorsionElement::linear;
+  const auto with = [&](auto beam, auto bar) {
+    return assemble<decltype(beam), decltype(bar)>(arm, dofs, options);
+  };
+  const auto with_beam = [&](auto beam) {
+    if (!arm.torsion.present) return with(beam, NoTorsion{});
+    return linear_torsion ? with(beam, fe::TorsionBar<double>{}) : with(beam, fe::QuadraticTorsionBar<double>{});
+  };
+  if (!timoshenko) return with_beam(Hermite{});
+  if (options.timoshenko == TimoshenkoVariant::linear) return with_beam(TimoshenkoLinear{});
+  return with_beam(TimoshenkoExact{});
+}
+
+}  // namespace flexarm::models::arm
