@@ -15,6 +15,7 @@ add_executable(flexarm_tests
   control/controller.test.cpp
   trace/run_summary.test.cpp
   analysis/linear_closed_loop.test.cpp
+  analysis/modes.test.cpp
   models/morita2002/discretization.test.cpp
   models/morita2002/closed_forms.test.cpp
   models/morita2002/exact_spectrum.test.cpp

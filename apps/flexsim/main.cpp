@@ -21,6 +21,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "analysis_verbs.hpp"
+
 #include "flexarm/config/load_scenario.hpp"
 #include "flexarm/error.hpp"
 #include "flexarm/models/model.hpp"
@@ -412,6 +414,43 @@ int main(int argc, char** argv)
   eq_cmd->add_option("--set", sets, "override a config value: key.path=value (repeatable)");
   eq_cmd->add_option("--format", format, "text or json")->check(CLI::IsMember({"text", "json"}))->capture_default_str();
 
+  flexsim::ModesRequest modes_request;
+  auto* modes_cmd = app.add_subcommand("modes", "natural frequencies and mode shapes of the arm the config describes");
+  modes_cmd->add_option("config", modes_request.config, "scenario YAML file")->required();
+  modes_cmd->add_option("--set", modes_request.sets, "override a config value: key.path=value (repeatable)");
+  modes_cmd->add_option("--hub", modes_request.hub, "locked (hub coordinates held) or free")
+      ->check(CLI::IsMember({"locked", "free"}))
+      ->capture_default_str();
+  modes_cmd->add_option("--count", modes_request.count, "how many of the lowest modes")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  modes_cmd->add_flag("--exact", modes_request.exact,
+                      "also the roots of the continuum arm's exact characteristic equation (hubs locked)");
+  modes_cmd->add_option("--format", modes_request.format, "text or json")
+      ->check(CLI::IsMember({"text", "json"}))
+      ->capture_default_str();
+  modes_cmd->add_option("--method", modes_request.method,
+                        "eigensolver: auto (dense up to 1500 free coordinates), dense, or lanczos (sparse shift-invert)")
+      ->check(CLI::IsMember({"auto", "dense", "lanczos"}))
+      ->capture_default_str();
+  modes_cmd->add_option("--shapes", modes_request.shapes, "write the mode shapes to this CSV (mode,omega,x,<field>)");
+  modes_cmd->add_option("--stations", modes_request.stations, "stations of --shapes along the arm")
+      ->check(CLI::Range(2, 100000))
+      ->capture_default_str();
+  modes_cmd->footer("The model as configured: a modal arm (discretization.modes) gives its basis' modes; "
+                    "--set discretization.modes=all the full FE arm's.");
+
+  flexsim::SpectrumRequest spectrum_request;
+  int spectrum_count = 0;
+  auto* spectrum_cmd =
+      app.add_subcommand("spectrum", "eigenvalues of the controlled FE closed loop, its spectral abscissa and damping");
+  spectrum_cmd->add_option("config", spectrum_request.config, "scenario YAML file")->required();
+  spectrum_cmd->add_option("--set", spectrum_request.sets, "override a config value: key.path=value (repeatable)");
+  spectrum_cmd->add_option("--count", spectrum_count, "keep the n eigenvalues of smallest |im|")->check(CLI::Range(1, 1000000));
+  spectrum_cmd->add_option("--format", spectrum_request.format, "text or json")
+      ->check(CLI::IsMember({"text", "json"}))
+      ->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -425,6 +464,11 @@ int main(int argc, char** argv)
       return run(config, run_cmd->count("--output") ? std::optional<std::string>(output) : std::nullopt, sets, quiet);
     }
     if (validate_cmd->parsed()) return validate(config, sets);
+    if (modes_cmd->parsed()) return finish_stdout(flexsim::modes(modes_request));
+    if (spectrum_cmd->parsed()) {
+      if (spectrum_cmd->count("--count")) spectrum_request.count = spectrum_count;
+      return finish_stdout(flexsim::spectrum(spectrum_request));
+    }
     return equilibrium(config, sets, format);
   } catch (const flexarm::ConfigError& e) {
     std::fprintf(stderr, "flexsim: %s\n", message(e).c_str());

@@ -1,8 +1,13 @@
 #include "flexarm/analysis/modes.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
+#include <Spectra/MatOp/SymShiftInvert.h>
+#include <Spectra/MatOp/SparseSymMatProd.h>
+#include <Spectra/SymGEigsShiftSolver.h>
 
 #include "flexarm/analysis/null_space.hpp"
 #include "flexarm/error.hpp"
@@ -29,21 +34,186 @@ struct FreePart {
 
 }  // namespace
 
+namespace {
+
+using Sparse = Eigen::SparseMatrix<double>;
+
+/// The rows of G, then one row e_iᵀ per locked coordinate that no row of G holds alone
+/// already (a locked drive's row): the homogeneous constraints of the modes.
+Sparse constraint_rows(const dae::MechanicalSystem& S, const std::vector<Eigen::Index>& locked)
+{
+  const Eigen::MatrixXd G(S.G);
+  std::vector<Eigen::Triplet<double>> t;
+  for (Eigen::Index r = 0; r < G.rows(); ++r)
+    for (Eigen::Index c = 0; c < G.cols(); ++c)
+      if (G(r, c) != 0.0) t.emplace_back(r, c, G(r, c));
+  Eigen::Index rows = G.rows();
+  for (const Eigen::Index i : locked) {
+    bool held = false;
+    for (Eigen::Index r = 0; r < G.rows() && !held; ++r)
+      held = G(r, i) != 0.0 && (G.row(r).array() != 0.0).count() == 1;
+    if (!held) t.emplace_back(rows++, i, 1.0);
+  }
+  Sparse C(rows, S.n_dofs());
+  C.setFromTriplets(t.begin(), t.end());
+  return C;
+}
+
+/// A shift α > 0 far below the stiffest mode and far above K's round-off, for a K that is only
+/// semi-definite on the constraints: K + αM is then definite and the low modes keep their digits.
+double stiffness_shift(const Sparse& K, const Sparse& M)
+{
+  double ratio = 0.0;
+  for (Eigen::Index i = 0; i < K.rows(); ++i)
+    if (M.coeff(i, i) > 0.0) ratio = std::max(ratio, K.coeff(i, i) / M.coeff(i, i));
+  return 1e-8 * ratio;
+}
+
+/// A sparse basis T of null(C) by elimination: each row of C solved for one pivot coordinate
+/// (partial pivoting on the few columns the rows touch), every other coordinate its own column.
+/// T keeps K's sparsity up to the pivots' rows, so TᵀKT factorises as K does: Cholesky, not an
+/// indefinite saddle-point LU (whose pivots, for K entries of 1e13 beside constraint entries
+/// of 1, lose the low modes).
+Sparse sparse_null_space(const Sparse& C, Eigen::Index n)
+{
+  std::vector<Eigen::Index> support;
+  for (Eigen::Index j = 0; j < C.outerSize(); ++j)
+    for (Sparse::InnerIterator it(C, j); it; ++it)
+      if (std::find(support.begin(), support.end(), it.col()) == support.end()) support.push_back(it.col());
+  std::sort(support.begin(), support.end());
+  const Eigen::Index c = C.rows(), k = Eigen::Index(support.size());
+  Eigen::MatrixXd R = Eigen::MatrixXd(C)(Eigen::indexing::all, support);  // c × k, reduced in place
+  std::vector<Eigen::Index> pivot_of_row;
+  std::vector<bool> is_pivot(std::size_t(k), false);
+  for (Eigen::Index r = 0; r < c; ++r) {
+    Eigen::Index col = -1;
+    double best = 0.0;
+    for (Eigen::Index j = 0; j < k; ++j)
+      if (!is_pivot[std::size_t(j)] && std::abs(R(r, j)) > best) best = std::abs(R(r, j)), col = j;
+    if (col < 0 || best <= 1e-12 * R.row(r).cwiseAbs().maxCoeff() || best == 0.0)
+      throw Error("natural_modes: the constraint rows are dependent");
+    R.row(r) /= R(r, col);
+    for (Eigen::Index o = 0; o < c; ++o)
+      if (o != r) R.row(o) -= R(o, col) * R.row(r);
+    is_pivot[std::size_t(col)] = true;
+    pivot_of_row.push_back(col);
+  }
+  // Columns of T: the coordinates that are not pivots, in order.
+  std::vector<Eigen::Index> column(std::size_t(n), -1);
+  Eigen::Index m = 0;
+  std::vector<bool> pivot_coordinate(std::size_t(n), false);
+  for (Eigen::Index r = 0; r < c; ++r) pivot_coordinate[std::size_t(support[std::size_t(pivot_of_row[std::size_t(r)])])] = true;
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (!pivot_coordinate[std::size_t(i)]) column[std::size_t(i)] = m++;
+  std::vector<Eigen::Triplet<double>> t;
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (column[std::size_t(i)] >= 0) t.emplace_back(i, column[std::size_t(i)], 1.0);
+  for (Eigen::Index r = 0; r < c; ++r) {  // x_pivot = −Σ R(r, j) x_j over the free support columns
+    const Eigen::Index p = support[std::size_t(pivot_of_row[std::size_t(r)])];
+    for (Eigen::Index j = 0; j < k; ++j)
+      if (!is_pivot[std::size_t(j)] && R(r, j) != 0.0) t.emplace_back(p, column[std::size_t(support[std::size_t(j)])], -R(r, j));
+  }
+  Sparse T(n, m);
+  T.setFromTriplets(t.begin(), t.end());
+  return T;
+}
+
+NaturalModes dense_modes(const dae::MechanicalSystem& S, const Sparse& C, int count)
+{
+  const Eigen::Index n = S.n_dofs();
+  const Eigen::MatrixXd T(sparse_null_space(C, n));
+  const Eigen::MatrixXd M(S.M), K(S.K);
+  const Eigen::MatrixXd Mr = T.transpose() * M * T;
+  Eigen::MatrixXd Kr = T.transpose() * K * T;
+  // M x = μ (K + αM) x: the lowest frequencies are the largest μ, which a Cholesky-based
+  // solver gets to full relative precision (K x = ω² M x would lose λ_max/λ_min · ε in them).
+  const double alpha = Eigen::LLT<Eigen::MatrixXd>(Kr).info() == Eigen::Success ? 0.0 : stiffness_shift(S.K, S.M);
+  Kr += alpha * Mr;
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(Mr, Kr);
+  if (eig.info() != Eigen::Success) throw Error("natural_modes: eigensolver failed (is M definite?)");
+  const Eigen::Index m = std::min<Eigen::Index>(count, T.cols());
+  NaturalModes out;
+  out.method = "dense";
+  out.omega.resize(m);
+  out.shapes.resize(n, m);
+  for (Eigen::Index j = 0; j < m; ++j) {
+    const Eigen::Index k = T.cols() - 1 - j;  // μ ascending: 1/(ω² + α) descending at the end
+    out.omega[j] = std::sqrt(std::max(0.0, 1.0 / eig.eigenvalues()[k] - alpha));
+    const Eigen::VectorXd x = T * eig.eigenvectors().col(k);
+    out.shapes.col(j) = x / std::sqrt(x.dot(M * x));
+  }
+  return out;
+}
+
+NaturalModes lanczos_modes(const dae::MechanicalSystem& S, const Sparse& C, int count)
+{
+  const Eigen::Index n = S.n_dofs();
+  const Sparse T = sparse_null_space(C, n);
+  const Sparse Kr = Sparse(T.transpose() * S.K * T), Mr = Sparse(T.transpose() * S.M * T);
+  const Eigen::Index free = T.cols();
+  const Eigen::Index nev = std::min<Eigen::Index>(count, free - 1);
+  const Eigen::Index ncv = std::min(free, std::max(2 * nev + 1, nev + 20));
+  // Shift-invert about 0, where the lowest modes are best separated (ν = 1/ω²); with rigid
+  // modes K is singular there, and a small shift below zero keeps K − σM definite (the rigid
+  // modes become the largest ν, the others nearly unchanged).
+  const Eigen::SimplicialLDLT<Sparse> definite(Kr);
+  const double sigma =
+      definite.info() == Eigen::Success && definite.vectorD().minCoeff() > 0.0 ? 0.0 : -1e-4 * stiffness_shift(Kr, Mr);
+  using Op = Spectra::SymShiftInvert<double, Eigen::Sparse, Eigen::Sparse>;
+  Op op(Kr, Mr);
+  Spectra::SparseSymMatProd<double> bop(Mr);
+  Spectra::SymGEigsShiftSolver<Op, Spectra::SparseSymMatProd<double>, Spectra::GEigsMode::ShiftInvert> lanczos(
+      op, bop, nev, ncv, sigma);
+  lanczos.init();
+  lanczos.compute(Spectra::SortRule::LargestMagn, 1000, 1e-12);
+  if (lanczos.info() != Spectra::CompInfo::Successful)
+    throw Error("natural_modes: shift-invert Lanczos did not converge for the " + std::to_string(nev) + " lowest modes");
+  // Rayleigh–Ritz in the converged subspace: M-orthonormal shapes whose Rayleigh quotients are
+  // their ω² to round-off (Lanczos's tolerance is relative to the largest ν, a rigid mode's).
+  const Eigen::MatrixXd V = lanczos.eigenvectors();
+  const Eigen::MatrixXd KV = Kr * V, MV = Mr * V;
+  const Eigen::MatrixXd Kv = V.transpose() * KV, Mv = V.transpose() * MV;
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ritz(0.5 * (Kv + Kv.transpose()),
+                                                                        0.5 * (Mv + Mv.transpose()));
+  if (ritz.info() != Eigen::Success) throw Error("natural_modes: the Rayleigh-Ritz step failed");
+  const Eigen::MatrixXd X = T * (V * ritz.eigenvectors());  // ω² ascending
+  NaturalModes out;
+  out.method = "shift-invert Lanczos";
+  out.omega.resize(nev);
+  out.shapes.resize(n, nev);
+  for (Eigen::Index j = 0; j < nev; ++j) {
+    out.omega[j] = std::sqrt(std::max(0.0, ritz.eigenvalues()[j]));
+    const Eigen::VectorXd x = X.col(j);
+    out.shapes.col(j) = x / std::sqrt(x.dot(S.M * x));
+  }
+  return out;
+}
+
+}  // namespace
+
+NaturalModes natural_modes(const dae::MechanicalSystem& S, const std::vector<Eigen::Index>& locked, int count,
+                           EigenMethod method)
+{
+  if (count < 1) throw ConfigError("natural_modes: ask for at least one mode");
+  const Sparse C = constraint_rows(S, locked);
+  const Eigen::Index free = S.n_dofs() - C.rows();
+  if (method == EigenMethod::automatic)
+    method = free <= 1500 || 3 * Eigen::Index(count) + 40 >= free ? EigenMethod::dense : EigenMethod::lanczos;
+  NaturalModes modes = method == EigenMethod::dense ? dense_modes(S, C, count) : lanczos_modes(S, C, count);
+  // One sign per shape: its largest entry positive (shapes are defined up to sign).
+  for (Eigen::Index j = 0; j < modes.shapes.cols(); ++j) {
+    Eigen::Index at = 0;
+    modes.shapes.col(j).cwiseAbs().maxCoeff(&at);
+    if (modes.shapes(at, j) < 0.0) modes.shapes.col(j) *= -1.0;
+  }
+  return modes;
+}
+
 std::vector<double> constrained_modes(const dae::MechanicalSystem& S, const std::vector<Eigen::Index>& locked,
                                       int count)
 {
-  const FreePart p(S, locked);
-  const Eigen::MatrixXd T = null_space(p.G);
-  const Eigen::MatrixXd Kr = T.transpose() * p.K * T, Mr = T.transpose() * p.M * T;
-  // Solve M x = (1/ω²) K x (K is positive definite once the rigid motions are locked): the
-  // lowest frequencies are then the largest eigenvalues, which a Cholesky-based solver gets
-  // to full relative precision (K x = ω² M x would lose about λ_max/λ_min · ε in them).
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(Mr, Kr, Eigen::EigenvaluesOnly);
-  if (eig.info() != Eigen::Success) throw Error("constrained_modes: eigensolver failed (is K definite there?)");
-  std::vector<double> omega;
-  const Eigen::VectorXd& mu = eig.eigenvalues();  // ascending: 1/ω² descending at the end
-  for (Eigen::Index i = mu.size() - 1; i >= 0 && int(omega.size()) < count; --i) omega.push_back(1.0 / std::sqrt(mu[i]));
-  return omega;
+  const Eigen::VectorXd omega = natural_modes(S, locked, count, EigenMethod::dense).omega;
+  return {omega.data(), omega.data() + omega.size()};
 }
 
 Eigen::MatrixXd modal_damping(const dae::MechanicalSystem& S, const std::vector<Eigen::Index>& locked, double zeta)

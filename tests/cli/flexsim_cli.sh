@@ -160,6 +160,38 @@ else fail "failed run with field: $(cat "$work/stderr")"; fi
 "$flexsim" run "$root/data/endo/prescribed_rotation.yaml" --set solver.t_end=0.1 -o "$work/pr.csv" >"$work/summary" 2>"$work/stderr"
 grep -q "method *exact" "$work/summary" && head -1 "$work/pr.csv" | grep -q "hub_torque_reaction" && pass || fail "prescribed rotation: $(cat "$work/stderr")"
 
+# 10. modes and spectrum: JSON with the documented keys, shapes CSV with the output safety.
+"$flexsim" modes "$root/data/endo/step.yaml" --count 5 --exact --format json >"$work/modes.json"
+/usr/bin/python3 - "$work/modes.json" <<'PY' && pass || fail "modes json"
+import json, sys
+d = json.load(open(sys.argv[1]))
+w, fe = d["omega"], d["fe_omega"]
+assert len(w) == 5 and len(fe) == 5 and all(a < b for a, b in zip(w, w[1:])), w
+assert all(f >= e for f, e in zip(fe, w)), (fe, w)  # consistent FE frequencies lie above the exact ones
+assert abs(w[0] - 5803.978) < 0.01 and d["hub"] == "locked", d
+PY
+"$flexsim" modes "$root/data/arm/morita_pds_step.yaml" --exact >/dev/null 2>"$work/stderr"
+[[ $? -eq 2 && "$(cat "$work/stderr")" == *"no exact characteristic equation"* ]] && pass || fail "modes --exact on model arm: $(cat "$work/stderr")"
+"$flexsim" modes "$root/data/morita2002/pds_step.yaml" --count 3 --stations 5 --shapes "$work/shapes.csv" >/dev/null &&
+  [[ "$(head -1 "$work/shapes.csv")" == "mode,omega,x,w,torsion" && $(($(wc -l <"$work/shapes.csv") - 1)) -eq 15 ]] &&
+  pass || fail "modes --shapes"
+cp "$root/data/morita2002/pds_step.yaml" "$work/cfg.yaml"
+"$flexsim" modes "$work/cfg.yaml" --shapes "$work/cfg.yaml" >/dev/null 2>"$work/stderr"
+[[ $? -eq 2 ]] && cmp -s "$work/cfg.yaml" "$root/data/morita2002/pds_step.yaml" && pass || fail "modes --shapes onto the config: $(cat "$work/stderr")"
+"$flexsim" spectrum "$root/data/morita2002/pd_step.yaml" --count 4 --format json >"$work/spec.json"
+/usr/bin/python3 - "$work/spec.json" <<'PY' && pass || fail "spectrum json"
+import json, sys
+d = json.load(open(sys.argv[1]))
+e = d["eigenvalues"]
+assert len(e) == 4 and all(len(p) == 2 and p[1] >= 0 for p in e), e
+assert all(abs(a[1]) <= abs(b[1]) for a, b in zip(e, e[1:])), e
+assert d["spectral_abscissa"] >= max(p[0] for p in e) and "damping_ratio" in d, d
+PY
+for cfg in "$root"/data/*/*.yaml; do
+  "$flexsim" modes "$cfg" --count 3 >/dev/null 2>"$work/stderr" && "$flexsim" spectrum "$cfg" --count 3 >/dev/null 2>>"$work/stderr" &&
+    pass || fail "modes/spectrum on $cfg: $(cat "$work/stderr")"
+done
+
 # 9. Version, help, a bad command line.
 "$flexsim" --version | grep -q "flexsim [0-9]" && pass || fail "--version"
 "$flexsim" run --help | grep -q -- "--set" && pass || fail "run --help"

@@ -61,6 +61,12 @@ struct BuiltModel {
   std::vector<FieldQuantity> field_quantities;
   double field_length = 0.0;
   std::function<dae::Functional(std::size_t quantity, double x)> field_at;
+  /// The hub coordinates of `system` (s, θ as the arm has them; they keep their indices in a
+  /// modal arm): what `flexsim modes --hub locked` holds.
+  std::vector<Eigen::Index> hub_coordinates;
+  /// Optional: the lowest n natural frequencies [rad/s] of the continuum arm with its hubs
+  /// locked, from its exact characteristic equation (empty: the model has none).
+  std::function<std::vector<double>(int n)> exact_locked_frequencies;
 };
 
 /// A model section of a scenario, parsed and checked: plain data that builds the model.

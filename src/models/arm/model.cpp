@@ -155,6 +155,7 @@ BuiltModel ArmModel::build() const
     return basis->size() > 0 ? analysis::project(f, *basis) : f;
   };
   m.equilibrium_counts = {{"elements", discretization.elements}};
+  m.hub_coordinates = hub_coordinates(dofs);
   m.system = std::move(disc.system);
   return m;
 }

@@ -7,6 +7,7 @@
 #include "flexarm/control/no_control.hpp"
 #include "flexarm/analysis/statics.hpp"
 #include "flexarm/models/endo/closed_forms.hpp"
+#include "flexarm/models/endo/exact_spectrum.hpp"
 
 namespace flexarm::models::endo {
 
@@ -117,6 +118,8 @@ BuiltModel Endo::build() const
     return basis->size() > 0 ? analysis::project(f, *basis) : f;
   };
   m.equilibrium_counts = {{"elements", N}};
+  m.hub_coordinates = hub;
+  m.exact_locked_frequencies = [a = arm](int n) { return exact_locked_hub_frequencies(a, n); };
   if (!boundary_control) {
     m.notes = drives(discretization);
     m.system = std::move(disc.system);

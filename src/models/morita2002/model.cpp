@@ -5,6 +5,7 @@
 #include "flexarm/analysis/reduction.hpp"
 #include "flexarm/analysis/statics.hpp"
 #include "flexarm/models/morita2002/closed_forms.hpp"
+#include "flexarm/models/morita2002/exact_spectrum.hpp"
 #include "flexarm/models/morita2002/lyapunov.hpp"
 
 namespace flexarm::models::morita2002 {
@@ -87,6 +88,9 @@ BuiltModel Morita2002::build() const
     const dae::Functional f = quantity == 0 ? arm::displacement_at(*mesh, r) : arm::twist_at(*mesh, r);
     return basis->size() > 0 ? analysis::project(f, *basis) : f;
   };
+  m.hub_coordinates = {theta};
+  if (discretization.beam == BeamTheory::euler_bernoulli)  // Appendix A is the Euler–Bernoulli arm's
+    m.exact_locked_frequencies = [a = arm](int n) { return exact_locked_motor_frequencies(a, n); };
   m.system = std::move(disc.system);
   return m;
 }

@@ -1,0 +1,164 @@
+#include "analysis_verbs.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+
+#include <Eigen/Core>
+
+#include "flexarm/analysis/linear_closed_loop.hpp"
+#include "flexarm/analysis/modes.hpp"
+#include "flexarm/config/load_scenario.hpp"
+#include "flexarm/error.hpp"
+#include "flexarm/scenario_runner.hpp"
+#include "flexarm/trace/csv_writer.hpp"
+
+namespace flexsim {
+
+namespace {
+
+using flexarm::ConfigError;
+using flexarm::printable;
+
+constexpr double two_pi = 6.283185307179586476925286766559;
+
+void print_list(const char* key, const std::vector<double>& values, bool last = false)
+{
+  std::printf("  \"%s\": [", key);
+  for (std::size_t i = 0; i < values.size(); ++i) std::printf("%s%.17g", i ? ", " : "", values[i]);
+  std::printf("]%s\n", last ? "" : ",");
+}
+
+/// The mode shapes as a long CSV: mode, omega, x, then the model's field quantities.
+void write_shapes(const std::string& path, const std::string& config, const flexarm::models::BuiltModel& model,
+                  const flexarm::analysis::NaturalModes& modes, int stations)
+{
+  if (model.field_quantities.empty()) throw ConfigError("--shapes: model " + model.name + " has no field output");
+  const flexarm::trace::OutputTarget target = flexarm::trace::check_output(path, {config}, "--shapes");
+  const std::vector<double> xs = flexarm::field_stations(model, stations, {}, "--stations");
+  std::vector<std::string> columns{"mode", "omega", "x"};
+  for (const auto& q : model.field_quantities) columns.push_back(q.name);
+  std::vector<std::vector<flexarm::dae::Functional>> at(xs.size());
+  for (std::size_t i = 0; i < xs.size(); ++i)
+    for (std::size_t k = 0; k < model.field_quantities.size(); ++k) at[i].push_back(model.field_at(k, xs[i]));
+  flexarm::trace::CsvWriter writer(target, columns);
+  const Eigen::VectorXd none = Eigen::VectorXd::Zero(model.system.n_dofs());
+  const Eigen::VectorXd no_input = Eigen::VectorXd::Zero(model.system.n_actuators());
+  const Eigen::VectorXd no_multiplier = Eigen::VectorXd::Zero(model.system.n_constraints());
+  for (Eigen::Index j = 0; j < modes.omega.size(); ++j)
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      std::vector<double> row{double(j + 1), modes.omega[j], xs[i]};
+      for (const auto& f : at[i])
+        row.push_back(flexarm::dae::evaluate(f, modes.shapes.col(j), none, none, no_input, no_multiplier));
+      writer.write(row);
+    }
+  writer.commit();
+}
+
+}  // namespace
+
+int modes(const ModesRequest& r)
+{
+  const flexarm::config::Scenario sc = flexarm::config::load_scenario(r.config, r.sets);
+  if (r.shapes) (void)flexarm::trace::check_output(*r.shapes, {r.config}, "--shapes");  // before any work
+  const flexarm::models::BuiltModel model = sc.spec->build();
+  const bool locked = r.hub == "locked";
+  if (r.exact && !locked)
+    throw ConfigError("--exact: flexarm has the exact characteristic equation with the hubs locked only (--hub locked)");
+  if (r.exact && !model.exact_locked_frequencies)
+    throw ConfigError("--exact: model " + model.name + " (" + model.discretization +
+                      ") has no exact characteristic equation; models morita2002 (Euler-Bernoulli) and endo have");
+  const std::vector<Eigen::Index> held = locked ? model.hub_coordinates : std::vector<Eigen::Index>{};
+  const flexarm::analysis::EigenMethod method = r.method == "dense"     ? flexarm::analysis::EigenMethod::dense
+                                                : r.method == "lanczos" ? flexarm::analysis::EigenMethod::lanczos
+                                                                        : flexarm::analysis::EigenMethod::automatic;
+  const flexarm::analysis::NaturalModes fe = flexarm::analysis::natural_modes(model.system, held, r.count, method);
+  std::vector<double> omega(fe.omega.data(), fe.omega.data() + fe.omega.size()), exact;
+  if (r.exact) exact = model.exact_locked_frequencies(int(omega.size()));
+  if (r.shapes) write_shapes(*r.shapes, r.config, model, fe, r.stations);
+
+  const char* hubs = locked ? "hubs locked" : "hubs free";
+  if (r.format == "json") {
+    std::printf("{\n  \"model\": \"%s\",\n  \"hub\": \"%s\",\n  \"method\": \"%s\",\n  \"coordinates\": %ld,\n",
+                model.name.c_str(), r.hub.c_str(), fe.method.c_str(), long(model.system.n_dofs()));
+    const std::vector<double>& shown = r.exact ? exact : omega;
+    std::vector<double> hz;
+    for (double w : shown) hz.push_back(w / two_pi);
+    print_list("omega", shown);
+    if (r.exact) print_list("fe_omega", omega);
+    print_list("hz", hz, true);
+    std::printf("}\n");
+    return 0;
+  }
+  std::printf("natural modes of %s (%s; %s): %s, %s\n", printable(sc.source).c_str(), model.discretization.c_str(),
+              model.name.c_str(), hubs, fe.method.c_str());
+  if (r.exact)
+    std::printf("  %4s %22s %14s %22s %10s\n", "mode", "exact omega [rad/s]", "f [Hz]", "FE omega [rad/s]", "rel. err");
+  else
+    std::printf("  %4s %22s %14s\n", "mode", "omega [rad/s]", "f [Hz]");
+  for (std::size_t j = 0; j < omega.size(); ++j) {
+    if (r.exact)
+      std::printf("  %4zu %22.15g %14.8g %22.15g %10.2e\n", j + 1, exact[j], exact[j] / two_pi, omega[j],
+                  (omega[j] - exact[j]) / exact[j]);
+    else
+      std::printf("  %4zu %22.15g %14.8g\n", j + 1, omega[j], omega[j] / two_pi);
+  }
+  if (r.shapes) std::printf("  shapes            %s (%d stations)\n", printable(*r.shapes).c_str(), r.stations);
+  return 0;
+}
+
+int spectrum(const SpectrumRequest& r)
+{
+  const flexarm::config::Scenario sc = flexarm::config::load_scenario(r.config, r.sets);
+  const flexarm::models::BuiltModel model = sc.spec->build();
+  // The loop about which prescribed motions act: their constraints homogeneous, their
+  // generators (exosystems) left out.
+  flexarm::dae::MechanicalSystem system = model.system;
+  system.motions.clear();
+  const Eigen::Index states = 2 * (system.n_dofs() - system.n_constraints()) + 2;
+  if (states > 6000)
+    throw ConfigError(printable(sc.source) + ": the closed loop has about " + std::to_string(states) +
+                      " states; spectrum solves it densely (at most 6000): use fewer elements or a modal arm "
+                      "(discretization.modes)");
+  const flexarm::analysis::LinearClosedLoop loop(system, *model.controller, model.instrument);
+  std::vector<std::complex<double>> eig;
+  for (const auto& l : loop.eigenvalues())
+    if (l.imag() >= 0.0) eig.push_back(l);  // one per conjugate pair, and the real ones
+  std::sort(eig.begin(), eig.end(), [](auto a, auto b) {
+    return std::abs(a.imag()) != std::abs(b.imag()) ? std::abs(a.imag()) < std::abs(b.imag()) : a.real() > b.real();
+  });
+  double abscissa = -HUGE_VAL, largest = 0.0;
+  for (const auto& l : loop.eigenvalues()) {
+    abscissa = std::max(abscissa, l.real());
+    largest = std::max(largest, std::abs(l));
+  }
+  // What a real part can be trusted to: the eigensolver's backward error, ε·max|λ| (a
+  // barely damped high mode's real part below it is not resolved).
+  const double roundoff = 2.220446049250313e-16 * largest;
+  if (r.count && std::size_t(*r.count) < eig.size()) eig.resize(std::size_t(*r.count));
+  auto zeta = [](std::complex<double> l) { return std::abs(l) > 0.0 ? -l.real() / std::abs(l) : 0.0; };
+
+  if (r.format == "json") {
+    std::printf("{\n  \"model\": \"%s\",\n  \"controller\": \"%s\",\n  \"states\": %ld,\n", model.name.c_str(),
+                model.controller->name().c_str(), long(loop.size()));
+    std::printf("  \"spectral_abscissa\": %.17g,\n  \"roundoff\": %.17g,\n  \"eigenvalues\": [", abscissa, roundoff);
+    for (std::size_t i = 0; i < eig.size(); ++i) std::printf("%s[%.17g, %.17g]", i ? ", " : "", eig[i].real(), eig[i].imag());
+    std::printf("],\n  \"damping_ratio\": [");
+    for (std::size_t i = 0; i < eig.size(); ++i) std::printf("%s%.17g", i ? ", " : "", zeta(eig[i]));
+    std::printf("]\n}\n");
+    return 0;
+  }
+  std::printf("closed-loop spectrum of %s (%s; %s control, %ld states)\n", printable(sc.source).c_str(),
+              model.discretization.c_str(), model.controller->name().c_str(), long(loop.size()));
+  std::printf("  spectral abscissa %.9g 1/s (the slowest decay rate is its negative)\n", abscissa);
+  if (std::abs(abscissa) <= 100.0 * roundoff)
+    std::printf("                    within 100 x round-off (eps max|lambda| = %.2g 1/s) of 0: no decay margin is "
+                "resolved\n", roundoff);
+  std::printf("  %4s %22s %22s %12s\n", "", "re [1/s]", "im [rad/s]", "zeta");
+  for (std::size_t i = 0; i < eig.size(); ++i)
+    std::printf("  %4zu %22.15g %22.15g %12.4e\n", i + 1, eig[i].real(), eig[i].imag(), zeta(eig[i]));
+  return 0;
+}
+
+}  // namespace flexsim
