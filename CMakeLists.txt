@@ -44,6 +44,7 @@ add_library(flexarm
   src/analysis/null_space.cpp
   src/analysis/statics.cpp
   src/analysis/modes.cpp
+  src/analysis/dynamic_stiffness.cpp
   src/analysis/linear_closed_loop.cpp
   src/analysis/reduction.cpp
   src/models/arm_options.cpp

@@ -22,4 +22,15 @@ template <class F>
   return 0.5 * (lo + hi);
 }
 
+/// The root of f in [lo, hi] if f changes sign there (bisect_sign_change), else NaN: the
+/// refinement roots_by_count takes from a characteristic function.
+template <class F>
+[[nodiscard]] double sign_change_in(F&& f, double lo, double hi)
+{
+  const double f_lo = f(lo), f_hi = f(hi);
+  if (f_lo == 0.0) return lo;
+  if ((f_lo < 0) == (f_hi < 0)) return std::numeric_limits<double>::quiet_NaN();
+  return bisect_sign_change(f, lo, hi, f_lo);
+}
+
 }  // namespace flexarm::analysis

@@ -4,7 +4,12 @@
 #include <cmath>
 #include <limits>
 
+#include <vector>
+
+#include <Eigen/Core>
+
 #include "flexarm/analysis/bisect.hpp"
+#include "flexarm/analysis/dynamic_stiffness.hpp"
 
 namespace flexarm::models::endo {
 
@@ -67,40 +72,46 @@ double locked_hub_characteristic(const EndoArm& arm, double omega)
   return (r + mu2) * mu1 * h1.s * h2.c - (r + mu1) * mu2 * h1.c * h2.s;
 }
 
+int locked_hub_count_below(const EndoArm& arm, double omega)
+{
+  if (!(omega > 0.0)) return 0;
+  const double l = arm.length, EI = arm.bending_stiffness(), K = arm.shear_stiffness(), rho = arm.mass_per_length;
+  const double Irho = arm.rotary_inertia_per_length, w2 = omega * omega;
+  // Members short enough that none has a clamped–clamped frequency below ω (J₀ = 0). With
+  // P = (π/a)², Poincaré's inequality on w, φ (both vanish at a clamped member's ends) bounds
+  // its Rayleigh quotient below by min(K P/(2ρ), EI P²/(2ρ + I_ρ P)) (docs/theory.md §10);
+  // P is chosen so that both exceed ω², with 10 % to spare.
+  const double P = 1.1 * std::max(2 * rho * w2 / K, (w2 * Irho + std::sqrt(w2 * w2 * Irho * Irho + 8 * EI * rho * w2)) / (2 * EI));
+  const int m = std::max(1, int(std::ceil(l * std::sqrt(P) / pi)));
+  analysis::MemberField beam{Eigen::MatrixXd::Zero(4, 4), Eigen::MatrixXd::Zero(2, 4), Eigen::MatrixXd::Zero(2, 4)};
+  // y = (w, φ, w', φ'): K(w'' − φ') = −ρω² w, EIφ'' + K(w' − φ) = −I_ρω² φ.
+  beam.A(0, 2) = beam.A(1, 3) = 1.0;
+  beam.A(2, 0) = -rho * w2 / K;
+  beam.A(2, 3) = 1.0;
+  beam.A(3, 1) = (K - Irho * w2) / EI;
+  beam.A(3, 2) = -K / EI;
+  beam.displacement(0, 0) = beam.displacement(1, 1) = 1.0;
+  beam.force(0, 1) = -K;  // conjugate to w: the shear force K(w' − φ)
+  beam.force(0, 2) = K;
+  beam.force(1, 3) = EI;  // to φ: the moment EIφ'
+  const Eigen::MatrixXd D = analysis::chain(analysis::dynamic_stiffness(beam, l / m), m);
+  // The tip pinned (w_m = 0: slider, motor and contact hold it; the tip mass does not move).
+  const Eigen::Index n = D.rows(), wm = n - 2;
+  std::vector<Eigen::Index> keep;
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (i != wm) keep.push_back(i);
+  return analysis::negative_eigenvalues(D(keep, keep));
+}
+
 std::vector<double> exact_locked_hub_frequencies(const EndoArm& arm, int count)
 {
-  const double l = arm.length;
-  const double bending_scale = std::sqrt(arm.bending_stiffness() / arm.mass_per_length) / (l * l);
-  const double max_phase_step = pi / 1024;
-  auto phases = [&](double w) {
-    const auto [mu1, mu2] = dispersion(arm, w);
-    return std::pair{std::sqrt(std::abs(mu1)) * l, std::sqrt(std::abs(mu2)) * l};
+  const double scale = std::sqrt(arm.bending_stiffness() / arm.mass_per_length) / (arm.length * arm.length);
+  // The count brackets each root; the characteristic function's sign change pins it down (a
+  // double root has none: the count's limit stays).
+  auto refine = [&](double lo, double hi) {
+    return analysis::sign_change_in([&](double w) { return locked_hub_characteristic(arm, w); }, lo, hi);
   };
-  auto f = [&](double w) { return locked_hub_characteristic(arm, w); };
-
-  std::vector<double> roots;
-  double a = 1e-6 * bending_scale, fa = f(a), h = a;
-  auto pa = phases(a);
-  while (int(roots.size()) < count) {
-    // The longest step (at most double the last) over which neither wavenumber phase moves
-    // by more than π/1024: roots are about π apart in one of the phases.
-    h *= 2;
-    auto pb = phases(a + h);
-    while (std::max(std::abs(pb.first - pa.first), std::abs(pb.second - pa.second)) > max_phase_step) {
-      h /= 2;
-      pb = phases(a + h);
-    }
-    const double b = a + h, fb = f(b);
-    if (fb == 0.0) {
-      roots.push_back(b);
-    } else if (fa != 0.0 && (fa < 0) != (fb < 0)) {
-      roots.push_back(analysis::bisect_sign_change(f, a, b, fa));
-    }
-    a = b;
-    fa = fb;
-    pa = pb;
-  }
-  return roots;
+  return analysis::roots_by_count([&](double w) { return locked_hub_count_below(arm, w); }, count, scale, refine);
 }
 
 }  // namespace flexarm::models::endo

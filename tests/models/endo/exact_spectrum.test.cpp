@@ -141,3 +141,18 @@ TEST_CASE("endo exact spectrum: roots are ascending, simple and as many as asked
   CHECK(locked_hub_characteristic(arm, wc * (1 - 1e-12)) == Approx(f0).epsilon(1e-9));
   CHECK(locked_hub_characteristic(arm, wc * (1 + 1e-12)) == Approx(f0).epsilon(1e-9));
 }
+
+TEST_CASE("endo exact spectrum: the Wittrick-Williams count steps by one at each root", "[endo]")
+{
+  const EndoArm arm = endo_arm();
+  const auto roots = exact_locked_hub_frequencies(arm, 10);
+  REQUIRE(roots.size() == 10);
+  for (int i = 0; i < 10; ++i) {
+    INFO("root " << i + 1 << " = " << roots[std::size_t(i)]);
+    const double r = roots[std::size_t(i)];
+    CHECK(locked_hub_count_below(arm, r * (1 - 1e-8)) == i);
+    CHECK(locked_hub_count_below(arm, r * (1 + 1e-8)) == i + 1);
+    // And each root is a sign change of the characteristic function.
+    CHECK((locked_hub_characteristic(arm, r * (1 - 1e-8)) < 0) != (locked_hub_characteristic(arm, r * (1 + 1e-8)) < 0));
+  }
+}

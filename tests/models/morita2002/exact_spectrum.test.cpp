@@ -126,3 +126,30 @@ TEST_CASE("With linear torsion elements the torsion-bar mode converges like h^2"
     CHECK(order(table, row, 0) > 3.8);
   }
 }
+
+TEST_CASE("Exact locked-motor roots: counted by Wittrick-Williams, equal to a 50-digit reference",
+          "[models][morita2002][exact_spectrum]")
+{
+  // tests/reference/morita_locked_roots.py: the characteristic determinant in 50-digit
+  // arithmetic (mpmath), independent of the C++.
+  const double reference[12] = {13.854125803766724586, 90.260293757628852556, 291.37663844098540461,
+                                607.35253051487124651, 1038.2305449779750741,  1583.999605699287862,
+                                1590.512100516578115,  2244.6884805323520987, 3020.2680593491228739,
+                                3180.8294796847538445, 3910.7487071499196051, 4771.1949891795492589};
+  const auto arm = test_support::morita_arm();
+  const auto roots = exact_locked_motor_frequencies(arm, 12);
+  REQUIRE(roots.size() == 12);
+  for (int i = 0; i < 12; ++i) {
+    INFO("root " << i + 1);
+    CHECK(roots[std::size_t(i)] == Approx(reference[i]).epsilon(1e-14));
+    // The count steps by one at each root, and only there: below, between and above.
+    const double r = roots[std::size_t(i)];
+    CHECK(locked_motor_count_below(arm, r * (1 - 1e-9)) == i);
+    CHECK(locked_motor_count_below(arm, r * (1 + 1e-9)) == i + 1);
+    if (i + 1 < 12) CHECK(locked_motor_count_below(arm, 0.5 * (r + roots[std::size_t(i) + 1])) == i + 1);
+  }
+  // Modes 6 and 7 (a bending and the torsion mode) lie 0.4 % apart: a coarse sign scan of the
+  // characteristic function steps over such pairs; the count does not.
+  CHECK(locked_motor_count_below(arm, 1587.0) == 6);
+  CHECK(locked_motor_count_below(arm, 0.0) == 0);
+}

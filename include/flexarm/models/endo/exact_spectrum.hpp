@@ -19,9 +19,15 @@ namespace flexarm::models::endo {
 /// continuous, has no poles, and changes sign at each simple root.
 [[nodiscard]] double locked_hub_characteristic(const EndoArm& arm, double omega);
 
-/// The lowest `count` roots ω [rad/s] of locked_hub_characteristic, ascending: a sign scan
-/// whose steps change each wavenumber √|μ₁|, √|μ₂| by at most π/(1024 l) (roots of the
-/// two wave families can lie close together), then bisection to machine precision.
+/// How many natural frequencies of the locked-hub arm lie below ω (Wittrick–Williams): the
+/// negative eigenvalues of the exact dynamic stiffness of the beam cut into members short
+/// enough that none has a clamped–clamped frequency below ω (a Poincaré bound), the tip
+/// pinned. A count, not a grid: no root can be stepped over.
+[[nodiscard]] int locked_hub_count_below(const EndoArm& arm, double omega);
+
+/// The lowest `count` natural frequencies ω [rad/s], ascending, each the bisection limit of a
+/// jump of locked_hub_count_below (to a relative 4ε; a double root appears twice); they are
+/// the roots of locked_hub_characteristic.
 [[nodiscard]] std::vector<double> exact_locked_hub_frequencies(const EndoArm& arm, int count);
 
 }  // namespace flexarm::models::endo

@@ -15,11 +15,16 @@ namespace flexarm::models::morita2002 {
 /// zeros are the natural frequencies.
 [[nodiscard]] double locked_motor_characteristic(const MoritaArm& arm, double omega);
 
-/// The lowest `count` roots ω [rad/s] of locked_motor_characteristic, found by a sign scan
-/// with steps of 1/2048 of the local bending and torsion root spacing (bending and torsion
-/// roots can pass within a few rad/s of each other), then bisection to
-/// machine precision.
-[[nodiscard]] std::vector<double> exact_locked_motor_frequencies(const MoritaArm& arm,
-                                                                 int count);
+/// How many natural frequencies of the locked-motor arm lie below ω (Wittrick–Williams): the
+/// negative eigenvalues of the exact dynamic stiffness of the arm cut into m members short
+/// enough that none has a clamped–clamped frequency below ω (bending and torsion members, the
+/// tip body's −ω²M, the contact w_E = −l_zφ_E eliminated). A count, not a grid: no root can
+/// be stepped over.
+[[nodiscard]] int locked_motor_count_below(const MoritaArm& arm, double omega);
+
+/// The lowest `count` natural frequencies ω [rad/s], ascending, each the bisection limit of a
+/// jump of locked_motor_count_below (to a relative 4ε; a double root appears twice); they are
+/// the roots of locked_motor_characteristic.
+[[nodiscard]] std::vector<double> exact_locked_motor_frequencies(const MoritaArm& arm, int count);
 
 }  // namespace flexarm::models::morita2002

@@ -1,0 +1,45 @@
+#pragma once
+/// @file Exact dynamic stiffness of uniform members and the Wittrick–Williams count: how many
+/// natural frequencies of a continuum model lie below ω, so that no root is missed or counted
+/// twice (a sign scan of a characteristic function can step over a close pair).
+#include <functional>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace flexarm::analysis {
+
+/// A uniform member's harmonic field at one frequency: its state y(x) (k displacements and as
+/// many derivatives) obeys y' = A y; the section's k displacement dofs are `displacement`·y and
+/// the internal forces conjugate to them (the boundary terms of the energy's variation,
+/// [force·y · δ(displacement·y)] from 0 to a) are `force`·y.
+struct MemberField {
+  Eigen::MatrixXd A;             ///< 2k × 2k
+  Eigen::MatrixXd displacement;  ///< k × 2k
+  Eigen::MatrixXd force;         ///< k × 2k
+};
+
+/// The exact dynamic stiffness of the member over length a: the 2k × 2k symmetric matrix that
+/// maps the end displacements (d(0), d(a)) of the harmonic solution through them to its end
+/// forces (−force·y(0), force·y(a)). From the transfer matrix e^{Aa}: keep a short enough that
+/// the member's own clamped frequencies lie above ω (then its entries are well conditioned).
+[[nodiscard]] Eigen::MatrixXd dynamic_stiffness(const MemberField& field, double a);
+
+/// m equal members end to end, the first clamped at x = 0: the (k m) × (k m) stiffness on the
+/// nodes 1..m, node by node (k dofs each).
+[[nodiscard]] Eigen::MatrixXd chain(const Eigen::MatrixXd& member, int members);
+
+/// The number of negative eigenvalues of a symmetric matrix.
+[[nodiscard]] int negative_eigenvalues(const Eigen::MatrixXd& symmetric);
+
+/// The `count` lowest roots of a counting function: below(ω) = the number of natural
+/// frequencies below ω, a nondecreasing step function (Wittrick–Williams: J₀ + the negative
+/// eigenvalues of the exact dynamic stiffness). Each root is the bisection limit of a jump of
+/// below() (to a relative 4ε; a double root is returned twice), or, with `refine`, the count
+/// brackets it to a relative 1e-7 and refine(a, b) locates it there (e.g. a sign change of a
+/// characteristic function, which can be more precise than the count; NaN: keep the count's).
+/// `scale` > 0: a frequency of the order of the first root, where the search starts.
+[[nodiscard]] std::vector<double> roots_by_count(const std::function<int(double)>& below, int count, double scale,
+                                                 const std::function<double(double, double)>& refine = {});
+
+}  // namespace flexarm::analysis

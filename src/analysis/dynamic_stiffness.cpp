@@ -1,0 +1,139 @@
+#include "flexarm/analysis/dynamic_stiffness.hpp"
+
+#include <cmath>
+#include <complex>
+#include <limits>
+
+#include <Eigen/Dense>
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "flexarm/error.hpp"
+
+namespace flexarm::analysis {
+
+namespace {
+
+/// S⁻¹ B S with S = diag(d), powers of two that balance B's row and column norms
+/// (Parlett–Reinsch): a beam's state mixes w with its third derivative, entries 1 to k⁴.
+Eigen::MatrixXd balance(const Eigen::MatrixXd& B, Eigen::VectorXd& d)
+{
+  const Eigen::Index n = B.rows();
+  d = Eigen::VectorXd::Ones(n);
+  Eigen::MatrixXd C = B;
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double c = C.col(i).cwiseAbs().sum() - std::abs(C(i, i)), r = C.row(i).cwiseAbs().sum() - std::abs(C(i, i));
+      if (c == 0.0 || r == 0.0) continue;
+      double f = 1.0;
+      while (c * f * 4 < r / f && f < 1e150) f *= 2;
+      while (c * f > 4 * r / f && f > 1e-150) f /= 2;
+      if (f != 1.0 && c * f + r / f < 0.95 * (c + r)) {
+        C.col(i) *= f;
+        C.row(i) /= f;
+        d[i] *= f;
+        changed = true;
+      }
+    }
+  }
+  return C;
+}
+
+}  // namespace
+
+Eigen::MatrixXd dynamic_stiffness(const MemberField& f, double a)
+{
+  // A basis of solutions y_j(ξ) = v_j e^{λ_j(ξ − ξ_j)} on ξ = x/a ∈ [0, 1] from the eigenpairs
+  // of A a, with ξ_j = 1 for a growing exponential and 0 otherwise, so that no entry exceeds
+  // one: a stiff shear (κGA ≫ EI/a², waves e^{±x√(K/EI)}) does not overflow. The end
+  // stiffness F U⁻¹ does not depend on the basis. A defective A (a double root, e.g. at the
+  // cutoff frequency) falls back to the transfer matrix e^{A a}.
+  using Complex = Eigen::MatrixXcd;
+  const Eigen::Index k = f.displacement.rows(), n = 2 * k;
+  Eigen::VectorXd d;
+  const Eigen::MatrixXd C = balance(f.A * a, d);
+  const Eigen::EigenSolver<Eigen::MatrixXd> eig(C);
+  Complex Y0(n, n), Y1(n, n);
+  bool basis = eig.info() == Eigen::Success;
+  if (basis) {
+    const Complex V = d.cast<std::complex<double>>().asDiagonal() * eig.eigenvectors();
+    const Eigen::VectorXcd lambda = eig.eigenvalues();
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const bool grows = lambda[j].real() > 0.0;
+      Y0.col(j) = V.col(j) * (grows ? std::exp(-lambda[j]) : 1.0);
+      Y1.col(j) = V.col(j) * (grows ? 1.0 : std::exp(lambda[j]));
+    }
+    const Eigen::JacobiSVD<Complex> svd(Y0);
+    basis = svd.singularValues()(n - 1) > 1e-11 * svd.singularValues()(0);
+  }
+  if (!basis) {
+    Y0 = Complex::Identity(n, n);
+    Y1 = (d.asDiagonal() * C.exp() * d.cwiseInverse().asDiagonal()).cast<std::complex<double>>();
+  }
+  Complex U(n, n), F(n, n);
+  U << f.displacement.cast<std::complex<double>>() * Y0, f.displacement.cast<std::complex<double>>() * Y1;
+  F << -f.force.cast<std::complex<double>>() * Y0, f.force.cast<std::complex<double>>() * Y1;
+  const Eigen::MatrixXd D = U.transpose().partialPivLu().solve(F.transpose()).transpose().real();  // F U⁻¹
+  return 0.5 * (D + D.transpose());
+}
+
+Eigen::MatrixXd chain(const Eigen::MatrixXd& member, int members)
+{
+  const Eigen::Index k = member.rows() / 2, n = k * members;
+  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(n, n);
+  for (int e = 0; e < members; ++e) {
+    // Member e joins node e (clamped for e = 0) and node e + 1; node j's dofs at (j − 1)k.
+    const Eigen::Index right = Eigen::Index(e) * k;
+    D.block(right, right, k, k) += member.bottomRightCorner(k, k);
+    if (e == 0) continue;
+    const Eigen::Index left = right - k;
+    D.block(left, left, k, k) += member.topLeftCorner(k, k);
+    D.block(left, right, k, k) += member.topRightCorner(k, k);
+    D.block(right, left, k, k) += member.bottomLeftCorner(k, k);
+  }
+  return D;
+}
+
+int negative_eigenvalues(const Eigen::MatrixXd& S)
+{
+  // The eigenvalues themselves, not an LDLᵀ's pivots: Eigen's LDLT has 1 × 1 pivots only,
+  // which is not backward stable on indefinite matrices (the count could be wrong).
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(S, Eigen::EigenvaluesOnly);
+  if (eig.info() != Eigen::Success) throw Error("negative_eigenvalues: the eigensolver failed");
+  return int((eig.eigenvalues().array() < 0.0).count());
+}
+
+std::vector<double> roots_by_count(const std::function<int(double)>& below, int count, double scale,
+                                   const std::function<double(double, double)>& refine)
+{
+  if (!(scale > 0.0)) throw Error("roots_by_count: the scale must be > 0");
+  std::vector<double> roots;
+  if (count <= 0) return roots;
+  double high = scale;
+  while (below(high) < count) {
+    high *= 2;
+    if (!std::isfinite(high)) throw Error("roots_by_count: the count never reaches " + std::to_string(count));
+  }
+  // With a refinement, the count only brackets each root to 1e-7 (then widened by as much:
+  // the count's own rounding), and the refinement finds it inside.
+  const double width = refine ? 1e-7 : 4 * std::numeric_limits<double>::epsilon();
+  double low = 0.0;  // below(low) < k for the next root k
+  for (int k = 1; k <= count; ++k) {
+    double a = low, b = high;  // below(a) < k <= below(b)
+    while (b - a > width * b) {
+      const double m = 0.5 * (a + b);
+      if (m <= a || m >= b) break;
+      (below(m) < k ? a : b) = m;
+    }
+    double root = b;
+    if (refine) {
+      const double r = refine(std::max(low, a - width * b), b + width * b);
+      if (std::isfinite(r)) root = r;
+    }
+    roots.push_back(root);
+    low = a;  // the next root lies at or above this one
+  }
+  return roots;
+}
+
+}  // namespace flexarm::analysis
