@@ -1,8 +1,14 @@
-# Convergence tables (a plain executable; docs/validation.md) and per-call costs versus N
-# (Google Benchmark). A reduced run of the latter is a ctest test, so that it cannot rot.
+# Convergence versus element count (a plain executable writing CSV/JSON, plotted by
+# plot_convergence.py; docs/accuracy.md) and per-call costs versus N (Google Benchmark).
+# Reduced runs of both are ctest tests, so that they cannot rot.
 add_executable(flexarm_convergence convergence.cpp)
 target_link_libraries(flexarm_convergence PRIVATE flexarm::flexarm flexarm::config flexarm_warnings)
 target_compile_definitions(flexarm_convergence PRIVATE FLEXARM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+if(FLEXARM_BUILD_TESTS)
+  add_test(NAME bench_convergence_reduced
+           COMMAND flexarm_convergence --max-n 8 --trace-max-n 8 --t-end 0.2 --out ${CMAKE_CURRENT_BINARY_DIR}/convergence_reduced)
+  set_tests_properties(bench_convergence_reduced PROPERTIES LABELS quick FIXTURES_SETUP convergence_reduced)
+endif()
 
 # The LTI closed loop as text matrices, for the side-by-side with scipy.signal.lsim
 # (bench/whole_run.py).
@@ -31,6 +37,9 @@ if(FLEXARM_BUILD_TESTS AND FLEXARM_BUILD_APPS AND FLEXARM_PYTHON3)
              COMMAND ${FLEXARM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/whole_run.py --quick --build ${PROJECT_BINARY_DIR}
                      --out ${CMAKE_CURRENT_BINARY_DIR}/whole_run_quick)
     set_tests_properties(bench_whole_run_quick PROPERTIES LABELS quick)
+    add_test(NAME bench_convergence_plot_reduced
+             COMMAND ${FLEXARM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/plot_convergence.py ${CMAKE_CURRENT_BINARY_DIR}/convergence_reduced)
+    set_tests_properties(bench_convergence_plot_reduced PROPERTIES LABELS quick FIXTURES_REQUIRED convergence_reduced)
   else()
     message(WARNING "numpy/scipy not found for ${FLEXARM_PYTHON3}: bench_whole_run_quick is not registered")
   endif()

@@ -1,100 +1,160 @@
-// Convergence versus element count for the Morita arm: static errors, locked-motor
-// eigenvalue errors and observed orders, and the two root-moment readings along a short
-// PDS step. Prints tables; docs/validation.md records a run.
+// Convergence versus element count, for both papers and every element type: static errors
+// against the closed forms, the first 8 hub-locked frequencies against the exact roots
+// (Wittrick–Williams) with observed orders, the closed-loop spectrum against the finest mesh,
+// trace errors of the shipped step runs against the finest mesh, and the cost of each run.
+// Writes <out>/<case>.csv and <out>/summary.json; bench/plot_convergence.py draws them and
+// docs/accuracy.md reads them.
 //
-//   build/bench/flexarm_convergence [max_N]
+//   build/bench/flexarm_convergence [--max-n 512] [--trace-max-n 128] [--out bench/results/convergence]
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <complex>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
 #include <vector>
 
+#include "flexarm/analysis/linear_closed_loop.hpp"
 #include "flexarm/analysis/modes.hpp"
-#include "flexarm/analysis/statics.hpp"
 #include "flexarm/config/load_scenario.hpp"
-#include "flexarm/models/morita2002/closed_forms.hpp"
-#include "flexarm/models/morita2002/discretization.hpp"
-#include "flexarm/models/morita2002/exact_spectrum.hpp"
 #include "flexarm/scenario_runner.hpp"
 
 using namespace flexarm;
-using namespace flexarm::models::morita2002;
 
 namespace {
 
-MoritaArm morita_arm() { return morita2002_arm(); }
+constexpr int n_modes = 8;
+constexpr int n_closed_loop = 6;  ///< closed-loop eigenvalues compared (smallest |im|)
 
-void statics(int max_n)
+struct Case {
+  std::string name;    ///< CSV file stem
+  std::string config;  ///< under data/
+  std::vector<std::string> sets;
+  std::string element;  ///< for the plot legend
+};
+
+struct Row {
+  int n = 0;
+  long coordinates = 0;
+  double static_error = NAN;
+  std::vector<double> omega_error = std::vector<double>(n_modes, NAN);
+  double abscissa = NAN;
+  std::vector<std::complex<double>> closed_loop;
+  double theta_error = NAN, s_error = NAN, force_error = NAN, filtered_error = NAN;
+  double wall = NAN;
+  long rows = 0;
+  std::vector<std::vector<double>> trace;  ///< kept for the finest run only
+  std::vector<std::string> columns;
+};
+
+std::vector<std::complex<double>> lowest_closed_loop(const models::BuiltModel& model)
 {
-  const auto arm = morita_arm();
-  const auto d = desired_state(arm, 2.0);
-  std::printf("\n# FE static solution vs closed forms (16)-(18): largest relative nodal error\n   N   error\n");
+  dae::MechanicalSystem system = model.system;
+  system.motions.clear();
+  const analysis::LinearClosedLoop loop(system, *model.controller, model.instrument);
+  std::vector<std::complex<double>> e;
+  for (const auto& l : loop.eigenvalues())
+    if (l.imag() >= 0.0) e.push_back(l);
+  std::sort(e.begin(), e.end(), [](auto a, auto b) {
+    return a.imag() != b.imag() ? a.imag() < b.imag() : a.real() > b.real();
+  });
+  return e;
+}
+
+double column_error(const Row& a, const Row& ref, const std::string& name)
+{
+  const auto ia = std::find(a.columns.begin(), a.columns.end(), name), ir = std::find(ref.columns.begin(), ref.columns.end(), name);
+  if (ia == a.columns.end() || ir == ref.columns.end()) return NAN;
+  const std::size_t ca = std::size_t(ia - a.columns.begin()), cr = std::size_t(ir - ref.columns.begin());
+  double worst = 0.0;
+  for (std::size_t k = 0; k < a.trace.size() && k < ref.trace.size(); ++k)
+    worst = std::max(worst, std::abs(a.trace[k][ca] - ref.trace[k][cr]));
+  return worst;
+}
+
+std::vector<Row> sweep(const Case& c, int max_n, int trace_max_n, double t_end)
+{
+  std::vector<Row> rows;
+  std::vector<double> exact;
   for (int N = 1; N <= max_n; N *= 2) {
-    const auto disc = assemble_morita(arm, N);
-    const auto s = analysis::static_solve(disc.system, Eigen::VectorXd::Constant(1, -2.0), {0});
-    double worst = std::abs(s.q[disc.dofs.theta()] - d.theta_d) / d.theta_d;
-    for (int i = 1; i <= N; ++i) {
-      const double r = disc.dofs.node_position(i);
-      worst = std::max(worst, std::abs(s.q[disc.dofs.w(i)] - d.w(r)) / d.w_tip_d);
-      worst = std::max(worst, std::abs(s.q[disc.dofs.slope(i)] - d.slope(r)) / d.slope(arm.length));
-      worst = std::max(worst, std::abs(s.q[disc.dofs.twist(i)] - d.phi(r)) / d.phi_tip_d);
+    std::vector<std::string> sets = c.sets;
+    sets.push_back("discretization.elements=" + std::to_string(N));
+    sets.push_back("solver.t_end=" + std::to_string(t_end));
+    config::Scenario sc;
+    models::BuiltModel model;
+    try {
+      sc = config::load_scenario(std::string(FLEXARM_DATA_DIR) + "/" + c.config, sets);
+      model = sc.spec->build();
+    } catch (const ConfigError&) {
+      continue;  // e.g. more modes than a coarse mesh has
     }
-    std::printf("%4d   %.2e\n", N, worst);
+    Row r;
+    r.n = N;
+    r.coordinates = long(model.system.n_dofs());
+    for (const auto& e : model.equilibrium)
+      r.static_error = std::max(std::isnan(r.static_error) ? 0.0 : r.static_error,
+                                std::abs(e.fe - e.closed_form) / std::max(std::abs(e.closed_form), 1e-300));
+    if (model.exact_locked_frequencies) {
+      const auto fe = analysis::natural_modes(model.system, model.hub_coordinates, n_modes);
+      if (exact.empty()) exact = model.exact_locked_frequencies(n_modes);
+      for (Eigen::Index i = 0; i < fe.omega.size() && i < n_modes; ++i)
+        r.omega_error[std::size_t(i)] = fe.omega[i] / exact[std::size_t(i)] - 1;
+    }
+    const bool dense_ok = 2 * model.system.n_dofs() <= 2200;
+    if (dense_ok) {
+      const auto cl = lowest_closed_loop(model);
+      r.abscissa = -HUGE_VAL;
+      for (const auto& l : cl) r.abscissa = std::max(r.abscissa, l.real());
+      r.closed_loop.assign(cl.begin(), cl.begin() + std::min<std::ptrdiff_t>(n_closed_loop, std::ptrdiff_t(cl.size())));
+    }
+    if (N <= trace_max_n || model.system.n_dofs() <= 100) {  // a modal arm runs at any N
+      r.columns = trace::header(model.columns);
+      const auto start = std::chrono::steady_clock::now();
+      const trace::RunSummary summary =
+          run_model(model, sc.simulation, [&](const std::vector<double>& row) { r.trace.push_back(row); });
+      r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      r.rows = summary.rows;
+    }
+    std::fprintf(stderr, "  %-28s N = %4d: %ld coordinates, static %.1e, omega_1 %.1e, wall %.3f s\n", c.name.c_str(),
+                 N, r.coordinates, r.static_error, r.omega_error[0], r.wall);
+    rows.push_back(std::move(r));
   }
+  // Against the finest mesh that ran: traces and closed-loop eigenvalues.
+  const Row* ref = nullptr;
+  for (const auto& r : rows)
+    if (!r.trace.empty()) ref = &r;
+  for (auto& r : rows) {
+    if (ref == nullptr || &r == ref || r.trace.empty()) continue;
+    r.theta_error = column_error(r, *ref, "theta");
+    r.s_error = column_error(r, *ref, "s");
+    r.force_error = column_error(r, *ref, "contact_force");
+    r.filtered_error = column_error(r, *ref, "contact_force_filtered");
+  }
+  return rows;
 }
 
-void spectra(int max_n, TorsionElement torsion, const char* label)
+void write_csv(const std::filesystem::path& path, const std::vector<Row>& rows)
 {
-  const auto arm = morita_arm();
-  constexpr int n_modes = 10;
-  const auto exact = exact_locked_motor_frequencies(arm, n_modes);
-  std::printf("\n# locked-motor frequencies, %s torsion: relative error of omega^2 (observed order)\n", label);
-  std::printf("exact omega [rad/s]:");
-  for (double w : exact) std::printf(" %.4f", w);
-  std::printf("\n   N");
-  for (int i = 1; i <= n_modes; ++i) std::printf("   mode %-9d", i);
-  std::printf("\n");
-  std::vector<double> prev;
-  for (int N = 2; N <= max_n; N *= 2) {
-    const auto fe = analysis::constrained_modes(assemble_morita(arm, {N, torsion}).system, {0 /* θ */}, n_modes);
-    std::printf("%4d", N);
-    std::vector<double> err;
-    for (int i = 0; i < n_modes; ++i) {
-      if (std::size_t(i) >= fe.size()) {  // a coarse mesh has fewer modes
-        std::printf("   %-16s", "-");
-        err.push_back(std::nan(""));
-        continue;
-      }
-      const double e = std::abs(fe[std::size_t(i)] * fe[std::size_t(i)] / (exact[std::size_t(i)] * exact[std::size_t(i)]) - 1);
-      err.push_back(e);
-      if (prev.empty()) std::printf("   %.2e       ", e);
-      else std::printf("   %.2e (%4.1f)", e, std::log2(prev[std::size_t(i)] / e));
+  std::ofstream out(path);
+  out << "N,coordinates,static_error";
+  for (int i = 1; i <= n_modes; ++i) out << ",omega" << i << "_error";
+  out << ",spectral_abscissa";
+  for (int i = 1; i <= n_closed_loop; ++i) out << ",cl" << i << "_re,cl" << i << "_im";
+  out << ",theta_error,s_error,contact_force_error,contact_force_filtered_error,wall_s,rows\n";
+  out.precision(10);
+  for (const auto& r : rows) {
+    out << r.n << "," << r.coordinates << "," << r.static_error;
+    for (double e : r.omega_error) out << "," << e;
+    out << "," << r.abscissa;
+    for (int i = 0; i < n_closed_loop; ++i) {
+      if (std::size_t(i) < r.closed_loop.size()) out << "," << r.closed_loop[std::size_t(i)].real() << "," << r.closed_loop[std::size_t(i)].imag();
+      else out << ",nan,nan";
     }
-    std::printf("\n");
-    prev = err;
-  }
-}
-
-void root_moments(int max_n)
-{
-  std::printf("\n# PDS step, t <= 0.2 s: max |strain gauge - consistent reaction| root moment over t >= 0.05 s\n");
-  std::printf("   N   max gap [N m]   rate\n");
-  double prev = 0;
-  for (int N = 2; N <= std::min(max_n, 32); N *= 2) {
-    auto sc = config::load_scenario(std::string(FLEXARM_DATA_DIR) + "/morita2002/pds_step.yaml",
-                                    {"discretization.elements=" + std::to_string(N), "solver.t_end=0.2",
-                                     "output.interval=0.005"});
-    const auto model = sc.spec->build();
-    const auto names = trace::header(model.columns);
-    auto col = [&](const char* name) { return std::size_t(std::find(names.begin(), names.end(), name) - names.begin()); };
-    const std::size_t t = col("t"), gauge = col("root_moment_gauge"), reaction = col("root_moment_reaction");
-    double gap = 0;
-    run_model(model, sc.simulation, [&](const std::vector<double>& r) {
-      if (r[t] >= 0.05) gap = std::max(gap, std::abs(r[gauge] - r[reaction]));
-    });
-    if (prev > 0) std::printf("%4d   %.3e       %.2f\n", N, gap, std::log2(prev / gap));
-    else std::printf("%4d   %.3e\n", N, gap);
-    prev = gap;
+    out << "," << r.theta_error << "," << r.s_error << "," << r.force_error << "," << r.filtered_error << "," << r.wall
+        << "," << r.rows << "\n";
   }
 }
 
@@ -102,10 +162,42 @@ void root_moments(int max_n)
 
 int main(int argc, char** argv)
 {
-  const int max_n = argc > 1 ? std::atoi(argv[1]) : 64;
-  statics(max_n);
-  spectra(max_n, TorsionElement::quadratic, "quadratic");
-  spectra(max_n, TorsionElement::linear, "linear");
-  root_moments(max_n);
+  int max_n = 512, trace_max_n = 128;
+  double t_end = 5.0;
+  std::filesystem::path out = "bench/results/convergence";
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string key = argv[i], value = argv[i + 1];
+    if (key == "--max-n") max_n = std::atoi(value.c_str());
+    else if (key == "--trace-max-n") trace_max_n = std::atoi(value.c_str());
+    else if (key == "--t-end") t_end = std::atof(value.c_str());
+    else if (key == "--out") out = value;
+    else {
+      std::fprintf(stderr, "usage: flexarm_convergence [--max-n N] [--trace-max-n N] [--t-end T] [--out DIR]\n");
+      return 2;
+    }
+  }
+  std::filesystem::create_directories(out);
+  const std::vector<Case> cases = {
+      {"morita_hermite_quadratic", "morita2002/pds_step.yaml", {"discretization.modes=all"}, "Hermite EB, quadratic torsion"},
+      {"morita_hermite_linear", "morita2002/pds_step.yaml", {"discretization.modes=all", "discretization.torsion_element=linear"},
+       "Hermite EB, linear torsion"},
+      {"morita_modal_16", "morita2002/pds_step.yaml", {"discretization.modes=16"}, "Hermite EB, modal arm (16 modes)"},
+      {"endo_timoshenko_exact", "endo/step.yaml", {"discretization.modes=all", "discretization.timoshenko_element=exact"},
+       "Timoshenko, exact element"},
+      {"endo_timoshenko_linear", "endo/step.yaml", {"discretization.modes=all", "discretization.timoshenko_element=linear"},
+       "Timoshenko, linear element"},
+      {"endo_modal_16", "endo/step.yaml", {"discretization.modes=16"}, "Timoshenko exact, modal arm (16 modes)"},
+  };
+  std::ofstream summary(out / "summary.json");
+  summary << "{\n  \"max_n\": " << max_n << ",\n  \"trace_max_n\": " << trace_max_n << ",\n  \"t_end\": " << t_end
+          << ",\n  \"cases\": [\n";
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const auto rows = sweep(cases[k], max_n, trace_max_n, t_end);
+    write_csv(out / (cases[k].name + ".csv"), rows);
+    summary << "    {\"name\": \"" << cases[k].name << "\", \"element\": \"" << cases[k].element << "\", \"config\": \"data/"
+            << cases[k].config << "\", \"rows\": " << rows.size() << "}" << (k + 1 < cases.size() ? "," : "") << "\n";
+  }
+  summary << "  ]\n}\n";
+  std::printf("results in %s\n", out.string().c_str());
   return 0;
 }
