@@ -24,6 +24,8 @@ EI = 69.0e9 * 1.05e-5
 KGA = 0.89 * 2.57e10 * 9.39e-4
 EA = 69.0e9 * 9.39e-4
 TIP_MASS, BETA = 0.5, 5.0e-6
+VERBOSE = 0
+NEWTON_RTOL = 1e-7
 AMPLITUDE, OMEGA = 1.0e-3, 600.0
 
 
@@ -63,7 +65,10 @@ def run(elements, dt, t_end, spectral_radius, sparse):
     s.timeIntegration.generalizedAlpha.spectralRadius = spectral_radius
     s.timeIntegration.newton.useModifiedNewton = True
     s.timeIntegration.newton.modifiedNewtonJacUpdatePerStep = True
-    s.timeIntegration.verboseMode = 0
+    # The default relative tolerance (1e-8) sits at the round-off of this stiff tube's residual
+    # from N = 32 on (Newton stalls at 2e-8 and the step size collapses): 1e-7 converges.
+    s.timeIntegration.newton.relativeTolerance = NEWTON_RTOL
+    s.timeIntegration.verboseMode = VERBOSE
     s.solution.file.write = False
     s.solution.sensors.writePeriod = dt
     s.show.computationTime = False
@@ -84,10 +89,13 @@ def main():
     parser.add_argument("--t-end", type=float, default=5.0)
     parser.add_argument("--spectral-radius", type=float, default=0.8)
     parser.add_argument("--solver", choices=["sparse", "dense"], default="sparse")
+    parser.add_argument("--newton-rtol", type=float, default=NEWTON_RTOL)
     a = parser.parse_args()
+    globals()["NEWTON_RTOL"] = a.newton_rtol
     wall, force, t = run(a.elements, a.dt, a.t_end, a.spectral_radius, a.solver == "sparse")
     print(json.dumps({"elements": a.elements, "dt": a.dt, "wall_s": wall, "force_end": force, "t_end": t,
-                      "spectral_radius": a.spectral_radius, "solver": a.solver, "exudyn": exu.config.Version()}))
+                      "spectral_radius": a.spectral_radius, "solver": a.solver, "newton_rtol": a.newton_rtol,
+                      "exudyn": exu.config.Version()}))
 
 
 if __name__ == "__main__":
