@@ -97,9 +97,9 @@ std::vector<Row> sweep(const Case& c, int max_n, int trace_max_n, double t_end)
     for (const auto& e : model.equilibrium)
       r.static_error = std::max(std::isnan(r.static_error) ? 0.0 : r.static_error,
                                 std::abs(e.fe - e.closed_form) / std::max(std::abs(e.closed_form), 1e-300));
-    if (model.exact_locked_frequencies) {
+    if (model.exact_frequencies) {
       const auto fe = analysis::natural_modes(model.system, model.hub_coordinates, n_modes);
-      if (exact.empty()) exact = model.exact_locked_frequencies(n_modes);
+      if (exact.empty()) exact = model.exact_frequencies(true, n_modes);
       for (Eigen::Index i = 0; i < fe.omega.size() && i < n_modes; ++i)
         r.omega_error[std::size_t(i)] = fe.omega[i] / exact[std::size_t(i)] - 1;
     }

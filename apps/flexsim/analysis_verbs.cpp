@@ -64,9 +64,7 @@ int modes(const ModesRequest& r)
   if (r.shapes) (void)flexarm::trace::check_output(*r.shapes, {r.config}, "--shapes");  // before any work
   const flexarm::models::BuiltModel model = sc.spec->build();
   const bool locked = r.hub == "locked";
-  if (r.exact && !locked)
-    throw ConfigError("--exact: flexarm has the exact characteristic equation with the hubs locked only (--hub locked)");
-  if (r.exact && !model.exact_locked_frequencies)
+  if (r.exact && !model.exact_frequencies)
     throw ConfigError("--exact: model " + model.name + " (" + model.discretization +
                       ") has no exact characteristic equation; models morita2002 (Euler-Bernoulli) and endo have");
   const std::vector<Eigen::Index> held = locked ? model.hub_coordinates : std::vector<Eigen::Index>{};
@@ -75,7 +73,7 @@ int modes(const ModesRequest& r)
                                                                         : flexarm::analysis::EigenMethod::automatic;
   const flexarm::analysis::NaturalModes fe = flexarm::analysis::natural_modes(model.system, held, r.count, method);
   std::vector<double> omega(fe.omega.data(), fe.omega.data() + fe.omega.size()), exact;
-  if (r.exact) exact = model.exact_locked_frequencies(int(omega.size()));
+  if (r.exact) exact = model.exact_frequencies(locked, int(omega.size()));
   if (r.shapes) write_shapes(*r.shapes, r.config, model, fe, r.stations);
 
   const char* hubs = locked ? "hubs locked" : "hubs free";
@@ -100,7 +98,7 @@ int modes(const ModesRequest& r)
   for (std::size_t j = 0; j < omega.size(); ++j) {
     if (r.exact)
       std::printf("  %4zu %22.15g %14.8g %22.15g %10.2e\n", j + 1, exact[j], exact[j] / two_pi, omega[j],
-                  (omega[j] - exact[j]) / exact[j]);
+                  exact[j] > 0.0 ? (omega[j] - exact[j]) / exact[j] : omega[j] - exact[j]);
     else
       std::printf("  %4zu %22.15g %14.8g\n", j + 1, omega[j], omega[j] / two_pi);
   }

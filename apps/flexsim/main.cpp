@@ -425,7 +425,7 @@ int main(int argc, char** argv)
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   modes_cmd->add_flag("--exact", modes_request.exact,
-                      "also the roots of the continuum arm's exact characteristic equation (hubs locked)");
+                      "also the continuum arm's exact frequencies (counted by Wittrick-Williams), hubs as --hub");
   modes_cmd->add_option("--format", modes_request.format, "text or json")
       ->check(CLI::IsMember({"text", "json"}))
       ->capture_default_str();

@@ -77,15 +77,15 @@ Eigen::MatrixXd dynamic_stiffness(const MemberField& f, double a)
   return 0.5 * (D + D.transpose());
 }
 
-Eigen::MatrixXd chain(const Eigen::MatrixXd& member, int members)
+Eigen::MatrixXd chain(const Eigen::MatrixXd& member, int members, bool clamped_first)
 {
-  const Eigen::Index k = member.rows() / 2, n = k * members;
+  const Eigen::Index k = member.rows() / 2, first = clamped_first ? 1 : 0, n = k * (members + 1 - first);
   Eigen::MatrixXd D = Eigen::MatrixXd::Zero(n, n);
   for (int e = 0; e < members; ++e) {
-    // Member e joins node e (clamped for e = 0) and node e + 1; node j's dofs at (j − 1)k.
-    const Eigen::Index right = Eigen::Index(e) * k;
+    // Member e joins node e (clamped for e = 0 if asked) and node e + 1; node j's dofs at (j − first)k.
+    const Eigen::Index right = (Eigen::Index(e) + 1 - first) * k;
     D.block(right, right, k, k) += member.bottomRightCorner(k, k);
-    if (e == 0) continue;
+    if (e == 0 && clamped_first) continue;
     const Eigen::Index left = right - k;
     D.block(left, left, k, k) += member.topLeftCorner(k, k);
     D.block(left, right, k, k) += member.topRightCorner(k, k);
@@ -109,6 +109,11 @@ std::vector<double> roots_by_count(const std::function<int(double)>& below, int 
   if (!(scale > 0.0)) throw Error("roots_by_count: the scale must be > 0");
   std::vector<double> roots;
   if (count <= 0) return roots;
+  // Rigid motions (ω = 0) are counted at a frequency far below every elastic one but high
+  // enough that their −ω²·inertia stands above the dynamic stiffness's round-off.
+  const int rigid = std::min(count, below(1e-4 * scale));
+  roots.assign(std::size_t(rigid), 0.0);
+  if (rigid == count) return roots;
   double high = scale;
   while (below(high) < count) {
     high *= 2;
@@ -117,8 +122,8 @@ std::vector<double> roots_by_count(const std::function<int(double)>& below, int 
   // With a refinement, the count only brackets each root to 1e-7 (then widened by as much:
   // the count's own rounding), and the refinement finds it inside.
   const double width = refine ? 1e-7 : 4 * std::numeric_limits<double>::epsilon();
-  double low = 0.0;  // below(low) < k for the next root k
-  for (int k = 1; k <= count; ++k) {
+  double low = rigid > 0 ? 1e-4 * scale : 0.0;  // below(low) < k for the next root k
+  for (int k = rigid + 1; k <= count; ++k) {
     double a = low, b = high;  // below(a) < k <= below(b)
     while (b - a > width * b) {
       const double m = 0.5 * (a + b);

@@ -25,9 +25,9 @@ struct MemberField {
 /// the member's own clamped frequencies lie above ω (then its entries are well conditioned).
 [[nodiscard]] Eigen::MatrixXd dynamic_stiffness(const MemberField& field, double a);
 
-/// m equal members end to end, the first clamped at x = 0: the (k m) × (k m) stiffness on the
-/// nodes 1..m, node by node (k dofs each).
-[[nodiscard]] Eigen::MatrixXd chain(const Eigen::MatrixXd& member, int members);
+/// m equal members end to end: the stiffness on the nodes 1..m (node 0 at x = 0 clamped), or
+/// on 0..m with `clamped_first` false, node by node (k dofs each).
+[[nodiscard]] Eigen::MatrixXd chain(const Eigen::MatrixXd& member, int members, bool clamped_first = true);
 
 /// The number of negative eigenvalues of a symmetric matrix.
 [[nodiscard]] int negative_eigenvalues(const Eigen::MatrixXd& symmetric);
@@ -38,7 +38,8 @@ struct MemberField {
 /// below() (to a relative 4ε; a double root is returned twice), or, with `refine`, the count
 /// brackets it to a relative 1e-7 and refine(a, b) locates it there (e.g. a sign change of a
 /// characteristic function, which can be more precise than the count; NaN: keep the count's).
-/// `scale` > 0: a frequency of the order of the first root, where the search starts.
+/// `scale` > 0: a frequency of the order of the first root, where the search starts; modes
+/// counted below 1e-4·scale are rigid motions, returned as 0.
 [[nodiscard]] std::vector<double> roots_by_count(const std::function<int(double)>& below, int count, double scale,
                                                  const std::function<double(double, double)>& refine = {});
 

@@ -64,9 +64,9 @@ struct BuiltModel {
   /// The hub coordinates of `system` (s, θ as the arm has them; they keep their indices in a
   /// modal arm): what `flexsim modes --hub locked` holds.
   std::vector<Eigen::Index> hub_coordinates;
-  /// Optional: the lowest n natural frequencies [rad/s] of the continuum arm with its hubs
-  /// locked, from its exact characteristic equation (empty: the model has none).
-  std::function<std::vector<double>(int n)> exact_locked_frequencies;
+  /// Optional: the lowest n natural frequencies [rad/s] of the continuum arm, hubs locked or
+  /// free, counted exactly (Wittrick–Williams; empty: the model has none).
+  std::function<std::vector<double>(bool hubs_locked, int n)> exact_frequencies;
 };
 
 /// A model section of a scenario, parsed and checked: plain data that builds the model.

@@ -72,7 +72,13 @@ double locked_hub_characteristic(const EndoArm& arm, double omega)
   return (r + mu2) * mu1 * h1.s * h2.c - (r + mu1) * mu2 * h1.c * h2.s;
 }
 
-int locked_hub_count_below(const EndoArm& arm, double omega)
+namespace {
+
+/// The count of either hub condition, in the absolute displacement u = s + xθ + w and section
+/// rotation ψ = θ + φ (which obey the same beam equations): u(0) = s and ψ(0) = θ are the root
+/// node's dofs, carrying the slider's M and the motor's J when free, held when locked; the tip
+/// is pinned by the contact (u(l) = 0, the tip mass does not move).
+int count_below(const EndoArm& arm, double omega, bool hubs_free)
 {
   if (!(omega > 0.0)) return 0;
   const double l = arm.length, EI = arm.bending_stiffness(), K = arm.shear_stiffness(), rho = arm.mass_per_length;
@@ -94,24 +100,41 @@ int locked_hub_count_below(const EndoArm& arm, double omega)
   beam.force(0, 1) = -K;  // conjugate to w: the shear force K(w' − φ)
   beam.force(0, 2) = K;
   beam.force(1, 3) = EI;  // to φ: the moment EIφ'
-  const Eigen::MatrixXd D = analysis::chain(analysis::dynamic_stiffness(beam, l / m), m);
-  // The tip pinned (w_m = 0: slider, motor and contact hold it; the tip mass does not move).
-  const Eigen::Index n = D.rows(), wm = n - 2;
+  Eigen::MatrixXd D = analysis::chain(analysis::dynamic_stiffness(beam, l / m), m, false);  // nodes 0..m
+  D(0, 0) -= w2 * arm.slider_mass;    // s = u(0)
+  D(1, 1) -= w2 * arm.motor_inertia;  // θ = ψ(0)
+  const Eigen::Index n = D.rows(), tip = n - 2;
   std::vector<Eigen::Index> keep;
   for (Eigen::Index i = 0; i < n; ++i)
-    if (i != wm) keep.push_back(i);
+    if (i != tip && (hubs_free || i > 1)) keep.push_back(i);
   return analysis::negative_eigenvalues(D(keep, keep));
 }
 
+double frequency_scale(const EndoArm& arm)
+{
+  return std::sqrt(arm.bending_stiffness() / arm.mass_per_length) / (arm.length * arm.length);
+}
+
+}  // namespace
+
+int locked_hub_count_below(const EndoArm& arm, double omega) { return count_below(arm, omega, false); }
+
+int free_hub_count_below(const EndoArm& arm, double omega) { return count_below(arm, omega, true); }
+
 std::vector<double> exact_locked_hub_frequencies(const EndoArm& arm, int count)
 {
-  const double scale = std::sqrt(arm.bending_stiffness() / arm.mass_per_length) / (arm.length * arm.length);
+  const double scale = frequency_scale(arm);
   // The count brackets each root; the characteristic function's sign change pins it down (a
   // double root has none: the count's limit stays).
   auto refine = [&](double lo, double hi) {
     return analysis::sign_change_in([&](double w) { return locked_hub_characteristic(arm, w); }, lo, hi);
   };
   return analysis::roots_by_count([&](double w) { return locked_hub_count_below(arm, w); }, count, scale, refine);
+}
+
+std::vector<double> exact_free_hub_frequencies(const EndoArm& arm, int count)
+{
+  return analysis::roots_by_count([&](double w) { return free_hub_count_below(arm, w); }, count, frequency_scale(arm));
 }
 
 }  // namespace flexarm::models::endo

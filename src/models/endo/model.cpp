@@ -119,7 +119,9 @@ BuiltModel Endo::build() const
   };
   m.equilibrium_counts = {{"elements", N}};
   m.hub_coordinates = hub;
-  m.exact_locked_frequencies = [a = arm](int n) { return exact_locked_hub_frequencies(a, n); };
+  m.exact_frequencies = [a = arm](bool locked, int n) {
+    return locked ? exact_locked_hub_frequencies(a, n) : exact_free_hub_frequencies(a, n);
+  };
   if (!boundary_control) {
     m.notes = drives(discretization);
     m.system = std::move(disc.system);

@@ -37,7 +37,14 @@ double locked_motor_characteristic(const MoritaArm& arm, double omega)
   return A.determinant();
 }
 
-int locked_motor_count_below(const MoritaArm& arm, double omega)
+namespace {
+
+/// The count of either hub condition. The bending unknown is the absolute transverse
+/// displacement u = rθ − w (Morita's sign; u = −w with the motor locked), which obeys the same
+/// beam equation, with u(0) = 0 and u'(0) = θ: a free motor is the root node's slope dof with
+/// the motor's inertia J_m on it. The tip body on (u_E, φ_E): ½m(u̇_E − e_zφ̇_E)² + ½J_xφ̇_E²;
+/// the contact u_E − l_zφ_E = 0, eliminated.
+int count_below(const MoritaArm& arm, double omega, bool motor_free)
 {
   if (!(omega > 0.0)) return 0;
   const double L = arm.length, EI = arm.bending_stiffness, GJ = arm.torsional_stiffness, rho = arm.mass_per_length;
@@ -49,44 +56,65 @@ int locked_motor_count_below(const MoritaArm& arm, double omega)
   const double a = L / m;
   analysis::MemberField bend{Eigen::MatrixXd::Zero(4, 4), Eigen::MatrixXd::Zero(2, 4), Eigen::MatrixXd::Zero(2, 4)};
   bend.A(0, 1) = bend.A(1, 2) = bend.A(2, 3) = 1.0;
-  bend.A(3, 0) = beta;  // the fourth derivative of w is (ρω²/EI) w
+  bend.A(3, 0) = beta;  // the fourth derivative of u is (ρω²/EI) u
   bend.displacement(0, 0) = bend.displacement(1, 1) = 1.0;
-  bend.force(0, 3) = -EI;  // conjugate to w: minus EI times the third derivative
+  bend.force(0, 3) = -EI;  // conjugate to u: minus EI times the third derivative
   bend.force(1, 2) = EI;   // to the slope: EI times the curvature
   analysis::MemberField twist{Eigen::MatrixXd::Zero(2, 2), Eigen::MatrixXd::Zero(1, 2), Eigen::MatrixXd::Zero(1, 2)};
   twist.A(0, 1) = 1.0;
   twist.A(1, 0) = -alpha2;  // φ'' = −(ρκ²ω²/GJ) φ
   twist.displacement(0, 0) = 1.0;
   twist.force(0, 1) = GJ;
-  const Eigen::MatrixXd Db = analysis::chain(analysis::dynamic_stiffness(bend, a), m);
-  const Eigen::MatrixXd Dt = analysis::chain(analysis::dynamic_stiffness(twist, a), m);
-  // dofs: (w_i, w'_i) for i = 1..m, then φ_i; the tip body on (w_E, φ_E): ½m(ẇ_E + e_zφ̇_E)² + ½J_xφ̇_E².
-  const Eigen::Index nb = 2 * m, n = nb + m, wE = nb - 2, pE = n - 1;
+  const Eigen::MatrixXd Db = analysis::chain(analysis::dynamic_stiffness(bend, a), m, false);  // nodes 0..m
+  const Eigen::MatrixXd Dt = analysis::chain(analysis::dynamic_stiffness(twist, a), m);       // nodes 1..m
+  // Full dofs: (u_i, u'_i) for i = 0..m, then φ_i for i = 1..m.
+  const Eigen::Index nb = 2 * (m + 1), n = nb + m, uE = nb - 2, pE = n - 1;
   Eigen::MatrixXd D = Eigen::MatrixXd::Zero(n, n);
   D.topLeftCorner(nb, nb) = Db;
   D.bottomRightCorner(m, m) = Dt;
+  D(1, 1) -= w2 * arm.motor_inertia;  // θ = u'(0)
   const double mt = arm.tip.mass, ez = arm.tip.com_offset, lz = arm.tip.contact_offset;
-  D(wE, wE) -= w2 * mt;
-  D(wE, pE) -= w2 * mt * ez;
-  D(pE, wE) -= w2 * mt * ez;
+  D(uE, uE) -= w2 * mt;
+  D(uE, pE) += w2 * mt * ez;
+  D(pE, uE) += w2 * mt * ez;
   D(pE, pE) -= w2 * (mt * ez * ez + arm.tip.inertia_x);
-  // The contact with θ = 0: w_E = −l_z φ_E, eliminated.
-  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(n, n - 1);
-  for (Eigen::Index i = 0, j = 0; i < n; ++i)
-    if (i != wE) T(i, j++) = 1.0;
-  T(wE, pE - 1) = -lz;
+  // Reduced dofs: all but u(0), u'(0) with the motor locked, and u_E = l_zφ_E.
+  std::vector<Eigen::Index> kept;
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (i != 0 && i != uE && (motor_free || i != 1)) kept.push_back(i);
+  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(n, Eigen::Index(kept.size()));
+  for (std::size_t j = 0; j < kept.size(); ++j) {
+    T(kept[j], Eigen::Index(j)) = 1.0;
+    if (kept[j] == pE) T(uE, Eigen::Index(j)) = lz;
+  }
   return analysis::negative_eigenvalues(T.transpose() * D * T);
 }
 
+double frequency_scale(const MoritaArm& arm)
+{
+  return std::sqrt(arm.bending_stiffness / arm.mass_per_length) / (arm.length * arm.length);
+}
+
+}  // namespace
+
+int locked_motor_count_below(const MoritaArm& arm, double omega) { return count_below(arm, omega, false); }
+
+int free_motor_count_below(const MoritaArm& arm, double omega) { return count_below(arm, omega, true); }
+
 std::vector<double> exact_locked_motor_frequencies(const MoritaArm& arm, int count)
 {
-  const double scale = std::sqrt(arm.bending_stiffness / arm.mass_per_length) / (arm.length * arm.length);
   // The count brackets each root; the characteristic function's sign change pins it down (a
   // double root has none: the count's limit stays).
   auto refine = [&](double lo, double hi) {
     return analysis::sign_change_in([&](double w) { return locked_motor_characteristic(arm, w); }, lo, hi);
   };
-  return analysis::roots_by_count([&](double w) { return locked_motor_count_below(arm, w); }, count, scale, refine);
+  return analysis::roots_by_count([&](double w) { return locked_motor_count_below(arm, w); }, count,
+                                  frequency_scale(arm), refine);
+}
+
+std::vector<double> exact_free_motor_frequencies(const MoritaArm& arm, int count)
+{
+  return analysis::roots_by_count([&](double w) { return free_motor_count_below(arm, w); }, count, frequency_scale(arm));
 }
 
 }  // namespace flexarm::models::morita2002

@@ -90,7 +90,9 @@ BuiltModel Morita2002::build() const
   };
   m.hub_coordinates = {theta};
   if (discretization.beam == BeamTheory::euler_bernoulli)  // Appendix A is the Euler–Bernoulli arm's
-    m.exact_locked_frequencies = [a = arm](int n) { return exact_locked_motor_frequencies(a, n); };
+    m.exact_frequencies = [a = arm](bool locked, int n) {
+      return locked ? exact_locked_motor_frequencies(a, n) : exact_free_motor_frequencies(a, n);
+    };
   m.system = std::move(disc.system);
   return m;
 }

@@ -98,3 +98,24 @@ TEST_CASE("endo: locked-hub FE frequencies converge to the exact spectrum", "[mo
     CHECK(std::abs(previous[0]) < (element == BeamElement::exact ? 1e-4 : 1e-3));
   }
 }
+
+TEST_CASE("endo exact spectrum, hubs free: the rigid turn at 0, then the FE's limits", "[endo]")
+{
+  const EndoArm arm = endo_arm();
+  const auto exact = exact_free_hub_frequencies(arm, 6);
+  REQUIRE(exact.size() == 6);
+  CHECK(exact[0] == 0.0);  // the turn about the contact point
+  const auto lo = analysis::natural_modes(assemble(32, BeamElement::exact).system, {}, 6).omega;
+  const auto hi = analysis::natural_modes(assemble(64, BeamElement::exact).system, {}, 6).omega;
+  for (int i = 1; i < 6; ++i) {
+    INFO("mode " << i + 1 << ": exact " << exact[std::size_t(i)] << ", FE " << lo[i] << ", " << hi[i]);
+    const double e32 = lo[i] / exact[std::size_t(i)] - 1, e64 = hi[i] / exact[std::size_t(i)] - 1;
+    CHECK(e64 > 0.0);
+    CHECK(e64 < 1e-3);
+    CHECK(std::log2(e32 / e64) == Approx(2.0).margin(0.2));  // h², as with the hubs locked
+    CHECK(free_hub_count_below(arm, exact[std::size_t(i)] * (1 - 1e-8)) == i);
+    CHECK(free_hub_count_below(arm, exact[std::size_t(i)] * (1 + 1e-8)) == i + 1);
+  }
+  const auto locked = exact_locked_hub_frequencies(arm, 6);
+  for (int i = 0; i < 6; ++i) CHECK(exact[std::size_t(i)] <= locked[std::size_t(i)]);
+}

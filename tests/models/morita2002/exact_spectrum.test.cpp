@@ -153,3 +153,28 @@ TEST_CASE("Exact locked-motor roots: counted by Wittrick-Williams, equal to a 50
   CHECK(locked_motor_count_below(arm, 1587.0) == 6);
   CHECK(locked_motor_count_below(arm, 0.0) == 0);
 }
+
+TEST_CASE("Exact free-motor roots: the FE arm with its motor free converges to them from above",
+          "[models][morita2002][exact_spectrum]")
+{
+  // The motor's inertia on the root's slope (absolute displacement u = rθ − w): no
+  // characteristic function is involved, only the Wittrick–Williams count.
+  const auto arm = test_support::morita_arm();
+  const auto exact = exact_free_motor_frequencies(arm, 8);
+  REQUIRE(exact.size() == 8);
+  const auto coarse = analysis::natural_modes(assemble_morita(arm, 16).system, {}, 8).omega;
+  const auto fine = analysis::natural_modes(assemble_morita(arm, 32).system, {}, 8).omega;
+  for (int i = 0; i < 8; ++i) {
+    INFO("mode " << i + 1 << ": exact " << exact[std::size_t(i)] << ", FE " << coarse[i] << ", " << fine[i]);
+    const double e16 = coarse[i] / exact[std::size_t(i)] - 1, e32 = fine[i] / exact[std::size_t(i)] - 1;
+    CHECK(e32 >= -1e-12);  // consistent mass, conforming elements: from above
+    CHECK(e32 < 1e-3);
+    if (e32 > 1e-9) CHECK(std::log2(e16 / e32) == Approx(4.0).margin(0.3));  // Hermite: h⁴
+    CHECK(free_motor_count_below(arm, exact[std::size_t(i)] * (1 - 1e-9)) == i);
+    CHECK(free_motor_count_below(arm, exact[std::size_t(i)] * (1 + 1e-9)) == i + 1);
+  }
+  // Freeing the motor lowers every frequency, and interlaces with the locked ones (one constraint).
+  const auto locked = exact_locked_motor_frequencies(arm, 8);
+  for (int i = 0; i < 8; ++i) CHECK(exact[std::size_t(i)] <= locked[std::size_t(i)]);
+  for (int i = 0; i + 1 < 8; ++i) CHECK(locked[std::size_t(i)] <= exact[std::size_t(i) + 1]);
+}

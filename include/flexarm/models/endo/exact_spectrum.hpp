@@ -1,5 +1,5 @@
 #pragma once
-/// @file Exact natural frequencies of the Endo–Sasaki–Matsuno arm, slider and motor locked.
+/// @file Exact natural frequencies of the Endo–Sasaki–Matsuno arm, slider and motor locked or free.
 #include <vector>
 
 #include "flexarm/models/endo/parameters.hpp"
@@ -29,5 +29,11 @@ namespace flexarm::models::endo {
 /// jump of locked_hub_count_below (to a relative 4ε; a double root appears twice); they are
 /// the roots of locked_hub_characteristic.
 [[nodiscard]] std::vector<double> exact_locked_hub_frequencies(const EndoArm& arm, int count);
+
+/// The same with slider and motor free (M, J on the root's displacement and rotation, the tip
+/// on the surface): the count, and the lowest `count` frequencies as the count's jumps (to a
+/// relative 4ε; the rigid turn about the contact point is the first, at 0).
+[[nodiscard]] int free_hub_count_below(const EndoArm& arm, double omega);
+[[nodiscard]] std::vector<double> exact_free_hub_frequencies(const EndoArm& arm, int count);
 
 }  // namespace flexarm::models::endo

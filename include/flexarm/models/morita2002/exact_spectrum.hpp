@@ -1,5 +1,5 @@
 #pragma once
-/// @file Exact natural frequencies of the distributed-parameter Morita arm, motor locked.
+/// @file Exact natural frequencies of the distributed-parameter Morita arm, motor locked or free.
 #include <vector>
 
 #include "flexarm/models/morita2002/parameters.hpp"
@@ -26,5 +26,10 @@ namespace flexarm::models::morita2002 {
 /// jump of locked_motor_count_below (to a relative 4ε; a double root appears twice); they are
 /// the roots of locked_motor_characteristic.
 [[nodiscard]] std::vector<double> exact_locked_motor_frequencies(const MoritaArm& arm, int count);
+
+/// The same with the motor free (inertia J_m on the root's slope, the tip on the surface):
+/// the count, and the lowest `count` frequencies as the count's jumps (to a relative 4ε).
+[[nodiscard]] int free_motor_count_below(const MoritaArm& arm, double omega);
+[[nodiscard]] std::vector<double> exact_free_motor_frequencies(const MoritaArm& arm, int count);
 
 }  // namespace flexarm::models::morita2002
