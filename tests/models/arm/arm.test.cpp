@@ -96,8 +96,8 @@ TEST_CASE("arm: the mass matrix is the kinetic energy of the hubs, beam and tip 
       const double x = q.node_position(i);
       bend[q.w(i)] = quadratic ? x * x : x;
       bend[q.slope(i)] = quadratic ? 2 * x : 0.0;
-      if (c.torsion) twist[q.twist(i)] = x;
-      if (c.torsion && q.twist_mid(i - 1) >= 0) twist[q.twist_mid(i - 1)] = x - q.element_length() / 2;
+      if (const Eigen::Index k = q.twist(i); k >= 0) twist[k] = x;  // −1 without torsion
+      if (const Eigen::Index k = q.twist_mid(i - 1); k >= 0) twist[k] = x - q.element_length() / 2;
     }
     // ∫f, ∫x f, ∫f², ∫ψ, ∫ψ² and f(l) of the bending field.
     const double f_int = quadratic ? l * l * l / 3 : l * l / 2, xf_int = quadratic ? l * l * l * l / 4 : l * l * l / 3;
