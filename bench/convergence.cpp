@@ -50,20 +50,6 @@ struct Row {
   std::vector<std::string> columns;
 };
 
-std::vector<std::complex<double>> lowest_closed_loop(const models::BuiltModel& model)
-{
-  dae::MechanicalSystem system = model.system;
-  system.motions.clear();
-  const analysis::LinearClosedLoop loop(system, *model.controller, model.instrument);
-  std::vector<std::complex<double>> e;
-  for (const auto& l : loop.eigenvalues())
-    if (l.imag() >= 0.0) e.push_back(l);
-  std::sort(e.begin(), e.end(), [](auto a, auto b) {
-    return a.imag() != b.imag() ? a.imag() < b.imag() : a.real() > b.real();
-  });
-  return e;
-}
-
 double column_error(const Row& a, const Row& ref, const std::string& name)
 {
   const auto ia = std::find(a.columns.begin(), a.columns.end(), name), ir = std::find(ref.columns.begin(), ref.columns.end(), name);
@@ -105,9 +91,9 @@ std::vector<Row> sweep(const Case& c, int max_n, int trace_max_n, double t_end)
     }
     const bool dense_ok = 2 * model.system.n_dofs() <= 2200;
     if (dense_ok) {
-      const auto cl = lowest_closed_loop(model);
-      r.abscissa = -HUGE_VAL;
-      for (const auto& l : cl) r.abscissa = std::max(r.abscissa, l.real());
+      const auto spectrum = analysis::closed_loop_spectrum(model.system, *model.controller, model.instrument);
+      const auto& cl = spectrum.eigenvalues;
+      r.abscissa = spectrum.abscissa;
       r.closed_loop.assign(cl.begin(), cl.begin() + std::min<std::ptrdiff_t>(n_closed_loop, std::ptrdiff_t(cl.size())));
     }
     if (N <= trace_max_n || model.system.n_dofs() <= 100) {  // a modal arm runs at any N

@@ -110,36 +110,25 @@ int spectrum(const SpectrumRequest& r)
 {
   const flexarm::config::Scenario sc = flexarm::config::load_scenario(r.config, r.sets);
   const flexarm::models::BuiltModel model = sc.spec->build();
-  // The loop about which prescribed motions act: their constraints homogeneous, their
-  // generators (exosystems) left out.
-  flexarm::dae::MechanicalSystem system = model.system;
-  system.motions.clear();
+  const flexarm::dae::MechanicalSystem& system = model.system;
   const Eigen::Index states = 2 * (system.n_dofs() - system.n_constraints()) + 2;
   if (states > 6000)
     throw ConfigError(printable(sc.source) + ": the closed loop has about " + std::to_string(states) +
                       " states; spectrum solves it densely (at most 6000): use fewer elements or a modal arm "
                       "(discretization.modes)");
-  const flexarm::analysis::LinearClosedLoop loop(system, *model.controller, model.instrument);
-  std::vector<std::complex<double>> eig;
-  for (const auto& l : loop.eigenvalues())
-    if (l.imag() >= 0.0) eig.push_back(l);  // one per conjugate pair, and the real ones
-  std::sort(eig.begin(), eig.end(), [](auto a, auto b) {
-    return std::abs(a.imag()) != std::abs(b.imag()) ? std::abs(a.imag()) < std::abs(b.imag()) : a.real() > b.real();
-  });
-  double abscissa = -HUGE_VAL, largest = 0.0;
-  for (const auto& l : loop.eigenvalues()) {
-    abscissa = std::max(abscissa, l.real());
-    largest = std::max(largest, std::abs(l));
-  }
+  const flexarm::analysis::ClosedLoopSpectrum spectrum =
+      flexarm::analysis::closed_loop_spectrum(system, *model.controller, model.instrument);
+  std::vector<std::complex<double>> eig = spectrum.eigenvalues;
+  const double abscissa = spectrum.abscissa;
   // What a real part can be trusted to: the eigensolver's backward error, ε·max|λ| (a
   // barely damped high mode's real part below it is not resolved).
-  const double roundoff = 2.220446049250313e-16 * largest;
+  const double roundoff = 2.220446049250313e-16 * spectrum.largest;
   if (r.count && std::size_t(*r.count) < eig.size()) eig.resize(std::size_t(*r.count));
   auto zeta = [](std::complex<double> l) { return std::abs(l) > 0.0 ? -l.real() / std::abs(l) : 0.0; };
 
   if (r.format == "json") {
     std::printf("{\n  \"model\": \"%s\",\n  \"controller\": \"%s\",\n  \"states\": %ld,\n", model.name.c_str(),
-                model.controller->name().c_str(), long(loop.size()));
+                model.controller->name().c_str(), long(spectrum.states));
     std::printf("  \"spectral_abscissa\": %.17g,\n  \"roundoff\": %.17g,\n  \"eigenvalues\": [", abscissa, roundoff);
     for (std::size_t i = 0; i < eig.size(); ++i) std::printf("%s[%.17g, %.17g]", i ? ", " : "", eig[i].real(), eig[i].imag());
     std::printf("],\n  \"damping_ratio\": [");
@@ -148,7 +137,7 @@ int spectrum(const SpectrumRequest& r)
     return 0;
   }
   std::printf("closed-loop spectrum of %s (%s; %s control, %ld states)\n", printable(sc.source).c_str(),
-              model.discretization.c_str(), model.controller->name().c_str(), long(loop.size()));
+              model.discretization.c_str(), model.controller->name().c_str(), long(spectrum.states));
   std::printf("  spectral abscissa %.9g 1/s (the slowest decay rate is its negative)\n", abscissa);
   if (std::abs(abscissa) <= 100.0 * roundoff)
     std::printf("                    within 100 x round-off (eps max|lambda| = %.2g 1/s) of 0: no decay margin is "

@@ -385,4 +385,24 @@ LinearClosedLoop::State LinearClosedLoop::equilibrium() const
   return state(z_inf_, Eigen::VectorXd::Zero(E_.cols()));
 }
 
+ClosedLoopSpectrum closed_loop_spectrum(const dae::MechanicalSystem& system, const control::Controller& controller,
+                                        const dae::OutputFilter& filter)
+{
+  dae::MechanicalSystem homogeneous = system;
+  homogeneous.motions.clear();
+  const LinearClosedLoop loop(homogeneous, controller, filter);
+  ClosedLoopSpectrum out;
+  out.states = loop.size();
+  out.abscissa = -std::numeric_limits<double>::infinity();
+  for (const auto& l : loop.eigenvalues()) {
+    out.abscissa = std::max(out.abscissa, l.real());
+    out.largest = std::max(out.largest, std::abs(l));
+    if (l.imag() >= 0.0) out.eigenvalues.push_back(l);
+  }
+  std::sort(out.eigenvalues.begin(), out.eigenvalues.end(), [](auto a, auto b) {
+    return a.imag() != b.imag() ? a.imag() < b.imag() : a.real() > b.real();
+  });
+  return out;
+}
+
 }  // namespace flexarm::analysis

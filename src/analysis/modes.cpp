@@ -32,10 +32,6 @@ struct FreePart {
   }
 };
 
-}  // namespace
-
-namespace {
-
 using Sparse = Eigen::SparseMatrix<double>;
 
 /// The rows of G, then one row e_iᵀ per locked coordinate that no row of G holds alone

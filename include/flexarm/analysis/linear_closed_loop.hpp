@@ -2,6 +2,7 @@
 /// @file Exact time response of the semi-discrete closed loop with a linear controller.
 #include <complex>
 #include <string>
+#include <vector>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -130,5 +131,19 @@ class LinearClosedLoop {
   mutable Eigen::VectorXd z_inf_;
   mutable double rcond_ = 0.0;  ///< reciprocal condition estimate of V
 };
+
+/// The closed loop's spectrum about which prescribed motions act (their constraint rows held
+/// homogeneous, their generators left out): one eigenvalue per conjugate pair (im > 0) and the
+/// real ones, by increasing im, then decreasing re; the number of states; the spectral abscissa;
+/// and max |λ| (ε·max|λ| is the resolution of the real parts).
+struct ClosedLoopSpectrum {
+  std::vector<std::complex<double>> eigenvalues;
+  Eigen::Index states = 0;
+  double abscissa = 0.0;
+  double largest = 0.0;
+};
+[[nodiscard]] ClosedLoopSpectrum closed_loop_spectrum(const dae::MechanicalSystem& system,
+                                                      const control::Controller& controller,
+                                                      const dae::OutputFilter& filter = {});
 
 }  // namespace flexarm::analysis

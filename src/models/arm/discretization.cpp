@@ -290,6 +290,17 @@ dae::Functional twist_at(const ArmDiscretization& disc, double x)
   return twist_on<fe::QuadraticTorsionBar<double>>(disc, x);
 }
 
+std::string describe_drives(const ArmDescription& a, bool controlled)
+{
+  auto one = [controlled](const char* hub, const char* q, const Hub& h) {
+    if (!h.present) return std::string("no ") + hub;
+    if (h.drive.drive == Drive::actuated) return std::string(hub) + (controlled ? " actuated" : " unactuated");
+    if (h.drive.drive == Drive::locked) return std::string(hub) + " locked";
+    return std::string(hub) + " " + q + "(t) = " + h.drive.motion->describe();
+  };
+  return one("slider", "s", a.slider) + ", " + one("motor", "θ", a.motor);
+}
+
 std::vector<Eigen::Index> hub_coordinates(const ArmDofMap& dofs)
 {
   std::vector<Eigen::Index> hub;

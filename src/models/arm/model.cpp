@@ -24,18 +24,6 @@ std::string describe_arm(const ArmDescription& a, const ArmDiscretizationOptions
   return text;
 }
 
-/// "slider locked, motor θ(t) = ...", for the summary.
-std::string drives(const ArmDescription& a)
-{
-  auto one = [](const char* hub, const char* q, const Hub& h) {
-    if (!h.present) return std::string("no ") + hub;
-    if (h.drive.drive == Drive::actuated) return std::string(hub) + " actuated";
-    if (h.drive.drive == Drive::locked) return std::string(hub) + " locked";
-    return std::string(hub) + " " + q + "(t) = " + h.drive.motion->describe();
-  };
-  return one("slider", "s", a.slider) + ", " + one("motor", "θ", a.motor);
-}
-
 /// K q = B u + Gᵀλ on the contact row alone, each locked hub held at 0 by its own actuator:
 /// the same state as with the hub's constraint row, whose multiplier is that actuator's input.
 analysis::StaticSolution statics(const dae::MechanicalSystem& S, const ArmDescription& a, const ArmDofMap& dofs,
@@ -80,7 +68,7 @@ BuiltModel ArmModel::build() const
   m.name = "arm";
   m.discretization = describe_discretization(describe_arm(arm, discretization), S.n_dofs(), modes, modal_ratio);
   m.discretization_brief = "N = " + std::to_string(discretization.elements);
-  m.notes = drives(arm);
+  m.notes = describe_drives(arm, control != Control::none);
   m.instrument = {"contact_force", force_filter_bandwidth};
   m.q_static = Eigen::VectorXd::Zero(S.n_dofs());
   m.u_static = Eigen::VectorXd::Zero(S.n_actuators());

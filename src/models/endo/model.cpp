@@ -11,21 +11,6 @@
 
 namespace flexarm::models::endo {
 
-namespace {
-
-/// "slider locked, motor θ(t) = 0.001 (1 - cos 600 t)/2", for the summary.
-std::string drives(const EndoDiscretizationOptions& o)
-{
-  auto one = [](const char* hub, const char* q, const HubDrive& d) {
-    if (d.drive == Drive::actuated) return std::string(hub) + " unactuated";
-    if (d.drive == Drive::locked) return std::string(hub) + " locked";
-    return std::string(hub) + " " + q + "(t) = " + d.motion->describe();
-  };
-  return one("slider", "s", o.slider) + ", " + one("motor", "θ", o.motor);
-}
-
-}  // namespace
-
 BuiltModel Endo::build() const
 {
   const double lambda_d = -desired_force;
@@ -123,7 +108,7 @@ BuiltModel Endo::build() const
     return locked ? exact_locked_hub_frequencies(a, n) : exact_free_hub_frequencies(a, n);
   };
   if (!boundary_control) {
-    m.notes = drives(discretization);
+    m.notes = arm::describe_drives(disc.arm, false);
     m.system = std::move(disc.system);
     return m;
   }

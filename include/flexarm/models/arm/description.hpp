@@ -4,6 +4,8 @@
 /// Timoshenko bending, torsion on or off), its tip body and the contact constraint. Both
 /// papers' arms are instances: Morita's (motor, Euler–Bernoulli, torsion, rigid tip body) and
 /// Endo's (slider and motor, Timoshenko, point mass).
+#include <string>
+
 #include "flexarm/dae/motion.hpp"
 
 namespace flexarm::models::arm {
@@ -76,5 +78,9 @@ struct ArmDescription {
 
   [[nodiscard]] double sign() const { return deflection == Deflection::along_rotation ? 1.0 : -1.0; }
 };
+
+/// "slider locked, motor θ(t) = 0.001 (1 - cos 600 t)/2", for the run summary; an actuated hub
+/// reads "actuated" under a controller, "unactuated" without one.
+[[nodiscard]] std::string describe_drives(const ArmDescription& arm, bool controlled);
 
 }  // namespace flexarm::models::arm
