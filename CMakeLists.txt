@@ -45,9 +45,11 @@ add_library(flexarm
   src/analysis/statics.cpp
   src/analysis/modes.cpp
   src/analysis/dynamic_stiffness.cpp
+  src/analysis/laplace_response.cpp
   src/analysis/linear_closed_loop.cpp
   src/analysis/reduction.cpp
   src/models/arm_options.cpp
+  src/models/arm/continuum.cpp
   src/models/arm/discretization.cpp
   src/models/arm/model.cpp
   src/models/morita2002/discretization.cpp
@@ -59,6 +61,7 @@ add_library(flexarm
   src/models/endo/closed_forms.cpp
   src/models/endo/exact_spectrum.cpp
   src/models/endo/model.cpp
+  src/reference.cpp
   src/scenario_runner.cpp)
 add_library(flexarm::flexarm ALIAS flexarm)
 target_compile_features(flexarm PUBLIC cxx_std_17)

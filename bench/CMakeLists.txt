@@ -6,7 +6,7 @@ target_link_libraries(flexarm_convergence PRIVATE flexarm::flexarm flexarm::conf
 target_compile_definitions(flexarm_convergence PRIVATE FLEXARM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 if(FLEXARM_BUILD_TESTS)
   add_test(NAME bench_convergence_reduced
-           COMMAND flexarm_convergence --max-n 8 --trace-max-n 8 --t-end 0.2 --out ${CMAKE_CURRENT_BINARY_DIR}/convergence_reduced)
+           COMMAND flexarm_convergence --max-n 8 --trace-max-n 8 --t-end 0.2 --reference-frequency 5000 --out ${CMAKE_CURRENT_BINARY_DIR}/convergence_reduced)
   set_tests_properties(bench_convergence_reduced PROPERTIES LABELS quick FIXTURES_SETUP convergence_reduced)
 endif()
 

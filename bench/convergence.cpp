@@ -1,11 +1,13 @@
 // Convergence versus element count, for both papers and every element type: static errors
 // against the closed forms, the first 8 hub-locked frequencies against the exact roots
-// (Wittrick–Williams) with observed orders, the closed-loop spectrum against the finest mesh,
-// trace errors of the shipped step runs against the finest mesh, and the cost of each run.
+// (Wittrick–Williams) with observed orders, the closed-loop eigenvalues against the exact
+// closed-loop poles, trace errors of the shipped step runs against the continuum's exact
+// response (flexsim reference), and the cost of each run.
 // Writes <out>/<case>.csv and <out>/summary.json; bench/plot_convergence.py draws them and
 // docs/accuracy.md reads them.
 //
-//   build/bench/flexarm_convergence [--max-n 512] [--trace-max-n 128] [--out bench/results/convergence]
+//   build/bench/flexarm_convergence [--max-n 512] [--trace-max-n 128] [--reference-frequency W]
+//                                   [--out bench/results/convergence]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -20,6 +22,7 @@
 #include "flexarm/analysis/linear_closed_loop.hpp"
 #include "flexarm/analysis/modes.hpp"
 #include "flexarm/config/load_scenario.hpp"
+#include "flexarm/reference.hpp"
 #include "flexarm/scenario_runner.hpp"
 
 using namespace flexarm;
@@ -43,6 +46,7 @@ struct Row {
   std::vector<double> omega_error = std::vector<double>(n_modes, NAN);
   double abscissa = NAN;
   std::vector<std::complex<double>> closed_loop;
+  double closed_loop_error = NAN;  ///< max relative distance of those to the exact closed-loop poles
   double theta_error = NAN, s_error = NAN, force_error = NAN, filtered_error = NAN;
   double wall = NAN;
   long rows = 0;
@@ -61,7 +65,39 @@ double column_error(const Row& a, const Row& ref, const std::string& name)
   return worst;
 }
 
-std::vector<Row> sweep(const Case& c, int max_n, int trace_max_n, double t_end)
+/// The continuum closed loop's exact response (flexsim reference) and poles for a case, once.
+struct Exact {
+  Row trace;                                  ///< its columns (and their `_error`) and rows
+  std::vector<std::complex<double>> poles;    ///< upper half plane, with the instrument's
+  std::vector<std::pair<std::string, double>> estimate;  ///< largest error estimate after 0.1 s
+};
+
+Exact exact_of(const Case& c, double t_end, double frequency)
+{
+  std::vector<std::string> sets = c.sets;
+  sets.push_back("solver.t_end=" + std::to_string(t_end));
+  const config::Scenario sc = config::load_scenario(std::string(FLEXARM_DATA_DIR) + "/" + c.config, sets);
+  const models::BuiltModel model = sc.spec->build();
+  ReferenceOptions o;
+  o.frequency = frequency;
+  Exact e;
+  const ReferenceTrace rt = reference(model, sc.simulation, o, [&](const std::vector<double>& r) { e.trace.trace.push_back(r); });
+  e.trace.columns = rt.header;
+  e.poles = continuum_poles(model, o).poles;
+  if (model.instrument.bandwidth > 0.0) e.poles.push_back(model.instrument.bandwidth * std::complex<double>(-1.0, 1.0) / std::sqrt(2.0));
+  const std::size_t n = rt.units.size();
+  for (const char* name : {"theta", "s", "contact_force", "contact_force_filtered"})
+    for (std::size_t j = 1; j <= n; ++j)
+      if (rt.header[j] == name) {
+        double worst = 0.0;
+        for (const auto& r : e.trace.trace)
+          if (r[0] >= 0.1) worst = std::max(worst, r[n + j]);
+        e.estimate.emplace_back(name, worst);
+      }
+  return e;
+}
+
+std::vector<Row> sweep(const Case& c, int max_n, int trace_max_n, double t_end, const Exact& exact_response)
 {
   std::vector<Row> rows;
   std::vector<double> exact;
@@ -95,6 +131,12 @@ std::vector<Row> sweep(const Case& c, int max_n, int trace_max_n, double t_end)
       const auto& cl = spectrum.eigenvalues;
       r.abscissa = spectrum.abscissa;
       r.closed_loop.assign(cl.begin(), cl.begin() + std::min<std::ptrdiff_t>(n_closed_loop, std::ptrdiff_t(cl.size())));
+      r.closed_loop_error = 0.0;
+      for (const auto& l : r.closed_loop) {
+        double nearest = INFINITY;
+        for (const auto& p : exact_response.poles) nearest = std::min(nearest, std::abs(l - p) / std::abs(p));
+        r.closed_loop_error = std::max(r.closed_loop_error, nearest);
+      }
     }
     if (N <= trace_max_n || model.system.n_dofs() <= 100) {  // a modal arm runs at any N
       r.columns = trace::header(model.columns);
@@ -108,12 +150,10 @@ std::vector<Row> sweep(const Case& c, int max_n, int trace_max_n, double t_end)
                  N, r.coordinates, r.static_error, r.omega_error[0], r.wall);
     rows.push_back(std::move(r));
   }
-  // Against the finest mesh that ran: traces and closed-loop eigenvalues.
-  const Row* ref = nullptr;
-  for (const auto& r : rows)
-    if (!r.trace.empty()) ref = &r;
+  // Traces against the continuum's exact response (flexsim reference).
+  const Row* ref = &exact_response.trace;
   for (auto& r : rows) {
-    if (ref == nullptr || &r == ref || r.trace.empty()) continue;
+    if (r.trace.empty()) continue;
     r.theta_error = column_error(r, *ref, "theta");
     r.s_error = column_error(r, *ref, "s");
     r.force_error = column_error(r, *ref, "contact_force");
@@ -129,7 +169,7 @@ void write_csv(const std::filesystem::path& path, const std::vector<Row>& rows)
   for (int i = 1; i <= n_modes; ++i) out << ",omega" << i << "_error";
   out << ",spectral_abscissa";
   for (int i = 1; i <= n_closed_loop; ++i) out << ",cl" << i << "_re,cl" << i << "_im";
-  out << ",theta_error,s_error,contact_force_error,contact_force_filtered_error,wall_s,rows\n";
+  out << ",theta_error,s_error,contact_force_error,contact_force_filtered_error,wall_s,rows,closed_loop_error\n";
   out.precision(10);
   for (const auto& r : rows) {
     out << r.n << "," << r.coordinates << "," << r.static_error;
@@ -140,7 +180,7 @@ void write_csv(const std::filesystem::path& path, const std::vector<Row>& rows)
       else out << ",nan,nan";
     }
     out << "," << r.theta_error << "," << r.s_error << "," << r.force_error << "," << r.filtered_error << "," << r.wall
-        << "," << r.rows << "\n";
+        << "," << r.rows << "," << r.closed_loop_error << "\n";
   }
 }
 
@@ -149,16 +189,18 @@ void write_csv(const std::filesystem::path& path, const std::vector<Row>& rows)
 int main(int argc, char** argv)
 {
   int max_n = 512, trace_max_n = 128;
-  double t_end = 5.0;
+  double t_end = 5.0, reference_frequency = 0.0;
   std::filesystem::path out = "bench/results/convergence";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i], value = argv[i + 1];
     if (key == "--max-n") max_n = std::atoi(value.c_str());
     else if (key == "--trace-max-n") trace_max_n = std::atoi(value.c_str());
     else if (key == "--t-end") t_end = std::atof(value.c_str());
+    else if (key == "--reference-frequency") reference_frequency = std::atof(value.c_str());
     else if (key == "--out") out = value;
     else {
-      std::fprintf(stderr, "usage: flexarm_convergence [--max-n N] [--trace-max-n N] [--t-end T] [--out DIR]\n");
+      std::fprintf(stderr, "usage: flexarm_convergence [--max-n N] [--trace-max-n N] [--t-end T] [--reference-frequency W] "
+                           "[--out DIR]\n");
       return 2;
     }
   }
@@ -178,10 +220,15 @@ int main(int argc, char** argv)
   summary << "{\n  \"max_n\": " << max_n << ",\n  \"trace_max_n\": " << trace_max_n << ",\n  \"t_end\": " << t_end
           << ",\n  \"cases\": [\n";
   for (std::size_t k = 0; k < cases.size(); ++k) {
-    const auto rows = sweep(cases[k], max_n, trace_max_n, t_end);
+    const Exact exact = exact_of(cases[k], t_end, reference_frequency);
+    const auto rows = sweep(cases[k], max_n, trace_max_n, t_end, exact);
     write_csv(out / (cases[k].name + ".csv"), rows);
     summary << "    {\"name\": \"" << cases[k].name << "\", \"element\": \"" << cases[k].element << "\", \"config\": \"data/"
-            << cases[k].config << "\", \"rows\": " << rows.size() << "}" << (k + 1 < cases.size() ? "," : "") << "\n";
+            << cases[k].config << "\", \"rows\": " << rows.size() << ", \"exact_poles\": " << exact.poles.size()
+            << ", \"reference_error_estimate\": {";
+    for (std::size_t j = 0; j < exact.estimate.size(); ++j)
+      summary << (j ? ", " : "") << "\"" << exact.estimate[j].first << "\": " << exact.estimate[j].second;
+    summary << "}}" << (k + 1 < cases.size() ? "," : "") << "\n";
   }
   summary << "  ]\n}\n";
   std::printf("results in %s\n", out.string().c_str());

@@ -25,6 +25,7 @@ add_executable(flexarm_tests
   models/endo/discretization.test.cpp
   models/arm/arm.test.cpp
   models/slider_contact.test.cpp
+  reference.test.cpp
   simulate.test.cpp
   accuracy.test.cpp
   exact.test.cpp

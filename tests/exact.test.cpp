@@ -125,7 +125,7 @@ TEST_CASE("Exact rows come from the propagator's state: affine and energy column
                            [](const dae::ClosedLoopDae& dae, const Eigen::VectorXd& y, const Eigen::VectorXd&) {
                              return y[dae.layout().q() + 1];
                            },
-                           trace::Column::Form::affine, nullptr});
+                           trace::Column::Form::affine, nullptr, {}});
   SimulationOptions options;
   options.method = Method::exact;
   options.t_end = 0.5;
@@ -147,7 +147,7 @@ TEST_CASE("Exact rows come from the propagator's state: affine and energy column
                            [](const dae::ClosedLoopDae& dae, const Eigen::VectorXd& y, const Eigen::VectorXd&) {
                              return y[dae.layout().q() + 1] * y[dae.layout().q() + 1];
                            },
-                           trace::Column::Form::affine, nullptr});
+                           trace::Column::Form::affine, nullptr, {}});
   long rows = 0;
   CHECK_THROWS_WITH(run_model(model, options, [&](const std::vector<double>&) { ++rows; }),
                     Catch::Contains("w_squared is declared affine"));

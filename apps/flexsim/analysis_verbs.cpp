@@ -4,6 +4,7 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <limits>
 
 #include <Eigen/Core>
 
@@ -11,6 +12,7 @@
 #include "flexarm/analysis/modes.hpp"
 #include "flexarm/config/load_scenario.hpp"
 #include "flexarm/error.hpp"
+#include "flexarm/reference.hpp"
 #include "flexarm/scenario_runner.hpp"
 #include "flexarm/trace/csv_writer.hpp"
 
@@ -106,10 +108,73 @@ int modes(const ModesRequest& r)
   return 0;
 }
 
+namespace {
+
+/// −re/|λ|: a mode's damping ratio (0 at λ = 0).
+double damping_ratio(std::complex<double> l) { return std::abs(l) > 0.0 ? -l.real() / std::abs(l) : 0.0; }
+
+/// The JSON object's last two keys: `eigenvalues` as [re, im] pairs and their `damping_ratio`.
+void print_eigenvalues(const std::vector<std::complex<double>>& eig)
+{
+  std::printf("  \"eigenvalues\": [");
+  for (std::size_t i = 0; i < eig.size(); ++i) std::printf("%s[%.17g, %.17g]", i ? ", " : "", eig[i].real(), eig[i].imag());
+  std::printf("],\n  \"damping_ratio\": [");
+  for (std::size_t i = 0; i < eig.size(); ++i) std::printf("%s%.17g", i ? ", " : "", damping_ratio(eig[i]));
+  std::printf("]\n}\n");
+}
+
+/// The continuum closed loop's poles (spectrum --exact), with the instrument's two as in the FE
+/// spectrum; a failed search is a solver failure (exit 3).
+int exact_spectrum(const flexarm::config::Scenario& sc, const flexarm::models::BuiltModel& model,
+                   const SpectrumRequest& r)
+{
+  flexarm::ReferenceOptions options;
+  options.frequency = r.frequency;
+  flexarm::analysis::PoleSet set;
+  try {
+    set = flexarm::continuum_poles(model, options);
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const flexarm::Error& e) {
+    throw flexarm::SolverError(0.0, std::string("the exact closed-loop poles: ") + e.what());
+  }
+  std::vector<std::complex<double>> eig = set.poles;
+  if (model.instrument.bandwidth > 0.0)
+    eig.push_back(model.instrument.bandwidth * std::complex<double>(-1.0, 1.0) / std::sqrt(2.0));
+  std::sort(eig.begin(), eig.end(), [](auto a, auto b) {
+    return a.imag() != b.imag() ? a.imag() < b.imag() : a.real() > b.real();
+  });
+  double abscissa = -std::numeric_limits<double>::infinity();
+  for (const auto& e : eig) abscissa = std::max(abscissa, e.real());
+  if (r.count && std::size_t(*r.count) < eig.size()) eig.resize(std::size_t(*r.count));
+  if (r.format == "json") {
+    std::printf("{\n  \"model\": \"%s\",\n  \"controller\": \"%s\",\n  \"exact\": true,\n", model.name.c_str(),
+                model.controller->name().c_str());
+    std::printf("  \"rectangle\": [%.17g, %.17g, %.17g],\n  \"counted\": %d,\n", set.re_min, set.re_max, set.im_max,
+                set.counted);
+    std::printf("  \"spectral_abscissa\": %.17g,\n", abscissa);
+    print_eigenvalues(eig);
+    return 0;
+  }
+  std::printf("exact closed-loop poles of %s (the continuum arm; %s control)\n", printable(sc.source).c_str(),
+              model.controller->name().c_str());
+  std::printf("  %d poles in re [%.6g, %.6g] 1/s, im [0, %.6g] rad/s, each counted by the argument principle%s\n",
+              set.counted, set.re_min, set.re_max, set.im_max,
+              model.instrument.bandwidth > 0.0 ? "; plus the force instrument's pole" : "");
+  std::printf("  spectral abscissa %.9g 1/s (the slowest decay rate is its negative)\n", abscissa);
+  std::printf("  %4s %22s %22s %12s\n", "", "re [1/s]", "im [rad/s]", "zeta");
+  for (std::size_t i = 0; i < eig.size(); ++i)
+    std::printf("  %4zu %22.15g %22.15g %12.4e\n", i + 1, eig[i].real(), eig[i].imag(), damping_ratio(eig[i]));
+  return 0;
+}
+
+}  // namespace
+
 int spectrum(const SpectrumRequest& r)
 {
   const flexarm::config::Scenario sc = flexarm::config::load_scenario(r.config, r.sets);
   const flexarm::models::BuiltModel model = sc.spec->build();
+  if (r.exact) return exact_spectrum(sc, model, r);
   const flexarm::dae::MechanicalSystem& system = model.system;
   const Eigen::Index states = 2 * (system.n_dofs() - system.n_constraints()) + 2;
   if (states > 6000)
@@ -124,16 +189,12 @@ int spectrum(const SpectrumRequest& r)
   // barely damped high mode's real part below it is not resolved).
   const double roundoff = 2.220446049250313e-16 * spectrum.largest;
   if (r.count && std::size_t(*r.count) < eig.size()) eig.resize(std::size_t(*r.count));
-  auto zeta = [](std::complex<double> l) { return std::abs(l) > 0.0 ? -l.real() / std::abs(l) : 0.0; };
 
   if (r.format == "json") {
     std::printf("{\n  \"model\": \"%s\",\n  \"controller\": \"%s\",\n  \"states\": %ld,\n", model.name.c_str(),
                 model.controller->name().c_str(), long(spectrum.states));
-    std::printf("  \"spectral_abscissa\": %.17g,\n  \"roundoff\": %.17g,\n  \"eigenvalues\": [", abscissa, roundoff);
-    for (std::size_t i = 0; i < eig.size(); ++i) std::printf("%s[%.17g, %.17g]", i ? ", " : "", eig[i].real(), eig[i].imag());
-    std::printf("],\n  \"damping_ratio\": [");
-    for (std::size_t i = 0; i < eig.size(); ++i) std::printf("%s%.17g", i ? ", " : "", zeta(eig[i]));
-    std::printf("]\n}\n");
+    std::printf("  \"spectral_abscissa\": %.17g,\n  \"roundoff\": %.17g,\n", abscissa, roundoff);
+    print_eigenvalues(eig);
     return 0;
   }
   std::printf("closed-loop spectrum of %s (%s; %s control, %ld states)\n", printable(sc.source).c_str(),
@@ -144,7 +205,64 @@ int spectrum(const SpectrumRequest& r)
                 "resolved\n", roundoff);
   std::printf("  %4s %22s %22s %12s\n", "", "re [1/s]", "im [rad/s]", "zeta");
   for (std::size_t i = 0; i < eig.size(); ++i)
-    std::printf("  %4zu %22.15g %22.15g %12.4e\n", i + 1, eig[i].real(), eig[i].imag(), zeta(eig[i]));
+    std::printf("  %4zu %22.15g %22.15g %12.4e\n", i + 1, eig[i].real(), eig[i].imag(), damping_ratio(eig[i]));
+  return 0;
+}
+
+
+int reference(const ReferenceRequest& r)
+{
+  const flexarm::config::Scenario sc = flexarm::config::load_scenario(r.config, r.sets);
+  std::string fallback = sc.output_file;
+  {
+    const std::size_t dot = fallback.rfind('.'), slash = fallback.find_last_of('/');
+    if (dot != std::string::npos && (slash == std::string::npos || dot > slash)) fallback.resize(dot);
+    fallback += "_reference.csv";
+  }
+  const flexarm::trace::OutputTarget target =
+      r.output ? flexarm::trace::check_output(*r.output, {r.config}, "-o")
+               : flexarm::trace::check_output(fallback, {r.config}, "the default reference name (" + fallback + ")");
+  const flexarm::models::BuiltModel model = sc.spec->build();
+  flexarm::ReferenceOptions options;
+  options.frequency = r.frequency;
+  std::vector<std::vector<double>> rows;
+  flexarm::ReferenceTrace trace;
+  try {
+    trace = flexarm::reference(model, sc.simulation, options, [&](const std::vector<double>& row) { rows.push_back(row); });
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const flexarm::Error& e) {
+    throw flexarm::SolverError(0.0, std::string("the continuum reference: ") + e.what());
+  }
+  // A series that is not finite is no answer: nothing is written.
+  for (const auto& row : rows)
+    for (const double v : row)
+      if (!std::isfinite(v))
+        throw flexarm::SolverError(row[0], "the continuum reference is not finite; nothing was written");
+  flexarm::trace::CsvWriter writer(target, trace.header);
+  for (const auto& row : rows) writer.write(row);
+  writer.commit();
+  if (r.quiet) return 0;
+  const std::size_t n = trace.units.size();
+  std::printf("continuum reference of %s (%s control)\n", printable(sc.source).c_str(), model.controller->name().c_str());
+  std::printf("  poles             %d in re [%.6g, %.6g] 1/s, im [0, %.6g] rad/s (argument principle), %zu terms\n",
+              trace.poles.counted, trace.poles.re_min, trace.poles.re_max, trace.poles.im_max, trace.terms);
+  std::printf("  %-24s %16s %16s %12s\n", "column", "at t_end", "max |error est.|", "after 0.1 s");
+  for (std::size_t j = 0; j < n; ++j) {
+    double worst = 0.0, late = 0.0;
+    for (const auto& row : rows) {
+      worst = std::max(worst, row[1 + n + j]);
+      if (row[0] >= 0.1) late = std::max(late, row[1 + n + j]);
+    }
+    std::printf("  %-24s %16.9g %16.3g %12.3g\n", trace.header[1 + j].c_str(), rows.empty() ? 0.0 : rows.back()[1 + j],
+                worst, late);
+  }
+  if (!trace.skipped.empty()) {
+    std::printf("  not in the reference (no continuum value):");
+    for (const auto& s : trace.skipped) std::printf(" %s", s.c_str());
+    std::printf("\n");
+  }
+  std::printf("  trace             %s (%zu rows)\n", printable(target.path).c_str(), rows.size());
   return 0;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
-// flexsim's analysis verbs: `modes` (natural frequencies and shapes) and `spectrum` (the
-// closed loop's eigenvalues). Each prints to stdout and returns the exit code; errors are
-// thrown (flexarm::ConfigError: bad input, exit 2) for main to report.
+// flexsim's analysis verbs: `modes` (natural frequencies and shapes), `spectrum` (the
+// closed loop's eigenvalues) and `reference` (the continuum's exact response). Each prints to
+// stdout and returns the exit code; errors are thrown (flexarm::ConfigError: bad input, exit 2)
+// for main to report.
 #include <optional>
 #include <string>
 #include <vector>
@@ -26,7 +27,20 @@ struct SpectrumRequest {
   std::vector<std::string> sets;
   std::optional<int> count;
   std::string format = "text";
+  bool exact = false;      ///< the continuum closed loop's poles
+  double frequency = 0.0;  ///< with exact: up to this |im| [rad/s] (0: the default)
 };
 int spectrum(const SpectrumRequest& request);
+
+struct ReferenceRequest {
+  std::string config;
+  std::vector<std::string> sets;
+  std::optional<std::string> output;  ///< default: <trace stem>_reference.csv
+  double frequency = 0.0;             ///< poles up to this |im| [rad/s] (0: the default)
+  bool quiet = false;
+};
+/// `flexsim reference`: the continuum closed loop's exact response as a trace with an error
+/// estimate per column (written atomically; a solver failure is exit 3 with nothing written).
+int reference(const ReferenceRequest& request);
 
 }  // namespace flexsim

@@ -450,6 +450,26 @@ int main(int argc, char** argv)
   spectrum_cmd->add_option("--format", spectrum_request.format, "text or json")
       ->check(CLI::IsMember({"text", "json"}))
       ->capture_default_str();
+  spectrum_cmd->add_flag("--exact", spectrum_request.exact,
+                         "the continuum closed loop's poles (roots of its exact characteristic function, counted)");
+  spectrum_cmd->add_option("--frequency", spectrum_request.frequency,
+                           "with --exact: poles up to this |im| [rad/s] (default 1000 x the arm's first frequency scale)")
+      ->check(CLI::PositiveNumber);
+
+  flexsim::ReferenceRequest reference_request;
+  std::string reference_output;
+  auto* reference_cmd = app.add_subcommand(
+      "reference", "exact response of the continuum closed loop (residue series over its poles), with error estimates");
+  reference_cmd->add_option("config", reference_request.config, "scenario YAML file")->required();
+  reference_cmd->add_option("-o,--output", reference_output, "CSV path (default: <trace stem>_reference.csv)");
+  reference_cmd->add_option("--set", reference_request.sets, "override a config value: key.path=value (repeatable)");
+  reference_cmd->add_option("--frequency", reference_request.frequency,
+                            "poles up to this |im| [rad/s] enter the series; those above half of it estimate its error")
+      ->check(CLI::PositiveNumber);
+  reference_cmd->add_flag("-q,--quiet", reference_request.quiet, "no summary");
+  reference_cmd->footer("Columns: those of flexsim run that the continuum defines, then <column>_error for each "
+                        "(docs/trace.md).\nExit codes: 0 ok, 2 bad input, 3 the pole search or the series failed "
+                        "(nothing written).");
 
   try {
     app.parse(argc, argv);
@@ -465,6 +485,10 @@ int main(int argc, char** argv)
     }
     if (validate_cmd->parsed()) return validate(config, sets);
     if (modes_cmd->parsed()) return finish_stdout(flexsim::modes(modes_request));
+    if (reference_cmd->parsed()) {
+      if (reference_cmd->count("--output")) reference_request.output = reference_output;
+      return finish_stdout(flexsim::reference(reference_request));
+    }
     if (spectrum_cmd->parsed()) {
       if (spectrum_cmd->count("--count")) spectrum_request.count = spectrum_count;
       return finish_stdout(flexsim::spectrum(spectrum_request));

@@ -10,40 +10,48 @@ Column functional_column(std::string name, std::string unit, dae::Functional fun
           [f = std::move(functional)](const dae::ClosedLoopDae& dae, const Eigen::VectorXd& y, const Eigen::VectorXd& yp) {
             return dae.read(f, y, yp);
           },
-          Column::Form::affine, nullptr};
+          Column::Form::affine, nullptr, {}};
 }
 
 Column reading_column(const dae::MechanicalSystem& system, const std::string& reading, std::string name)
 {
   const dae::Signal& s = system.reading(reading);
-  return functional_column(name.empty() ? s.name : std::move(name), s.unit, s.functional);
+  Column c = functional_column(name.empty() ? s.name : std::move(name), s.unit, s.functional);
+  c.source = {Column::Source::Kind::reading, s.name};
+  return c;
 }
 
 Column command_column(const dae::MechanicalSystem& system, const std::string& actuator, std::string name)
 {
   const Eigen::Index a = system.actuator(actuator);
-  return {name.empty() ? actuator : std::move(name), system.actuators[std::size_t(a)].unit,
-          [a](const dae::ClosedLoopDae& dae, const Eigen::VectorXd& y, const Eigen::VectorXd&) {
-            return y[dae.layout().u() + a];
-          },
-          Column::Form::affine, nullptr};
+  Column c{name.empty() ? actuator : std::move(name), system.actuators[std::size_t(a)].unit,
+           [a](const dae::ClosedLoopDae& dae, const Eigen::VectorXd& y, const Eigen::VectorXd&) {
+             return y[dae.layout().u() + a];
+           },
+           Column::Form::affine, nullptr, {}};
+  c.source = {Column::Source::Kind::command, actuator};
+  return c;
 }
 
 Column disturbance_column(const dae::MechanicalSystem& system, const std::string& actuator, std::string name)
 {
   const Eigen::Index a = system.actuator(actuator);
-  return {name.empty() ? actuator + "_disturbance" : std::move(name), system.actuators[std::size_t(a)].unit,
-          [a](const dae::ClosedLoopDae& dae, const Eigen::VectorXd&, const Eigen::VectorXd&) {
-            return dae.disturbance()[a];
-          },
-          Column::Form::affine, nullptr};
+  Column c{name.empty() ? actuator + "_disturbance" : std::move(name), system.actuators[std::size_t(a)].unit,
+           [a](const dae::ClosedLoopDae& dae, const Eigen::VectorXd&, const Eigen::VectorXd&) {
+             return dae.disturbance()[a];
+           },
+           Column::Form::affine, nullptr, {}};
+  c.source = {Column::Source::Kind::disturbance, actuator};
+  return c;
 }
 
 Column filtered_column(std::string name, std::string unit)
 {
-  return {std::move(name), std::move(unit),
-          [](const dae::ClosedLoopDae& dae, const Eigen::VectorXd& y, const Eigen::VectorXd&) { return dae.filtered(y); },
-          Column::Form::affine, nullptr};
+  Column c{std::move(name), std::move(unit),
+           [](const dae::ClosedLoopDae& dae, const Eigen::VectorXd& y, const Eigen::VectorXd&) { return dae.filtered(y); },
+           Column::Form::affine, nullptr, {}};
+  c.source.kind = Column::Source::Kind::filtered;
+  return c;
 }
 
 Column position_residual_column(Eigen::Index row, double scale, std::string name, std::string unit)
@@ -53,7 +61,7 @@ Column position_residual_column(Eigen::Index row, double scale, std::string name
             const auto& L = dae.layout();
             return (dae.system().G * y.segment(L.q(), L.n_q))[row] / scale;
           },
-          Column::Form::affine, nullptr};
+          Column::Form::affine, nullptr, {}};
 }
 
 Column velocity_residual_column(Eigen::Index row, double scale, std::string name, std::string unit)
@@ -63,7 +71,7 @@ Column velocity_residual_column(Eigen::Index row, double scale, std::string name
             const auto& L = dae.layout();
             return (dae.system().G * y.segment(L.v(), L.n_q))[row] / scale;
           },
-          Column::Form::affine, nullptr};
+          Column::Form::affine, nullptr, {}};
 }
 
 Column energy_column(std::string name, std::string unit, Energy energy)
@@ -74,7 +82,7 @@ Column energy_column(std::string name, std::string unit, Energy energy)
             const auto& L = dae.layout();
             return (*e)(y.segment(L.q(), L.n_q), y.segment(L.v(), L.n_q));
           },
-          Column::Form::energy, e};
+          Column::Form::energy, e, {}};
 }
 
 std::vector<Column> default_columns(const dae::MechanicalSystem& system, const dae::OutputFilter& filter)

@@ -192,6 +192,44 @@ for cfg in "$root"/data/*/*.yaml; do
     pass || fail "modes/spectrum on $cfg: $(cat "$work/stderr")"
 done
 
+# 11. reference and spectrum --exact: the continuum's columns with error estimates, on every shipped
+# config; bad input exit 2 with nothing written; the config is never the output.
+"$flexsim" reference "$root/data/endo/step.yaml" --frequency 6e4 --set solver.t_end=0.5 -q -o "$work/ref.csv"
+if [[ $? -eq 0 && -f "$work/ref.csv" ]]; then
+  /usr/bin/python3 - "$work/ref.csv" <<'PY' && pass || fail "reference trace"
+import csv, sys
+rows = list(csv.reader(open(sys.argv[1])))
+h = rows[0]
+for c in ("t", "s", "theta", "contact_force", "contact_force_filtered", "F_s", "s_error", "contact_force_error"):
+    assert c in h, c
+assert "constraint_residual" not in h
+assert len(rows) == 502, len(rows)
+last = dict(zip(h, map(float, rows[-1])))
+assert abs(last["t"] - 0.5) < 1e-15 and 0.0 < last["s_error"] < 1e-12, last
+PY
+else
+  fail "reference on endo/step.yaml"
+fi
+"$flexsim" reference "$root/data/endo/prescribed_rotation.yaml" --set damping.rayleigh.alpha=1 -o "$work/bad.csv" 2>"$work/stderr"
+[[ $? -eq 2 && "$(cat "$work/stderr")" == *"mass-proportional"* && ! -e "$work/bad.csv" ]] && pass ||
+  fail "reference of an arm with mass-proportional damping: $(cat "$work/stderr")"
+cp "$root/data/endo/step.yaml" "$work/mine.yaml"
+"$flexsim" reference "$work/mine.yaml" -o "$work/mine.yaml" 2>"$work/stderr"
+[[ $? -eq 2 ]] && cmp -s "$root/data/endo/step.yaml" "$work/mine.yaml" && pass || fail "reference onto its own config: $(cat "$work/stderr")"
+"$flexsim" spectrum "$root/data/endo/step.yaml" --exact --frequency 3e4 --format json >"$work/exact.json"
+/usr/bin/python3 - "$work/exact.json" <<'PY' && pass || fail "spectrum --exact json"
+import json, sys
+d = json.load(open(sys.argv[1]))
+e = d["eigenvalues"]
+assert d["exact"] is True and d["counted"] == 6, d
+assert all(len(p) == 2 and p[1] >= 0 for p in e) and all(a[1] <= b[1] for a, b in zip(e, e[1:])), e
+assert abs(e[-1][1] - 28975.53) < 0.01 and d["spectral_abscissa"] == max(p[0] for p in e), d
+PY
+for cfg in "$root"/data/*/*.yaml; do
+  "$flexsim" reference "$cfg" --frequency 5000 --set solver.t_end=0.2 -q -o "$work/each.csv" 2>"$work/stderr" &&
+    pass || fail "reference on $cfg: $(cat "$work/stderr")"
+done
+
 # 9. Version, help, a bad command line.
 "$flexsim" --version | grep -q "flexsim [0-9]" && pass || fail "--version"
 "$flexsim" run --help | grep -q -- "--set" && pass || fail "run --help"

@@ -97,7 +97,7 @@ struct SliderContact final : flexarm::models::ModelSpec {
     m.columns.push_back({"plate_energy", "J",
                          [k_w](const flexarm::dae::ClosedLoopDae& dae, const Eigen::VectorXd& y,
                                const Eigen::VectorXd&) { return 0.5 * k_w * y[dae.layout().q() + 1] * y[dae.layout().q() + 1]; },
-                         flexarm::trace::Column::Form::general, nullptr});  // left general: LinearRows' fallback
+                         flexarm::trace::Column::Form::general, nullptr, {}});  // left general: LinearRows' fallback
     m.summary_peaks = {"plate_force"};
     m.equilibrium_heading = "static state for f_d = " + std::to_string(desired_force) + " N";
     m.closed_form_label = "s_d = f_d/k_w";

@@ -16,6 +16,10 @@
 
 namespace flexarm::models {
 
+namespace arm {
+struct ContinuumArm;
+}
+
 /// One quantity of the desired static state, from the model's closed forms and from the FE
 /// static solve (flexsim equilibrium prints them side by side).
 struct EquilibriumRow {
@@ -67,6 +71,10 @@ struct BuiltModel {
   /// Optional: the lowest n natural frequencies [rad/s] of the continuum arm, hubs locked or
   /// free, counted exactly (Wittrick–Williams; empty: the model has none).
   std::function<std::vector<double>(bool hubs_locked, int n)> exact_frequencies;
+  /// Optional: the arm as a distributed-parameter model (models/arm/continuum.hpp), for
+  /// `flexsim reference` and `spectrum --exact`; null, with the reason in continuum_unavailable.
+  std::shared_ptr<const arm::ContinuumArm> continuum;
+  std::string continuum_unavailable = "the model has no continuum counterpart";
 };
 
 /// A model section of a scenario, parsed and checked: plain data that builds the model.

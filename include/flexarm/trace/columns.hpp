@@ -41,6 +41,12 @@ struct Column {
   Value value;
   Form form = Form::general;
   std::shared_ptr<const Energy> energy;  ///< for Form::energy
+  /// What the column is, for readers other than the DAE (flexsim reference computes the
+  /// continuum's value of a reading, a command, a disturbance or the filtered reading).
+  struct Source {
+    enum class Kind { other, reading, command, disturbance, filtered } kind = Kind::other;
+    std::string name;  ///< the reading or actuator
+  } source;
 };
 
 /// A declared reading, under its own name or `name`. Throws ConfigError if `system` lacks it.

@@ -145,6 +145,7 @@ ArmDiscretization assemble(const ArmDescription& arm, const ArmDofMap& dofs, con
   out.arm = arm;
   out.dofs = dofs;
   out.timoshenko = options.timoshenko;
+  out.options = options;
   auto& sys = out.system;
   sys.M = from_triplets(n, n, tm);
   sys.K = from_triplets(n, n, tk);

@@ -3,6 +3,7 @@
 #include <limits>
 #include <memory>
 
+#include "flexarm/models/arm/continuum.hpp"
 #include "flexarm/analysis/reduction.hpp"
 #include "flexarm/control/no_control.hpp"
 #include "flexarm/analysis/statics.hpp"
@@ -43,6 +44,11 @@ BuiltModel Endo::build() const
     fe = analysis::static_solve(S, lambda, {slider, motor}, {{s_index, desired_slider_position}});
 
   BuiltModel m;
+  {
+    arm::ContinuumOf continuum = arm::continuum_of(disc, discretization.modal_ratio);
+    m.continuum = std::move(continuum.arm);
+    if (!m.continuum) m.continuum_unavailable = std::move(continuum.unavailable);
+  }
   m.name = "endo";
   const int N = discretization.elements;
   const char* element = discretization.element == BeamElement::exact ? "exact-stiffness" : "linear";

@@ -2,6 +2,7 @@
 
 #include <memory>
 
+#include "flexarm/models/arm/continuum.hpp"
 #include "flexarm/analysis/reduction.hpp"
 #include "flexarm/analysis/statics.hpp"
 #include "flexarm/models/morita2002/closed_forms.hpp"
@@ -34,6 +35,11 @@ BuiltModel Morita2002::build() const
   const analysis::StaticSolution fe = analysis::static_solve(S, lambda_d, {hub});
 
   BuiltModel m;
+  {
+    arm::ContinuumOf continuum = arm::continuum_of(disc, discretization.modal_ratio);
+    m.continuum = std::move(continuum.arm);
+    if (!m.continuum) m.continuum_unavailable = std::move(continuum.unavailable);
+  }
   m.name = "morita2002";
   const int N = discretization.elements;
   std::string elements = "N = " + std::to_string(N) + " elements";

@@ -66,6 +66,7 @@ struct ArmDiscretization {
   ArmDescription arm;
   ArmDofMap dofs;
   TimoshenkoVariant timoshenko = TimoshenkoVariant::exact;
+  ArmDiscretizationOptions options;  ///< what it was assembled with
   dae::MechanicalSystem system;
 };
 

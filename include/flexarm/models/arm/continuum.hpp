@@ -1,0 +1,108 @@
+#pragma once
+/// @file The arm as a distributed-parameter model in the Laplace domain: the beam's ODEs in x
+/// solved exactly at each complex s, with the hubs, the tip body, the contact and a linear
+/// control law as boundary conditions. What `flexsim reference` and `spectrum --exact` solve
+/// (docs/theory.md §12).
+#include <complex>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "flexarm/control/controller.hpp"
+#include "flexarm/models/arm/description.hpp"
+
+namespace flexarm::models::arm {
+
+struct ArmDiscretization;
+
+/// The arm of an ArmDescription, undiscretised. Stiffness-proportional (Rayleigh β) damping is
+/// Kelvin–Voigt damping of the continuum (every stiffness k becomes k(1 + βs)); a strain gauge
+/// at r_g reads EI w''(r_g).
+struct ContinuumArm {
+  ArmDescription arm;
+  double stiffness_damping = 0.0;       ///< β [s]
+  std::optional<double> gauge_position;  ///< r_g [m]
+};
+
+/// The continuum counterpart of an FE arm, or the reason there is none (mass-proportional or
+/// modal damping have no distributed counterpart defined by the FE model).
+struct ContinuumOf {
+  std::shared_ptr<const ContinuumArm> arm;
+  std::string unavailable;
+};
+[[nodiscard]] ContinuumOf continuum_of(const ArmDiscretization& disc, double modal_ratio);
+
+/// The continuum arm under a linear, stateless control law u = c₀ + L m (the FE model's own
+/// controller, bound by reading and actuator names), in the Laplace domain from rest.
+///
+/// In absolute coordinates u = s + xθ + σw (the deflection across the surface normal),
+/// ψ = θ + σ(slope), φ̃ = σφ, the beam obeys homogeneous ODEs in x; per section the state
+/// y = (u, ψ, M, Q[, φ̃, T]) obeys y' = A(s) y:
+///   Euler–Bernoulli  u' = ψ,            ψ' = M/EI,  M' = −Q,         Q' = ρs²u,
+///   Timoshenko       u' = ψ + Q/κGA,    ψ' = M/EI,  M' = ρIs²ψ − Q,  Q' = ρs²u,
+///   torsion          φ̃' = T/GJ,         T' = ρκ²s²φ̃,
+/// and, at x = 0, u = S, ψ = Θ, φ̃ = 0 with the hubs' M s²S = F + Q(0) + μ_s, J s²Θ = τ + M(0) + μ_θ
+/// (F, τ: command plus disturbance; μ: a locked or prescribed drive's multiplier); at x = l,
+/// M = 0, m s²(u + e_zφ̃) = λ − Q, m e_z s²(u + e_zφ̃) + J_x s²φ̃ = l_zλ − T and the contact
+/// u + l_zφ̃ = 0. The beam is cut into members short enough that each transfer matrix e^{A a}
+/// is well conditioned; their continuity, the boundary rows and the law are one sparse system
+/// 𝒜(s) X = ℬ(s) w. Its determinant is entire in s (the members' identity blocks contribute
+/// nothing), so its zeros are exactly the closed-loop poles.
+class ContinuumClosedLoop {
+ public:
+  using Complex = std::complex<double>;
+  /// The inputs w, each a Laplace transform times its column of ℬ.
+  enum Channel {
+    setpoints = 0,       ///< the law's constant part c₀ (a step at t = 0 from rest)
+    slider_disturbance,  ///< d added to slider_force
+    motor_disturbance,   ///< d added to hub_torque
+    slider_motion,       ///< g(s) of a locked or prescribed slider
+    motor_motion,        ///< g(s) of a locked or prescribed motor
+    n_channels
+  };
+  /// An output: a reading the FE model declares under the same name (docs/trace.md), or an
+  /// actuator's command.
+  struct Output {
+    enum class Kind { reading, command } kind = Kind::reading;
+    std::string name;
+  };
+
+  /// `controller` may be null (no law: every command zero). Throws ConfigError when the law is
+  /// not linear and stateless, or reads a reading the continuum does not define, and when an
+  /// output names one.
+  ContinuumClosedLoop(std::shared_ptr<const ContinuumArm> arm, const control::Controller* controller,
+                      std::vector<Output> outputs);
+
+  /// Whether the continuum defines this reading for the arm.
+  [[nodiscard]] bool has_reading(const std::string& name) const;
+
+  /// The outputs' transforms per unit input: outputs × n_channels, Y(s) = G(s) w(s).
+  [[nodiscard]] Eigen::MatrixXcd transfer(Complex s) const;
+  /// det 𝒜(s) with `members` members (its zeros do not depend on them; its value up to a
+  /// positive factor and a sign does): throws Error when the factorisation fails.
+  [[nodiscard]] Complex determinant(Complex s, int members) const;
+  /// Members for which every member's transfer matrix at |s| ≤ s_abs stays below e^{3/2}.
+  [[nodiscard]] int members_for(double s_abs) const;
+  /// A frequency of the order of the arm's first elastic one [rad/s].
+  [[nodiscard]] double frequency_scale() const;
+
+  [[nodiscard]] const ContinuumArm& arm() const { return *arm_; }
+  [[nodiscard]] const std::vector<Output>& outputs() const { return outputs_; }
+
+ private:
+  struct System;
+  [[nodiscard]] System assemble(Complex s, int members) const;
+
+  std::shared_ptr<const ContinuumArm> arm_;
+  std::vector<Output> outputs_;
+  // The law, bound: u[actuator_of[i]] = c0[i] + Σ_r gain(i, r) · reading[r].
+  std::vector<int> commanded_;               ///< actuator (0 slider, 1 motor) of each command
+  std::vector<std::string> law_readings_;
+  Eigen::MatrixXd gain_;
+  Eigen::VectorXd c0_;
+};
+
+}  // namespace flexarm::models::arm

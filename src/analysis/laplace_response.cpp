@@ -1,0 +1,401 @@
+#include "flexarm/analysis/laplace_response.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "flexarm/error.hpp"
+
+namespace flexarm::analysis {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string str(Complex z)
+{
+  std::ostringstream o;
+  o.precision(10);
+  o << z.real() << (z.imag() < 0 ? " - " : " + ") << std::abs(z.imag()) << "i";
+  return o.str();
+}
+
+/// Newton on f from s (deflated by the roots in `deflate`), f' by central differences (their
+/// error only slows the last step).
+Complex newton(const LaplaceModel& m, Complex s, int level, const std::vector<Complex>& deflate = {})
+{
+  double last = std::numeric_limits<double>::infinity();
+  for (int it = 0, stalled = 0; it < 80 && stalled < 3; ++it) {
+    const double scale = std::max(std::abs(s), 1.0), h = 1e-7 * scale;
+    const Complex f = m.characteristic(s, level);
+    if (f == 0.0) break;
+    const Complex fp = (m.characteristic(s + h, level) - m.characteristic(s - h, level)) / (2.0 * h);
+    if (fp == 0.0) break;
+    // Newton on f/Π(s − p) over the roots already found: it cannot return to them.
+    Complex logd = fp / f;
+    for (const Complex& p : deflate) logd -= 1.0 / (s - p);
+    const Complex d = 1.0 / logd;
+    s -= d;
+    const double step = std::abs(d);
+    stalled = step >= 0.9 * last ? stalled + 1 : 0;  // round-off; a multiple root converges linearly
+    last = step;
+    if (step <= 4e-16 * scale) break;
+  }
+  // Not converged (wandering, or stalled far from a root): no root.
+  if (!(last <= 1e-8 * std::max(std::abs(s), 1.0))) return {std::nan(""), std::nan("")};
+  return s;
+}
+
+/// Reduces the imaginary part of a logarithm to (−π, π].
+Complex reduce(Complex w)
+{
+  double im = std::remainder(w.imag(), 2 * kPi);
+  if (im <= -kPi) im += 2 * kPi;
+  return {w.real(), im};
+}
+
+/// The winding of f around a polygon, helped by points p_k where f is known (or thought) to
+/// vanish: f = g·Π(s − p_k), the factors' phase along a straight piece is exact (a segment
+/// subtends less than π at any point off it), and g, with those zeros divided out, varies
+/// slowly; each piece is halved until log g changes by less than 0.4 on both of its halves. A
+/// zero of f that is not among the p_k shows as a phase jump of about π in g between the
+/// samples on either side of it, so the count cannot step over it.
+class Winding {
+ public:
+  Winding(std::function<Complex(Complex)> f, std::vector<Complex> known) : f_(std::move(f)), known_(std::move(known)) {}
+
+  [[nodiscard]] int around(const std::vector<Complex>& corners) const
+  {
+    double total = 0.0;
+    for (std::size_t k = 0; k < corners.size(); ++k) {
+      const Complex a = corners[k], b = corners[(k + 1) % corners.size()];
+      Complex s0 = a, f0 = value(a);
+      for (int p = 1; p <= 16; ++p) {
+        const Complex s1 = p == 16 ? b : a + (b - a) * (double(p) / 16);
+        const Complex f1 = value(s1);
+        total += along(s0, s1, f0, f1, 0);
+        s0 = s1;
+        f0 = f1;
+      }
+    }
+    const double n = total / (2 * kPi);
+    if (std::abs(n - std::round(n)) > 0.05) throw Error("find_poles: the winding number is not an integer");
+    return int(std::lround(n));
+  }
+
+ private:
+  [[nodiscard]] Complex value(Complex s) const
+  {
+    const Complex v = f_(s);
+    if (v == 0.0 || !std::isfinite(v.real()) || !std::isfinite(v.imag()))
+      throw Error("find_poles: the characteristic function vanishes or overflows on the counting contour, at " + str(s));
+    return v;
+  }
+  /// The known factors' phase from a to b, and log g's change there (reduced).
+  [[nodiscard]] double known_turn(Complex a, Complex b) const
+  {
+    double t = 0.0;
+    for (const Complex& p : known_) t += std::arg((b - p) / (a - p));
+    return t;
+  }
+  [[nodiscard]] Complex g_change(Complex a, Complex b, Complex fa, Complex fb) const
+  {
+    Complex w = std::log(fb / fa);
+    for (const Complex& p : known_) w -= std::log((b - p) / (a - p));
+    return reduce(w);
+  }
+  /// arg f's change from a to b.
+  [[nodiscard]] double along(Complex a, Complex b, Complex fa, Complex fb, int depth) const
+  {
+    const Complex m = 0.5 * (a + b), fm = value(m);
+    const Complex w1 = g_change(a, m, fa, fm), w2 = g_change(m, b, fm, fb), w = g_change(a, b, fa, fb);
+    if (std::abs(w1) < 0.4 && std::abs(w2) < 0.4 && std::abs(w - w1 - w2) < 1e-9) return w.imag() + known_turn(a, b);
+    if (depth > 60) throw Error("find_poles: the counting contour cannot be resolved near " + str(m));
+    return along(a, m, fa, fm, depth + 1) + along(m, b, fm, fb, depth + 1);
+  }
+
+  std::function<Complex(Complex)> f_;
+  std::vector<Complex> known_;
+};
+
+int winding(const std::function<Complex(Complex)>& f, const std::vector<Complex>& corners)
+{
+  return Winding(f, {}).around(corners);
+}
+
+bool before(Complex a, Complex b)
+{
+  return std::abs(a.imag()) != std::abs(b.imag()) ? std::abs(a.imag()) < std::abs(b.imag()) : a.real() > b.real();
+}
+
+}  // namespace
+
+PoleSet find_poles(const LaplaceModel& model, const std::vector<Complex>& guesses, double re_min, double re_max,
+                   double im_max)
+{
+  if (!(re_min < re_max) || !(im_max > 0.0)) throw Error("find_poles: an empty rectangle");
+  std::vector<Complex> found;
+  for (const Complex& g0 : guesses) {
+    if (g0.imag() < 0.0 || g0.real() < re_min || g0.real() > re_max || g0.imag() > 1.2 * im_max) continue;
+    const Complex p = newton(model, g0, model.level_for(1.5 * std::abs(g0)));
+    if (!std::isfinite(p.real()) || !std::isfinite(p.imag())) continue;
+    found.push_back(p.imag() < 0.0 ? std::conj(p) : p);
+  }
+  // One entry per root: two guesses that reach the same root are one root, unless the count
+  // on a small circle around it says it is double.
+  std::sort(found.begin(), found.end(), before);
+  std::vector<Complex> poles;
+  for (const Complex& p : found) {
+    const double tol = 1e-6 * std::max(std::abs(p), 1.0);
+    const auto same = std::count_if(poles.begin(), poles.end(), [&](Complex q) { return std::abs(q - p) < tol; });
+    if (same == 0) {
+      poles.push_back(p);
+      continue;
+    }
+    const int level = model.level_for(2 * std::abs(p));
+    const auto f = [&](Complex s) { return model.characteristic(s, level); };
+    const double r = 50 * tol;
+    std::vector<Complex> circle;
+    for (int k = 0; k < 8; ++k) circle.push_back(p + r * std::polar(1.0, 2 * kPi * k / 8));
+    const int inside = winding(f, circle);
+    if (inside > same) poles.push_back(p);
+  }
+  for (Complex& p : poles)
+    if (std::abs(p.imag()) < 1e-12 * std::max(std::abs(p), 1.0)) p = p.real();
+  std::sort(poles.begin(), poles.end(), before);
+
+  // The rectangle's top in the gap between the poles around im_max.
+  double top = im_max;
+  {
+    double below = 0.0, above = std::numeric_limits<double>::infinity();
+    for (const Complex& p : poles) {
+      if (p.imag() <= im_max) below = std::max(below, p.imag());
+      else above = std::min(above, p.imag());
+    }
+    if (std::isfinite(above)) top = 0.5 * (below + above);
+  }
+  double smallest_im = std::numeric_limits<double>::infinity();
+  for (const Complex& p : poles)
+    if (p.imag() > 0.0) smallest_im = std::min(smallest_im, p.imag());
+  const double bottom = -0.5 * std::min(smallest_im, 1e-3 * top);
+  PoleSet out;
+  out.re_min = re_min;
+  out.re_max = re_max;
+  out.im_max = top;
+  for (const Complex& p : poles)
+    if (p.imag() <= top) out.poles.push_back(p);
+  const int level = model.level_for(std::abs(Complex(re_min, top)));
+  const auto f = [&](Complex s) { return model.characteristic(s, level); };
+  std::vector<Complex> known;
+  for (const Complex& p : poles) {
+    known.push_back(p);
+    if (p.imag() != 0.0) known.push_back(std::conj(p));
+  }
+  const auto count_in = [&](double lo, double hi) {
+    return Winding(f, known).around({Complex(re_min, lo), Complex(re_max, lo), Complex(re_max, hi), Complex(re_min, hi)});
+  };
+  const auto found_in = [&](double lo, double hi) {
+    return int(std::count_if(out.poles.begin(), out.poles.end(), [&](Complex p) { return p.imag() > lo && p.imag() <= hi; }));
+  };
+  // Roots the guesses missed: deflated Newton from points spread over the strip whose count
+  // exceeds its roots, the strip halved until every count is explained.
+  const std::function<void(double, double, int)> fill = [&](double lo, double hi, int depth) {
+    if (count_in(lo, hi) <= found_in(lo, hi)) return;
+    double re = 0.0;
+    int n = 0;
+    for (const Complex& p : out.poles)
+      if (p.imag() > lo - (hi - lo) && p.imag() <= hi + (hi - lo)) re += p.real(), ++n;
+    re = n > 0 ? re / n : 0.5 * (re_min + re_max);
+    for (const double x : {re, 0.5 * re, 0.25 * re_min})
+      for (int k = 1; k <= 4; ++k) {
+        const Complex start(x, lo + (hi - lo) * k / 5.0);
+        const Complex p = newton(model, start, model.level_for(1.5 * std::abs(start)), known);
+        if (!std::isfinite(p.real()) || !(p.imag() > lo && p.imag() <= hi && p.real() > re_min && p.real() < re_max)) continue;
+        if (std::any_of(known.begin(), known.end(), [&](Complex q) { return std::abs(q - p) < 1e-6 * std::abs(p); }))
+          continue;
+        out.poles.push_back(p);
+        known.push_back(p);
+        known.push_back(std::conj(p));
+        if (count_in(lo, hi) <= found_in(lo, hi)) return;
+      }
+    if (depth >= 24) return;
+    // Halve where the line keeps furthest from the roots known (a count line through a root
+    // cannot be resolved).
+    double mid = 0.5 * (lo + hi), clearance = -1.0;
+    for (const double fraction : {0.5, 0.42, 0.58, 0.34, 0.66}) {
+      const double y = lo + fraction * (hi - lo);
+      double c = std::numeric_limits<double>::infinity();
+      for (const Complex& p : known) c = std::min(c, std::abs(p.imag() - y));
+      if (c > clearance) clearance = c, mid = y;
+    }
+    fill(lo, mid, depth + 1);
+    fill(mid, hi, depth + 1);
+  };
+  fill(0.0, top, 0);
+  std::sort(out.poles.begin(), out.poles.end(), before);
+  out.counted = Winding(f, known).around(
+      {Complex(re_min, bottom), Complex(re_max, bottom), Complex(re_max, top), Complex(re_min, top)});
+  if (out.counted != int(out.poles.size()))
+    throw Error("find_poles: the argument principle counts " + std::to_string(out.counted) + " poles in [" +
+                std::to_string(re_min) + ", " + std::to_string(re_max) + "] x [0, " + std::to_string(top) + "], " +
+                std::to_string(out.poles.size()) + " were found (a missing guess)");
+  return out;
+}
+
+namespace {
+
+/// (1/2πi)∮ F(s) ds on a circle of radius r around c, by the trapezoidal rule on n nodes.
+template <class F>
+auto circle_integral(const F& f, Complex c, double r, int n)
+{
+  using Value = decltype(f(c));
+  Value sum;
+  for (int k = 0; k < n; ++k) {
+    const Complex z = r * std::polar(1.0, 2 * kPi * (k + 0.5) / n);
+    const Value v = f(c + z) * (z / double(n));
+    if (k == 0) sum = v;
+    else sum += v;
+  }
+  return sum;
+}
+
+Complex input_at(const LaplaceInput& in, Complex s)
+{
+  Complex u = 0.0;
+  for (std::size_t i = 0; i < in.nu.size(); ++i) u += in.beta[i] / (s - in.nu[i]);
+  return u;
+}
+
+/// ω_c²/(s² + √2 ω_c s + ω_c²), or 1 without a filter.
+Complex filter_at(double bandwidth, Complex s)
+{
+  if (bandwidth <= 0.0) return 1.0;
+  return bandwidth * bandwidth / (s * s + std::sqrt(2.0) * bandwidth * s + bandwidth * bandwidth);
+}
+
+}  // namespace
+
+ResidueSeries::ResidueSeries(const LaplaceModel& model, const PoleSet& poles, const std::vector<LaplaceInput>& inputs,
+                             const Eigen::VectorXd& initial, const std::vector<double>& bandwidth, double t_end)
+    : initial_(initial)
+{
+  const auto no = initial.size();
+  const double half = 0.5 * poles.im_max;
+  // Every singularity, for the radii: the poles and their conjugates, the inputs' and filters' poles.
+  std::vector<Complex> all;
+  for (const Complex& p : poles.poles) {
+    all.push_back(p);
+    if (p.imag() != 0.0) all.push_back(std::conj(p));
+  }
+  std::vector<Complex> others = all;
+  for (const auto& in : inputs) others.insert(others.end(), in.nu.begin(), in.nu.end());
+  for (double w : bandwidth)
+    if (w > 0.0) {
+      const Complex pf = w * Complex(-1.0, 1.0) / std::sqrt(2.0);
+      others.push_back(pf);
+      others.push_back(std::conj(pf));
+    }
+  auto gap = [](const std::vector<Complex>& set, Complex p, double exclude) {
+    double d = std::numeric_limits<double>::infinity();
+    for (const Complex& q : set)
+      if (std::abs(q - p) > exclude) d = std::min(d, std::abs(q - p));
+    return d;
+  };
+
+  // Clusters: poles closer than 0.05/t_end are summed together by a contour of their own.
+  const double cluster = 0.05 / t_end;
+  std::vector<bool> taken(poles.poles.size(), false);
+  for (std::size_t k = 0; k < poles.poles.size(); ++k) {
+    if (taken[k]) continue;
+    std::vector<Complex> group{poles.poles[k]};
+    for (std::size_t j = k + 1; j < poles.poles.size(); ++j)
+      if (!taken[j] && std::abs(poles.poles[j] - poles.poles[k]) < cluster) {
+        group.push_back(poles.poles[j]);
+        taken[j] = true;
+      }
+    Complex c = 0.0;
+    for (const Complex& p : group) c += p;
+    c /= double(group.size());
+    double spread = 0.0;
+    for (const Complex& p : group) spread = std::max(spread, std::abs(p - c));
+    // A pole closer to the real axis than the cluster size is one cluster with its conjugate.
+    const bool real = std::abs(c.imag()) < cluster;
+    if (real) {
+      spread = std::max(spread, std::abs(c.imag()));
+      c = c.real();
+      if (group.size() == 1 && poles.poles[k].imag() != 0.0) group.push_back(std::conj(poles.poles[k]));
+    }
+    const double weight = real ? 1.0 : 2.0;
+    const bool fine = std::abs(c.imag()) > half;
+    if (group.size() == 1) {
+      // Residue of G at a simple pole, on a circle a third of the way to the next singularity.
+      const double r = std::min(gap(all, c, 0.0 + 1e-300) / 3.0, 0.3 * std::max(std::abs(c), 1.0));
+      const Eigen::MatrixXcd R = circle_integral([&](Complex s) { return Eigen::MatrixXcd(model.transfer(s)); }, c,
+                                                 r, 32);
+      for (const auto& in : inputs) {
+        Eigen::VectorXcd coefficient = weight * R.col(in.channel) * input_at(in, c);
+        for (Eigen::Index o = 0; o < no; ++o) coefficient[o] *= filter_at(bandwidth[std::size_t(o)], c);
+        terms_.push_back({c, in.start, coefficient, fine});
+      }
+      continue;
+    }
+    // A cluster: (1/2πi)∮ G U L e^{s(t − start)} ds, summed node by node at each t.
+    double r = std::max(3 * spread, 0.5 / t_end);
+    r = std::min(r, gap(others, c, spread * 1.01 + 1e-300) / 3.0);
+    if (!(r > 1.5 * spread)) throw Error("ResidueSeries: the pole cluster at " + str(c) + " is too close to another pole");
+    const int n = 64;
+    for (int kq = 0; kq < n; ++kq) {
+      const Complex z = r * std::polar(1.0, 2 * kPi * (kq + 0.5) / n), s = c + z;
+      const Eigen::MatrixXcd G = model.transfer(s);
+      for (const auto& in : inputs) {
+        Eigen::VectorXcd coefficient = weight * G.col(in.channel) * input_at(in, s) * (z / double(n));
+        for (Eigen::Index o = 0; o < no; ++o) coefficient[o] *= filter_at(bandwidth[std::size_t(o)], s);
+        terms_.push_back({s, in.start, coefficient, fine});
+      }
+    }
+  }
+  // The inputs' own poles (the final values, a forced motion) and the filters' poles.
+  for (const auto& in : inputs) {
+    for (std::size_t i = 0; i < in.nu.size(); ++i) {
+      const Complex nu = in.nu[i];
+      if (gap(all, nu, -1.0) < 1e-9 * std::max(std::abs(nu), 1.0))
+        throw Error("ResidueSeries: an input's pole " + str(nu) + " coincides with a pole of the closed loop (resonance)");
+      const Eigen::MatrixXcd G = model.transfer(nu);
+      Eigen::VectorXcd coefficient = G.col(in.channel) * in.beta[i];
+      for (Eigen::Index o = 0; o < no; ++o) coefficient[o] *= filter_at(bandwidth[std::size_t(o)], nu);
+      terms_.push_back({nu, in.start, coefficient, false});
+    }
+    for (Eigen::Index o = 0; o < no; ++o) {
+      const double w = bandwidth[std::size_t(o)];
+      if (w <= 0.0) continue;
+      for (const double sign : {1.0, -1.0}) {
+        const Complex pf = w * Complex(-1.0, sign) / std::sqrt(2.0), residue = w * w / (pf - std::conj(pf));
+        const Eigen::MatrixXcd G = model.transfer(pf);
+        Eigen::VectorXcd coefficient = Eigen::VectorXcd::Zero(no);
+        coefficient[o] = G(o, in.channel) * input_at(in, pf) * residue;
+        terms_.push_back({pf, in.start, coefficient, false});
+      }
+    }
+  }
+}
+
+ResidueSeries::Value ResidueSeries::at(double t) const
+{
+  const auto no = initial_.size();
+  Eigen::VectorXcd all = Eigen::VectorXcd::Zero(no), fine = Eigen::VectorXcd::Zero(no);
+  for (const Term& term : terms_) {
+    // An input switched on at 0 acts from the first row; a later one from just after its time
+    // (a row on a breakpoint is its left limit, as in flexsim run).
+    if (term.start > 0.0 ? !(t > term.start) : t < 0.0) continue;
+    const Complex e = std::exp(term.p * (t - term.start));
+    all += term.c * e;
+    if (term.fine) fine += (term.c * e).cwiseAbs();
+  }
+  Value v;
+  v.y = initial_ + all.real();
+  v.error = fine.real();
+  return v;
+}
+
+}  // namespace flexarm::analysis
