@@ -46,7 +46,7 @@ struct Row {
   std::vector<double> omega_error = std::vector<double>(n_modes, NAN);
   double abscissa = NAN;
   std::vector<std::complex<double>> closed_loop;
-  double closed_loop_error = NAN;  ///< max relative distance of those to the exact closed-loop poles
+  std::vector<double> closed_loop_error;  ///< relative distance of each to the nearest exact closed-loop pole
   double theta_error = NAN, s_error = NAN, force_error = NAN, filtered_error = NAN;
   double wall = NAN;
   long rows = 0;
@@ -131,11 +131,10 @@ std::vector<Row> sweep(const Case& c, int max_n, int trace_max_n, double t_end, 
       const auto& cl = spectrum.eigenvalues;
       r.abscissa = spectrum.abscissa;
       r.closed_loop.assign(cl.begin(), cl.begin() + std::min<std::ptrdiff_t>(n_closed_loop, std::ptrdiff_t(cl.size())));
-      r.closed_loop_error = 0.0;
       for (const auto& l : r.closed_loop) {
         double nearest = INFINITY;
         for (const auto& p : exact_response.poles) nearest = std::min(nearest, std::abs(l - p) / std::abs(p));
-        r.closed_loop_error = std::max(r.closed_loop_error, nearest);
+        r.closed_loop_error.push_back(nearest);
       }
     }
     if (N <= trace_max_n || model.system.n_dofs() <= 100) {  // a modal arm runs at any N
@@ -169,7 +168,9 @@ void write_csv(const std::filesystem::path& path, const std::vector<Row>& rows)
   for (int i = 1; i <= n_modes; ++i) out << ",omega" << i << "_error";
   out << ",spectral_abscissa";
   for (int i = 1; i <= n_closed_loop; ++i) out << ",cl" << i << "_re,cl" << i << "_im";
-  out << ",theta_error,s_error,contact_force_error,contact_force_filtered_error,wall_s,rows,closed_loop_error\n";
+  out << ",theta_error,s_error,contact_force_error,contact_force_filtered_error,wall_s,rows";
+  for (int i = 1; i <= n_closed_loop; ++i) out << ",cl" << i << "_error";
+  out << "\n";
   out.precision(10);
   for (const auto& r : rows) {
     out << r.n << "," << r.coordinates << "," << r.static_error;
@@ -180,7 +181,10 @@ void write_csv(const std::filesystem::path& path, const std::vector<Row>& rows)
       else out << ",nan,nan";
     }
     out << "," << r.theta_error << "," << r.s_error << "," << r.force_error << "," << r.filtered_error << "," << r.wall
-        << "," << r.rows << "," << r.closed_loop_error << "\n";
+        << "," << r.rows;
+    for (int i = 0; i < n_closed_loop; ++i)
+      out << "," << (std::size_t(i) < r.closed_loop_error.size() ? r.closed_loop_error[std::size_t(i)] : NAN);
+    out << "\n";
   }
 }
 

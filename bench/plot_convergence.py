@@ -79,8 +79,8 @@ def main():
         for n, e, w in zip(ns, ef, wall):
             axes[1].annotate(str(int(n)), (w, e), fontsize=6)
     axes[0].set_xlabel("elements N")
-    axes[0].set_ylabel("max over the 5 s step |x_N - x_finest|")
-    axes[0].set_title("step traces against the finest mesh of each case")
+    axes[0].set_ylabel("max over the 5 s step |x_N - x_exact|")
+    axes[0].set_title("step traces against the continuum (flexsim reference)")
     axes[1].set_xlabel("wall time of the 5 s step run [s] (this machine)")
     axes[1].set_ylabel("max |filtered force error| [N]")
     axes[1].set_title("accuracy per cost (labels: N)")

@@ -105,8 +105,8 @@ analysis::PoleSet poles_of(const models::BuiltModel& model, const ContinuumClose
 
 analysis::PoleSet continuum_poles(const models::BuiltModel& model, const ReferenceOptions& options)
 {
-  const ContinuumClosedLoop loop(model.continuum ? model.continuum : nullptr, model.controller.get(), {});
   (void)continuum_of(model);
+  const ContinuumClosedLoop loop(model.continuum, model.controller.get(), {});
   return poles_of(model, loop, options, 1e-3);
 }
 

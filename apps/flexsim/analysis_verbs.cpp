@@ -161,7 +161,7 @@ int exact_spectrum(const flexarm::config::Scenario& sc, const flexarm::models::B
   std::printf("  %d poles in re [%.6g, %.6g] 1/s, im [0, %.6g] rad/s, each counted by the argument principle%s\n",
               set.counted, set.re_min, set.re_max, set.im_max,
               model.instrument.bandwidth > 0.0 ? "; plus the force instrument's pole" : "");
-  std::printf("  spectral abscissa %.9g 1/s (the slowest decay rate is its negative)\n", abscissa);
+  std::printf("  spectral abscissa %.9g 1/s of the poles listed (the slowest decay rate there is its negative)\n", abscissa);
   std::printf("  %4s %22s %22s %12s\n", "", "re [1/s]", "im [rad/s]", "zeta");
   for (std::size_t i = 0; i < eig.size(); ++i)
     std::printf("  %4zu %22.15g %22.15g %12.4e\n", i + 1, eig[i].real(), eig[i].imag(), damping_ratio(eig[i]));

@@ -80,16 +80,6 @@ struct ContinuumClosedLoop::System {
 
 namespace {
 
-struct Scales {
-  double length, force, moment, torque;
-};
-
-Scales scales_of(const ArmDescription& a)
-{
-  const double l = a.beam.length, EI = a.beam.bending_stiffness;
-  return {l, EI / (l * l), EI / l, a.torsion.present ? a.torsion.stiffness / l : EI / l};
-}
-
 /// y' = A y for the section state (u, ψ, M, Q[, φ̃, T]) at s (the class comment's equations).
 Eigen::MatrixXcd field_matrix(const ContinuumArm& c, Complex s)
 {
@@ -216,7 +206,6 @@ ContinuumClosedLoop::System ContinuumClosedLoop::assemble(Complex s, int members
   const ArmDescription& a = c.arm;
   const double l = a.beam.length, sigma = a.sign();
   const Complex kv = 1.0 + c.stiffness_damping * s, s2 = s * s;
-  const Scales k = scales_of(a);
   const bool twist = a.torsion.present;
 
   System sys;
@@ -244,13 +233,13 @@ ContinuumClosedLoop::System ContinuumClosedLoop::assemble(Complex s, int members
   sys.B = Eigen::MatrixXcd::Zero(N, n_channels);
   Eigen::Index row = 0;
   // One scaled row: Σ coefficient·X = rhs, divided by `scale`.
-  // Boundary, hub and law rows mix terms like J s² with EI/l: each is also equilibrated by
-  // its largest entry (det 𝒜 keeps the factor, in log_row_scale, so it stays analytic in s).
-  auto put = [&](const Lin& lin, double unit, std::initializer_list<std::pair<int, Complex>> rhs = {}) {
-    double largest = 0.0;
-    for (const auto& [i, v] : lin.x) largest = std::max(largest, std::abs(v * dc[i] / unit));
-    const double scale = unit * (largest > 0.0 ? largest : 1.0);
-    sys.log_row_scale += std::log(scale / unit);
+  // Boundary, hub and law rows mix terms like J s² with EI/l: each is equilibrated by its
+  // largest entry (det 𝒜 keeps the factor, in log_row_scale, so it stays analytic in s).
+  auto put = [&](const Lin& lin, std::initializer_list<std::pair<int, Complex>> rhs = {}) {
+    double scale = 0.0;
+    for (const auto& [i, v] : lin.x) scale = std::max(scale, std::abs(v * dc[i]));
+    if (!(scale > 0.0)) scale = 1.0;
+    sys.log_row_scale += std::log(scale);
     for (const auto& [i, v] : lin.x) t.emplace_back(row, i, v * dc[i] / scale);
     for (const auto& [ch, v] : rhs) sys.B(row, ch) += v / scale;
     // A disturbance term in the row moves to the right-hand side.
@@ -261,9 +250,9 @@ ContinuumClosedLoop::System ContinuumClosedLoop::assemble(Complex s, int members
   const int E = L.last();
 
   // Root: u = S, ψ = Θ, φ̃ = 0.
-  put(Lin{}.add(L.y(0, U), 1.0).add(L.S(), -1.0), k.length);
-  put(Lin{}.add(L.y(0, PSI), 1.0).add(L.theta(), -1.0), 1.0);
-  if (twist) put(Lin{}.add(L.y(0, TWIST), 1.0), 1.0);
+  put(Lin{}.add(L.y(0, U), 1.0).add(L.S(), -1.0));
+  put(Lin{}.add(L.y(0, PSI), 1.0).add(L.theta(), -1.0));
+  if (twist) put(Lin{}.add(L.y(0, TWIST), 1.0));
   // Members: ŷ_j − Φ̂ ŷ_{j−1} = 0 in scaled states (one exponential per distinct length).
   const Eigen::MatrixXcd Ahat = dy.cwiseInverse().asDiagonal() * field_matrix(c, s) * dy.asDiagonal();
   std::map<double, Eigen::MatrixXcd> transfer;
@@ -281,12 +270,12 @@ ContinuumClosedLoop::System ContinuumClosedLoop::assemble(Complex s, int members
   }
   // Tip: M = 0; m s²(u + e_zφ̃) + Q − λ = 0; m e_z s²(u + e_zφ̃) + J_x s²φ̃ + T − l_zλ = 0; contact.
   const TipBody& tip = a.tip;
-  put(Lin{}.add(L.y(E, MOMENT), 1.0), k.moment);
+  put(Lin{}.add(L.y(E, MOMENT), 1.0));
   {
     Lin f;
     f.add(L.y(E, U), tip.mass * s2).add(L.y(E, SHEAR), 1.0).add(L.lambda(), -1.0);
     if (twist) f.add(L.y(E, TWIST), tip.mass * tip.com_offset * s2);
-    put(f, k.force);
+    put(f);
   }
   if (twist) {
     Lin f;
@@ -294,13 +283,13 @@ ContinuumClosedLoop::System ContinuumClosedLoop::assemble(Complex s, int members
         .add(L.y(E, TWIST), (tip.mass * tip.com_offset * tip.com_offset + tip.inertia_x) * s2)
         .add(L.y(E, TORQUE), 1.0)
         .add(L.lambda(), -tip.contact_offset);
-    put(f, k.moment);
+    put(f);
   }
   {
     Lin g;
     g.add(L.y(E, U), 1.0);
     if (twist && tip.contact_offset != 0.0) g.add(L.y(E, TWIST), tip.contact_offset);
-    put(g, k.length);
+    put(g);
   }
 
   // Readings (in the arm's own w, φ: σ; elastic loads without the Kelvin–Voigt part, as the FE
@@ -337,22 +326,21 @@ ContinuumClosedLoop::System ContinuumClosedLoop::assemble(Complex s, int members
   for (int hub = 0; hub < 2; ++hub) {
     const Hub& h = hub == 0 ? a.slider : a.motor;
     const Eigen::Index q = hub == 0 ? L.S() : L.theta();
-    const double qs = hub == 0 ? k.length : 1.0, fs = hub == 0 ? k.force : k.moment;
     const Channel disturbance = hub == 0 ? slider_disturbance : motor_disturbance;
     const Channel motion = hub == 0 ? slider_motion : motor_motion;
     if (!h.present) {
-      put(Lin{}.add(q, 1.0), qs);
-      put(Lin{}.add(L.multiplier(hub), 1.0), fs);
-      put(Lin{}.add(L.command(hub), 1.0), fs);
+      put(Lin{}.add(q, 1.0));
+      put(Lin{}.add(L.multiplier(hub), 1.0));
+      put(Lin{}.add(L.command(hub), 1.0));
       continue;
     }
     put(Lin{}.add(q, h.inertia * s2).add(L.y(0, hub == 0 ? SHEAR : MOMENT), -1.0).add(L.command(hub), -1.0).add(L.multiplier(hub), -1.0),
-        fs, {{disturbance, 1.0}});
-    if (h.drive.drive == Drive::actuated) put(Lin{}.add(L.multiplier(hub), 1.0), fs);
-    else put(Lin{}.add(q, 1.0), qs, {{motion, 1.0}});
+        {{disturbance, 1.0}});
+    if (h.drive.drive == Drive::actuated) put(Lin{}.add(L.multiplier(hub), 1.0));
+    else put(Lin{}.add(q, 1.0), {{motion, 1.0}});
     const auto it = std::find(commanded_.begin(), commanded_.end(), hub);
     if (it == commanded_.end()) {
-      put(Lin{}.add(L.command(hub), 1.0), fs);
+      put(Lin{}.add(L.command(hub), 1.0));
       continue;
     }
     // u − Σ gain·m = c₀ (a reading's disturbance term moves right with the opposite sign).
@@ -367,7 +355,7 @@ ContinuumClosedLoop::System ContinuumClosedLoop::assemble(Complex s, int members
       law.d[0] -= g * m.d[0];
       law.d[1] -= g * m.d[1];
     }
-    put(law, fs, {{setpoints, c0_[i]}});
+    put(law, {{setpoints, c0_[i]}});
   }
   if (row != N) throw Error("ContinuumClosedLoop: " + std::to_string(row) + " equations for " + std::to_string(N) + " unknowns");
   sys.A.resize(N, N);
