@@ -83,7 +83,7 @@ Exact exact_of(const Case& c, double t_end, double frequency)
   Exact e;
   const ReferenceTrace rt = reference(model, sc.simulation, o, [&](const std::vector<double>& r) { e.trace.trace.push_back(r); });
   e.trace.columns = rt.header;
-  e.poles = continuum_poles(model, o).poles;
+  e.poles = rt.poles.poles;  // the series' own, searched once
   if (model.instrument.bandwidth > 0.0) e.poles.push_back(model.instrument.bandwidth * std::complex<double>(-1.0, 1.0) / std::sqrt(2.0));
   const std::size_t n = rt.units.size();
   for (const char* name : {"theta", "s", "contact_force", "contact_force_filtered"})

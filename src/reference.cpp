@@ -64,12 +64,13 @@ double frequency_of(const std::vector<Complex>& coarse, const ReferenceOptions& 
 std::vector<Complex> guesses(const models::BuiltModel& model, const ReferenceOptions& options,
                              std::vector<Complex> spectrum, int N, double frequency)
 {
-  for (;; N *= 2) {
-    if (N > 64 || options.guess_elements > 0) spectrum = fe_spectrum(model, N);
+  for (;;) {
     int below = 0;
     for (const Complex& e : spectrum) below += e.imag() <= 1.2 * frequency;
     // Beyond 128 elements the dense eigensolver costs more than the search for what it misses.
     if (options.guess_elements > 0 || 4 * below <= int(spectrum.size()) || N >= 128) return spectrum;
+    N *= 2;
+    spectrum = fe_spectrum(model, N);
   }
 }
 
@@ -81,10 +82,9 @@ analysis::PoleSet poles_of(const models::BuiltModel& model, const ContinuumClose
   const double frequency = frequency_of(coarse, options);
   const std::vector<Complex> g = guesses(model, options, coarse, N0, frequency);
   // The rectangle: right of every pole (the axis included: undamped arms), left to the slowest
-  // guess's decay and half again; a Kelvin–Voigt arm's overdamped poles gather at −1/β and
-  // decay faster than 1/(2β), so the rectangle stops there.
-  // A damped arm's poles that decay by e^{-50} within one output interval are left out (they
-  // matter at t = 0 alone); the edge is put in the widest gap between the guesses' real parts.
+  // guess's decay and half again. A damped arm's poles that decay faster than 1/(2β) (Kelvin–Voigt
+  // poles gather at −1/β) or by e^{-50} within one output interval are left out (they matter at
+  // t = 0 alone); that edge is put in the widest gap between the guesses' real parts.
   const double beta = loop.arm().stiffness_damping;
   double re_min = -1.0;
   const double cut = beta > 0.0 ? -std::min(0.5 / beta, 50.0 / output_interval) : -1e300;

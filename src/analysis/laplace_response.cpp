@@ -330,7 +330,7 @@ ResidueSeries::ResidueSeries(const LaplaceModel& model, const PoleSet& poles, co
     const bool fine = std::abs(c.imag()) > half;
     if (group.size() == 1) {
       // Residue of G at a simple pole, on a circle a third of the way to the next singularity.
-      const double r = std::min(gap(all, c, 0.0 + 1e-300) / 3.0, 0.3 * std::max(std::abs(c), 1.0));
+      const double r = std::min(gap(all, c, 0.0) / 3.0, 0.3 * std::max(std::abs(c), 1.0));
       const Eigen::MatrixXcd R = circle_integral([&](Complex s) { return Eigen::MatrixXcd(model.transfer(s)); }, c,
                                                  r, 32);
       for (const auto& in : inputs) {
