@@ -5,11 +5,13 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <string>
 
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include "flexarm/analysis/linear_closed_loop.hpp"
 #include "flexarm/error.hpp"
 #include "flexarm/simulate.hpp"
 
@@ -37,6 +39,18 @@ class RowGuard {
     column_ = std::size_t(it - names_.begin());
     // What the tolerances explain: IDA's local errors, or round-off for the exact propagator.
     relative_ = method == Method::exact ? 1e-8 : std::max(100.0 * options.ida.rtol, 1e-8);
+    // What to try: the exact propagator has no step to shorten, only its accuracy to lose.
+    if (method == Method::exact) {
+      explained_by_ = "round-off explains";
+      remedy_ = "the exact propagation lost accuracy (a loop too stiff or too badly scaled for its matrix "
+                "exponential); try solver.method=ida";
+    } else {
+      explained_by_ = "the tolerances explain";
+      remedy_ = std::string("the integration is unstable. Try solver.max_order=2, a tighter solver.rtol") +
+                (propagates_exactly(*model.controller) && motions_propagate_exactly(model.system)
+                     ? ", or solver.method=exact"
+                     : "");
+    }
     if (model.q_static.size() == model.system.n_dofs())
       energy_ = 0.5 * model.q_static.dot(model.system.K * model.q_static);
   }
@@ -60,9 +74,8 @@ class RowGuard {
       if (v - minimum_ > allowed)
         throw SolverError(t, names_[column_] + " rose by " + number("%.3g", v - minimum_) + " (from " +
                                  number("%.6g", minimum_) + " to " + number("%.6g", v) + ") by t = " +
-                                 number("%.9g", t) + " s with no disturbance acting, more than the tolerances explain (" +
-                                 number("%.1e", allowed) + "): the integration is unstable. Try solver.max_order=2, "
-                                 "a tighter solver.rtol, or solver.method=exact");
+                                 number("%.9g", t) + " s with no disturbance acting, more than " + explained_by_ +
+                                 " (" + number("%.1e", allowed) + "): " + remedy_);
       minimum_ = std::min(minimum_, v);
     }
     first_ = false;
@@ -73,6 +86,7 @@ class RowGuard {
   static constexpr std::size_t none = std::size_t(-1);
   std::vector<std::string> names_;
   std::vector<double> breakpoints_;
+  std::string explained_by_, remedy_;
   std::size_t column_ = none;
   double relative_ = 0.0, energy_ = 0.0, largest_ = 0.0, minimum_ = 0.0, t_prev_ = 0.0;
   bool first_ = true;
@@ -103,6 +117,32 @@ std::string bytes(double b)
     ++i;
   }
   return number(b >= 100 || i == 0 ? "%.0f" : "%.3g", b) + " " + unit[i];
+}
+
+/// The closed loop's spectral abscissa where it is cheap to know: a linear, stateless law and
+/// at most 600 states (a dense eigen-decomposition: 2 s at 512 states, 24 s at 1024,
+/// measured); else NaN.
+double spectral_abscissa(const models::BuiltModel& model)
+{
+  const double states = 2.0 * double(model.system.n_dofs() - model.system.n_constraints());
+  if (!propagates_exactly(*model.controller) || states > 600.0) return std::numeric_limits<double>::quiet_NaN();
+  try {
+    return analysis::closed_loop_spectrum(model.system, *model.controller, model.instrument).abscissa;
+  } catch (const Error&) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+}
+
+/// The columns the summary reads that the trace lacks: the linear range's readings
+/// (SummaryAccumulator) the model has but does not write (Morita's tip slope).
+std::vector<trace::Column> summary_only_columns(const models::BuiltModel& model)
+{
+  const std::vector<std::string> written = trace::header(model.columns);
+  std::vector<trace::Column> extra;
+  for (const char* reading : {"theta", "w_tip", "rotation_tip", "phi_tip"})
+    if (model.system.find_reading(reading) >= 0 && std::find(written.begin(), written.end(), reading) == written.end())
+      extra.push_back(trace::reading_column(model.system, reading));
+  return extra;
 }
 
 }  // namespace
@@ -175,13 +215,17 @@ trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOpt
 {
   const auto start = std::chrono::steady_clock::now();
   dae::ClosedLoopDae dae(model.system, *model.controller, model.instrument);
-  trace::SummaryAccumulator summary(trace::header(model.columns), model.desired_force, model.summary_peaks);
   std::string reason;
   RowGuard guard(model, options, resolve_method(options.method, *model.controller, model.system, reason));
-  // The field's columns ride behind the trace's (the exact propagator evaluates them as one
-  // product C z + c₀); each row is split into the trace row and the field rows.
+  // The summary's own columns and the field's ride behind the trace's (the exact propagator
+  // evaluates them all as one product C z + c₀); each row is split into the trace row, the
+  // summary's row (the trace row and its own columns) and the field rows.
   std::vector<trace::Column> columns = model.columns;
   const std::size_t n_trace = columns.size() + 1, n_quantities = model.field_quantities.size();
+  for (auto& c : summary_only_columns(model)) columns.push_back(std::move(c));
+  const std::size_t n_summary = columns.size() + 1;
+  trace::SummaryAccumulator summary(trace::header(columns), model.desired_force, model.summary_peaks,
+                                    model.field_length);
   if (!field.stations.empty()) {
     if (field.stride < 1) throw Error("run_model: field stride must be >= 1");
     for (double x : field.stations)
@@ -189,19 +233,20 @@ trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOpt
         columns.push_back(trace::functional_column(model.field_quantities[k].name, model.field_quantities[k].unit,
                                                    model.field_at(k, x)));
   }
-  std::vector<double> trace_row(n_trace), field_row(2 + n_quantities);
+  std::vector<double> trace_row(n_trace), summary_row(n_summary), field_row(2 + n_quantities);
   long row_index = 0;
-  const SimulationResult result = simulate(dae, options, columns, [&](const std::vector<double>& row) {
+  const auto observe = [&](const std::vector<double>& row) {
     std::copy(row.begin(), row.begin() + long(n_trace), trace_row.begin());
     guard.check(trace_row, dae.disturbance());
-    summary.add(trace_row);
+    std::copy(row.begin(), row.begin() + long(n_summary), summary_row.begin());
+    summary.add(summary_row);
     sink(trace_row);
     if (!field.stations.empty() && row_index % field.stride == 0) {
       field_row[0] = row[0];
       for (std::size_t i = 0; i < field.stations.size(); ++i) {
         field_row[1] = field.stations[i];
         for (std::size_t k = 0; k < n_quantities; ++k) {
-          const double v = row[n_trace + i * n_quantities + k];
+          const double v = row[n_summary + i * n_quantities + k];
           if (!std::isfinite(v))
             throw SolverError(row[0], "the solution is not finite (field " + model.field_quantities[k].name + " at x = " +
                                           number("%g", field.stations[i]) + " m)");
@@ -211,11 +256,30 @@ trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOpt
       }
     }
     ++row_index;
-  });
+  };
+  SimulationResult result;
+  try {
+    result = simulate(dae, options, columns, observe);
+  } catch (const SolverError& e) {
+    // With gains no proof covers, a solution that grows past double precision is the loop's
+    // own instability, not a failure of the numerics: say so.
+    const double abscissa = model.gains_proven ? 0.0 : spectral_abscissa(model);
+    if (abscissa > 0.0) {
+      const std::string rate = number("%.4g", abscissa);
+      throw SolverError(e.time(), std::string(e.what()) +
+                                      "; with these unproven gains (controller.allow_unproven_gains) the closed loop "
+                                      "is unstable: its spectral abscissa is +" + rate +
+                                      " 1/s, so the solution grows like e^(" + rate + " t)");
+    }
+    throw;
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   trace::RunSummary s = summary.finish(result.stats, wall);
   s.method = method_name(result.method);
   s.method_reason = result.method_reason;
+  s.lyapunov_watched = model.non_increasing == "lyapunov";
+  s.gains_proven = model.gains_proven;
+  if (!model.gains_proven) s.spectral_abscissa = spectral_abscissa(model);
   return s;
 }
 

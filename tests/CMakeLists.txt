@@ -51,6 +51,10 @@ if(FLEXARM_BUILD_APPS)
   add_test(NAME data_safety COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/data_safety.sh
                                     $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
   set_tests_properties(data_safety PROPERTIES LABELS quick)
+  # The run summary (linear range, JSON, readable numbers) and the messages at the numerics' limits.
+  add_test(NAME summary_checks COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/summary_checks.sh
+                                       $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(summary_checks PROPERTIES LABELS quick)
 endif()
 
 # The installed package works from another project (configure, build, run a consumer).

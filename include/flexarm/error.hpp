@@ -1,5 +1,6 @@
 #pragma once
-/// @file Exception types thrown at flexarm's boundaries (config, solver).
+/// @file Exception types thrown at flexarm's boundaries (config, solver), and how their
+/// messages show text and numbers.
 #include <cstddef>
 #include <cstdio>
 #include <stdexcept>
@@ -59,6 +60,15 @@ class WriteError : public Error {
   }
   if (n < text.size()) out += "… (" + std::to_string(text.size()) + " bytes)";
   return out;
+}
+
+/// `value` as a message shows it: `digits` significant digits in %g form, so that it stays
+/// readable at any magnitude (8.03e+295, not 296 digits; 1e-300, not 0.000000).
+[[nodiscard]] inline std::string readable(double value, int digits = 9)
+{
+  char buffer[48];
+  std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
+  return buffer;
 }
 
 }  // namespace flexarm

@@ -298,6 +298,47 @@ Eigen::VectorXd ClosedLoopDae::differential_ids() const
   return id;
 }
 
+std::string ClosedLoopDae::newton_failure(const char* what, double t) const
+{
+  const std::string why = std::string(what) + ": Newton iteration did not converge";
+  for (const auto& m : system_.motions) {
+    if (!m) continue;
+    const double g = m->value(t), rate = m->rate(t), acceleration = m->acceleration(t);
+    if (!std::isfinite(g) || !std::isfinite(rate) || !std::isfinite(acceleration))
+      return why + ": the prescribed motion " + m->describe() + " is not finite there (g = " + readable(g, 3) +
+             ", dg/dt = " + readable(rate, 3) + ", d2g/dt2 = " + readable(acceleration, 3) +
+             "): it changes faster than double precision can represent";
+  }
+  // A linear law converges in one Newton step (converged()); only a nonlinear one can fail
+  // for want of continuity.
+  if (!controller_.is_linear())
+    return why + ": the controller " + controller_.name() + " is nonlinear; is it continuous at this state?";
+  return why + " although the closed loop is linear: its equations are too badly scaled for double precision "
+               "(an input far out of its range: a motion, a gain, a damping coefficient?)";
+}
+
+std::string ClosedLoopDae::component_name(Index i) const
+{
+  const StateLayout& L = layout_;
+  struct Segment {
+    Index end;
+    const char *symbol, *meaning;
+  };
+  const Segment segments[] = {{L.v(), "q", "coordinate"},
+                              {L.x(), "v", "velocity"},
+                              {L.s(), "x", "controller state"},
+                              {L.u(), "s", "force filter state"},
+                              {L.lambda(), "u", "actuator command"},
+                              {L.mu(), "lambda", "constraint multiplier"},
+                              {L.size(), "mu", "constraint multiplier"}};
+  Index first = 0;
+  for (const Segment& p : segments) {
+    if (i < p.end) return std::string(p.symbol) + "[" + std::to_string(i - first) + "] (" + p.meaning + ")";
+    first = p.end;
+  }
+  return ResidualProblem::component_name(i);
+}
+
 void ClosedLoopDae::jacobian_parts(double t, const ConstVector& y, const ConstVector& yp,
                                    Sparse& dF_dy, Sparse& dF_dyp) const
 {
@@ -405,8 +446,7 @@ void ClosedLoopDae::make_consistent(double t, Vector y, Vector yp) const
     if (converged(step, last_step, scale)) return;
     last_step = step;
   }
-  throw SolverError(t, "consistent initial conditions: Newton iteration did not converge "
-                       "(is the controller continuous?)");
+  throw SolverError(t, newton_failure("consistent initial conditions", t));
 }
 
 void ClosedLoopDae::initial_state(double t, Vector y, Vector yp) const
@@ -460,7 +500,7 @@ Eigen::VectorXd ClosedLoopDae::steady_state(double t) const
     if (converged(step, last_step, scale)) return y;
     last_step = step;
   }
-  throw SolverError(t, "steady state: Newton iteration did not converge");
+  throw SolverError(t, newton_failure("steady state", t));
 }
 
 }  // namespace flexarm::dae

@@ -22,6 +22,7 @@ struct Hold final : Motion {
   double rate(double) const override { return 0.0; }
   double acceleration(double) const override { return 0.0; }
   std::string describe() const override { return "locked"; }
+  bool holds() const override { return true; }
   bool exosystem(Exosystem& out) const override
   {
     out = {Eigen::MatrixXd::Zero(1, 1), Eigen::RowVectorXd::Zero(1), Eigen::VectorXd::Zero(1)};

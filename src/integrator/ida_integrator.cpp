@@ -41,6 +41,7 @@ struct IdaIntegrator::Impl {
   NVectorPtr ny, nyp, nid, natol;
   Eigen::VectorXd y_out, yp_out;  // the state at the last output time (interpolated)
   double t_stop = std::numeric_limits<double>::infinity();
+  double rtol = 0.0;
   long max_steps = 0;
   MatrixPtr jac;
   LinSolPtr linsol;
@@ -77,7 +78,7 @@ struct IdaIntegrator::Impl {
   void check(int flag, const char* call) const
   {
     if (flag < 0) {
-      std::string what = std::string(call) + " failed at t = " + std::to_string(t) + " s: " + flag_name(flag);
+      std::string what = std::string(call) + " failed at t = " + readable(t) + " s: " + flag_name(flag);
       if (!last_message.empty()) what += " (" + last_message + ")";
       throw SolverError(t, what);
     }
@@ -117,6 +118,34 @@ struct IdaIntegrator::Impl {
   {
     auto& self = *static_cast<Impl*>(user);
     self.last_message = std::string(function) + ": " + msg;
+  }
+
+  /// IDA's first step is 0.5/‖ẏ‖, the weighted RMS norm over the differential components;
+  /// when that norm overflows, the step is 0 and IDA answers "tstop … is behind current t"
+  /// (IDA_ILL_INPUT). Throws what that means instead, if it is what happened.
+  void explain_first_step() const
+  {
+    long steps = 0;
+    IDAGetNumSteps(mem.get(), &steps);
+    if (steps != 0) return;
+    const Eigen::VectorXd id = problem->differential_ids();
+    const Eigen::Map<const Eigen::VectorXd> atol(N_VGetArrayPointer(natol.get()), N_VGetLength(natol.get()));
+    double sum = 0.0, worst = 0.0;
+    Eigen::Index at = 0;
+    for (Eigen::Index i = 0; i < id.size(); ++i) {
+      if (id[i] == 0.0) continue;
+      const double w = std::abs(yp_out[i]) / (rtol * std::abs(y_out[i]) + atol[i]);
+      sum += w * w;
+      if (!(w <= worst)) {
+        worst = w;
+        at = i;
+      }
+    }
+    if (!std::isinf(sum)) return;
+    throw SolverError(t, "IDA cannot take a first step: the rates it starts from are too large "
+                             "for double precision (|dy/dt| / (rtol |y| + atol) overflows; the largest is that of " +
+                             problem->component_name(at) + ", |dy/dt| = " + readable(std::abs(yp_out[at]), 3) +
+                             "): an input is far out of the range the model can be integrated in");
   }
 
   void copy_pattern(SUNMatrix J) const
@@ -171,6 +200,7 @@ IdaIntegrator::IdaIntegrator(const dae::ResidualProblem& problem, const IdaOptio
     const Eigen::VectorXd id = problem.differential_ids();
     for (Eigen::Index i = 0; i < n; ++i) atol[i] = id[i] != 0.0 ? options.atol : options.algebraic_atol;
   }
+  s.rtol = options.rtol;
   s.check(IDASVtolerances(mem, options.rtol, s.natol.get()), "IDASVtolerances");
   s.check(IDASetId(mem, s.nid.get()), "IDASetId");
   s.check(IDASetSuppressAlg(mem, SUNTRUE), "IDASetSuppressAlg");
@@ -213,9 +243,9 @@ double IdaIntegrator::advance_to(double t_out)
   while (tn < t_out) {
     if (++steps > s.max_steps) {
       s.t = tn;
-      throw SolverError(tn, "IDASolve stopped at t = " + std::to_string(tn) + " s: more than solver.max_steps = " +
+      throw SolverError(tn, "IDASolve stopped at t = " + readable(tn) + " s: more than solver.max_steps = " +
                                 std::to_string(s.max_steps) + " steps without reaching the next output time " +
-                                std::to_string(t_out) + " s");
+                                readable(t_out) + " s");
     }
     // IDA clips the step that would pass the stop time, but a step that lands just short
     // leaves a sliver, and a sliver step (c_j ~ 1/h huge) makes the index-2 Newton matrix
@@ -232,6 +262,7 @@ double IdaIntegrator::advance_to(double t_out)
     if (s.pending) std::rethrow_exception(std::exchange(s.pending, nullptr));
     if (flag < 0) IDAGetCurrentTime(mem, &tn);
     s.t = tn;
+    if (flag == IDA_ILL_INPUT) s.explain_first_step();
     s.check(flag, "IDASolve");
   }
   if (tn == t_out) {

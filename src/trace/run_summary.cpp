@@ -2,13 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "flexarm/error.hpp"
 
 namespace flexarm::trace {
 
 SummaryAccumulator::SummaryAccumulator(const std::vector<std::string>& columns, double desired_force,
-                                       const std::vector<std::string>& peak_columns)
+                                       const std::vector<std::string>& peak_columns, double arm_length)
 {
   s_.desired_force = desired_force;
   auto find = [&](const std::string& name) {
@@ -29,6 +30,16 @@ SummaryAccumulator::SummaryAccumulator(const std::vector<std::string>& columns, 
     peak_index_.push_back(i);
     s_.peaks.emplace_back(name, 0.0);
   }
+  if (arm_length > 0.0)
+    for (const auto& [name, column, divisor] : {std::tuple{"hub_rotation", "theta", 1.0},
+                                                std::tuple{"tip_deflection", "w_tip", arm_length},
+                                                std::tuple{"tip_slope", "rotation_tip", 1.0},
+                                                std::tuple{"tip_twist", "phi_tip", 1.0}}) {
+      const std::size_t i = find(column);
+      if (i == none) continue;
+      range_.emplace_back(i, divisor);
+      s_.range.push_back({name, column});
+    }
 }
 
 void SummaryAccumulator::add(const std::vector<double>& row)
@@ -63,6 +74,12 @@ void SummaryAccumulator::add(const std::vector<double>& row)
   if (velocity_ != none) s_.peak_velocity_residual = std::max(s_.peak_velocity_residual, std::abs(row[velocity_]));
   for (std::size_t k = 0; k < peak_index_.size(); ++k)
     s_.peaks[k].second = std::max(s_.peaks[k].second, std::abs(row[peak_index_[k]]));
+  for (std::size_t k = 0; k < range_.size(); ++k) {
+    RangeMeasure& m = s_.range[k];
+    const double a = std::abs(row[range_[k].first]) / range_[k].second;
+    m.peak = std::max(m.peak, a);
+    if (m.exceeded() && std::isnan(m.exceeded_from)) m.exceeded_from = t;
+  }
   if (lyapunov_ != none) {
     const double v = row[lyapunov_];
     if (s_.rows > 0) s_.peak_lyapunov_increase = std::max(s_.peak_lyapunov_increase, v - min_v_);

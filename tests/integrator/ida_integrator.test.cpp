@@ -245,3 +245,28 @@ TEST_CASE("IdaIntegrator throws SolverError when max_steps run out before the ou
     CHECK(std::string(err.what()).find("max_steps") != std::string::npos);
   }
 }
+
+TEST_CASE("IdaIntegrator says why it cannot start from rates too large to weigh", "[integrator][ida]")
+{
+  // The oscillator at X = 1e300 rad, ω² = 3: |v̇| = 3e300, and |v̇|/(rtol |v| + atol) overflows.
+  // IDA's first step, 0.5/‖ẏ‖ with that norm infinite, is then 0, which IDA reports as
+  // "tstop = … is behind current t" (IDA_ILL_INPUT).
+  ConstrainedOscillator p;
+  p.X = 1e300;
+  Eigen::VectorXd y0, yp0;
+  p.exact(0.0, y0, yp0);
+  IdaIntegrator ida(p, tight_options(), 0.0, y0, yp0);
+  ida.set_stop_time(1.0);
+  try {
+    ida.advance_to(0.1);
+    FAIL("advance_to returned from an unweighable start");
+  } catch (const flexarm::SolverError& err) {
+    const std::string what = err.what();
+    INFO(what);
+    CHECK(err.time() == 0.0);
+    CHECK(what.find("cannot take a first step") != std::string::npos);
+    CHECK(what.find("component 2 of the state") != std::string::npos);  // v̇₁ = −ω² X, the first of the largest
+    CHECK(what.find("3e+300") != std::string::npos);
+    CHECK(what.find("tstop") == std::string::npos);
+  }
+}

@@ -101,3 +101,53 @@ TEST_CASE("The decay rate is the slope of ln|f - f_d| between 10 % and 0.1 % of 
   for (auto& r : rows) r[1] = 2.0 * (0.95 - 0.95 * std::exp(-3.0 * r[0]));
   CHECK(std::isnan(summarise(rows).decay_rate));
 }
+
+TEST_CASE("The linear range: the peak angle of each measure the columns allow, and when", "[trace][summary][range]")
+{
+  using flexarm::trace::linear_range_limit;
+  // The documented limit: 1 − cos a, the largest of the linearisations' errors, is 2 % there.
+  CHECK(1.0 - std::cos(linear_range_limit) == Approx(0.02).epsilon(0.01));
+  const double length = 0.85;
+  SummaryAccumulator acc({"t", "theta", "w_tip", "rotation_tip", "contact_force"}, 2.0, {}, length);
+  // θ prescribed to 1 rad with the tip on the surface, so that w_tip ≈ L θ.
+  acc.add({0.0, 0.0, 0.0, 0.0, 0.0});
+  acc.add({0.1, -1.0, 0.86, 0.05, 277.0});
+  acc.add({0.2, 0.5, -0.1, -0.19, 2.0});
+  const auto s = acc.finish({}, 0.0);
+  REQUIRE(s.range.size() == 3);  // no phi_tip: no twist measure
+  CHECK(s.range[0].name == "hub_rotation");
+  CHECK(s.range[0].column == "theta");
+  CHECK(s.range[0].peak == 1.0);
+  CHECK(s.range[0].exceeded_from == 0.1);
+  CHECK(s.range[0].exceeded());
+  CHECK(s.range[1].name == "tip_deflection");
+  CHECK(s.range[1].peak == Approx(0.86 / length));
+  CHECK(s.range[1].exceeded());
+  CHECK(s.range[2].name == "tip_slope");
+  CHECK(s.range[2].peak == 0.19);
+  CHECK(!s.range[2].exceeded());  // 0.19 rad < 0.2 rad
+  CHECK(std::isnan(s.range[2].exceeded_from));
+
+  // Small angles throughout: inside.
+  SummaryAccumulator small({"t", "theta", "phi_tip"}, 2.0, {}, length);
+  small.add({0.0, 0.0, 0.0});
+  small.add({0.1, 0.0958, 0.0});
+  const auto in = small.finish({}, 0.0);
+  REQUIRE(in.range.size() == 2);
+  CHECK(!in.range[0].exceeded());
+  CHECK(in.range[1].name == "tip_twist");
+  CHECK(in.range[1].peak == 0.0);
+  CHECK(std::isnan(in.range[1].exceeded_from));
+  // Without the arm's length, nothing is measured.
+  SummaryAccumulator none({"t", "theta"}, 2.0);
+  none.add({0.0, 3.0});
+  CHECK(none.finish({}, 0.0).range.empty());
+}
+
+TEST_CASE("Numbers in messages stay readable at any magnitude", "[trace][summary]")
+{
+  CHECK(flexarm::readable(8.0276752541137572e295, 3) == "8.03e+295");
+  CHECK(flexarm::readable(1e-300) == "1e-300");
+  CHECK(flexarm::readable(2.0) == "2");
+  CHECK(flexarm::readable(0.001) == "0.001");
+}

@@ -80,6 +80,7 @@ class ClosedLoopDae final : public ResidualProblem {
   void jacobian_values(double t, double cj, const ConstVector& y, const ConstVector& yp,
                        double* values) const override;
   [[nodiscard]] Eigen::VectorXd differential_ids() const override;
+  [[nodiscard]] std::string component_name(Eigen::Index i) const override;
 
   /// A linear reading of (y, ẏ), e.g. one of system().readings.
   [[nodiscard]] double read(const Functional& f, const ConstVector& y, const ConstVector& yp) const;
@@ -117,6 +118,8 @@ class ClosedLoopDae final : public ResidualProblem {
 
   /// The controller's readings at (y, ẏ) into m_.
   void measure(const ConstVector& y, const ConstVector& yp) const;
+  /// Why a Newton solve (`what`) at t found no solution: what in the loop makes it fail.
+  [[nodiscard]] std::string newton_failure(const char* what, double t) const;
 
   const MechanicalSystem& system_;
   const control::Controller& controller_;

@@ -28,11 +28,12 @@ struct MechanicalSystem {
   /// Empty, or one per constraint row: g_k(t) of that row (nullptr: g_k = 0).
   std::vector<MotionPtr> motions;
 
-  /// True when some constraint row follows a motion (G q = g(t) with g not all zero).
+  /// True when some constraint row follows a motion (G q = g(t) with g not all zero); a
+  /// locked coordinate (g ≡ 0) is not one.
   [[nodiscard]] bool has_motions() const
   {
     for (const auto& m : motions)
-      if (m) return true;
+      if (m && !m->holds()) return true;
     return false;
   }
 

@@ -26,6 +26,8 @@ class Motion {
   [[nodiscard]] virtual double rate(double t) const = 0;
   [[nodiscard]] virtual double acceleration(double t) const = 0;
   [[nodiscard]] virtual std::string describe() const = 0;  ///< e.g. "0.001 (1 - cos 600 t)/2"
+  /// g ≡ 0: the coordinate is held (a locked hub), the constraint does not depend on time.
+  [[nodiscard]] virtual bool holds() const { return false; }
   /// The motion's exosystem, if it has one (a spline table has none: it runs on IDA only).
   [[nodiscard]] virtual bool exosystem(Exosystem& out) const
   {

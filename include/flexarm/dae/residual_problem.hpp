@@ -1,6 +1,7 @@
 #pragma once
 /// @file The one abstract interface between a DAE and the integrator: F(t, y, ẏ) = 0.
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -33,6 +34,11 @@ class ResidualProblem {
                                double* values) const = 0;
   /// 1 for a differential component, 0 for an algebraic one (kept out of the error test).
   [[nodiscard]] virtual Eigen::VectorXd differential_ids() const = 0;
+  /// What component i of y is, for messages (e.g. "v[3] (velocity)").
+  [[nodiscard]] virtual std::string component_name(Eigen::Index i) const
+  {
+    return "component " + std::to_string(i) + " of the state";
+  }
 };
 
 }  // namespace flexarm::dae

@@ -54,6 +54,11 @@ struct BuiltModel {
   /// semi-discrete closed loop: Morita's `lyapunov`); empty: none. run_model stops a run in
   /// which it rises beyond what the tolerances explain (a numerically unstable integration).
   std::string non_increasing;
+  /// False where the controller's gains lie outside what its stability proof covers (allowed
+  /// by controller.allow_unproven_gains): `non_increasing` is then empty, a rise of V being
+  /// the loop's own behaviour rather than a sign of integration error, and the run summary
+  /// gives the closed loop's spectral abscissa.
+  bool gains_proven = true;
   /// Optional closed-form statics (empty: the model has none).
   std::string equilibrium_heading;  ///< e.g. "desired static state for f_d = 2 N"
   std::string closed_form_label;    ///< e.g. "closed form (16)-(18)"

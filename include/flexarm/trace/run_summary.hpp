@@ -10,6 +10,22 @@
 
 namespace flexarm::trace {
 
+/// The models are linear: they take sin a ≈ a and cos a ≈ 1 for the hub rotation, the arm's
+/// deflection angle and slope and its twist. The larger error, 1 − cos a ≈ a²/2, reaches 2 %
+/// at a = 0.2 rad (11.5°): past that the summary says the run left the linear model's range
+/// (docs/theory.md §13).
+inline constexpr double linear_range_limit = 0.2;  // [rad]
+
+/// How far a run went in one of the angles the linear model takes as small.
+struct RangeMeasure {
+  std::string name;    ///< "hub_rotation", "tip_deflection", "tip_slope" or "tip_twist"
+  std::string column;  ///< the trace reading it is read from: theta, w_tip (over L), rotation_tip, phi_tip
+  double peak = 0.0;   ///< max |reading| (w_tip/L for tip_deflection) over the rows [rad]
+  /// The first row past linear_range_limit; NaN: none [s].
+  double exceeded_from = std::numeric_limits<double>::quiet_NaN();
+  [[nodiscard]] bool exceeded() const { return !(peak <= linear_range_limit); }
+};
+
 /// Columns are found by name in the trace header; a summary field whose column the model
 /// does not have stays NaN (or 0 for the peaks).
 struct RunSummary {
@@ -33,6 +49,14 @@ struct RunSummary {
   double first_pull_time = nan;           ///< first row with f < 0 [s]
   bool has_lyapunov = false;              ///< the trace has a `lyapunov` column
   double peak_lyapunov_increase = 0.0;    ///< max over rows of V(t_k) − min_{j<k} V(t_j) [J]
+  bool lyapunov_watched = false;          ///< the run stops where V rises (the model guarantees it cannot)
+  /// The measures of the model's linear range it has the columns for (theta, w_tip with the
+  /// arm's length, rotation_tip, phi_tip), in that order.
+  std::vector<RangeMeasure> range;
+  bool gains_proven = true;               ///< BuiltModel::gains_proven
+  /// The closed loop's spectral abscissa (max re λ) where the gains are unproven and the loop
+  /// is linear with at most 600 states (a dense eigen-decomposition); else NaN [1/s].
+  double spectral_abscissa = nan;
   double t_end = 0.0;
   long rows = 0;
   std::string method;         ///< "ida" or "exact"
@@ -43,9 +67,12 @@ struct RunSummary {
 
 class SummaryAccumulator {
  public:
-  /// `columns`: the trace header (t first); `peak_columns`: columns whose peak |value| to report.
+  /// `columns`: the names of the values of each row (t first; the trace header, and columns
+  /// only the summary reads may follow); `peak_columns`: columns whose peak |value| to
+  /// report; `arm_length` L > 0: measure the linear range (RangeMeasure) from the columns of
+  /// it that are present.
   SummaryAccumulator(const std::vector<std::string>& columns, double desired_force,
-                     const std::vector<std::string>& peak_columns = {});
+                     const std::vector<std::string>& peak_columns = {}, double arm_length = 0.0);
 
   void add(const std::vector<double>& row);
   [[nodiscard]] RunSummary finish(const integrator::IdaStats& stats, double wall_seconds) const;
@@ -55,6 +82,7 @@ class SummaryAccumulator {
   RunSummary s_;
   std::size_t t_ = 0, force_ = none, filtered_ = none, position_ = none, velocity_ = none, lyapunov_ = none;
   std::vector<std::size_t> peak_index_;
+  std::vector<std::pair<std::size_t, double>> range_;  ///< column and divisor of each s_.range
   double max_force_ = -std::numeric_limits<double>::infinity();
   double min_v_ = std::numeric_limits<double>::infinity();
   double settled_since_ = std::numeric_limits<double>::quiet_NaN();

@@ -85,6 +85,7 @@ BuiltModel ArmModel::build() const
     const char* reading = moment_sensor == MomentSensor::strain_gauge ? "root_moment_gauge" : "root_moment_reaction";
     // The law's M_root is the load torque τ − Jθ̈ = −σ · root_moment_reaction; at rest τ_d.
     m.controller = std::make_unique<morita2002::PdsController>(pds_gains, fe.q[dofs.theta()], fe.u[hub], reading, -sigma);
+    m.gains_proven = morita2002::satisfies_lyapunov_conditions(pds_gains);
     m.q_static = fe.q;
     m.u_static = fe.u;
     m.desired_force = desired_force;
@@ -103,6 +104,7 @@ BuiltModel ArmModel::build() const
     target.theta_d = fe.q[dofs.theta()];
     target.length = arm.beam.length;
     m.controller = std::make_unique<endo::BoundaryController>(tilde, target, cancellation);
+    m.gains_proven = endo::satisfies_condition_16(boundary_gains);
     m.q_static = fe.q;
     m.u_static = fe.u;
     m.desired_force = desired_force;

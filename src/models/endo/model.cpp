@@ -73,6 +73,7 @@ BuiltModel Endo::build() const
   target.moment_scale = believed.bending_stiffness() / arm.bending_stiffness();
   if (boundary_control) m.controller = std::make_unique<BoundaryController>(tilde, target, cancellation);
   else m.controller = std::make_unique<control::NoControl>();
+  m.gains_proven = !boundary_control || satisfies_condition_16(gains);
   m.instrument = {"contact_force", force_filter_bandwidth};
   m.q_static = fe.q;
   m.u_static = fe.u;

@@ -73,9 +73,11 @@ BuiltModel Morita2002::build() const
                trace::velocity_residual_column(0, arm.length, "velocity_residual", "1/s"),
                lyapunov_column(S, fe.q, theta, arm.motor_inertia, {1.0, 1.0 + gains.ks, gains.kp})};
   m.summary_peaks = {"phi_tip"};
-  // dV/dt = −K_d θ̇² + θ̇ d exactly with the consistent reaction (docs/theory.md §4); with the
-  // strain gauge only as N → ∞, so there the guard is left off.
-  if (root_moment == RootMomentSensor::consistent_reaction) m.non_increasing = "lyapunov";
+  // dV/dt = −K_d θ̇² + θ̇ d exactly with the consistent reaction (docs/theory.md §4), for gains
+  // that meet the proof's conditions; with the strain gauge only as N → ∞, so there the guard
+  // is left off.
+  m.gains_proven = satisfies_lyapunov_conditions(gains);
+  if (root_moment == RootMomentSensor::consistent_reaction && m.gains_proven) m.non_increasing = "lyapunov";
 
   auto read = [&](const dae::Functional& f) { return fe.read(f, lambda_d); };
   m.equilibrium_heading = "desired static state for f_d = " + format_number("%g", desired_force) + " N";

@@ -15,6 +15,12 @@ struct PdsGains {
   double ks = 0.0;  ///< K_s [-], strain feedback; (k₂ − k₁)/k₁ in the paper's Lyapunov design
 };
 
+/// The Lyapunov proof's conditions: k₂ = 1 + K_s > 0, k₃ = K_p > 0, k₄ = K_d > 0.
+[[nodiscard]] inline bool satisfies_lyapunov_conditions(const PdsGains& g)
+{
+  return g.kp > 0 && g.kd > 0 && 1.0 + g.ks > 0;
+}
+
 /// τ = −K_p(θ − θ_d) − K_d θ̇ − K_s(M_root − M_root,d) + M_root,d   (eq. (51))
 ///
 /// M_root is the load torque the arm takes from the motor (τ − J_m θ̈ at the consistent
