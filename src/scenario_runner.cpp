@@ -116,7 +116,7 @@ std::string bytes(double b)
     b /= 1000.0;
     ++i;
   }
-  return number(b >= 100 || i == 0 ? "%.0f" : "%.3g", b) + " " + unit[i];
+  return number((b >= 100 && b < 1e6) || i == 0 ? "%.0f" : "%.3g", b) + " " + unit[i];  // 1e+12 EB, not 13 digits
 }
 
 /// The closed loop's spectral abscissa where it is cheap to know: a linear, stateless law and
