@@ -81,7 +81,9 @@ Exact exact_of(const Case& c, double t_end, double frequency)
   ReferenceOptions o;
   o.frequency = frequency;
   Exact e;
-  const ReferenceTrace rt = reference(model, sc.simulation, o, [&](const std::vector<double>& r) { e.trace.trace.push_back(r); });
+  const ReferenceTrace rt = reference(model, sc.simulation, o, [&](const ReferenceTrace&, const std::vector<double>& r) {
+    e.trace.trace.push_back(r);
+  });
   e.trace.columns = rt.header;
   e.poles = rt.poles.poles;  // the series' own, searched once
   if (model.instrument.bandwidth > 0.0) e.poles.push_back(model.instrument.bandwidth * std::complex<double>(-1.0, 1.0) / std::sqrt(2.0));

@@ -224,7 +224,7 @@ ReferenceTrace reference(const models::BuiltModel& model, const SimulationOption
       row[1 + j] = value;
       row[1 + entries.size() + j] = error;
     }
-    observe(row);
+    observe(trace, row);
   }
   return trace;
 }

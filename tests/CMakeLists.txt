@@ -51,6 +51,10 @@ if(FLEXARM_BUILD_APPS)
   add_test(NAME data_safety COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/data_safety.sh
                                     $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
   set_tests_properties(data_safety PROPERTIES LABELS quick)
+  # Issue 17: descriptor outputs as streams, partials never replaced, every signal, derived names.
+  add_test(NAME output_safety COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/output_safety.sh
+                                      $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(output_safety PROPERTIES LABELS quick)
 endif()
 
 # The installed package works from another project (configure, build, run a consumer).

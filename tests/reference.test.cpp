@@ -70,7 +70,8 @@ Series reference_of(const config::Scenario& sc, double frequency)
   Series s;
   ReferenceOptions o;
   o.frequency = frequency;
-  s.trace = reference(sc.spec->build(), sc.simulation, o, [&](const std::vector<double>& r) { s.rows.push_back(r); });
+  s.trace = reference(sc.spec->build(), sc.simulation, o,
+                      [&](const ReferenceTrace&, const std::vector<double>& r) { s.rows.push_back(r); });
   return s;
 }
 
@@ -180,5 +181,6 @@ TEST_CASE("reference: no continuum counterpart of mass-proportional damping")
 {
   const config::Scenario sc = shipped("endo/prescribed_rotation.yaml", {"damping.rayleigh.alpha=1"});
   const models::BuiltModel m = sc.spec->build();
-  CHECK_THROWS_AS(reference(m, sc.simulation, {}, [](const std::vector<double>&) {}), ConfigError);
+  CHECK_THROWS_AS(reference(m, sc.simulation, {}, [](const ReferenceTrace&, const std::vector<double>&) {}),
+                  ConfigError);
 }

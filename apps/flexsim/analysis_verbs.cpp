@@ -1,10 +1,14 @@
 #include "analysis_verbs.hpp"
+#include "output_file.hpp"
+#include "signals.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstdio>
 #include <limits>
+#include <memory>
+#include <optional>
 
 #include <Eigen/Core>
 
@@ -32,30 +36,41 @@ void print_list(const char* key, const std::vector<double>& values, bool last = 
   std::printf("]%s\n", last ? "" : ",");
 }
 
-/// The mode shapes as a long CSV: mode, omega, x, then the model's field quantities.
-void write_shapes(const std::string& path, const std::string& config, const flexarm::models::BuiltModel& model,
-                  const flexarm::analysis::NaturalModes& modes, int stations)
+/// The mode shapes as a long CSV: mode, omega, x, then the model's field quantities; returns
+/// the exit code (write_guarded).
+int write_shapes(const flexarm::trace::OutputTarget& target, const flexarm::models::BuiltModel& model,
+                 const flexarm::analysis::NaturalModes& modes, int stations)
 {
   if (model.field_quantities.empty()) throw ConfigError("--shapes: model " + model.name + " has no field output");
-  const flexarm::trace::OutputTarget target = flexarm::trace::check_output(path, {config}, "--shapes");
   const std::vector<double> xs = flexarm::field_stations(model, stations, {}, "--stations");
   std::vector<std::string> columns{"mode", "omega", "x"};
   for (const auto& q : model.field_quantities) columns.push_back(q.name);
   std::vector<std::vector<flexarm::dae::Functional>> at(xs.size());
   for (std::size_t i = 0; i < xs.size(); ++i)
     for (std::size_t k = 0; k < model.field_quantities.size(); ++k) at[i].push_back(model.field_at(k, xs[i]));
-  flexarm::trace::CsvWriter writer(target, columns);
+  OutputFile shapes(target, columns);
   const Eigen::VectorXd none = Eigen::VectorXd::Zero(model.system.n_dofs());
   const Eigen::VectorXd no_input = Eigen::VectorXd::Zero(model.system.n_actuators());
   const Eigen::VectorXd no_multiplier = Eigen::VectorXd::Zero(model.system.n_constraints());
-  for (Eigen::Index j = 0; j < modes.omega.size(); ++j)
-    for (std::size_t i = 0; i < xs.size(); ++i) {
-      std::vector<double> row{double(j + 1), modes.omega[j], xs[i]};
-      for (const auto& f : at[i])
-        row.push_back(flexarm::dae::evaluate(f, modes.shapes.col(j), none, none, no_input, no_multiplier));
-      writer.write(row);
-    }
-  writer.commit();
+  std::vector<double> row;
+  return write_guarded(
+      {&shapes},
+      [&] {
+        for (Eigen::Index j = 0; j < modes.omega.size(); ++j)
+          for (std::size_t i = 0; i < xs.size(); ++i) {
+            row = {double(j + 1), modes.omega[j], xs[i]};
+            for (const auto& f : at[i])
+              row.push_back(flexarm::dae::evaluate(f, modes.shapes.col(j), none, none, no_input, no_multiplier));
+            shapes.write(row);
+            stop_if_asked();
+          }
+        shapes.commit();
+      },
+      [&] {
+        char where[64] = "";
+        if (!row.empty()) std::snprintf(where, sizeof where, "mode %ld, x = %g m", long(row[0]), row[2]);
+        return std::string(where);
+      });
 }
 
 }  // namespace
@@ -63,7 +78,8 @@ void write_shapes(const std::string& path, const std::string& config, const flex
 int modes(const ModesRequest& r)
 {
   const flexarm::config::Scenario sc = flexarm::config::load_scenario(r.config, r.sets);
-  if (r.shapes) (void)flexarm::trace::check_output(*r.shapes, {r.config}, "--shapes");  // before any work
+  std::optional<flexarm::trace::OutputTarget> shapes;  // checked before any work
+  if (r.shapes) shapes = flexarm::trace::check_output(*r.shapes, {r.config}, "--shapes", "the mode shapes");
   const flexarm::models::BuiltModel model = sc.spec->build();
   const bool locked = r.hub == "locked";
   if (r.exact && !model.exact_frequencies)
@@ -76,7 +92,8 @@ int modes(const ModesRequest& r)
   const flexarm::analysis::NaturalModes fe = flexarm::analysis::natural_modes(model.system, held, r.count, method);
   std::vector<double> omega(fe.omega.data(), fe.omega.data() + fe.omega.size()), exact;
   if (r.exact) exact = model.exact_frequencies(locked, int(omega.size()));
-  if (r.shapes) write_shapes(*r.shapes, r.config, model, fe, r.stations);
+  if (shapes)
+    if (const int code = write_shapes(*shapes, model, fe, r.stations); code != 0) return code;
 
   const char* hubs = locked ? "hubs locked" : "hubs free";
   if (r.format == "json") {
@@ -213,56 +230,80 @@ int spectrum(const SpectrumRequest& r)
 int reference(const ReferenceRequest& r)
 {
   const flexarm::config::Scenario sc = flexarm::config::load_scenario(r.config, r.sets);
-  std::string fallback = sc.output_file;
-  {
-    const std::size_t dot = fallback.rfind('.'), slash = fallback.find_last_of('/');
-    if (dot != std::string::npos && (slash == std::string::npos || dot > slash)) fallback.resize(dot);
-    fallback += "_reference.csv";
+  flexarm::trace::OutputTarget target;
+  if (r.output) {
+    target = flexarm::trace::check_output(*r.output, {r.config}, "-o", "the reference");
+  } else {
+    const std::string fallback = flexarm::trace::derived_name(sc.output_file, "_reference.csv");
+    const std::string origin = "the default reference name (" + printable(fallback) + ")";
+    if (!sc.output_file_given) refuse_descriptor_stem(r.config, origin);
+    target = flexarm::trace::check_output(fallback, {r.config}, origin, "the reference");
   }
-  const flexarm::trace::OutputTarget target =
-      r.output ? flexarm::trace::check_output(*r.output, {r.config}, "-o")
-               : flexarm::trace::check_output(fallback, {r.config}, "the default reference name (" + fallback + ")");
   const flexarm::models::BuiltModel model = sc.spec->build();
   flexarm::ReferenceOptions options;
   options.frequency = r.frequency;
-  std::vector<std::vector<double>> rows;
+  // Rows are written as they are computed; the file opens at the first, when the columns are
+  // known. The summary's figures are gathered on the way: per column its value at t_end and
+  // its largest error estimate, overall and after 0.1 s.
+  std::unique_ptr<OutputFile> out;
+  std::vector<OutputFile*> outputs;  // write_guarded reads it after a failure: then it holds `out`
+  std::vector<double> last, worst, late;
+  long rows = 0;
   flexarm::ReferenceTrace trace;
-  try {
-    trace = flexarm::reference(model, sc.simulation, options, [&](const std::vector<double>& row) { rows.push_back(row); });
-  } catch (const ConfigError&) {
-    throw;
-  } catch (const flexarm::Error& e) {
-    throw flexarm::SolverError(0.0, std::string("the continuum reference: ") + e.what());
-  }
-  // A series that is not finite is no answer: nothing is written.
-  for (const auto& row : rows)
+  const auto observe = [&](const flexarm::ReferenceTrace& so_far, const std::vector<double>& row) {
     for (const double v : row)
-      if (!std::isfinite(v))
-        throw flexarm::SolverError(row[0], "the continuum reference is not finite; nothing was written");
-  flexarm::trace::CsvWriter writer(target, trace.header);
-  for (const auto& row : rows) writer.write(row);
-  writer.commit();
+      if (!std::isfinite(v)) throw flexarm::SolverError(row[0], "the continuum reference is not finite");
+    if (!out) {
+      out = std::make_unique<OutputFile>(target, so_far.header);
+      outputs.push_back(out.get());
+      worst.assign(so_far.units.size(), 0.0);
+      late = worst;
+    }
+    out->write(row);
+    last = row;
+    ++rows;
+    const std::size_t n = worst.size();
+    for (std::size_t j = 0; j < n; ++j) {
+      worst[j] = std::max(worst[j], row[1 + n + j]);
+      if (row[0] >= 0.1) late[j] = std::max(late[j], row[1 + n + j]);
+    }
+    stop_if_asked();
+  };
+  const int code = write_guarded(
+      outputs,
+      [&] {
+        try {
+          trace = flexarm::reference(model, sc.simulation, options, observe);
+        } catch (const ConfigError&) {
+          throw;
+        } catch (const flexarm::SolverError&) {
+          throw;
+        } catch (const flexarm::WriteError&) {
+          throw;
+        } catch (const flexarm::Error& e) {
+          throw flexarm::SolverError(last.empty() ? 0.0 : last[0], std::string("the continuum reference: ") + e.what());
+        }
+        if (out) out->commit();
+      },
+      [&] {
+        char at[64] = "";
+        if (!last.empty()) std::snprintf(at, sizeof at, "t = %.9g s", last[0]);
+        return std::string(at);
+      });
+  if (code != 0) return code;
   if (r.quiet) return 0;
-  const std::size_t n = trace.units.size();
   std::printf("continuum reference of %s (%s control)\n", printable(sc.source).c_str(), model.controller->name().c_str());
   std::printf("  poles             %d in re [%.6g, %.6g] 1/s, im [0, %.6g] rad/s (argument principle), %zu terms\n",
               trace.poles.counted, trace.poles.re_min, trace.poles.re_max, trace.poles.im_max, trace.terms);
   std::printf("  %-24s %16s %16s %12s\n", "column", "at t_end", "max |error est.|", "after 0.1 s");
-  for (std::size_t j = 0; j < n; ++j) {
-    double worst = 0.0, late = 0.0;
-    for (const auto& row : rows) {
-      worst = std::max(worst, row[1 + n + j]);
-      if (row[0] >= 0.1) late = std::max(late, row[1 + n + j]);
-    }
-    std::printf("  %-24s %16.9g %16.3g %12.3g\n", trace.header[1 + j].c_str(), rows.empty() ? 0.0 : rows.back()[1 + j],
-                worst, late);
-  }
+  for (std::size_t j = 0; j < worst.size(); ++j)
+    std::printf("  %-24s %16.9g %16.3g %12.3g\n", trace.header[1 + j].c_str(), last[1 + j], worst[j], late[j]);
   if (!trace.skipped.empty()) {
     std::printf("  not in the reference (no continuum value):");
     for (const auto& s : trace.skipped) std::printf(" %s", s.c_str());
     std::printf("\n");
   }
-  std::printf("  trace             %s (%zu rows)\n", printable(target.path).c_str(), rows.size());
+  std::printf("  trace             %s (%ld rows)\n", printable(target.path).c_str(), rows);
   return 0;
 }
 

@@ -1,12 +1,12 @@
 // flexsim: simulate and analyse force control of flexible arms from YAML configs.
 // Exit codes: 0 success, 1 internal error, 2 bad input (config or command line),
 // 3 solver or write failure (the rows computed so far are kept as <name>.partial.csv),
-// 130/143 interrupted by SIGINT/SIGTERM (the rows so far kept likewise).
+// 128 + n ended by signal n (SIGINT 130, SIGTERM 143, SIGHUP 129, …: the rows so far kept
+// likewise once there are any; signals.hpp).
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -16,12 +16,13 @@
 #include <string>
 #include <vector>
 
-#include <signal.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 
 #include "analysis_verbs.hpp"
+#include "output_file.hpp"
+#include "signals.hpp"
 
 #include "flexarm/config/load_scenario.hpp"
 #include "flexarm/error.hpp"
@@ -36,49 +37,6 @@ namespace {
 using flexarm::printable;
 using flexarm::config::Scenario;
 using flexarm::models::BuiltModel;
-
-// SIGINT/SIGTERM set this flag (all a handler may safely do besides write, unlink and raise);
-// the run stops at its next row. A second signal ends the process at once: it removes the
-// temporary trace (named here once it exists) and dies of the signal.
-volatile std::sig_atomic_t caught_signal = 0;
-char temporary_trace[4096] = "";
-char temporary_field[4096] = "";
-
-extern "C" void on_signal(int signal)
-{
-  if (caught_signal == 0) {
-    caught_signal = signal;
-    static const char note[] = "\nflexsim: stopping at the next output row (send the signal again to stop at once)\n";
-    (void)!::write(STDERR_FILENO, note, sizeof note - 1);
-    return;
-  }
-  if (temporary_trace[0] != '\0') ::unlink(temporary_trace);
-  if (temporary_field[0] != '\0') ::unlink(temporary_field);
-  std::signal(signal, SIG_DFL);
-  std::raise(signal);
-}
-
-/// Thrown from the row sink when a signal has arrived; unwinds the run.
-struct Interruption {
-  int signal;
-};
-
-/// A signal ignored when flexsim started (a background job of a script ignores SIGINT)
-/// stays ignored.
-void catch_signals()
-{
-  struct sigaction action {};
-  action.sa_handler = on_signal;
-  sigemptyset(&action.sa_mask);
-  action.sa_flags = SA_RESTART;
-  for (int signal : {SIGINT, SIGTERM}) {
-    struct sigaction before {};
-    if (sigaction(signal, nullptr, &before) == 0 && before.sa_handler == SIG_IGN) continue;
-    sigaction(signal, &action, nullptr);
-  }
-}
-
-const char* signal_name(int signal) { return signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : "a signal"; }
 
 /// Flushes stdout: output that could not be written (a full disk, a closed pipe) is a
 /// failure, never exit 0.
@@ -98,8 +56,8 @@ void print_summary(const Scenario& sc, const BuiltModel& model, const std::strin
                    const flexarm::trace::RunSummary& s)
 {
   const bool target = !std::isnan(s.desired_force);  // a run without control has none
-  std::printf("flexsim run %s: %s%s, %s%s%s\n", sc.source.c_str(), target ? model.controller->name().c_str() : "no",
-              " control", model.discretization.c_str(), model.notes.empty() ? "" : ", ", model.notes.c_str());
+  std::printf("flexsim run %s: %s%s, %s%s%s\n", printable(sc.source).c_str(),
+              target ? model.controller->name().c_str() : "no", " control", model.discretization.c_str(), model.notes.empty() ? "" : ", ", model.notes.c_str());
   if (target)
     std::printf("  contact force     final %.6f N, desired %.6f N (error %+.3e N); low-passed %.6f N\n",
                 s.final_force, s.desired_force, s.final_force - s.desired_force, s.final_force_filtered);
@@ -195,47 +153,39 @@ flexarm::trace::OutputTarget output_target(const Scenario& sc, const std::string
                                            const std::optional<std::string>& output)
 {
   if (output) return flexarm::trace::check_output(*output, {config}, "-o");
+  if (!sc.output_file_given) flexsim::refuse_descriptor_stem(config, sc.output_location);
   return flexarm::trace::check_output(sc.output_file, {config}, sc.output_location);
 }
 
-/// Where the field output goes (output.field.file, or "<trace stem>_field.csv" beside the
-/// trace), checked like the trace and refused when it would be the trace or its partial.
+/// Where the field output goes: output.field.file — a relative name from the trace's directory,
+/// as the default "<trace stem>_field.csv" beside the trace — checked like the trace and
+/// refused when it would be the trace or its partial. A trace streamed to a descriptor has no
+/// directory: a relative field file is then from the current one, and the default is refused.
 std::optional<flexarm::trace::OutputTarget> field_target(const Scenario& sc, const std::string& config,
                                                          const flexarm::trace::OutputTarget& trace)
 {
   if (!sc.field.enabled) return std::nullopt;
   std::string path = sc.field.file;
-  if (path.empty()) {
-    std::filesystem::path p(trace.path);
-    p.replace_filename(p.stem().string() + "_field.csv");
-    path = p.string();
-  }
-  flexarm::trace::OutputTarget f = flexarm::trace::check_output(path, {config}, sc.field.file_location);
+  if (path.empty() && trace.descriptor >= 0)
+    throw flexarm::ConfigError(sc.field.file_location + ": the trace goes to a descriptor (" + printable(trace.path) +
+                               "), which has no directory to put the field file in; name it with output.field.file");
+  if (path.empty()) path = flexarm::trace::derived_name(trace.path, "_field.csv");
+  else if (path.front() != '/' && trace.descriptor < 0)
+    path = (std::filesystem::path(trace.path).parent_path() / path).string();
+  flexarm::trace::OutputTarget f =
+      flexarm::trace::check_output(path, {config}, sc.field.file_location, "the field output");
   for (const std::string& taken : {trace.target, trace.partial})
     for (const std::string& mine : {f.target, f.partial})
-      if (std::filesystem::weakly_canonical(taken) == std::filesystem::weakly_canonical(mine))
+      if (!taken.empty() && !mine.empty() &&  // a stream has no partial
+          std::filesystem::weakly_canonical(taken) == std::filesystem::weakly_canonical(mine))
         throw flexarm::ConfigError(sc.field.file_location + ": the field file " + printable(path) +
                                    " would be the trace's (or its partial's) own file; give it another name");
   return f;
 }
 
-/// The temporary file's name where a second signal's handler can unlink it.
-void remember_temporary(char* slot, std::size_t size, const std::string& name)
-{
-  if (name.size() >= size) return;
-  sigset_t block, old;
-  sigemptyset(&block);
-  sigaddset(&block, SIGINT);
-  sigaddset(&block, SIGTERM);
-  sigprocmask(SIG_BLOCK, &block, &old);
-  std::memcpy(slot, name.c_str(), name.size() + 1);
-  sigprocmask(SIG_SETMASK, &old, nullptr);
-}
-
 int run(const std::string& config, const std::optional<std::string>& output, const std::vector<std::string>& sets,
         bool quiet)
 {
-  catch_signals();
   const Scenario sc = flexarm::config::load_scenario(config, sets);
   // Before any work: the trace must not replace the config, a directory or a device.
   const flexarm::trace::OutputTarget target = output_target(sc, config, output);
@@ -248,82 +198,54 @@ int run(const std::string& config, const std::optional<std::string>& output, con
     field.stations = flexarm::field_stations(model, sc.field.station_count, sc.field.stations, sc.field.stations_location);
     field.stride = sc.field.stride;
   }
-  if (caught_signal) {
-    std::fprintf(stderr, "flexsim: interrupted by %s before the run started; nothing was written\n",
-                 signal_name(caught_signal));
-    return 128 + caught_signal;
-  }
-  flexarm::trace::CsvWriter writer(target, flexarm::trace::header(model.columns));
-  remember_temporary(temporary_trace, sizeof temporary_trace, writer.temporary());
-  std::unique_ptr<flexarm::trace::CsvWriter> field_writer;
+  flexsim::OutputFile trace(target, flexarm::trace::header(model.columns));
+  std::unique_ptr<flexsim::OutputFile> field_file;
+  std::vector<flexsim::OutputFile*> outputs{&trace};
   if (field_out) {
     std::vector<std::string> columns{"t", "x"};
     for (const auto& q : model.field_quantities) columns.push_back(q.name);
-    field_writer = std::make_unique<flexarm::trace::CsvWriter>(*field_out, columns);
-    remember_temporary(temporary_field, sizeof temporary_field, field_writer->temporary());
-    field.sink = [&](const std::vector<double>& row) { field_writer->write(row); };
+    field_file = std::make_unique<flexsim::OutputFile>(*field_out, columns);
+    field.sink = [&](const std::vector<double>& row) { field_file->write(row); };
+    outputs.push_back(field_file.get());
   }
-  const std::string shown = printable(target.path);
-  Progress progress(sc.simulation.t_end, !quiet);
+  // A progress line would land in a trace streamed to the terminal.
+  const bool show_progress = !quiet && !trace.streamed() && !(field_file && field_file->streamed());
   double t_last = 0.0;
-  auto keep = [&](const char* what, bool to_t_last) {
-    progress.clear();
-    const std::string partial = printable(writer.keep_partial());
-    temporary_trace[0] = '\0';
-    char to[64] = "";
-    if (to_t_last) std::snprintf(to, sizeof to, " (to t = %.9g s)", t_last);
-    std::fprintf(stderr, "flexsim: the %ld complete rows %s%s are in %s; %s was not written (a file of that "
-                 "name is left as it was)\n", writer.rows_on_disk(), what, to, partial.c_str(), shown.c_str());
-    if (field_writer) {
-      const std::string field_partial = printable(field_writer->keep_partial());
-      temporary_field[0] = '\0';
-      std::fprintf(stderr, "flexsim: the field rows so far are in %s; %s was not written\n", field_partial.c_str(),
-                   printable(field_out->path).c_str());
-    }
-  };
   flexarm::trace::RunSummary summary;
-  try {
-    summary = flexarm::run_model(
-        model, sc.simulation,
-        [&](const std::vector<double>& row) {
-          writer.write(row);
-          t_last = row[0];
-          if (caught_signal) throw Interruption{int(caught_signal)};
-          progress.update(row[0]);
-        },
-        field);
-    progress.clear();
-    if (field_writer) {
-      field_writer->commit();
-      temporary_field[0] = '\0';
-    }
-    writer.commit();
-    temporary_trace[0] = '\0';
-  } catch (const flexarm::SolverError& e) {
-    progress.clear();
-    std::fprintf(stderr, "flexsim: solver failure at t = %.9g s: %s\n", e.time(), printable(e.what(), 4000).c_str());
-    keep("computed before the failure", true);
-    return 3;
-  } catch (const flexarm::WriteError& e) {
-    progress.clear();
-    std::fprintf(stderr, "flexsim: %s\n", printable(e.what(), 4000).c_str());
-    keep("written before the failure", false);
-    return 3;
-  } catch (const Interruption& i) {
-    progress.clear();
-    std::fprintf(stderr, "flexsim: interrupted by %s at t = %.9g s; the run stopped\n", signal_name(i.signal), t_last);
-    keep("computed so far", true);
-    return 128 + i.signal;
-  }
+  const int code = flexsim::write_guarded(
+      outputs,
+      [&] {
+        Progress progress(sc.simulation.t_end, show_progress);
+        summary = flexarm::run_model(
+            model, sc.simulation,
+            [&](const std::vector<double>& row) {
+              t_last = row[0];
+              trace.write(row);
+              flexsim::stop_if_asked();
+              progress.update(row[0]);
+            },
+            field);
+        progress.clear();
+        if (field_file) field_file->commit();
+        trace.commit();
+      },
+      [&] {
+        char at[64];
+        std::snprintf(at, sizeof at, "t = %.9g s", t_last);
+        return std::string(at);
+      });
+  if (code != 0) return code;
+  const std::string shown = printable(target.path);
   if (!quiet) {
     print_summary(sc, model, shown, summary);
-    if (field_writer)
+    if (field_file)
       std::printf("  field             %s (%zu stations, every %ld trace rows)\n", printable(field_out->path).c_str(),
                   field.stations.size(), field.stride);
   }
-  const int code = finish_stdout(0);
-  if (code != 0) std::fprintf(stderr, "flexsim: the trace %s is complete; only the summary is lost\n", shown.c_str());
-  return code;
+  const int stdout_code = finish_stdout(0);
+  if (stdout_code != 0)
+    std::fprintf(stderr, "flexsim: the trace %s is complete; only the summary is lost\n", shown.c_str());
+  return stdout_code;
 }
 
 int validate(const std::string& config, const std::vector<std::string>& sets)
@@ -387,6 +309,7 @@ int equilibrium(const std::string& config, const std::vector<std::string>& sets,
 
 int main(int argc, char** argv)
 {
+  flexsim::catch_signals();
   CLI::App app{"flexsim " FLEXARM_VERSION_STRING
                ": force control of flexible arms (beam FE + constrained DAE + SUNDIALS IDA)"};
   app.set_version_flag("--version", "flexsim " FLEXARM_VERSION_STRING);
@@ -402,8 +325,8 @@ int main(int argc, char** argv)
   run_cmd->add_option("--set", sets, "override a config value: key.path=value (repeatable)");
   run_cmd->add_flag("-q,--quiet", quiet, "no progress line, no summary");
   run_cmd->footer("Every config key, its unit, default and range: docs/config.md. Exit codes: 0 ok, 2 bad input,\n"
-                  "3 solver or write failure (rows so far kept as <name>.partial.csv), 130/143 interrupted by\n"
-                  "SIGINT/SIGTERM (rows so far kept likewise), 1 internal error.");
+                  "3 solver or write failure (rows so far kept as <name>.partial.csv), 128 + n ended by signal n\n"
+                  "(130 SIGINT, 143 SIGTERM, 129 SIGHUP, ...: rows so far kept likewise), 1 internal error.");
 
   auto* validate_cmd = app.add_subcommand("validate", "check a config (keys, types, ranges) without running it");
   validate_cmd->add_option("config", config, "scenario YAML file")->required();
@@ -469,7 +392,7 @@ int main(int argc, char** argv)
   reference_cmd->add_flag("-q,--quiet", reference_request.quiet, "no summary");
   reference_cmd->footer("Columns: those of flexsim run that the continuum defines, then <column>_error for each "
                         "(docs/trace.md).\nExit codes: 0 ok, 2 bad input, 3 the pole search or the series failed "
-                        "(nothing written).");
+                        "(rows so far kept as <name>.partial.csv), 128 + n ended by signal n (likewise).");
 
   try {
     app.parse(argc, argv);

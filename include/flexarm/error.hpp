@@ -37,24 +37,47 @@ class WriteError : public Error {
   using Error::Error;
 };
 
-/// `text` as it may appear in a message: control characters (below 0x20, and 0x7f) are
-/// escaped (\n, \t, \x01, …; UTF-8 text passes), and text longer than `max` bytes is cut
-/// there with "… (N bytes)" appended, so a message is one line of bounded length.
+/// `text` as it may appear in a message: control characters (below 0x20, 0x7f and the C1
+/// controls U+0080–U+009F) and bytes that are not UTF-8 are escaped (\n, \t, \x01, \xff, …;
+/// UTF-8 text passes), and text longer than `max` bytes is cut there (before a character that
+/// would cross it) with "… (N bytes)" appended, so a message is one line of bounded length.
 [[nodiscard]] inline std::string printable(const std::string& text, std::size_t max = 200)
 {
   std::string out;
   const std::size_t n = text.size() < max ? text.size() : max;
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    if (c == '\n') out += "\\n";
-    else if (c == '\t') out += "\\t";
-    else if (c == '\r') out += "\\r";
-    else if (c < 0x20 || c == 0x7f) {
-      char hex[8];
-      std::snprintf(hex, sizeof hex, "\\x%02x", c);
-      out += hex;
+  const auto byte = [&](std::size_t i) { return i < text.size() ? static_cast<unsigned char>(text[i]) : 0u; };
+  const auto escape = [&](unsigned c) {
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "\\x%02x", c);
+    out += hex;
+  };
+  std::size_t i = 0;
+  while (i < n) {
+    const unsigned c = byte(i);
+    if (c < 0x80) {
+      if (c == '\n') out += "\\n";
+      else if (c == '\t') out += "\\t";
+      else if (c == '\r') out += "\\r";
+      else if (c < 0x20 || c == 0x7f) escape(c);
+      else out += char(c);
+      ++i;
+      continue;
+    }
+    // A UTF-8 sequence: its length from the lead byte, the range of its second byte (which
+    // rules out overlong forms, surrogates and code points above U+10FFFF), then 0x80–0xbf.
+    const std::size_t length = c >= 0xc2 && c <= 0xdf ? 2 : c >= 0xe0 && c <= 0xef ? 3 : c >= 0xf0 && c <= 0xf4 ? 4 : 0;
+    const unsigned low = c == 0xe0 ? 0xa0 : c == 0xf0 ? 0x90 : 0x80, high = c == 0xed ? 0x9f : c == 0xf4 ? 0x8f : 0xbf;
+    bool valid = length > 0 && byte(i + 1) >= low && byte(i + 1) <= high;
+    for (std::size_t k = 2; valid && k < length; ++k) valid = byte(i + k) >= 0x80 && byte(i + k) <= 0xbf;
+    if (valid && c == 0xc2 && byte(i + 1) <= 0x9f) valid = false;  // a C1 control: escaped byte by byte
+    if (!valid) {
+      escape(c);
+      ++i;
+    } else if (i + length > n) {
+      break;  // the cut: not inside a character
     } else {
-      out += char(c);  // UTF-8 sequences pass (a cut may split the last one: harmless)
+      out.append(text, i, length);
+      i += length;
     }
   }
   if (n < text.size()) out += "… (" + std::to_string(text.size()) + " bytes)";

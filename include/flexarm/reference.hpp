@@ -33,10 +33,12 @@ struct ReferenceTrace {
   analysis::PoleSet poles;
   std::size_t terms = 0;  ///< exponentials in the series
 };
-using ReferenceRow = std::function<void(const std::vector<double>& row)>;
+/// Receives each row as it is computed, with the trace so far (its header, units, poles and
+/// terms are complete from the first row on: a writer can open its file then).
+using ReferenceRow = std::function<void(const ReferenceTrace& so_far, const std::vector<double>& row)>;
 
 /// The scenario's trace columns that have a continuum value, at t = kΔt (k = 0 … output_rows),
-/// each with its error estimate; each row goes to `observe`. From rest or from the equilibrium
+/// each with its error estimate; each row goes to `observe`, which may throw to stop. From rest or from the equilibrium
 /// (options.start_at_equilibrium), with its disturbance pulses and prescribed motions.
 ReferenceTrace reference(const models::BuiltModel& model, const SimulationOptions& simulation,
                          const ReferenceOptions& options, const ReferenceRow& observe);

@@ -379,7 +379,8 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
     output.fail("interval", std::string(what) + "; raise output.interval, or output.max_rows if the disk holds it");
   }
   s.output_file = output.text("file", std::filesystem::path(path).stem().string() + ".csv");
-  if (output.has("file")) {
+  s.output_file_given = output.has("file");
+  if (s.output_file_given) {
     if (s.output_file.empty()) output.fail("file", "is empty; name the trace file");
     s.output_location = reader.location(output.node("file"), output.path("file"));
   } else {

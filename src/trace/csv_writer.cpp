@@ -8,7 +8,9 @@
 #include <cstring>
 
 #include <fcntl.h>
+#include <linux/magic.h>
 #include <sys/stat.h>
+#include <sys/statfs.h>
 #include <sys/types.h>
 #include <unistd.h>
 
@@ -35,6 +37,54 @@ std::string name_of(const std::string& path)
   return slash == std::string::npos ? path : path.substr(slash + 1);
 }
 
+/// `name` in the directory of `path` ("a/b.csv", "x" -> "a/x"; "b.csv", "x" -> "x").
+std::string beside(const std::string& path, const std::string& name)
+{
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? name : path.substr(0, slash + 1) + name;
+}
+
+/// A file name's stem as std::filesystem has it: without its last extension; a name that
+/// starts with its only dot (".csv") is all stem.
+std::string stem_of(const std::string& name)
+{
+  const auto dot = name.find_last_of('.');
+  return dot == std::string::npos || dot == 0 ? name : name.substr(0, dot);
+}
+
+/// prefix + stem + suffix, the stem cut (at a UTF-8 character boundary) so that the name fits
+/// the limit on a name's length in `dir` (255 bytes on most file systems).
+std::string fitted(const std::string& dir, const std::string& prefix, std::string stem, const std::string& suffix)
+{
+  const long limit = ::pathconf(dir.c_str(), _PC_NAME_MAX);
+  const std::size_t most = std::size_t(limit > 0 ? limit : 255);
+  const std::size_t room = most - std::min<std::size_t>(prefix.size() + suffix.size(), most / 2);
+  if (stem.size() > room) {
+    std::size_t cut = room;
+    while (cut > 0 && (static_cast<unsigned char>(stem[cut]) & 0xC0) == 0x80) --cut;  // not inside a character
+    stem.resize(cut);
+  }
+  return prefix + stem + suffix;
+}
+
+/// The n-th name tried for the partial trace of `target`: <stem>.partial.csv, <stem>.partial.1.csv, …
+std::string partial_name(const std::string& target, int n)
+{
+  const std::string suffix = n == 0 ? ".partial.csv" : ".partial." + std::to_string(n) + ".csv";
+  return beside(target, fitted(directory_of(target), "", stem_of(name_of(target)), suffix));
+}
+
+/// rename(2) that never replaces a file: false, errno EEXIST, when `to` exists.
+bool rename_new(const std::string& from, const std::string& to)
+{
+  if (::renameat2(AT_FDCWD, from.c_str(), AT_FDCWD, to.c_str(), RENAME_NOREPLACE) == 0) return true;
+  if (errno != EINVAL && errno != ENOSYS) return false;
+  // No RENAME_NOREPLACE on this file system (NFS): link(2) does not replace either.
+  if (::link(from.c_str(), to.c_str()) != 0) return false;
+  ::unlink(from.c_str());
+  return true;
+}
+
 const char* kind_of(mode_t mode)
 {
   if (S_ISDIR(mode)) return "a directory";
@@ -45,14 +95,58 @@ const char* kind_of(mode_t mode)
   return "not a regular file";
 }
 
+bool on_procfs(const std::string& dir)
+{
+  struct statfs fs {};
+  return ::statfs(dir.c_str(), &fs) == 0 && fs.f_type == PROC_SUPER_MAGIC;
+}
+
+/// N for a name that is a descriptor number ("0" … "99999999"), else -1.
+int descriptor_number(const std::string& name)
+{
+  if (name.empty() || name.size() > 8 || name.find_first_not_of("0123456789") != std::string::npos) return -1;
+  return std::stoi(name);
+}
+
+bool same_file(const struct stat& a, const struct stat& b) { return a.st_dev == b.st_dev && a.st_ino == b.st_ino; }
+
+/// What `path` leads to: a file's name (which need not exist yet) or one of this process's
+/// descriptors (descriptor >= 0, file: the /proc entry reached).
+struct Resolved {
+  std::string file;
+  int descriptor = -1;
+};
+
+/// The descriptor of this process that `entry`, a name in /proc (the user's `path` led there),
+/// stands for. Only a process's fd/N entries name descriptors: anything else in /proc, a
+/// descriptor that is not open, and another process's descriptor are refused.
+int descriptor_of(const std::string& entry, const std::string& path, const std::string& origin)
+{
+  const std::string shown = entry == path ? quoted(path) : quoted(path) + " (-> " + quoted(entry) + ")";
+  const int n = descriptor_number(name_of(entry));
+  struct stat link {};
+  if (n < 0 || ::lstat(entry.c_str(), &link) != 0 || !S_ISLNK(link.st_mode)) {
+    if (n >= 0 && ::fcntl(n, F_GETFD) < 0)
+      throw ConfigError(origin + ": " + shown + " names descriptor " + std::to_string(n) + ", which is not open");
+    throw ConfigError(origin + ": " + shown + " is in /proc; an output is a regular file or one of flexsim's own "
+                      "open descriptors (/dev/stdout, /dev/stderr, /dev/fd/N)");
+  }
+  struct stat open {}, mine {};
+  if (::stat(entry.c_str(), &open) != 0 || ::fstat(n, &mine) != 0 || !same_file(open, mine))
+    throw ConfigError(origin + ": " + shown + " is a descriptor of another process; flexsim writes to its own "
+                      "(/dev/stdout, /dev/stderr, /dev/fd/N) or to a file");
+  return n;
+}
+
 /// Follows symlinks at `path` (relative ones from the link's directory) to the name of the
-/// file they lead to, which need not exist yet.
-std::string resolve_links(const std::string& path, const std::string& origin)
+/// file they lead to, or to the descriptor they name (/dev/stdout -> /proc/self/fd/1).
+Resolved resolve(const std::string& path, const std::string& origin)
 {
   std::string p = path;
   for (int hops = 0;; ++hops) {
+    if (on_procfs(directory_of(p))) return {p, descriptor_of(p, path, origin)};
     struct stat st {};
-    if (::lstat(p.c_str(), &st) != 0 || !S_ISLNK(st.st_mode)) return p;
+    if (::lstat(p.c_str(), &st) != 0 || !S_ISLNK(st.st_mode)) return {p, -1};
     if (hops == 40) throw ConfigError(origin + ": " + quoted(path) + ": too many levels of symbolic links");
     std::vector<char> buffer(std::size_t(std::max<off_t>(st.st_size, 255)) + 2);
     const ssize_t n = ::readlink(p.c_str(), buffer.data(), buffer.size() - 1);
@@ -62,16 +156,45 @@ std::string resolve_links(const std::string& path, const std::string& origin)
   }
 }
 
-bool same_file(const struct stat& a, const struct stat& b) { return a.st_dev == b.st_dev && a.st_ino == b.st_ino; }
+/// The input among `inputs` that `st` is, or nullptr.
+const std::string* input_among(const struct stat& st, const std::vector<std::string>& inputs)
+{
+  for (const auto& in : inputs) {
+    struct stat is {};
+    if (::stat(in.c_str(), &is) == 0 && same_file(st, is)) return &in;
+  }
+  return nullptr;
+}
+
+std::string destroys(const std::string& shown, const std::string& input, const std::string& origin,
+                     const std::string& what)
+{
+  return origin + ": " + shown + " is the input " + quoted(input) + "; writing " + what +
+         " there would destroy it: choose another name";
+}
+
+/// Throws unless descriptor `n` (named by `path`) is open for writing and none of the inputs.
+void check_descriptor(int n, const std::string& path, const std::vector<std::string>& inputs,
+                      const std::string& origin, const std::string& what)
+{
+  const int flags = ::fcntl(n, F_GETFL);
+  if (flags < 0 || (flags & O_ACCMODE) == O_RDONLY)
+    throw ConfigError(origin + ": " + quoted(path) + ": descriptor " + std::to_string(n) +
+                      " is not open for writing");
+  struct stat st {};
+  if (::fstat(n, &st) == 0)
+    if (const std::string* input = input_among(st, inputs))
+      throw ConfigError(destroys(quoted(path), *input, origin, what));
+}
 
 /// Throws unless `file` is absent or a regular file that is none of the inputs.
-void check_file(const std::string& file, const std::string& path, const std::vector<struct stat>& inputs,
-                const std::vector<std::string>& input_names, const std::string& origin, const char* what)
+void check_file(const std::string& file, const std::string& path, const std::vector<std::string>& inputs,
+                const std::string& origin, const std::string& what)
 {
   struct stat st {};
   if (::stat(file.c_str(), &st) != 0) {
     if (errno == ENOENT) return;
-    throw ConfigError(origin + ": " + quoted(file) + ": cannot use it as " + what + ": " + reason(errno));
+    throw ConfigError(origin + ": " + quoted(file) + ": cannot use it for " + what + ": " + reason(errno));
   }
   const std::string shown = file == path ? quoted(path) : quoted(path) + " (-> " + quoted(file) + ")";
   if (S_ISDIR(st.st_mode)) throw ConfigError(origin + ": " + shown + " is a directory; name a file for " + what);
@@ -80,30 +203,27 @@ void check_file(const std::string& file, const std::string& path, const std::vec
                       " must be a regular file (it is written to a temporary file and renamed over "
                       "the name, which would replace it)");
   }
-  for (std::size_t i = 0; i < inputs.size(); ++i)
-    if (same_file(st, inputs[i]))
-      throw ConfigError(origin + ": " + shown + " is the input " + quoted(input_names[i]) + "; writing " + what +
-                        " there would destroy it: choose another output name (-o)");
+  if (const std::string* input = input_among(st, inputs)) throw ConfigError(destroys(shown, *input, origin, what));
 }
 
 }  // namespace
 
-OutputTarget check_output(const std::string& path, const std::vector<std::string>& inputs, const std::string& origin)
+OutputTarget check_output(const std::string& path, const std::vector<std::string>& inputs, const std::string& origin,
+                          const std::string& what)
 {
-  if (path.empty()) throw ConfigError(origin + ": the trace path is empty");
+  if (path.empty()) throw ConfigError(origin + ": the path of " + what + " is empty");
   if (path.back() == '/') throw ConfigError(origin + ": " + quoted(path) + " ends with '/': name a file, not a directory");
-  std::vector<struct stat> input_stats;
-  std::vector<std::string> input_names;
-  for (const auto& in : inputs) {
-    struct stat st {};
-    if (::stat(in.c_str(), &st) == 0) {
-      input_stats.push_back(st);
-      input_names.push_back(in);
-    }
-  }
   OutputTarget out;
   out.path = path;
-  out.target = resolve_links(path, origin);
+  out.origin = origin;
+  const Resolved r = resolve(path, origin);
+  if (r.descriptor >= 0) {
+    check_descriptor(r.descriptor, path, inputs, origin, what);
+    out.target = path;
+    out.descriptor = r.descriptor;
+    return out;
+  }
+  out.target = r.file;
   const std::string name = name_of(out.target);
   if (name == "." || name == "..") throw ConfigError(origin + ": " + quoted(path) + " is a directory; name a file");
   const std::string dir = directory_of(out.target);
@@ -114,12 +234,23 @@ OutputTarget check_output(const std::string& path, const std::vector<std::string
   if (!S_ISDIR(dst.st_mode)) throw ConfigError(origin + ": " + quoted(path) + ": " + quoted(dir) + " is not a directory");
   if (::access(dir.c_str(), W_OK | X_OK) != 0)
     throw ConfigError(origin + ": " + quoted(path) + ": cannot write in " + quoted(dir) + ": " + reason(errno));
-  check_file(out.target, path, input_stats, input_names, origin, "the trace");
-  const auto dot = name.find_last_of('.');
-  const std::string stem = dot == std::string::npos || dot == 0 ? name : name.substr(0, dot);
-  out.partial = (dir == "." && out.target.find('/') == std::string::npos ? "" : dir + "/") + stem + ".partial.csv";
-  check_file(out.partial, out.partial, input_stats, input_names, origin, "the partial trace");
+  check_file(out.target, path, inputs, origin, what);
+  out.partial = partial_name(out.target, 0);  // never an existing file's name when kept: no check needed
   return out;
+}
+
+bool names_descriptor(const std::string& path)
+{
+  try {
+    return resolve(path, "").descriptor >= 0;
+  } catch (const ConfigError&) {  // in /proc, but no descriptor of this process
+    return true;
+  }
+}
+
+std::string derived_name(const std::string& path, const std::string& suffix)
+{
+  return beside(path, fitted(directory_of(path), "", stem_of(name_of(path)), suffix));
 }
 
 CsvWriter::CsvWriter(std::string path, std::vector<std::string> columns)
@@ -131,25 +262,33 @@ CsvWriter::CsvWriter(OutputTarget target, std::vector<std::string> columns)
     : out_(std::move(target)), columns_(std::move(columns))
 {
   if (columns_.empty()) throw Error("CsvWriter: a trace needs at least one column");
-  const std::string dir = directory_of(out_.target);
-  std::string pattern = (out_.target.find('/') == std::string::npos ? "" : dir + "/") + "." + name_of(out_.target) +
-                        ".XXXXXX.tmp";
-  std::vector<char> name(pattern.begin(), pattern.end());
-  name.push_back('\0');
-  fd_ = ::mkostemps(name.data(), 4, O_CLOEXEC);  // O_CREAT | O_EXCL: never an existing file
-  if (fd_ < 0) throw ConfigError(quoted(out_.path) + ": cannot create a temporary file in " + quoted(dir) + ": " +
-                                 reason(errno));
-  temporary_ = name.data();
-  // mkstemp makes the file 0600; give it the mode (and owner) a plain create or the file it
-  // replaces would have.
-  struct stat st {};
-  if (::stat(out_.target.c_str(), &st) == 0) {
-    (void)::fchmod(fd_, st.st_mode & 07777);
-    if (::geteuid() == 0) (void)::fchown(fd_, st.st_uid, st.st_gid);
+  const std::string origin = out_.origin.empty() ? "" : out_.origin + ": ";
+  if (streamed()) {
+    fd_ = ::fcntl(out_.descriptor, F_DUPFD_CLOEXEC, 3);  // a copy: the caller may repoint the original
+    if (fd_ < 0)
+      throw ConfigError(origin + quoted(out_.path) + ": cannot use descriptor " + std::to_string(out_.descriptor) +
+                        ": " + reason(errno));
   } else {
-    const mode_t mask = ::umask(0);
-    ::umask(mask);
-    (void)::fchmod(fd_, 0666 & ~mask);
+    const std::string dir = directory_of(out_.target);
+    const std::string pattern = beside(out_.target, fitted(dir, ".", name_of(out_.target), ".XXXXXX.tmp"));
+    std::vector<char> name(pattern.begin(), pattern.end());
+    name.push_back('\0');
+    fd_ = ::mkostemps(name.data(), 4, O_CLOEXEC);  // O_CREAT | O_EXCL: never an existing file
+    if (fd_ < 0)
+      throw ConfigError(origin + quoted(out_.path) + ": cannot create a temporary file in " + quoted(dir) + ": " +
+                        reason(errno));
+    temporary_ = name.data();
+    // mkstemp makes the file 0600; give it the mode (and owner) a plain create or the file it
+    // replaces would have.
+    struct stat st {};
+    if (::stat(out_.target.c_str(), &st) == 0) {
+      (void)::fchmod(fd_, st.st_mode & 07777);
+      if (::geteuid() == 0) (void)::fchown(fd_, st.st_uid, st.st_gid);
+    } else {
+      const mode_t mask = ::umask(0);
+      ::umask(mask);
+      (void)::fchmod(fd_, 0666 & ~mask);
+    }
   }
   for (std::size_t i = 0; i < columns_.size(); ++i) {
     buffer_ += columns_[i];
@@ -180,6 +319,12 @@ void CsvWriter::write(const std::vector<double>& row)
   if (buffer_.size() >= (std::size_t(1) << 20)) flush();
 }
 
+void CsvWriter::fail(const std::string& doing, int error)
+{
+  failed_ = true;
+  throw WriteError(quoted(out_.target) + ": " + doing + ": " + reason(error));
+}
+
 void CsvWriter::flush()
 {
   std::size_t done = 0;
@@ -196,10 +341,9 @@ void CsvWriter::flush()
         complete_ += (long long)(last + 1);
         rows_on_disk_ += newlines - (header_pending ? 1 : 0);
       }
-      failed_ = true;
       buffer_.clear();
       buffered_rows_ = 0;
-      throw WriteError(quoted(out_.target) + ": writing the trace failed: " + reason(error));
+      fail("writing the trace failed", error);
     }
     done += std::size_t(n);
   }
@@ -213,25 +357,18 @@ void CsvWriter::close_file()
 {
   const int fd = fd_;
   fd_ = -1;
-  if (::close(fd) != 0 && errno != EINTR) {
-    failed_ = true;
-    throw WriteError(quoted(out_.target) + ": writing the trace failed: " + reason(errno));
-  }
+  if (::close(fd) != 0 && errno != EINTR) fail("writing the trace failed", errno);
 }
 
 void CsvWriter::commit()
 {
   if (fd_ < 0 || failed_) throw Error("CsvWriter::commit: the trace is closed");
   flush();
-  if (::fsync(fd_) != 0 && errno != EINVAL) {
-    failed_ = true;
-    throw WriteError(quoted(out_.target) + ": writing the trace failed (fsync): " + reason(errno));
-  }
+  // A pipe or a terminal cannot be synced (EINVAL): nothing is lost by that.
+  if (::fsync(fd_) != 0 && errno != EINVAL) fail("writing the trace failed (fsync)", errno);
   close_file();
-  if (::rename(temporary_.c_str(), out_.target.c_str()) != 0) {
-    failed_ = true;
-    throw WriteError(quoted(out_.target) + ": cannot move the trace into place: " + reason(errno));
-  }
+  if (streamed()) return;
+  if (::rename(temporary_.c_str(), out_.target.c_str()) != 0) fail("cannot move the trace into place", errno);
   temporary_.clear();
   const int dir = ::open(directory_of(out_.target).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dir >= 0) {  // make the rename durable; a file system that cannot is no reason to fail
@@ -242,7 +379,6 @@ void CsvWriter::commit()
 
 std::string CsvWriter::keep_partial()
 {
-  if (temporary_.empty()) throw Error("CsvWriter::keep_partial: nothing to keep");
   if (fd_ >= 0) {
     if (!failed_) {
       try {
@@ -250,19 +386,31 @@ std::string CsvWriter::keep_partial()
       } catch (const WriteError&) {  // keep what reached the disk whole
       }
     }
-    if (failed_) (void)::ftruncate(fd_, off_t(complete_));
+    if (failed_ && !streamed()) (void)::ftruncate(fd_, off_t(complete_));
     (void)::fsync(fd_);
     ::close(fd_);
     fd_ = -1;
   }
-  if (::rename(temporary_.c_str(), out_.partial.c_str()) != 0) {
-    const int error = errno;
+  if (streamed()) return "";
+  if (temporary_.empty()) throw Error("CsvWriter::keep_partial: nothing to keep");
+  if (rows_on_disk_ == 0) {  // a header alone is nothing to keep
     ::unlink(temporary_.c_str());
     temporary_.clear();
-    throw WriteError(quoted(out_.partial) + ": cannot keep the partial trace: " + reason(error));
+    return "";
   }
-  temporary_.clear();
-  return out_.partial;
+  int error = EEXIST;
+  for (int n = 0; n < 1000 && error == EEXIST; ++n) {
+    const std::string name = partial_name(out_.target, n);
+    if (rename_new(temporary_, name)) {
+      temporary_.clear();
+      return name;
+    }
+    error = errno;
+  }
+  const std::string left = temporary_;
+  temporary_.clear();  // the rows stay where they are
+  throw WriteError(quoted(out_.partial) + ": cannot keep the partial trace (" + reason(error) + "); its rows are in " +
+                   quoted(left));
 }
 
 }  // namespace flexarm::trace

@@ -3,53 +3,7 @@
 # interruptions keep the complete rows, the time grid is exact, YAML is strict, runs are
 # bounded, messages are safe to print. Every check runs in a fresh temporary directory.
 # Usage: data_safety.sh FLEXSIM ROOT
-set -u
-flexsim=$(realpath "$1")
-root=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-passes=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-ok() { passes=$((passes + 1)); echo "ok   $*"; }
-pds="$root/data/morita2002/pds_step.yaml"
-short=(--set solver.t_end=0.01 --set discretization.elements=2 --set discretization.modes=all)
-
-# A fresh directory with a copy of the config as c.yaml; `saved` keeps its bytes to compare.
-fresh() {
-  dir="$work/case$((passes + failures))"
-  mkdir -p "$dir" && cd "$dir" || exit 1
-  cp "$pds" c.yaml && cp "$pds" saved.yaml
-}
-# run EXPECTED_RC FRAGMENT CMD...: the exit code, and a fragment of stderr.
-expect() {
-  local rc=$1 fragment=$2 name=$3
-  shift 3
-  "$@" >stdout 2>stderr
-  local got=$?
-  if [[ $got -ne $rc ]]; then fail "$name: exit $got, expected $rc: $(head -c 400 stderr)"; return 1; fi
-  if [[ "$(cat stderr)" != *"$fragment"* ]]; then fail "$name: message lacks '$fragment': $(head -c 400 stderr)"; return 1; fi
-  return 0
-}
-untouched() { cmp -s c.yaml saved.yaml; }
-# The temporary files flexsim would leave: hidden ".<name>.XXXXXX.tmp".
-temps() { ls -a | grep -E '^\..+\.[A-Za-z0-9]{6}\.tmp$'; }
-# Every line of a CSV has as many fields as its header and the file ends with a newline.
-complete_rows() {
-  [[ -s "$1" && "$(tail -c 1 "$1" | od -An -c | tr -d ' ')" == '\n' ]] || return 1
-  awk -F, 'NR == 1 { n = NF } NF != n { bad = 1 } END { exit bad }' "$1"
-}
-# Every row's t is exactly k·Δt (Δt = $2), as Python parses both.
-grid_exact() {
-  /usr/bin/python3 - "$1" "$2" <<'PY'
-import csv, sys
-rows = list(csv.reader(open(sys.argv[1])))
-dt = float(sys.argv[2])
-t = rows[0].index("t")
-for k, r in enumerate(rows[1:]):
-    assert float(r[t]) == k * dt, (k, r[t], k * dt)
-PY
-}
+source "$(dirname "$0")/lib.sh"
 
 # ---------------------------------------------------------------- 1. outputs
 fresh
@@ -96,7 +50,7 @@ for o in out out/ . ..; do  # a 1000 s run: refused at once, not after the run
 done
 
 fresh
-expect 2 "-o: the trace path is empty" "-o ''" "$flexsim" run c.yaml -o "" "${short[@]}" && ok "-o '': refused" ||
+expect 2 "-o: the path of the trace is empty" "-o ''" "$flexsim" run c.yaml -o "" "${short[@]}" && ok "-o '': refused" ||
   fail "-o ''"
 expect 2 "--set output.file" "--set output.file=" "$flexsim" run c.yaml --set output.file= "${short[@]}" &&
   ok "--set output.file= (empty): refused, naming --set" || fail "--set output.file="
@@ -111,9 +65,13 @@ if mknod dev c 1 3 2>/dev/null; then
     [[ -z "$(temps)" ]] && ok "-o a character device (mknod): refused, the node kept" || fail "-o char device"
   mkfifo fifo && expect 2 "'fifo' is a FIFO" "fifo" "$flexsim" run c.yaml -o fifo "${short[@]}" && [[ -p fifo ]] &&
     ok "-o a FIFO: refused" || fail "-o FIFO"
+  # A partial name that is taken (here by a device) is never replaced: the rows get the next free one.
   mkdir -p p && mknod p/t.partial.csv c 1 3 &&
-    expect 2 "the partial trace must be a regular file" "partial is a device" "$flexsim" run c.yaml -o p/t.csv "${short[@]}" &&
-    [[ -c p/t.partial.csv ]] && ok "a device at the partial-trace name: refused up front" || fail "partial device"
+    expect 3 "are in p/t.partial.1.csv" "partial is a device" bash -c "ulimit -f 200 && exec \"$flexsim\" run c.yaml -q \
+      -o p/t.csv --set solver.t_end=3 --set discretization.elements=2 --set discretization.modes=all" &&
+    [[ -c p/t.partial.csv ]] && complete_rows p/t.partial.1.csv &&
+    ok "a device at the partial-trace name: kept, the rows in t.partial.1.csv" ||
+    fail "partial device: $(ls -la p)"
 else
   echo "skip character device checks: mknod is not permitted here"
 fi
@@ -124,8 +82,7 @@ expect 2 "'/dev/null' is a character device" "/dev/null" "$flexsim" run c.yaml -
 # reason, the old file untouched, the complete rows written kept, no temporary file left.
 fresh
 echo "old results" >big.csv && echo "user's own" >big.csv.tmp
-(
-  trap '' XFSZ
+(  # SIGXFSZ is not ignored here: flexsim ignores it, so that the write fails with EFBIG
   ulimit -f 200
   exec "$flexsim" run c.yaml -q -o big.csv --set solver.t_end=3 --set discretization.elements=2 --set discretization.modes=all
 ) >stdout 2>stderr
@@ -186,44 +143,26 @@ echo "user's own" >m.csv.tmp && echo "old" >kept.csv && chmod 600 kept.csv
 # Job control on: a background job of a script would otherwise start with SIGINT ignored
 # (and flexsim leaves an ignored signal ignored).
 set -m
-for sig in INT TERM; do
-  fresh
-  echo "old results" >long.csv && echo "user's own" >long.csv.tmp
-  "$flexsim" run c.yaml -q -o long.csv --set solver.t_end=1000 --set solver.method=ida 2>stderr &
-  pid=$!
-  for _ in $(seq 100); do [[ -n "$(temps)" ]] && break; sleep 0.1; done
-  sleep 1
-  kill -s "$sig" $pid
-  wait $pid
-  rc=$?
-  want=$([[ $sig == INT ]] && echo 130 || echo 143)
-  if [[ $rc -eq $want && "$(cat stderr)" == *"interrupted by SIG$sig"* && "$(cat stderr)" == *"long.partial.csv"* &&
-        "$(cat long.csv)" == "old results" && "$(cat long.csv.tmp)" == "user's own" && -z "$(temps)" ]] &&
-    complete_rows long.partial.csv && grid_exact long.partial.csv 0.001; then
-    ok "SIG$sig: exit $rc, $(($(wc -l <long.partial.csv) - 1)) complete rows kept, no temporary file"
-  else
-    fail "SIG$sig: exit $rc, $(cat stderr); $(ls -a)"
-  fi
-done
-
-# A second signal while a row is long in coming (exact propagation's set-up at N = 250 takes
-# seconds) ends the run at once: no temporary file, no partial trace, the old file kept.
+# (Each signal while rows are written: tests/cli/output_safety.sh.)
+# A signal before any row exists (exact propagation's set-up at N = 150 takes seconds) ends
+# the run at once: a message, no temporary file, no partial trace, the old file kept.
 fresh
 echo "old results" >slow.csv
-"$flexsim" run c.yaml -q -o slow.csv --set solver.method=exact --set discretization.elements=250 --set discretization.modes=all 2>stderr &
+"$flexsim" run c.yaml -q -o slow.csv --set solver.method=exact --set discretization.elements=150 \
+  --set discretization.modes=all 2>stderr &
 pid=$!
-for _ in $(seq 100); do [[ -n "$(temps)" ]] && break; sleep 0.1; done
+wait_for_temps
 sleep 0.3
 begin=$(date +%s.%N)
-kill -s INT $pid && sleep 0.3 && kill -s INT $pid
+kill -s INT $pid
 wait $pid
 rc=$?
 took=$(awk -v a="$begin" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
-if [[ $rc -eq 130 && "$(cat stderr)" == *"stopping at the next output row"* && -z "$(temps)" && ! -e slow.partial.csv &&
-      "$(cat slow.csv)" == "old results" ]] && awk -v t="$took" 'BEGIN { exit !(t < 3) }'; then
-  ok "a second SIGINT: ends the run at once ($took s), temporary file removed, old file kept"
+if [[ $rc -eq 130 && "$(cat stderr)" == *"interrupted by SIGINT: stopped at once; nothing was written"* && -z "$(temps)" &&
+      ! -e slow.partial.csv && "$(cat slow.csv)" == "old results" ]] && awk -v t="$took" 'BEGIN { exit !(t < 3) }'; then
+  ok "SIGINT during the set-up: ends the run at once ($took s), temporary file removed, old file kept"
 else
-  fail "second SIGINT: exit $rc after $took s, $(cat stderr); $(ls -a)"
+  fail "SIGINT during the set-up: exit $rc after $took s, $(cat stderr); $(ls -a)"
 fi
 
 # A background job that starts with SIGINT ignored keeps ignoring it (and SIGTERM works).
@@ -345,8 +284,7 @@ expect 2 "… (100000 bytes)" "long value" "$flexsim" validate long.yaml && (($(
   ok "a 100 kB value is cut in the message ($(wc -c <stderr) bytes)" || fail "long value: $(wc -c <stderr) bytes"
 head -c 5000000 /dev/zero | tr '\0' '#' >huge.yaml
 expect 2 "larger than 4 MiB" "huge config" "$flexsim" validate huge.yaml && ok "a 5 MB config: refused" || fail "huge config"
-"$flexsim" validate <(cat c.yaml) >/dev/null 2>stderr && ok "a config from a pipe (process substitution)" ||
-  fail "config from a pipe: $(cat stderr)"
+"$flexsim" validate <(cat c.yaml) --set output.file=x.csv >/dev/null 2>stderr &&
+  ok "a config from a pipe (process substitution)" || fail "config from a pipe: $(cat stderr)"
 
-echo "$passes passed, $failures failed"
-[[ $failures -eq 0 ]]
+finish

@@ -97,4 +97,12 @@ TEST_CASE("Messages escape control characters and cut long values", "[config]")
   CHECK(flexarm::printable("größe") == "größe");
   const std::string cut = flexarm::printable(std::string(1000, 'x'));
   CHECK(cut == std::string(200, 'x') + "… (1000 bytes)");
+  // Bytes that are not UTF-8 (a Latin-1 name, a stray continuation, an overlong form, a
+  // surrogate) and the C1 controls (U+009B is a terminal's CSI) are escaped byte by byte.
+  CHECK(flexarm::printable("gr\xf6\xdf" "e") == "gr\\xf6\\xdf" "e");
+  CHECK(flexarm::printable("a\x80" "b\xc0\xaf" "c\xed\xa0\x80") == "a\\x80" "b\\xc0\\xaf" "c\\xed\\xa0\\x80");
+  CHECK(flexarm::printable("\xc2\x9b" "31m") == "\\xc2\\x9b" "31m");
+  CHECK(flexarm::printable("\xf0\x9f\x98\x80 \xe2\x82\xac") == "\xf0\x9f\x98\x80 \xe2\x82\xac");
+  // A cut falls before a character that would cross it, never inside one.
+  CHECK(flexarm::printable(std::string(199, 'x') + "\xc3\xa4yz") == std::string(199, 'x') + "… (203 bytes)");
 }

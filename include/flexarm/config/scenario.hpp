@@ -33,6 +33,7 @@ struct Scenario {
   /// Where output_file came from, for messages: "file:line:column: output.file", "--set
   /// output.file", or "the default trace name (<config stem>.csv)".
   std::string output_location;
+  bool output_file_given = false;  ///< output.file is in the config (or a --set), not the default
   long max_rows = 10000000;  ///< output.max_rows: the most rows a run may write
   FieldOutput field;         ///< output.field
   std::string method_location;  ///< "file:line:column: solver.method" (or "--set solver.method"), for messages
