@@ -57,7 +57,8 @@ void print_summary(const Scenario& sc, const BuiltModel& model, const std::strin
 {
   const bool target = !std::isnan(s.desired_force);  // a run without control has none
   std::printf("flexsim run %s: %s%s, %s%s%s\n", printable(sc.source).c_str(),
-              target ? model.controller->name().c_str() : "no", " control", model.discretization.c_str(), model.notes.empty() ? "" : ", ", model.notes.c_str());
+              target ? model.controller->name().c_str() : "no", " control", model.discretization.c_str(),
+              model.notes.empty() ? "" : ", ", model.notes.c_str());
   if (target)
     std::printf("  contact force     final %.6f N, desired %.6f N (error %+.3e N); low-passed %.6f N\n",
                 s.final_force, s.desired_force, s.final_force - s.desired_force, s.final_force_filtered);
@@ -174,12 +175,14 @@ std::optional<flexarm::trace::OutputTarget> field_target(const Scenario& sc, con
     path = (std::filesystem::path(trace.path).parent_path() / path).string();
   flexarm::trace::OutputTarget f =
       flexarm::trace::check_output(path, {config}, sc.field.file_location, "the field output");
-  for (const std::string& taken : {trace.target, trace.partial})
-    for (const std::string& mine : {f.target, f.partial})
-      if (!taken.empty() && !mine.empty() &&  // a stream has no partial
-          std::filesystem::weakly_canonical(taken) == std::filesystem::weakly_canonical(mine))
-        throw flexarm::ConfigError(sc.field.file_location + ": the field file " + printable(path) +
-                                   " would be the trace's (or its partial's) own file; give it another name");
+  // Two partials may share a name (shortened ones can): the second kept takes the next free one.
+  const auto same = [](const std::string& a, const std::string& b) {
+    return !a.empty() && !b.empty() &&  // a stream has no partial
+           std::filesystem::weakly_canonical(a) == std::filesystem::weakly_canonical(b);
+  };
+  if (same(f.target, trace.target) || same(f.target, trace.partial) || same(f.partial, trace.target))
+    throw flexarm::ConfigError(sc.field.file_location + ": the field file " + printable(path) +
+                               " would be the trace's (or its partial's) own file; give it another name");
   return f;
 }
 
@@ -391,7 +394,7 @@ int main(int argc, char** argv)
       ->check(CLI::PositiveNumber);
   reference_cmd->add_flag("-q,--quiet", reference_request.quiet, "no summary");
   reference_cmd->footer("Columns: those of flexsim run that the continuum defines, then <column>_error for each "
-                        "(docs/trace.md).\nExit codes: 0 ok, 2 bad input, 3 the pole search or the series failed "
+                        "(docs/trace.md).\nExit codes: 0 ok, 2 bad input, 3 the pole search or the series failed\n"
                         "(rows so far kept as <name>.partial.csv), 128 + n ended by signal n (likewise).");
 
   try {

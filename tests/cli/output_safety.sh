@@ -108,9 +108,10 @@ rc=${PIPESTATUS[0]}
 # A legal 250-byte name: its temporary and partial names are shortened to fit, not refused.
 fresh
 name=$(printf 'n%.0s' $(seq 246)).csv
-"$flexsim" run c.yaml -q -o "$name" "${short[@]}" 2>stderr && complete_rows "$name" && [[ -z "$(temps)" ]] &&
-  ok "a 250-byte -o name: written" || fail "250-byte name: $(cat stderr)"
-rm -f "$name"
+"$flexsim" run c.yaml -q -o "$name" "${short[@]}" --set output.field.stations=3 2>stderr && complete_rows "$name" &&
+  field=$(ls | grep '_field.csv$') && complete_rows "$field" && [[ ${#field} -le 255 && -z "$(temps)" ]] &&
+  ok "a 250-byte -o name: written, its field file a ${#field}-byte name" || fail "250-byte name: $(cat stderr); $(ls)"
+rm -f "$name" ./*_field.csv
 bash -c "ulimit -f 200 && exec \"$flexsim\" run c.yaml -q -o \"$name\" ${rows3[*]}" 2>stderr
 rc=$?
 partial=$(ls | grep 'partial.csv$')
