@@ -224,6 +224,18 @@ rc=$?
 [[ $rc -eq 143 && "$(cat stderr)" == *"interrupted by SIGTERM after the row at t = "* && -z "$(temps)" && ! -e r.csv ]] &&
   complete_rows r.partial.csv && grid_exact r.partial.csv 0.001 && ok "reference, SIGTERM while writing: $(rows r.partial.csv) rows kept" ||
   fail "reference SIGTERM: exit $rc, $(cat stderr); $(ls -a)"
+# A verb that writes nothing (spectrum's dense eigensolve at N = 150 takes seconds): at once too.
+"$flexsim" spectrum c.yaml --set discretization.modes=all --set discretization.elements=150 >/dev/null 2>stderr &
+p=$!
+sleep 0.5
+begin=$(date +%s.%N)
+kill -INT $p
+wait $p
+rc=$?
+took=$(awk -v a="$begin" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
+[[ $rc -eq 130 && "$(cat stderr)" == *"interrupted by SIGINT: stopped at once"* ]] && awk -v t="$took" 'BEGIN { exit !(t < 3) }' &&
+  ok "spectrum, SIGINT during the eigensolve: ends at once ($took s) with a message" ||
+  fail "spectrum SIGINT: exit $rc after $took s, $(cat stderr)"
 # modes --shapes: stopped while it writes (a long shapes file), the rows so far are kept.
 "$flexsim" modes c.yaml --set discretization.modes=all --count 100 --stations 10000 --shapes big.csv >/dev/null 2>stderr &
 p=$!
