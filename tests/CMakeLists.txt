@@ -55,6 +55,10 @@ if(FLEXARM_BUILD_APPS)
   add_test(NAME summary_checks COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/summary_checks.sh
                                        $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
   set_tests_properties(summary_checks PROPERTIES LABELS quick)
+  # Descriptor outputs as streams, partials never replaced, every signal, derived names.
+  add_test(NAME output_safety COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/output_safety.sh
+                                      $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(output_safety PROPERTIES LABELS quick)
 endif()
 
 # The installed package works from another project (configure, build, run a consumer).
