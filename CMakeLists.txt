@@ -62,7 +62,8 @@ add_library(flexarm
   src/models/endo/exact_spectrum.cpp
   src/models/endo/model.cpp
   src/reference.cpp
-  src/scenario_runner.cpp)
+  src/scenario_runner.cpp
+  src/resource_estimate.cpp)
 add_library(flexarm::flexarm ALIAS flexarm)
 target_compile_features(flexarm PUBLIC cxx_std_17)
 target_include_directories(flexarm PUBLIC

@@ -4,11 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <string>
 
-#include <sys/resource.h>
-#include <unistd.h>
 
 #include "flexarm/error.hpp"
 #include "flexarm/simulate.hpp"
@@ -78,74 +75,7 @@ class RowGuard {
   bool first_ = true;
 };
 
-/// The memory this process may use: physical memory, or a lower cgroup or ulimit limit.
-double memory_limit()
-{
-  double limit = double(::sysconf(_SC_PHYS_PAGES)) * double(::sysconf(_SC_PAGE_SIZE));
-  for (const char* file : {"/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory/memory.limit_in_bytes"}) {
-    std::ifstream in(file);
-    double value = 0.0;
-    if (in >> value && value > 0.0) limit = std::min(limit, value);  // "max" reads as no number
-  }
-  for (int resource : {RLIMIT_AS, RLIMIT_DATA}) {
-    struct rlimit r {};
-    if (::getrlimit(resource, &r) == 0 && r.rlim_cur != RLIM_INFINITY) limit = std::min(limit, double(r.rlim_cur));
-  }
-  return limit;
-}
-
-std::string bytes(double b)
-{
-  const char* unit[] = {"B", "kB", "MB", "GB", "TB", "PB", "EB"};
-  int i = 0;
-  while (b >= 1000.0 && i < 6) {
-    b /= 1000.0;
-    ++i;
-  }
-  return number(b >= 100 || i == 0 ? "%.0f" : "%.3g", b) + " " + unit[i];
-}
-
 }  // namespace
-
-RunEstimate estimate_run(const models::BuiltModel& model, const SimulationOptions& options)
-{
-  RunEstimate e;
-  std::string reason;
-  e.method = resolve_method(options.method, *model.controller, model.system, reason);
-  e.rows = output_rows(options.t_end, options.output_interval);
-  const double columns = double(trace::header(model.columns).size());
-  e.trace_bytes = double(e.rows) * columns * 24.0;
-  const double n_dofs = double(model.system.n_dofs()), n_c = double(model.system.n_constraints());
-  const double filter = model.instrument.bandwidth > 0.0 ? 2.0 : 0.0;
-  const double base = 64e6;  // the program, libraries, the model's own matrices for small N
-  if (e.method == Method::exact) {
-    // Dense: M, K, the reduction's bases, A, the augmented matrix and its exponential's
-    // workspace: measured 11.6·8n² bytes at n = 1602 and 3202 (N = 200, 400).
-    const double n = 2.0 * (n_dofs - n_c) + filter;
-    e.states = Eigen::Index(n);
-    e.memory_bytes = base + 13.0 * 8.0 * n * n;
-  } else {
-    const double n = 2.0 * n_dofs + 2.0 * n_c + filter + double(model.controller->n_states()) +
-                     double(model.system.n_actuators());
-    e.states = Eigen::Index(n);
-    // Measured on Morita's arm: 2.0 and 2.3 bytes per n_dofs² at N = 500 and 1000 (the
-    // factors of the hub-coupled iteration matrix fill in), plus vectors of the BDF history.
-    e.memory_bytes = base + 3.0 * n_dofs * n_dofs + 30.0 * 8.0 * n;
-  }
-  e.memory_limit = memory_limit();
-  return e;
-}
-
-RunEstimate check_resources(const models::BuiltModel& model, const SimulationOptions& options)
-{
-  const RunEstimate e = estimate_run(model, options);
-  if (e.memory_bytes > 0.9 * e.memory_limit)
-    throw ConfigError("the run needs about " + bytes(e.memory_bytes) + " of memory (" + method_name(e.method) + ", " +
-                      std::to_string(e.states) + " states), more than this machine allows (" + bytes(e.memory_limit) +
-                      ", less a tenth): use fewer discretization.elements, a modal arm (discretization.modes)" +
-                      (e.method == Method::exact ? ", or solver.method: ida" : ""));
-  return e;
-}
 
 std::vector<double> field_stations(const models::BuiltModel& model, int count, const std::vector<double>& given,
                                    const std::string& where)

@@ -51,6 +51,10 @@ if(FLEXARM_BUILD_APPS)
   add_test(NAME data_safety COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/data_safety.sh
                                     $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
   set_tests_properties(data_safety PROPERTIES LABELS quick)
+  # Issue 17: estimates from the config alone refuse before the work; notes; --set blame.
+  add_test(NAME refuse_early COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/refuse_early.sh
+                                     $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(refuse_early PROPERTIES LABELS quick)
 endif()
 
 # The installed package works from another project (configure, build, run a consumer).

@@ -60,9 +60,16 @@ void write_shapes(const std::string& path, const std::string& config, const flex
 
 }  // namespace
 
+flexarm::config::Scenario load_config(const std::string& config, const std::vector<std::string>& sets)
+{
+  flexarm::config::Scenario sc = flexarm::config::load_scenario(config, sets);
+  for (const auto& note : sc.notes) std::fprintf(stderr, "flexsim: note: %s\n", printable(note, 4000).c_str());
+  return sc;
+}
+
 int modes(const ModesRequest& r)
 {
-  const flexarm::config::Scenario sc = flexarm::config::load_scenario(r.config, r.sets);
+  const flexarm::config::Scenario sc = load_config(r.config, r.sets);
   if (r.shapes) (void)flexarm::trace::check_output(*r.shapes, {r.config}, "--shapes");  // before any work
   const flexarm::models::BuiltModel model = sc.spec->build();
   const bool locked = r.hub == "locked";
@@ -172,15 +179,20 @@ int exact_spectrum(const flexarm::config::Scenario& sc, const flexarm::models::B
 
 int spectrum(const SpectrumRequest& r)
 {
-  const flexarm::config::Scenario sc = flexarm::config::load_scenario(r.config, r.sets);
+  const flexarm::config::Scenario sc = load_config(r.config, r.sets);
+  // The dense closed loop's size, from the config before the build where it says it.
+  const auto check_states = [&](Eigen::Index coordinates, Eigen::Index constraints) {
+    const Eigen::Index states = 2 * (coordinates - constraints) + 2;
+    if (states > 6000)
+      throw ConfigError(printable(sc.source) + ": the closed loop has about " + std::to_string(states) +
+                        " states; spectrum solves it densely (at most 6000): use fewer elements or a modal arm "
+                        "(discretization.modes)");
+  };
+  if (!r.exact && sc.size) check_states(sc.size->coordinates, sc.size->constraints);
   const flexarm::models::BuiltModel model = sc.spec->build();
   if (r.exact) return exact_spectrum(sc, model, r);
   const flexarm::dae::MechanicalSystem& system = model.system;
-  const Eigen::Index states = 2 * (system.n_dofs() - system.n_constraints()) + 2;
-  if (states > 6000)
-    throw ConfigError(printable(sc.source) + ": the closed loop has about " + std::to_string(states) +
-                      " states; spectrum solves it densely (at most 6000): use fewer elements or a modal arm "
-                      "(discretization.modes)");
+  check_states(system.n_dofs(), system.n_constraints());
   const flexarm::analysis::ClosedLoopSpectrum spectrum =
       flexarm::analysis::closed_loop_spectrum(system, *model.controller, model.instrument);
   std::vector<std::complex<double>> eig = spectrum.eigenvalues;
@@ -212,7 +224,7 @@ int spectrum(const SpectrumRequest& r)
 
 int reference(const ReferenceRequest& r)
 {
-  const flexarm::config::Scenario sc = flexarm::config::load_scenario(r.config, r.sets);
+  const flexarm::config::Scenario sc = load_config(r.config, r.sets);
   std::string fallback = sc.output_file;
   {
     const std::size_t dot = fallback.rfind('.'), slash = fallback.find_last_of('/');

@@ -7,7 +7,13 @@
 #include <string>
 #include <vector>
 
+#include "flexarm/config/scenario.hpp"
+
 namespace flexsim {
+
+/// load_scenario, then the config's notes on stderr (what it asks for that a run will not do,
+/// a build expected to take long): every verb says them before its work starts.
+[[nodiscard]] flexarm::config::Scenario load_config(const std::string& config, const std::vector<std::string>& sets);
 
 struct ModesRequest {
   std::string config;

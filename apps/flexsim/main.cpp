@@ -190,6 +190,14 @@ void check_method(const Scenario& sc, const BuiltModel& model)
                                "generator); use ida or auto");
 }
 
+/// A long set-up before the first row (exact propagation's, O(states³)) is said up front.
+void announce_setup(const flexarm::RunEstimate& e)
+{
+  if (e.setup_seconds > flexarm::announced_seconds)
+    std::fprintf(stderr, "flexsim: note: exact propagation's set-up (%ld states) is expected to take %s before the "
+                 "first row\n", long(e.states), flexarm::format_duration(e.setup_seconds).c_str());
+}
+
 /// Where a run's trace goes, and where that name came from (for messages).
 flexarm::trace::OutputTarget output_target(const Scenario& sc, const std::string& config,
                                            const std::optional<std::string>& output)
@@ -236,13 +244,15 @@ int run(const std::string& config, const std::optional<std::string>& output, con
         bool quiet)
 {
   catch_signals();
-  const Scenario sc = flexarm::config::load_scenario(config, sets);
+  const Scenario sc = flexsim::load_config(config, sets);
   // Before any work: the trace must not replace the config, a directory or a device.
   const flexarm::trace::OutputTarget target = output_target(sc, config, output);
   const std::optional<flexarm::trace::OutputTarget> field_out = field_target(sc, config, target);
+  if (sc.size) announce_setup(flexarm::check_resources(*sc.size, sc.simulation));
   const BuiltModel model = sc.spec->build();
   check_method(sc, model);
-  (void)flexarm::check_resources(model, sc.simulation);
+  const flexarm::RunEstimate estimate = flexarm::check_resources(model, sc.simulation);
+  if (!sc.size) announce_setup(estimate);
   flexarm::FieldSink field;
   if (field_out) {
     field.stations = flexarm::field_stations(model, sc.field.station_count, sc.field.stations, sc.field.stations_location);
@@ -328,9 +338,10 @@ int run(const std::string& config, const std::optional<std::string>& output, con
 
 int validate(const std::string& config, const std::vector<std::string>& sets)
 {
-  const Scenario sc = flexarm::config::load_scenario(config, sets);
+  const Scenario sc = flexsim::load_config(config, sets);
   // What run would refuse: an output name that would destroy a file, a run too large.
   (void)field_target(sc, config, output_target(sc, config, std::nullopt));
+  if (sc.size) (void)flexarm::check_resources(*sc.size, sc.simulation);
   // Building the model checks what the types cannot (e.g. the static system is solvable).
   const BuiltModel model = sc.spec->build();
   if (sc.field.enabled)
@@ -344,12 +355,19 @@ int validate(const std::string& config, const std::vector<std::string>& sets)
               "(this machine allows %.3g MB)\n",
               flexarm::method_name(e.method), e.rows, e.trace_bytes * 1e-6, sc.max_rows, e.memory_bytes * 1e-6,
               e.memory_limit * 1e-6);
+  if (sc.field.enabled)
+    std::printf("  field: %ld rows (about %.3g MB of CSV), counted against output.max_rows with the trace's\n",
+                sc.field_rows, double(sc.field_rows) * double(2 + model.field_quantities.size()) * 24e-6);
+  if (sc.size)
+    std::printf("  set-up: building the model %s%s%s\n", flexarm::format_duration(sc.build.seconds).c_str(),
+                e.method == flexarm::Method::exact ? ", exact propagation's set-up " : "",
+                e.method == flexarm::Method::exact ? flexarm::format_duration(e.setup_seconds).c_str() : "");
   return finish_stdout(0);
 }
 
 int equilibrium(const std::string& config, const std::vector<std::string>& sets, const std::string& format)
 {
-  const Scenario sc = flexarm::config::load_scenario(config, sets);
+  const Scenario sc = flexsim::load_config(config, sets);
   const BuiltModel model = sc.spec->build();
   if (model.equilibrium.empty())
     throw flexarm::ConfigError(config + ": model " + model.name + " has no closed-form statics to compare");

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "flexarm/models/model.hpp"
+#include "flexarm/resource_estimate.hpp"
 #include "flexarm/simulation_options.hpp"
 #include "flexarm/trace/run_summary.hpp"
 
@@ -12,25 +13,6 @@ namespace flexarm {
 
 /// Called with each output row: values in the order of trace::header(model.columns).
 using RowSink = std::function<void(const std::vector<double>& row)>;
-
-/// What a run will take, estimated from the model's size before anything runs.
-struct RunEstimate {
-  Method method = Method::ida;  ///< the method it will use
-  Eigen::Index states = 0;      ///< unknowns the method advances (DAE size, or exact states)
-  long rows = 0;                ///< trace rows (output_rows)
-  double trace_bytes = 0.0;     ///< CSV size, at about 24 bytes a value [bytes]
-  double memory_bytes = 0.0;    ///< peak memory of the run [bytes]
-  double memory_limit = 0.0;    ///< the memory this process may use (machine, cgroup, ulimit) [bytes]
-};
-
-/// Estimates the run of `model` under `options`: exact propagation holds about a dozen dense
-/// n×n matrices (n exact states); IDA's iteration-matrix factors were measured to grow like
-/// n_dofs² as well (coefficients measured on Morita's arm, docs/config.md).
-[[nodiscard]] RunEstimate estimate_run(const models::BuiltModel& model, const SimulationOptions& options);
-
-/// estimate_run, and throws ConfigError (with the estimate and the limit) when the run needs
-/// more memory than the process may use.
-RunEstimate check_resources(const models::BuiltModel& model, const SimulationOptions& options);
 
 /// Simulates `model` under `options`, handing every output row to `sink` as it is computed.
 /// Throws SolverError on an integrator failure, on a row with a non-finite value, or when the

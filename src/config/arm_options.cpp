@@ -1,10 +1,56 @@
 #include "flexarm/config/arm_options.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <utility>
 
 #include <yaml-cpp/yaml.h>
 
 namespace flexarm::config {
+
+namespace {
+
+/// The largest |g|, |dg/dt| and |d2g/dt2| of a motion, checked against max_motion_peak at the
+/// key whose value sets it (`at[i]`), with the formula that gives it (`how[i]`).
+void check_peaks(const Section& m, const double (&peak)[3], const char* const (&at)[3], const char* const (&how)[3])
+{
+  static const char* const what[3] = {"value |g|", "rate |dg/dt|", "acceleration |d2g/dt2|"};
+  for (int i = 0; i < 3; ++i) {
+    if (peak[i] <= max_motion_peak) continue;
+    char text[400];
+    std::snprintf(text, sizeof text,
+                  "the motion's peak %s%s%s = %.3g exceeds %.0e (SI units: m or rad, per s, per s^2): beyond it the "
+                  "forces and energies of the run are not representable in floating point (and the linear model "
+                  "left its range long before)",
+                  what[i], *how[i] != '\0' ? ", " : "", how[i], peak[i], max_motion_peak);
+    m.fail(at[i], text);
+  }
+}
+
+}  // namespace
+
+models::ModelSize arm_size(const models::arm::ArmDofMap& dofs, int modes, const models::arm::HubDrive* slider,
+                           const models::arm::HubDrive* motor)
+{
+  models::ModelSize z;
+  z.elements = dofs.n_elements;
+  z.fe_coordinates = long(dofs.n_dofs());
+  z.interior = long(dofs.n_dofs() - dofs.n_hub());
+  z.modes = modes;
+  // The modal arm keeps the hub coordinates and adds the contact force's static shape.
+  z.coordinates = modes > 0 ? long(dofs.n_hub()) + 1 + modes : z.fe_coordinates;
+  z.constraints = 1;
+  for (const auto& [hub, actuator] : {std::pair{slider, "slider_force"}, std::pair{motor, "hub_torque"}}) {
+    if (!hub) continue;
+    z.actuators.emplace_back(actuator);
+    if (hub->drive != models::arm::Drive::actuated) ++z.constraints;
+    dae::Exosystem generator;
+    if (hub->drive == models::arm::Drive::prescribed && hub->motion && !hub->motion->exosystem(generator))
+      z.exact_applies = false;
+  }
+  return z;
+}
 
 ArmReduction read_arm_reduction(const Section& top, const Section& disc, int elements, long max_modes)
 {
@@ -59,10 +105,15 @@ models::arm::HubDrive read_hub_drive(const Section& hub)
   if (type == "cosine_ramp" || type == "sine") {
     allow({"amplitude", "omega"});
     const double a = m.real("amplitude", std::nullopt), w = m.real("omega", std::nullopt, positive, "> 0");
+    const double f = type == "sine" ? 1.0 : 0.5;  // a sin wt; a (1 - cos wt)/2
+    check_peaks(m, {std::abs(a), f * std::abs(a) * w, f * std::abs(a) * w * w}, {"amplitude", "omega", "omega"},
+                {"", type == "sine" ? "a w" : "a w/2", type == "sine" ? "a w^2" : "a w^2/2"});
     d.motion = type == "sine" ? dae::sine(a, w) : dae::cosine_ramp(a, w);
   } else if (type == "ramp") {
     allow({"rate"});
-    d.motion = dae::ramp(m.real("rate", std::nullopt));
+    const double rate = m.real("rate", std::nullopt);
+    check_peaks(m, {0.0, std::abs(rate), 0.0}, {"rate", "rate", "rate"}, {"", "", ""});
+    d.motion = dae::ramp(rate);
   } else {
     allow({"times", "values"});
     std::vector<double> columns[2];
@@ -90,6 +141,21 @@ models::arm::HubDrive read_hub_drive(const Section& hub)
     for (std::size_t i = 1; i < columns[0].size(); ++i)
       if (!(columns[0][i] > columns[0][i - 1])) m.fail("times", "must increase strictly");
     d.motion = dae::table(columns[0], columns[1]);
+    // A cubic spline's acceleration is linear between the points (its peak is at one); its
+    // value and rate are near their peaks at a point or half-way.
+    double peak[3] = {0.0, 0.0, 0.0};
+    const auto raise = [](double& p, double v) { p = std::isnan(v) ? HUGE_VAL : std::max(p, std::abs(v)); };
+    for (const double v : columns[1]) raise(peak[0], v);
+    check_peaks(m, peak, {"values", "values", "values"}, {"", "", ""});
+    for (std::size_t i = 0; i < columns[0].size(); ++i)
+      for (const double t : {columns[0][i], i + 1 < columns[0].size() ? 0.5 * (columns[0][i] + columns[0][i + 1])
+                                                                       : columns[0][i]}) {
+        raise(peak[0], d.motion->value(t));
+        raise(peak[1], d.motion->rate(t));
+        raise(peak[2], d.motion->acceleration(t));
+      }
+    const char* spline = "of the spline through the points (times closer together, or larger steps in value, raise it)";
+    check_peaks(m, peak, {"times", "times", "times"}, {spline, spline, spline});
   }
   return d;
 }

@@ -2,13 +2,14 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cfloat>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <functional>
 #include <optional>
-#include <set>
+#include <map>
 #include <sstream>
 
 #include <fcntl.h>
@@ -21,16 +22,33 @@
 #include "flexarm/models/arm/config.hpp"
 #include "flexarm/models/endo/config.hpp"
 #include "flexarm/models/morita2002/config.hpp"
+#include "flexarm/resource_estimate.hpp"
 
 namespace flexarm::config {
 
 namespace {
 
-/// Configs are a few kB; this bounds the memory yaml-cpp takes (about 90 times the text).
-constexpr std::size_t max_config_bytes = std::size_t(4) << 20;
+/// Configs are a few kB, a full spline table (2 x 100000 numbers at 17 digits) about 5 MB.
+constexpr std::size_t max_config_bytes = std::size_t(8) << 20;
 /// Bounds for the walk over the tree (aliases may nest a node in itself, or multiply it).
 constexpr int max_depth = 64;
-constexpr long max_nodes = 100000;  // a config has about 50; a long pulse list a few thousand
+constexpr long max_nodes = 250000;  // a config has about 50; a spline table up to 2 x 100000
+/// yaml-cpp takes about 200 bytes a value (90 times the text of "0,0,0,…"): the values are
+/// counted in the text before it is parsed, by the separators each needs (a comma, a line
+/// break, an opening bracket or brace), so that its memory is bounded by max_nodes, not by
+/// the size of the text.
+long separators(const std::string& text)
+{
+  return long(std::count_if(text.begin(), text.end(), [](char c) { return c == ',' || c == '\n' || c == '[' || c == '{'; }));
+}
+
+[[noreturn]] void too_many_values(const std::string& file)
+{
+  throw ConfigError(file + ": the config holds more than " + std::to_string(max_nodes) + " values (counting each " +
+                    "use of an alias); a config is a few hundred, a spline table at most 2 x 100000");
+}
+/// The smallest solver.rtol: about 45 units of round-off (see its check).
+constexpr double min_rtol = 1e-14;
 
 std::string line_of(const YAML::Mark& mark) { return std::to_string(mark.line + 1); }
 
@@ -44,31 +62,42 @@ std::string join_key(const std::string& prefix, const std::string& key)
   return prefix.empty() ? key : prefix + "." + key;
 }
 
-/// Throws ConfigError for a key given twice in one mapping, at any depth (yaml-cpp keeps
-/// both and reads the first, so an edit appended to a config would be silently ignored).
-void check_unique_keys(const YAML::Node& node, const std::string& file, const std::string& path, int depth,
-                       long& visited)
+/// The checks every node of a config gets, at any depth (in the file and in a --set value):
+/// a key is a plain name, given once in its mapping (yaml-cpp keeps both and reads the first,
+/// so an edit appended to a config would be silently ignored), and every value is given (an
+/// empty or null value would silently mean the default, or "absent", for every key).
+void check_tree(const YAML::Node& node, const std::string& file, const std::string& path, int depth, long& visited)
 {
-  if (++visited > max_nodes) throw ConfigError(file + ": the config expands to more than 100000 values (aliases?)");
+  if (++visited > max_nodes) too_many_values(file);
   if (depth > max_depth)
     throw ConfigError(at(file, node.Mark()) + ": " + printable(path) + ": nested deeper than " +
                       std::to_string(max_depth) + " levels (an alias inside itself?)");
+  const auto no_value = [&](const YAML::Mark& mark, const std::string& where) {
+    throw ConfigError(at(file, mark) + ": " + printable(where.empty() ? "(top level)" : where) +
+                      ": no value (an empty or null value would silently mean the default: give a value, or remove "
+                      "the key to mean its default)");
+  };
   if (node.IsSequence()) {
-    for (std::size_t i = 0; i < node.size(); ++i)
-      check_unique_keys(node[i], file, path + "[" + std::to_string(i) + "]", depth + 1, visited);
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      const std::string item = path + "[" + std::to_string(i) + "]";
+      if (node[i].IsNull()) no_value(node[i].Mark().line >= 0 ? node[i].Mark() : node.Mark(), item);
+      check_tree(node[i], file, item, depth + 1, visited);
+    }
   } else if (node.IsMap()) {
     std::vector<std::pair<std::string, YAML::Mark>> seen;
     for (const auto& kv : node) {
-      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string();
-      if (kv.first.IsScalar()) {
-        for (const auto& [k, mark] : seen)
-          if (k == key)
-            throw ConfigError(at(file, kv.first.Mark()) + ": " + printable(join_key(path, key)) +
-                              ": duplicate key (first given at line " + line_of(mark) +
-                              "); give each key once");
-        seen.emplace_back(key, kv.first.Mark());
-      }
-      check_unique_keys(kv.second, file, join_key(path, key), depth + 1, visited);
+      if (!kv.first.IsScalar())
+        throw ConfigError(at(file, kv.first.Mark()) + ": " + printable(path.empty() ? "(top level)" : path) +
+                          ": a key must be a plain name, not " +
+                          (kv.first.IsNull() ? "empty" : kv.first.IsMap() ? "a mapping" : "a list"));
+      const std::string key = kv.first.Scalar();
+      for (const auto& [k, mark] : seen)
+        if (k == key)
+          throw ConfigError(at(file, kv.first.Mark()) + ": " + printable(join_key(path, key)) +
+                            ": duplicate key (first given at line " + line_of(mark) + "); give each key once");
+      seen.emplace_back(key, kv.first.Mark());
+      if (kv.second.IsNull()) no_value(kv.first.Mark(), join_key(path, key));
+      check_tree(kv.second, file, join_key(path, key), depth + 1, visited);
     }
   }
 }
@@ -118,10 +147,15 @@ bool shared(const YAML::Node& root, const YAML::Node& node)
   return count > 1;
 }
 
-/// Applies "a.b.c=value" to the tree; returns the dotted key. Copy-on-write: a section or
-/// list on the way that YAML aliases share with another place is copied first, so the edit
-/// changes this key only.
-std::string apply_override(YAML::Node& root, const std::string& assignment)
+/// What an override names: its dotted key, and the first section on its way that the config
+/// did not have (empty if none): the override creates it, so a misspelt name there is its own.
+struct Override {
+  std::string key, created;
+};
+
+/// Applies "a.b.c=value" to the tree. Copy-on-write: a section or list on the way that YAML
+/// aliases share with another place is copied first, so the edit changes this key only.
+Override apply_override(YAML::Node& root, const std::string& assignment)
 {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
@@ -139,7 +173,7 @@ std::string apply_override(YAML::Node& root, const std::string& assignment)
   try {
     parsed = load_one_document(value, "--set " + shown);
     long visited = 0;
-    check_unique_keys(parsed, "--set " + shown, "", 0, visited);
+    check_tree(parsed, "--set " + shown, "", 0, visited);
   } catch (const YAML::Exception& e) {
     throw ConfigError("--set " + shown + ": cannot parse value '" + printable(value) + "': " + e.msg);
   }
@@ -162,6 +196,26 @@ std::string apply_override(YAML::Node& root, const std::string& assignment)
     }
     return {part.substr(0, open), index};
   };
+  Override result{key, ""};
+  {
+    std::vector<YAML::Node> chain{root};  // handles (never assigned to: see below)
+    std::string path;
+    for (const auto& part : parts) {
+      const auto [name, index] = split(part);
+      path = join_key(path, name);
+      const YAML::Node& map = chain.back();
+      if (!map.IsMap() || !map[name].IsDefined()) {  // const lookups: nothing is inserted
+        result.created = path;
+        break;
+      }
+      chain.push_back(map[name]);
+      if (index >= 0 && chain.back().IsSequence() && std::size_t(index) < chain.back().size()) {
+        const YAML::Node& list = chain.back();
+        chain.push_back(list[std::size_t(index)]);
+      }
+      path += index >= 0 ? "[" + std::to_string(index) + "]" : "";
+    }
+  }
   // Where no alias shares a node on the way (the usual case), edit in place. yaml-cpp's
   // operator[] on non-const nodes creates keys, and assigning one Node to another overwrites
   // the first one's content (in every place an alias shares it): walk by pushing copies
@@ -200,7 +254,7 @@ std::string apply_override(YAML::Node& root, const std::string& assignment)
       if (last) chain.back()[std::size_t(index)] = parsed;
       else chain.push_back(chain.back()[std::size_t(index)]);
     }
-    return key;
+    return result;
   }
   // Copy-on-write: rebuild the maps and lists on the path (keys and untouched values are the
   // same nodes, with their marks), so the places the aliases share keep their values.
@@ -237,11 +291,21 @@ std::string apply_override(YAML::Node& root, const std::string& assignment)
     return map;
   };
   root = edit(root, 0);
-  return key;
+  return result;
 }
 
 Scenario parse(const std::string& content, const std::string& path, const std::vector<std::string>& overrides,
                const ModelTable& models);
+
+/// "file:line:column: section.key" for the value at section.key of `root` (const lookups:
+/// nothing is inserted), or the section's place if the key is absent, for messages.
+std::string location_at(const Reader& reader, const YAML::Node& root, const std::string& section, const std::string& key)
+{
+  const YAML::Node none(YAML::NodeType::Undefined);
+  const YAML::Node outer = root.IsMap() ? static_cast<const YAML::Node&>(root)[section] : none;
+  const YAML::Node inner = outer.IsDefined() && outer.IsMap() ? static_cast<const YAML::Node&>(outer)[key] : none;
+  return reader.location(inner.IsDefined() ? inner : outer, section + "." + key);
+}
 
 }  // namespace
 
@@ -311,6 +375,7 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
                         ": a line ends with a bare CR (classic Mac line endings); convert the file to LF (or CRLF) "
                         "line endings");
 
+  if (separators(content) > max_nodes) too_many_values(file);
   YAML::Node root;
   try {
     root = load_one_document(content, file);
@@ -321,7 +386,7 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
     throw ConfigError(file + ": malformed YAML: " + e.msg);
   }
   long visited = 0;
-  check_unique_keys(root, file, "", 0, visited);
+  check_tree(root, file, "", 0, visited);
   if (!root.IsDefined() || root.IsNull()) {
     if (overrides.empty()) {
       const bool blank = content.find_first_not_of(" \t\r\n") == std::string::npos;
@@ -331,8 +396,12 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
   }
   if (!root.IsMap()) throw ConfigError(file + ":1:1: (top level): expected a mapping of sections");
 
-  std::set<std::string> overridden;
-  for (const auto& o : overrides) overridden.insert(apply_override(root, o));
+  std::map<std::string, std::string> overridden;  // path → the --set that supplied it
+  for (const auto& o : overrides) {
+    const Override applied = apply_override(root, o);
+    overridden[applied.key] = applied.key;
+    if (!applied.created.empty()) overridden.emplace(applied.created, applied.key);
+  }
 
   const Reader reader(file, overridden);
   // The model decides which other top-level sections exist: peek at it before the key check
@@ -360,9 +429,16 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
   s.method_location = solver.has("method") ? reader.location(solver.node("method"), solver.path("method"))
                                             : solver.path("method");
   sim.t_end = solver.real("t_end", 5.0, positive, "> 0");
-  sim.ida.rtol = solver.real("rtol", 1e-6, [](double v) { return v > 0 && v < 1; }, "in (0, 1)");
-  sim.ida.atol = solver.real("atol", 1e-8, positive, "> 0");
-  sim.ida.algebraic_atol = solver.real("algebraic_atol", 1e-6, positive, "> 0");
+  // IDA takes any rtol >= 0, but a relative error below about 100 units of round-off
+  // (2.2e-16) is below the rounding of the state itself: its error weights 1/(rtol|y| + atol)
+  // would then rest on atol alone, and the tolerance asked for would silently not be kept.
+  sim.ida.rtol = solver.real("rtol", 1e-6, [](double v) { return v >= min_rtol && v < 1; },
+                             "in [1e-14, 1) (a smaller relative error is below the round-off of the state, "
+                             "which IDA cannot keep)");
+  // The error weights are 1/atol where a component is 0: atol must be a normal number.
+  sim.ida.atol = solver.real("atol", 1e-8, [](double v) { return v >= DBL_MIN; }, ">= 2.2e-308 (IDA weighs by 1/atol)");
+  sim.ida.algebraic_atol = solver.real("algebraic_atol", 1e-6, [](double v) { return v >= DBL_MIN; },
+                                       ">= 2.2e-308 (IDA weighs by 1/atol)");
   sim.ida.max_order = int(solver.integer("max_order", 5, 1, 5));
   sim.ida.max_steps = solver.integer("max_steps", 100000, 1, 1000000000);
   sim.ida.max_step = solver.real("max_step", 0.0, non_negative, ">= 0 (0: no limit)");
@@ -394,6 +470,7 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
     f.stations_location = reader.location(stations, field.path("stations"));
     if (stations.IsSequence()) {
       if (stations.size() == 0 || stations.size() > 10000) field.fail("stations", "give 1 to 10000 positions x [m]");
+      std::map<double, std::size_t> seen;  // x → its item
       for (std::size_t i = 0; i < stations.size(); ++i) {
         const std::string where = field.path("stations") + "[" + std::to_string(i) + "]";
         double x = 0.0;
@@ -404,12 +481,19 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
           reader.fail(stations[i], where, "expected a number, got '" + printable(stations[i].Scalar()) + "'");
         }
         if (!std::isfinite(x)) reader.fail(stations[i], where, "must be finite");
+        // The field's rows are written station by station in the order given: a station
+        // given twice would be written twice.
+        const auto [same, fresh] = seen.emplace(x, i);
+        if (!fresh)
+          reader.fail(stations[i], where, "x = " + printable(stations[i].Scalar()) + " m is given twice (also as item " +
+                                              std::to_string(same->second) + "); give each station once");
         f.stations.push_back(x);
       }
     } else {
       f.station_count = int(field.integer("stations", 0, 2, 10000));
     }
     const double interval = field.real("interval", sim.output_interval, positive, "> 0");
+    if (interval > sim.t_end) field.fail("interval", "must not exceed solver.t_end");
     const double ratio = interval / sim.output_interval;
     f.stride = long(std::llround(ratio));
     if (f.stride < 1 || std::abs(ratio - double(f.stride)) > 1e-9 * ratio)
@@ -418,6 +502,19 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
       std::snprintf(what, sizeof what, "must be a whole multiple of output.interval (%g s): field rows fall on trace rows",
                     sim.output_interval);
       field.fail("interval", what);
+    }
+    // The field's rows count against output.max_rows with the trace's.
+    const long stations_count = f.stations.empty() ? f.station_count : long(f.stations.size());
+    s.field_rows = ((rows - 1) / f.stride + 1) * stations_count;
+    if (s.field_rows > s.max_rows - rows) {
+      char what[400];
+      std::snprintf(what, sizeof what,
+                    "the field output gives %ld rows (%ld stations at %ld times to t_end = %g s; about %.3g GB of "
+                    "CSV), more than output.max_rows = %ld leaves beside the trace's %ld rows; raise "
+                    "output.field.interval, use fewer stations, or raise output.max_rows if the disk holds it",
+                    s.field_rows, stations_count, (rows - 1) / f.stride + 1, sim.t_end, double(s.field_rows) * 120e-9,
+                    s.max_rows, rows);
+      field.fail(field.has("interval") ? "interval" : "stations", what);
     }
     if (field.has("file")) {
       f.file = field.text("file", "");
@@ -434,6 +531,7 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
   const Section dist = top.section("disturbance", {"torque_pulses"});  // pulses on hub_torque
   if (dist.has("torque_pulses")) {
     const YAML::Node list = dist.node("torque_pulses");
+    s.pulses_location = reader.location(list, dist.path("torque_pulses"));
     if (!list.IsSequence()) dist.fail("torque_pulses", "expected a list of {start, end, torque}");
     for (std::size_t i = 0; i < list.size(); ++i) {
       const Section p(reader, list[i], dist.path("torque_pulses") + "[" + std::to_string(i) + "]",
@@ -445,6 +543,12 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
       pulse.end = p.real("end", std::nullopt);
       pulse.value = p.real("torque", std::nullopt);
       if (!(pulse.end > pulse.start)) p.fail("end", "must be greater than start");
+      if (pulse.start >= sim.t_end - time_tolerance(sim.t_end, sim.output_interval)) {
+        char note[300];
+        std::snprintf(note, sizeof note, "starts at t = %g s, at or after solver.t_end = %g s: it does not act in this run",
+                      pulse.start, sim.t_end);
+        s.notes.push_back(reader.location(p.node("start"), p.path("start")) + ": " + note);
+      }
       sim.disturbance.pulses.push_back(pulse);
     }
     // Every jump is a restart of the integrator; IDA cannot take steps much shorter than
@@ -472,6 +576,34 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
                       {"start", "end", "torque"});
       p.fail(sim.disturbance.pulses[which].end == b ? "end" : "start", what);
     }
+  }
+
+  // What the model will build, before anything is assembled: a disturbance needs its
+  // actuator, and the build must fit in memory (a run's own size is checked by the verbs
+  // that run it); a long one is announced.
+  if (parser.size) {
+    s.size = parser.size(*s.spec);
+    if (!sim.disturbance.pulses.empty() &&
+        std::find(s.size->actuators.begin(), s.size->actuators.end(), "hub_torque") == s.size->actuators.end()) {
+      std::string declared;
+      for (const auto& a : s.size->actuators) declared += (declared.empty() ? "" : ", ") + a;
+      throw ConfigError(s.pulses_location + ": torque pulses act on the motor (hub_torque), and this arm has no motor" +
+                        (declared.empty() ? std::string() : " (its actuators: " + declared + ")") +
+                        ": add a motor section or remove the pulses");
+    }
+    models::ModelSize fe_only = *s.size;
+    fe_only.modes = 0;
+    // Blame the key that makes the build large: the modes where the basis dominates.
+    const std::string where = location_at(
+        reader, root, "discretization",
+        s.size->modes > 0 && estimate_build(*s.size).memory_bytes > 2.0 * estimate_build(fe_only).memory_bytes ? "modes"
+                                                                                                               : "elements");
+    s.build = check_build(*s.size, where);
+    if (s.build.seconds > announced_seconds)
+      s.notes.push_back(where + ": building the model (" +
+                        std::to_string(s.size->fe_coordinates) + " FE coordinates" +
+                        (s.size->modes > 0 ? ", the " + std::to_string(s.size->modes) + " lowest modes of its interior" : "") +
+                        ") is expected to take " + format_duration(s.build.seconds));
   }
   return s;
 }

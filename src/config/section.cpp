@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <cstdlib>
+#include <cfloat>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <utility>
 
@@ -13,20 +15,19 @@ namespace flexarm::config {
 
 namespace {
 
+/// Edits (insertions, deletions, substitutions, and swaps of two neighbours: "feild" is one
+/// from "field") that turn a into b.
 std::size_t edit_distance(const std::string& a, const std::string& b)
 {
-  std::vector<std::size_t> d(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) d[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t prev = d[0];
-    d[0] = i;
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i)
     for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t cur = d[j];
-      d[j] = std::min({d[j] + 1, d[j - 1] + 1, prev + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      prev = cur;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
     }
-  }
-  return d[b.size()];
+  return d[a.size()][b.size()];
 }
 
 std::string join(const std::string& prefix, const std::string& key)
@@ -37,7 +38,7 @@ std::string join(const std::string& prefix, const std::string& key)
 
 }  // namespace
 
-Reader::Reader(std::string file, std::set<std::string> overridden)
+Reader::Reader(std::string file, std::map<std::string, std::string> overridden)
     : file_(std::move(file)), overridden_(std::move(overridden))
 {
 }
@@ -45,7 +46,7 @@ Reader::Reader(std::string file, std::set<std::string> overridden)
 std::string Reader::override_of(const std::string& key) const
 {
   for (std::string k = key;;) {
-    if (overridden_.count(k)) return k;
+    if (const auto it = overridden_.find(k); it != overridden_.end()) return it->second;
     const auto cut = k.find_last_of(".[");
     if (cut == std::string::npos || cut == 0) return {};
     k.resize(cut);
@@ -198,6 +199,30 @@ std::string Section::text(const std::string& key, const std::string& fallback) c
   const YAML::Node n = node(key);
   if (!n.IsScalar()) reader_.fail(n, path(key), "expected a string");
   return n.Scalar();
+}
+
+double Section::derived(const std::string& key, double value, const std::string& formula) const
+{
+  char shown[64];
+  std::snprintf(shown, sizeof shown, "%.6g", value);
+  if (!std::isfinite(value))
+    fail(key, formula + " = " + shown + " overflows: it must be finite, as if it were given directly");
+  if (std::abs(value) < DBL_MIN)
+    fail(key, formula + " = " + shown + " underflows" + (value == 0.0 ? " to 0" : " (below 2.2e-308)") +
+                  ": it must be a normal number, as if it were given directly");
+  return value;
+}
+
+double Section::product(const std::vector<std::string>& factors, const std::string& quantity) const
+{
+  double value = 1.0;
+  std::string formula = quantity + " =";
+  for (std::size_t i = 0; i < factors.size(); ++i) {
+    if (!has(factors[i])) fail(factors[i], "required key is missing (a factor of " + quantity + ")");
+    value *= real(factors[i], std::nullopt, positive, "> 0");
+    formula += (i == 0 ? " " : " x ") + path(factors[i]);
+  }
+  return derived(factors.back(), value, formula);
 }
 
 void Section::fail(const std::string& key, const std::string& what) const

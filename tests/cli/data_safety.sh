@@ -343,8 +343,8 @@ expect 2 'contr\x01oller\x1b[31m: unknown key' "control chars" "$flexsim" valida
 } >long.yaml
 expect 2 "… (100000 bytes)" "long value" "$flexsim" validate long.yaml && (($(wc -c <stderr) < 600)) &&
   ok "a 100 kB value is cut in the message ($(wc -c <stderr) bytes)" || fail "long value: $(wc -c <stderr) bytes"
-head -c 5000000 /dev/zero | tr '\0' '#' >huge.yaml
-expect 2 "larger than 4 MiB" "huge config" "$flexsim" validate huge.yaml && ok "a 5 MB config: refused" || fail "huge config"
+head -c 9000000 /dev/zero | tr '\0' '#' >huge.yaml
+expect 2 "larger than 8 MiB" "huge config" "$flexsim" validate huge.yaml && ok "a 9 MB config: refused" || fail "huge config"
 "$flexsim" validate <(cat c.yaml) >/dev/null 2>stderr && ok "a config from a pipe (process substitution)" ||
   fail "config from a pipe: $(cat stderr)"
 

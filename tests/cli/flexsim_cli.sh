@@ -66,12 +66,15 @@ else
   fail "solver failure: exit $rc, $(cat "$work/stderr")"
 fi
 
-# 5b. Absurd tolerance: IDA refuses it at the first step; exit 3; an existing trace is kept.
+# 5b. A tolerance below what IDA can keep (rtol = 1e-30, atol = 1e-30 failed at the first step
+#     with "too much accuracy requested"): refused up front, exit 2 naming the key; an
+#     existing trace is kept and no partial is written.
 echo "previous results" >"$work/keep.csv"
 "$flexsim" run "$root/data/morita2002/pds_step.yaml" --set solver.method=ida --set solver.rtol=1e-30 --set solver.atol=1e-30 \
   -o "$work/keep.csv" 2>"$work/stderr"
 rc=$?
-if [[ $rc -eq 3 && "$(cat "$work/keep.csv")" == "previous results" && -f "$work/keep.partial.csv" ]]; then
+if [[ $rc -eq 2 && "$(cat "$work/keep.csv")" == "previous results" && ! -e "$work/keep.partial.csv" &&
+      "$(cat "$work/stderr")" == *"--set solver.rtol: must be in [1e-14, 1)"* ]]; then
   pass
 else
   fail "rtol=1e-30: exit $rc, $(cat "$work/stderr")"

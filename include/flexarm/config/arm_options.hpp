@@ -3,7 +3,9 @@
 /// a hub's drive (docs/config.md); part of flexarm::config.
 #include "flexarm/config/section.hpp"
 #include "flexarm/models/arm/description.hpp"
+#include "flexarm/models/arm/discretization.hpp"
 #include "flexarm/models/arm_options.hpp"
+#include "flexarm/models/model_size.hpp"
 
 namespace flexarm::config {
 
@@ -18,9 +20,17 @@ struct ArmReduction {
 [[nodiscard]] ArmReduction read_arm_reduction(const Section& top, const Section& discretization, int elements,
                                               long max_modes);
 
+/// The size of an arm model with the coordinates `dofs` (ModelParser::size): `modes` > 0 a
+/// modal arm (its hubs, the contact force's static shape and the modes); the contact row and
+/// one per locked or prescribed hub; an actuator per hub there is (null: no such hub).
+[[nodiscard]] models::ModelSize arm_size(const models::arm::ArmDofMap& dofs, int modes,
+                                         const models::arm::HubDrive* slider, const models::arm::HubDrive* motor);
+
 /// A hub section's `drive` (actuated, locked, prescribed) and, when prescribed, its `motion`
 /// ({type: cosine_ramp | sine, amplitude, omega}, {type: ramp, rate}, {type: table, times,
-/// values}); a `step` is refused (a constraint cannot follow it).
+/// values}); a `step` is refused (a constraint cannot follow it), and so is a motion whose
+/// peak value, rate or acceleration exceeds max_motion_peak (naming the key that sets it).
+inline constexpr double max_motion_peak = 1e12;
 [[nodiscard]] models::arm::HubDrive read_hub_drive(const Section& hub);
 
 }  // namespace flexarm::config

@@ -14,9 +14,13 @@ namespace flexarm::config {
 /// How a model reads its part of a config: the top-level sections it owns (besides the
 /// common `model`, `disturbance`, `initial`, `solver`, `output`), and the parser, which reads
 /// them from the top-level section and throws ConfigError (via Section) for bad input.
+/// Optional: the size of what a parsed spec will build, for the estimates that refuse a
+/// build or a run too large before anything is assembled (empty: the model is measured once
+/// built).
 struct ModelParser {
   std::vector<std::string> sections;
   std::function<std::shared_ptr<const models::ModelSpec>(const Section& top)> parse;
+  std::function<models::ModelSize(const models::ModelSpec& spec)> size = nullptr;
 };
 
 /// model name → parser. builtin_models() holds every model shipped with flexarm; add your
@@ -25,8 +29,10 @@ using ModelTable = std::map<std::string, ModelParser>;
 [[nodiscard]] const ModelTable& builtin_models();
 
 /// Reads `path` and applies `overrides` ("dotted.key=value", YAML scalar syntax), then
-/// checks every key: unknown keys, wrong types, missing required keys and values outside
-/// their physical range throw ConfigError naming file:line:column and the dotted key.
+/// checks every key: unknown keys, empty or null values, wrong types, missing required keys,
+/// values outside their range (docs/config.md) and quantities derived from several keys that
+/// leave it throw ConfigError naming file:line:column and the dotted key. A model whose build
+/// would need more memory than the process may use (estimated from its size) is refused too.
 [[nodiscard]] Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {},
                                      const ModelTable& models = builtin_models());
 

@@ -1,11 +1,14 @@
 #pragma once
 /// @file A simulation scenario as plain data: what a YAML config describes (docs/config.md).
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "flexarm/error.hpp"
 #include "flexarm/models/model.hpp"
+#include "flexarm/models/model_size.hpp"
+#include "flexarm/resource_estimate.hpp"
 #include "flexarm/simulation_options.hpp"
 
 namespace flexarm::config {
@@ -33,9 +36,18 @@ struct Scenario {
   /// Where output_file came from, for messages: "file:line:column: output.file", "--set
   /// output.file", or "the default trace name (<config stem>.csv)".
   std::string output_location;
-  long max_rows = 10000000;  ///< output.max_rows: the most rows a run may write
+  long max_rows = 10000000;  ///< output.max_rows: the most rows a run may write (trace and field together)
   FieldOutput field;         ///< output.field
+  long field_rows = 0;       ///< rows of the field file (stations × field times), 0 without one
   std::string method_location;  ///< "file:line:column: solver.method" (or "--set solver.method"), for messages
+  std::string pulses_location;  ///< "file:line:column: disturbance.torque_pulses", for messages
+  /// The model's size from the config alone (its parser's ModelParser::size), and what its
+  /// build will take; absent for a parser without one (then only the built model is measured).
+  std::optional<models::ModelSize> size;
+  BuildEstimate build;
+  /// What the config asks for that a run will not do, or will take long over, for the verbs
+  /// to say before they start (e.g. a torque pulse after solver.t_end).
+  std::vector<std::string> notes;
 
   /// The model section as its concrete type; throws Error if it is another model's.
   template <class Spec>

@@ -2,8 +2,8 @@
 /// @file Strict reading of YAML config sections: the tools a model's config parser uses.
 /// Part of flexarm::config (links yaml-cpp); the core library never sees YAML.
 #include <functional>
+#include <map>
 #include <optional>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -14,7 +14,9 @@ namespace flexarm::config {
 /// Where messages point: the config file, or the --set override that supplied a key.
 class Reader {
  public:
-  Reader(std::string file, std::set<std::string> overridden);
+  /// `overridden`: dotted path → the --set key that supplied it (its own key, and the first
+  /// section on its way that the file did not have: a typo there is the --set's).
+  Reader(std::string file, std::map<std::string, std::string> overridden);
 
   /// Throws ConfigError "file:line:column: dotted.key: what", or "--set key: what" for a key
   /// an override supplied (or one inside a value it supplied: "--set key: inner.key: what").
@@ -26,7 +28,7 @@ class Reader {
   /// The override that supplied `key` (itself or a section above it); empty if none.
   [[nodiscard]] std::string override_of(const std::string& key) const;
   std::string file_;
-  std::set<std::string> overridden_;
+  std::map<std::string, std::string> overridden_;
 };
 
 /// A mapping whose keys are checked against a fixed list when it is constructed: an unknown
@@ -54,6 +56,14 @@ class Section {
   [[nodiscard]] std::string choice(const std::string& key, const std::string& fallback,
                                    const std::vector<std::string>& allowed) const;
   [[nodiscard]] std::string text(const std::string& key, const std::string& fallback) const;
+  /// A quantity the model derives from keys (`formula` names them, e.g. "EI =
+  /// arm.youngs_modulus x arm.second_moment_of_area"), checked as if it had been given
+  /// directly: finite, and not underflowed to 0 or below the normal range where its factors
+  /// are not 0. Throws ConfigError at `key`; returns `value`.
+  double derived(const std::string& key, double value, const std::string& formula) const;
+  /// The product of the finite reals > 0 at `factors` (all required), checked by derived()
+  /// at the last one: e.g. EI from arm.youngs_modulus and arm.second_moment_of_area.
+  [[nodiscard]] double product(const std::vector<std::string>& factors, const std::string& quantity) const;
   /// Throws ConfigError at `key` (or at the section when the key is absent).
   [[noreturn]] void fail(const std::string& key, const std::string& what) const;
 

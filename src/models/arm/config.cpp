@@ -17,22 +17,30 @@ using config::non_negative;
 using config::positive;
 
 /// A stiffness given directly (`direct`) or as the product of its factors, not both.
-double stiffness(const config::Section& arm, const char* direct, std::vector<const char*> factors, const char* what)
+double stiffness(const config::Section& arm, const char* direct, const std::vector<std::string>& factors, const char* what)
 {
   bool any_factor = false;
-  for (const char* f : factors) any_factor = any_factor || arm.has(f);
+  for (const auto& f : factors) any_factor = any_factor || arm.has(f);
   if (arm.has(direct) && any_factor)
     arm.fail(direct, std::string("give ") + what + " either as " + direct + " or by its factors, not both");
   if (arm.has(direct) || !any_factor) {
     if (!arm.has(direct)) arm.fail(direct, std::string("required key is missing (") + what + ")");
     return arm.real(direct, std::nullopt, positive, "> 0");
   }
-  double product = 1.0;
-  for (const char* f : factors) {
-    if (!arm.has(f)) arm.fail(f, std::string("required key is missing (a factor of ") + what + ")");
-    product *= arm.real(f, std::nullopt, positive, "> 0");
-  }
-  return product;
+  return arm.product(factors, std::string(what) + " (" + arm.path(direct) + ")");
+}
+
+ArmDofMap dof_map(const ArmModel& s)
+{
+  const ArmDescription& a = s.arm;
+  return {s.discretization.elements, 1.0, a.slider.present, a.motor.present, a.torsion.present, s.discretization.torsion};
+}
+
+ModelSize size(const ModelSpec& spec)
+{
+  const auto& s = dynamic_cast<const ArmModel&>(spec);
+  return config::arm_size(dof_map(s), s.modes, s.arm.slider.present ? &s.arm.slider.drive : nullptr,
+                          s.arm.motor.present ? &s.arm.motor.drive : nullptr);
 }
 
 void read_hub(const config::Section& top, const char* name, const char* inertia_key, Hub& hub)
@@ -187,8 +195,7 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
   }
 
   spec->discretization.elements = int(disc.integer("elements", 16, 1, 1000000));
-  const ArmDofMap dofs{spec->discretization.elements, 1.0, a.slider.present, a.motor.present, a.torsion.present,
-                       spec->discretization.torsion};
+  const ArmDofMap dofs = dof_map(*spec);
   // The beam's coordinates besides the hubs'; one of them is the contact force's static shape.
   const config::ArmReduction r =
       config::read_arm_reduction(top, disc, spec->discretization.elements, long(dofs.n_dofs() - dofs.n_hub() - 1));
@@ -202,7 +209,8 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
 
 config::ModelParser config_parser()
 {
-  return {{"arm", "slider", "motor", "tip_body", "contact", "controller", "sensors", "discretization", "damping"}, parse};
+  return {{"arm", "slider", "motor", "tip_body", "contact", "controller", "sensors", "discretization", "damping"}, parse,
+          size};
 }
 
 }  // namespace flexarm::models::arm

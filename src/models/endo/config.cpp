@@ -13,6 +13,14 @@ namespace {
 using config::non_negative;
 using config::positive;
 
+arm::ArmDofMap dof_map(const Endo& s) { return {s.discretization.elements, 1.0, true, true, false}; }
+
+ModelSize size(const ModelSpec& spec)
+{
+  const auto& s = dynamic_cast<const Endo&>(spec);
+  return config::arm_size(dof_map(s), s.discretization.modes, &s.discretization.slider, &s.discretization.motor);
+}
+
 config::Section required(const config::Section& top, const std::string& name, std::vector<std::string> keys)
 {
   if (!top.has(name)) top.fail(name, "required section is missing");
@@ -38,6 +46,9 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
   a.area = arm.real("area", std::nullopt, positive, "> 0");
   a.second_moment = arm.real("second_moment_of_area", std::nullopt, positive, "> 0");
   a.shear_coefficient = arm.real("shear_coefficient", std::nullopt, positive, "> 0");
+  // The beam's own stiffnesses, as model: arm would take them given directly.
+  (void)arm.product({"youngs_modulus", "second_moment_of_area"}, "EI");
+  (void)arm.product({"shear_coefficient", "shear_modulus", "area"}, "K = kappa G A");
 
   const config::Section slider = required(top, "slider", {"mass", "drive", "motion"});
   const config::Section motor = required(top, "motor", {"inertia", "drive", "motion"});
@@ -75,6 +86,11 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
     s->gains = read_boundary_gains(ctl, a.slider_mass, a.motor_inertia);
     s->controller_constants.youngs_modulus = ctl.real("youngs_modulus", a.youngs_modulus, positive, "> 0");
     s->controller_constants.shear_modulus = ctl.real("shear_modulus", a.shear_modulus, positive, "> 0");
+    // The stiffnesses the controller computes with (its K-hat and EI-hat).
+    ctl.derived("youngs_modulus", s->controller_constants.youngs_modulus * a.second_moment,
+                "the controller's EI = controller.youngs_modulus x arm.second_moment_of_area");
+    ctl.derived("shear_modulus", a.shear_coefficient * s->controller_constants.shear_modulus * a.area,
+                "the controller's K = arm.shear_coefficient x controller.shear_modulus x arm.area");
   }
 
   const config::Section sensors = top.section("sensors", {"cancellation", "force_filter_bandwidth"});
@@ -90,8 +106,8 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
                                   ? BeamElement::linear
                                   : BeamElement::exact;
   // The beam's coordinates besides s and θ; one of them is the contact force's static shape.
-  const arm::ArmDofMap dofs{s->discretization.elements, 1.0, true, true, false};
-  const config::ArmReduction r = config::read_arm_reduction(top, disc, s->discretization.elements, long(dofs.n_dofs() - 3));
+  const config::ArmReduction r =
+      config::read_arm_reduction(top, disc, s->discretization.elements, long(dof_map(*s).n_dofs() - 3));
   s->discretization.modes = r.modes;
   s->discretization.modal_ratio = r.modal_ratio;
   s->discretization.damping = r.damping;
@@ -118,6 +134,9 @@ BoundaryGains read_boundary_gains(const config::Section& ctl, double slider_mass
     if (!ctl.has(key)) ctl.fail(key, "required key is missing (the boundary controller needs all eight gains)");
     const double value = ctl.real(key, std::nullopt);
     k[std::size_t(i - 1)] = tilde ? value / (i <= 4 ? slider_mass : motor_inertia) : value;
+    if (tilde && value != 0.0)
+      ctl.derived(key, k[std::size_t(i - 1)],
+                  "k" + std::to_string(i) + " = " + ctl.path(key) + " / " + (i <= 4 ? "the slider's mass" : "the motor's inertia"));
   }
   if (!ctl.boolean("allow_unproven_gains", false) && !satisfies_condition_16(k)) {
     const std::string escape = " (Endo et al., Lemma 1: all k_i > 0, k1 k4 > k2 k3, k5 k8 > k6 k7; set "
@@ -132,7 +151,8 @@ BoundaryGains read_boundary_gains(const config::Section& ctl, double slider_mass
 
 config::ModelParser config_parser()
 {
-  return {{"arm", "slider", "motor", "tip_body", "contact", "controller", "sensors", "discretization", "damping"}, parse};
+  return {{"arm", "slider", "motor", "tip_body", "contact", "controller", "sensors", "discretization", "damping"}, parse,
+          size};
 }
 
 }  // namespace flexarm::models::endo

@@ -7,6 +7,18 @@ namespace flexarm::models::morita2002 {
 
 namespace {
 
+arm::ArmDofMap dof_map(const Morita2002& s)
+{
+  return {s.discretization.elements, 1.0, false, true, true, s.discretization.torsion};
+}
+
+ModelSize size(const ModelSpec& spec)
+{
+  const auto& s = dynamic_cast<const Morita2002&>(spec);
+  const arm::HubDrive motor;  // actuated
+  return config::arm_size(dof_map(s), s.discretization.modes, nullptr, &motor);
+}
+
 std::shared_ptr<const ModelSpec> parse(const config::Section& top)
 {
   using config::non_negative;
@@ -81,8 +93,8 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
                                   ? TorsionElement::linear
                                   : TorsionElement::quadratic;
   // The arm's coordinates besides θ; one of them is the contact force's static shape.
-  const arm::ArmDofMap dofs{s->discretization.elements, 1.0, false, true, true, s->discretization.torsion};
-  const config::ArmReduction r = config::read_arm_reduction(top, disc, s->discretization.elements, long(dofs.n_dofs() - 1));
+  const config::ArmReduction r =
+      config::read_arm_reduction(top, disc, s->discretization.elements, long(dof_map(*s).n_dofs() - 1));
   s->discretization.modes = r.modes;
   s->discretization.modal_ratio = r.modal_ratio;
   s->discretization.damping = r.damping;
@@ -110,7 +122,7 @@ PdsGains read_pds_gains(const config::Section& ctl, bool pd)
 
 config::ModelParser config_parser()
 {
-  return {{"arm", "motor", "tip_body", "contact", "controller", "sensors", "discretization", "damping"}, parse};
+  return {{"arm", "motor", "tip_body", "contact", "controller", "sensors", "discretization", "damping"}, parse, size};
 }
 
 }  // namespace flexarm::models::morita2002
