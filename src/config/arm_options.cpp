@@ -11,19 +11,19 @@ namespace flexarm::config {
 
 namespace {
 
-/// The largest |g|, |dg/dt| and |d2g/dt2| of a motion, checked against max_motion_peak at the
+/// The largest |g|, |dg/dt| and |d2g/dt2| of a motion, checked against max_drive at the
 /// key whose value sets it (`at[i]`), with the formula that gives it (`how[i]`).
 void check_peaks(const Section& m, const double (&peak)[3], const char* const (&at)[3], const char* const (&how)[3])
 {
   static const char* const what[3] = {"value |g|", "rate |dg/dt|", "acceleration |d2g/dt2|"};
   for (int i = 0; i < 3; ++i) {
-    if (peak[i] <= max_motion_peak) continue;
+    if (peak[i] <= max_drive) continue;
     char text[400];
     std::snprintf(text, sizeof text,
                   "the motion's peak %s%s%s = %.3g exceeds %.0e (SI units: m or rad, per s, per s^2): beyond it the "
                   "forces and energies of the run are not representable in floating point (and the linear model "
                   "left its range long before)",
-                  what[i], *how[i] != '\0' ? ", " : "", how[i], peak[i], max_motion_peak);
+                  what[i], *how[i] != '\0' ? ", " : "", how[i], peak[i], max_drive);
     m.fail(at[i], text);
   }
 }

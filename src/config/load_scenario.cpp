@@ -541,7 +541,7 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
       pulse.actuator = "hub_torque";
       pulse.start = p.real("start", std::nullopt, non_negative, ">= 0");
       pulse.end = p.real("end", std::nullopt);
-      pulse.value = p.real("torque", std::nullopt);
+      pulse.value = p.real("torque", std::nullopt, drive, drive_range);
       if (!(pulse.end > pulse.start)) p.fail("end", "must be greater than start");
       if (pulse.start >= sim.t_end - time_tolerance(sim.t_end, sim.output_interval)) {
         char note[300];

@@ -169,7 +169,8 @@ done
 complete_rows t.csv && ok "the trace of a run whose summary failed is complete" || fail "trace after stdout failure"
 
 fresh
-expect 2 "the static state is not finite" "json nan" "$flexsim" equilibrium c.yaml --format json \
+# A desired force whose static state would not be finite: refused at its key, no output.
+expect 2 "--set contact.desired_force: must be within +-1e12" "json nan" "$flexsim" equilibrium c.yaml --format json \
   --set contact.desired_force=1e308 && [[ ! -s stdout ]] && ok "equilibrium json of a non-finite state: exit 2, no output" ||
   fail "equilibrium json nan: $(cat stdout)"
 

@@ -385,3 +385,22 @@ TEST_CASE("A build or run too large is known from the config alone, before anyth
   CHECK_THAT(big.notes[0], Catch::Contains("--set discretization.modes: building the model (80001 FE coordinates, the "
                                            "2000 lowest modes of its interior) is expected to take about"));
 }
+
+TEST_CASE("What drives the arm is bounded where its energies stay representable", "[config]")
+{
+  // desired_force = 1e300 was an internal error ("lyapunov is declared an energy but its value
+  // is not"); 1e308 gave fe.s_d = 0 against the closed form's 0.1 (flexsim equilibrium).
+  const std::string endo = std::string(FLEXARM_DATA_DIR) + "/endo/step.yaml";
+  const std::string arm = std::string(FLEXARM_DATA_DIR) + "/arm/endo_step.yaml";
+  CHECK_THROWS_WITH(load_scenario(pds, {"contact.desired_force=1e300"}),
+                    Catch::Contains("--set contact.desired_force: must be within +-1e12"));
+  for (const std::string& cfg : {endo, arm}) {
+    CHECK_THROWS_WITH(load_scenario(cfg, {"contact.desired_force=-1e308"}), Catch::Contains("must be within +-1e12"));
+    CHECK_THROWS_WITH(load_scenario(cfg, {"contact.desired_slider_position=1e300"}),
+                      Catch::Contains("--set contact.desired_slider_position: must be within +-1e12"));
+  }
+  CHECK_NOTHROW(load_scenario(pds, {"contact.desired_force=-1e12"}));
+  const std::string pulse = std::string(FLEXARM_DATA_DIR) + "/morita2002/pds_disturbance.yaml";
+  CHECK_THROWS_WITH(load_scenario(pulse, {"disturbance.torque_pulses[0].torque=1e300"}),
+                    Catch::Contains("--set disturbance.torque_pulses[0].torque: must be within +-1e12"));
+}

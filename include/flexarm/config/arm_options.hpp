@@ -29,8 +29,7 @@ struct ArmReduction {
 /// A hub section's `drive` (actuated, locked, prescribed) and, when prescribed, its `motion`
 /// ({type: cosine_ramp | sine, amplitude, omega}, {type: ramp, rate}, {type: table, times,
 /// values}); a `step` is refused (a constraint cannot follow it), and so is a motion whose
-/// peak value, rate or acceleration exceeds max_motion_peak (naming the key that sets it).
-inline constexpr double max_motion_peak = 1e12;
+/// peak value, rate or acceleration exceeds max_drive (naming the key that sets it).
 [[nodiscard]] models::arm::HubDrive read_hub_drive(const Section& hub);
 
 }  // namespace flexarm::config

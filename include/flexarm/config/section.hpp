@@ -78,4 +78,12 @@ class Section {
 inline bool positive(double v) { return v > 0.0; }
 inline bool non_negative(double v) { return v >= 0.0; }
 
+/// The largest magnitude of what drives an arm, in SI units: a desired force or position, a
+/// torque pulse, a prescribed motion's value, rate and acceleration. The response is linear in
+/// them and its energies quadratic: they overflow from about 1e150 (measured), and the linear
+/// model has left its range long before this bound.
+inline constexpr double max_drive = 1e12;
+inline bool drive(double v) { return v >= -max_drive && v <= max_drive; }
+inline constexpr const char* drive_range = "within +-1e12 (SI; a larger load makes the run's energies overflow)";
+
 }  // namespace flexarm::config

@@ -150,7 +150,7 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
   } else {
     if (!top.has("contact")) top.fail("contact", "required section is missing (contact.desired_force, the force to hold)");
     if (!contact.has("desired_force")) contact.fail("desired_force", "required key is missing (the force to hold) [N]");
-    spec->desired_force = contact.real("desired_force", std::nullopt);
+    spec->desired_force = contact.real("desired_force", std::nullopt, config::drive, config::drive_range);
   }
   if (type == "pd" || type == "pds") {
     spec->control = Control::pds;
@@ -177,7 +177,8 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
     hub_must_be_actuated("motor", a.motor, "hub_torque");
     if (!contact.has("desired_slider_position"))
       contact.fail("desired_slider_position", "required key is missing (s_d, where the slider should come to rest) [m]");
-    spec->desired_slider_position = contact.real("desired_slider_position", std::nullopt);
+    spec->desired_slider_position =
+        contact.real("desired_slider_position", std::nullopt, config::drive, config::drive_range);
     spec->boundary_gains = endo::read_boundary_gains(ctl, a.slider.inertia, a.motor.inertia);
     spec->cancellation = sensors.choice("cancellation", "consistent_reaction", {"consistent_reaction", "strain_gauge"}) ==
                                  "strain_gauge"

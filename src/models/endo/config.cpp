@@ -59,8 +59,8 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
   a.tip_mass = required(top, "tip_body", {"mass"}).real("mass", std::nullopt, non_negative, ">= 0");
 
   const config::Section contact = top.section("contact", {"desired_force", "desired_slider_position"});
-  s->desired_force = contact.real("desired_force", 100.0);
-  s->desired_slider_position = contact.real("desired_slider_position", 0.1);
+  s->desired_force = contact.real("desired_force", 100.0, config::drive, config::drive_range);
+  s->desired_slider_position = contact.real("desired_slider_position", 0.1, config::drive, config::drive_range);
 
   std::vector<std::string> keys{"type", "allow_unproven_gains", "youngs_modulus", "shear_modulus"};
   for (int i = 1; i <= 8; ++i) {

@@ -52,7 +52,7 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
   s->arm.tip.contact_offset = tip.real("contact_offset", std::nullopt);
 
   const config::Section contact = top.section("contact", {"desired_force"});
-  s->desired_force = contact.real("desired_force", 2.0);
+  s->desired_force = contact.real("desired_force", 2.0, config::drive, config::drive_range);
 
   if (!top.has("controller")) top.fail("controller", "required section is missing");
   const config::Section ctl = top.section("controller", {"type", "kp", "kd", "ks", "allow_unproven_gains"});
