@@ -1,4 +1,4 @@
-# the field output would write 5e10 rows: more than output.max_rows
+# the field output (21 stations every 1 ms: 10521 rows) and the trace (501 rows) together exceed output.max_rows
 model: endo
 arm:
   length: 1.00                          # l [m]
@@ -37,9 +37,10 @@ discretization:
   timoshenko_element: exact             # exact static stiffness: statics equal eq. (3) at the nodes for any N
   modes: 16                             # modal arm: the 16 lowest hub-locked modes (all: the full FE arm)
 solver:
-  t_end: 5000
+  t_end: 0.5
 output:
+  max_rows: 1000
   interval: 1.0e-3                      # [s]
   field:                                # Fig. 2(a)-(b): w(x, t) and phi(x, t) in <trace stem>_field.csv
-    stations: 10000
+    stations: 21                        # x = 0, 0.05, ..., 1 m
     interval: 0.001
