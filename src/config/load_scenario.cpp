@@ -33,6 +33,8 @@ constexpr std::size_t max_config_bytes = std::size_t(8) << 20;
 /// Bounds for the walk over the tree (aliases may nest a node in itself, or multiply it).
 constexpr int max_depth = 64;
 constexpr long max_nodes = 250000;  // a config has about 50; a spline table up to 2 x 100000
+/// The smallest solver.rtol: about 45 units of round-off (see its check).
+constexpr double min_rtol = 1e-14;
 /// yaml-cpp takes about 200 bytes a value (90 times the text of "0,0,0,…"): the values are
 /// counted in the text before it is parsed, by the separators each needs (a comma, a line
 /// break, an opening bracket or brace), so that its memory is bounded by max_nodes, not by
@@ -47,8 +49,6 @@ long separators(const std::string& text)
   throw ConfigError(file + ": the config holds more than " + std::to_string(max_nodes) + " values (counting each " +
                     "use of an alias); a config is a few hundred, a spline table at most 2 x 100000");
 }
-/// The smallest solver.rtol: about 45 units of round-off (see its check).
-constexpr double min_rtol = 1e-14;
 
 std::string line_of(const YAML::Mark& mark) { return std::to_string(mark.line + 1); }
 
