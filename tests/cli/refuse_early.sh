@@ -48,10 +48,20 @@ ms=$((($(now) - start) / 1000000))
 [[ $rc -eq 2 && "$(cat stderr)" == *"the run (exact, 8000002 states) needs about"* ]] &&
   ok "validate N = 1e6: the run refused in $ms ms" || fail "validate N = 1e6: exit $rc: $(head -c 300 stderr)"
 
+# spectrum's dense closed loop (at most 6000 states) is refused before the build too.
+start=$(now)
+"$flexsim" spectrum "$root/data/endo/step.yaml" --set discretization.elements=1000000 --set discretization.modes=all \
+  >stdout 2>stderr
+rc=$?
+ms=$((($(now) - start) / 1000000))
+[[ $rc -eq 2 && ( "$(cat stderr)" == *"the closed loop has about 4000004 states"* ||
+                  "$(cat stderr)" == *"of memory, more than this machine allows"* ) && $ms -lt 2000 ]] &&
+  ok "spectrum N = 1e6: refused in $ms ms" || fail "spectrum N = 1e6: exit $rc after $ms ms: $(head -c 300 stderr)"
+
 # A long set-up is said before it starts (exact propagation's at N = 400: about 3 min); the
 # run is killed once the note is out.
 (timeout -s KILL 2 "$flexsim" run "$root/data/morita2002/pds_step.yaml" -q -o slow.csv \
-  --set discretization.elements=400 --set discretization.modes=all 2>stderr) 2>/dev/null
+  --set discretization.elements=400 --set discretization.modes=all 2>stderr; true) 2>/dev/null
 grep -q "note: exact propagation's set-up (3202 states) is expected to take about 3 min before the first row" stderr &&
   ok "a long exact set-up is announced: $(head -1 stderr)" || fail "set-up note: $(head -c 300 stderr)"
 "$flexsim" validate "$root/data/morita2002/pds_step.yaml" --set discretization.elements=400 \

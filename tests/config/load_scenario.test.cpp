@@ -308,7 +308,7 @@ TEST_CASE("The field output counts against output.max_rows", "[config]")
   CHECK_NOTHROW(load_scenario(endo, {"output.max_rows=15522"}));
 }
 
-TEST_CASE("Torque pulses: on an arm without a motor refused at their key; after t_end a note", "[config]")
+TEST_CASE("Torque pulses: on an arm without a motor refused at their key, after t_end a note", "[config]")
 {
   const std::string text = data_file("arm/endo_step.yaml");
   // An arm with the slider only: no hub_torque.
