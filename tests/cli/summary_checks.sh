@@ -91,8 +91,9 @@ json bad.json 'j["config"] == "bad\ufffd.yaml"' && ok "a non-UTF-8 config path: 
 [[ $? -eq 2 && ! -e q.csv ]] && ok "-q with --format json: refused" || fail "-q --format json: $(cat stderr)"
 
 # ---------------------------------------------------------------- 3. readable numbers
-# A force of 1e30 N (the linear loop scales) and one of 1e-30 N: %g forms, not 31 digits or 0.000000.
-for f in 1e+30 1e-30; do
+# A force of 1e11 N (the linear loop scales; the inputs are bounded at 1e12) and one of 1e-30 N: %g
+# forms, not 12 digits or 0.000000.
+for f in 1e+11 1e-30; do
   "$flexsim" run "$pds" -o big.csv --set solver.t_end=0.01 --set contact.desired_force=$f >stdout 2>stderr
   if [[ $? -eq 0 ]] && grep -q "desired $f N" stdout && ! grep -qE '[0-9]{12}|0\.000000' stdout; then
     ok "desired_force $f: the summary reads '$(grep -o 'desired [^ ]* N' stdout)'"
