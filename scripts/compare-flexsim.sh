@@ -6,7 +6,7 @@
 set -uo pipefail
 old=$(realpath "$1")
 new=$(realpath "$2")
-root=${3:-$(cd "$(dirname "$0")/.." && pwd)}
+root=$(realpath "${3:-$(dirname "$0")/..}")  # absolute: the checks run in folders of their own
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 same=0

@@ -132,7 +132,7 @@ TEST_CASE("continuum closed loop at s = 0: the papers' statics")
   }
 }
 
-TEST_CASE("reference: the FE step responses agree with it; its error estimate bounds a finer series'")
+TEST_CASE("reference: the FE step responses agree with it, and its error estimate bounds a finer series'")
 {
   SimulationOptions exact;
   exact.method = Method::exact;

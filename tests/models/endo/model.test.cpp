@@ -223,7 +223,7 @@ tip_body: {mass: 0.5}
   CHECK_THROWS_WITH(dae::ClosedLoopDae(morita.system, controller), Catch::Contains("'s'"));
 }
 
-TEST_CASE("endo: a prescribed hub rotation is followed exactly; slowly, it gives the static contact force",
+TEST_CASE("endo: a prescribed hub rotation is followed exactly, and slowly it gives the static contact force",
           "[models][endo][prescribed]")
 {
   // Slider locked, tip on the surface, θ(t) = a(1 − cos ωt)/2. The constraint lθ + w(l) = 0
