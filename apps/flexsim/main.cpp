@@ -418,14 +418,15 @@ int main(int argc, char** argv)
   auto* modes_cmd = app.add_subcommand("modes", "natural frequencies and mode shapes of the arm the config describes");
   modes_cmd->add_option("config", modes_request.config, "scenario YAML file")->required();
   modes_cmd->add_option("--set", modes_request.sets, "override a config value: key.path=value (repeatable)");
-  modes_cmd->add_option("--hub", modes_request.hub, "locked (hub coordinates held) or free")
+  modes_cmd->add_option("--hub", modes_request.hub,
+                        "locked (hub coordinates held) or free (held only where the config's drive is locked or prescribed)")
       ->check(CLI::IsMember({"locked", "free"}))
       ->capture_default_str();
   modes_cmd->add_option("--count", modes_request.count, "how many of the lowest modes")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   modes_cmd->add_flag("--exact", modes_request.exact,
-                      "also the continuum arm's exact frequencies (counted by Wittrick-Williams), hubs as --hub");
+                      "also the continuum arm's exact frequencies (counted by Wittrick-Williams), hubs held as the FE's");
   modes_cmd->add_option("--format", modes_request.format, "text or json")
       ->check(CLI::IsMember({"text", "json"}))
       ->capture_default_str();
@@ -433,9 +434,11 @@ int main(int argc, char** argv)
                         "eigensolver: auto (dense up to 1500 free coordinates), dense, or lanczos (sparse shift-invert)")
       ->check(CLI::IsMember({"auto", "dense", "lanczos"}))
       ->capture_default_str();
-  modes_cmd->add_option("--shapes", modes_request.shapes, "write the mode shapes to this CSV (mode,omega,x,<field>)");
-  modes_cmd->add_option("--stations", modes_request.stations, "stations of --shapes along the arm")
+  auto* shapes_option =
+      modes_cmd->add_option("--shapes", modes_request.shapes, "write the mode shapes to this CSV (mode,omega,x,<field>)");
+  modes_cmd->add_option("--stations", modes_request.stations, "stations of --shapes along the arm (with --shapes only)")
       ->check(CLI::Range(2, 100000))
+      ->needs(shapes_option)
       ->capture_default_str();
   modes_cmd->footer("The model as configured: a modal arm (discretization.modes) gives its basis' modes; "
                     "--set discretization.modes=all the full FE arm's.");

@@ -3,8 +3,11 @@
 #include <cmath>
 #include <complex>
 #include <limits>
+#include <map>
 
 #include <Eigen/Dense>
+#include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "flexarm/error.hpp"
@@ -103,39 +106,74 @@ int negative_eigenvalues(const Eigen::MatrixXd& S)
   return int((eig.eigenvalues().array() < 0.0).count());
 }
 
+int determinant_sign(const Eigen::MatrixXd& S)
+{
+  // Sparse LU with partial pivoting (backward stable; a chain of members is banded): the sign of
+  // det P·L·U without forming the product, which would overflow.
+  const Eigen::SparseMatrix<double> A = S.sparseView();
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+  lu.compute(A);
+  if (lu.info() != Eigen::Success) return 0;  // a zero pivot: singular
+  return int(lu.signDeterminant());
+}
+
 std::vector<double> roots_by_count(const std::function<int(double)>& below, int count, double scale,
                                    const std::function<double(double, double)>& refine)
 {
   if (!(scale > 0.0)) throw Error("roots_by_count: the scale must be > 0");
   std::vector<double> roots;
   if (count <= 0) return roots;
+  // Every count evaluated, kept: each root's bracket starts from all that the search for the
+  // earlier ones learnt (a count costs a dense eigenvalue problem that grows with ω).
+  std::map<double, int> counted;
+  auto count_at = [&](double w) {
+    const auto it = counted.find(w);
+    return it != counted.end() ? it->second : counted.emplace(w, below(w)).first->second;
+  };
   // Rigid motions (ω = 0) are counted at a frequency far below every elastic one but high
   // enough that their −ω²·inertia stands above the dynamic stiffness's round-off.
-  const int rigid = std::min(count, below(1e-4 * scale));
+  const int rigid = std::min(count, count_at(1e-4 * scale));
   roots.assign(std::size_t(rigid), 0.0);
   if (rigid == count) return roots;
   double high = scale;
-  while (below(high) < count) {
+  while (count_at(high) < count) {
     high *= 2;
     if (!std::isfinite(high)) throw Error("roots_by_count: the count never reaches " + std::to_string(count));
   }
-  // With a refinement, the count only brackets each root to 1e-7 (then widened by as much:
-  // the count's own rounding), and the refinement finds it inside.
-  const double width = refine ? 1e-7 : 4 * std::numeric_limits<double>::epsilon();
+  constexpr double resolution = 4 * std::numeric_limits<double>::epsilon();
   double low = rigid > 0 ? 1e-4 * scale : 0.0;  // below(low) < k for the next root k
   for (int k = rigid + 1; k <= count; ++k) {
-    double a = low, b = high;  // below(a) < k <= below(b)
-    while (b - a > width * b) {
+    // The tightest bracket the counts so far give: below(a) < k <= below(b).
+    double a = low, b = high;
+    for (auto it = counted.lower_bound(low); it != counted.end(); ++it) {
+      if (it->second < k) a = std::max(a, it->first);
+      else {
+        b = it->first;
+        break;
+      }
+    }
+    // With a refinement, the count only isolates the root (below(a) = k − 1, below(b) = k: one
+    // simple root in (a, b]), and the refinement finds it there; failing that, the count
+    // brackets it to a relative 1e-7, widened by as much (the count's own rounding), for the
+    // refinement to try again; failing that too (a double root), the count's jump to 4ε.
+    double root = std::numeric_limits<double>::quiet_NaN();
+    bool isolated_tried = false, narrow_tried = false;
+    while (b - a > resolution * b) {
+      if (refine && !isolated_tried && count_at(b) == k && count_at(a) == k - 1) {
+        isolated_tried = true;
+        root = refine(a, b);
+        if (std::isfinite(root)) break;
+      }
+      if (refine && !narrow_tried && b - a <= 1e-7 * b) {
+        narrow_tried = true;
+        root = refine(std::max(low, a - 1e-7 * b), b + 1e-7 * b);
+        if (std::isfinite(root)) break;
+      }
       const double m = 0.5 * (a + b);
       if (m <= a || m >= b) break;
-      (below(m) < k ? a : b) = m;
+      (count_at(m) < k ? a : b) = m;
     }
-    double root = b;
-    if (refine) {
-      const double r = refine(std::max(low, a - width * b), b + width * b);
-      if (std::isfinite(r)) root = r;
-    }
-    roots.push_back(root);
+    roots.push_back(std::isfinite(root) ? root : b);
     low = a;  // the next root lies at or above this one
   }
   return roots;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Dense>
 #include <Eigen/SparseCholesky>
@@ -38,21 +39,32 @@ using Sparse = Eigen::SparseMatrix<double>;
 /// already (a locked drive's row): the homogeneous constraints of the modes.
 Sparse constraint_rows(const dae::MechanicalSystem& S, const std::vector<Eigen::Index>& locked)
 {
-  const Eigen::MatrixXd G(S.G);
   std::vector<Eigen::Triplet<double>> t;
-  for (Eigen::Index r = 0; r < G.rows(); ++r)
-    for (Eigen::Index c = 0; c < G.cols(); ++c)
-      if (G(r, c) != 0.0) t.emplace_back(r, c, G(r, c));
-  Eigen::Index rows = G.rows();
-  for (const Eigen::Index i : locked) {
-    bool held = false;
-    for (Eigen::Index r = 0; r < G.rows() && !held; ++r)
-      held = G(r, i) != 0.0 && (G.row(r).array() != 0.0).count() == 1;
-    if (!held) t.emplace_back(rows++, i, 1.0);
-  }
+  for (Eigen::Index c = 0; c < S.G.outerSize(); ++c)
+    for (Sparse::InnerIterator it(S.G, c); it; ++it)
+      if (it.value() != 0.0) t.emplace_back(it.row(), it.col(), it.value());
+  Eigen::Index rows = S.G.rows();
+  const std::vector<Eigen::Index> held = held_by_constraints(S, locked);
+  for (const Eigen::Index i : locked)
+    if (std::find(held.begin(), held.end(), i) == held.end()) t.emplace_back(rows++, i, 1.0);
   Sparse C(rows, S.n_dofs());
   C.setFromTriplets(t.begin(), t.end());
   return C;
+}
+
+/// How many rigid motions the constraints C leave: K's zero rows Z (coordinates no strain
+/// touches) moved with the others held, dim null(C restricted to Z).
+Eigen::Index rigid_motions(const Sparse& K, const Sparse& C)
+{
+  std::vector<Eigen::Index> zero;
+  for (Eigen::Index j = 0; j < K.outerSize(); ++j) {
+    bool any = false;
+    for (Sparse::InnerIterator it(K, j); it && !any; ++it) any = it.value() != 0.0;
+    if (!any) zero.push_back(j);
+  }
+  if (zero.empty()) return 0;
+  const Eigen::MatrixXd CZ = Eigen::MatrixXd(C)(Eigen::indexing::all, zero);
+  return Eigen::Index(zero.size()) - Eigen::FullPivLU<Eigen::MatrixXd>(CZ).rank();
 }
 
 /// A shift α > 0 far below the stiffest mode and far above K's round-off, for a K that is only
@@ -117,10 +129,9 @@ Sparse sparse_null_space(const Sparse& C, Eigen::Index n)
 NaturalModes dense_modes(const dae::MechanicalSystem& S, const Sparse& C, int count)
 {
   const Eigen::Index n = S.n_dofs();
-  const Eigen::MatrixXd T(sparse_null_space(C, n));
-  const Eigen::MatrixXd M(S.M), K(S.K);
-  const Eigen::MatrixXd Mr = T.transpose() * M * T;
-  Eigen::MatrixXd Kr = T.transpose() * K * T;
+  const Sparse T = sparse_null_space(C, n);
+  const Eigen::MatrixXd Mr(Sparse(T.transpose() * S.M * T));  // dense m × m only: no n × n copy
+  Eigen::MatrixXd Kr(Sparse(T.transpose() * S.K * T));
   // M x = μ (K + αM) x: the lowest frequencies are the largest μ, which a Cholesky-based
   // solver gets to full relative precision (K x = ω² M x would lose λ_max/λ_min · ε in them).
   const double alpha = Eigen::LLT<Eigen::MatrixXd>(Kr).info() == Eigen::Success ? 0.0 : stiffness_shift(S.K, S.M);
@@ -130,13 +141,14 @@ NaturalModes dense_modes(const dae::MechanicalSystem& S, const Sparse& C, int co
   const Eigen::Index m = std::min<Eigen::Index>(count, T.cols());
   NaturalModes out;
   out.method = "dense";
+  out.shift = alpha;
   out.omega.resize(m);
   out.shapes.resize(n, m);
   for (Eigen::Index j = 0; j < m; ++j) {
     const Eigen::Index k = T.cols() - 1 - j;  // μ ascending: 1/(ω² + α) descending at the end
     out.omega[j] = std::sqrt(std::max(0.0, 1.0 / eig.eigenvalues()[k] - alpha));
     const Eigen::VectorXd x = T * eig.eigenvectors().col(k);
-    out.shapes.col(j) = x / std::sqrt(x.dot(M * x));
+    out.shapes.col(j) = x / std::sqrt(x.dot(S.M * x));
   }
   return out;
 }
@@ -175,6 +187,7 @@ NaturalModes lanczos_modes(const dae::MechanicalSystem& S, const Sparse& C, int 
   const Eigen::MatrixXd X = T * (V * ritz.eigenvectors());  // ω² ascending
   NaturalModes out;
   out.method = "shift-invert Lanczos";
+  out.shift = -sigma;
   out.omega.resize(nev);
   out.shapes.resize(n, nev);
   for (Eigen::Index j = 0; j < nev; ++j) {
@@ -187,15 +200,57 @@ NaturalModes lanczos_modes(const dae::MechanicalSystem& S, const Sparse& C, int 
 
 }  // namespace
 
+std::vector<Eigen::Index> held_by_constraints(const dae::MechanicalSystem& S, const std::vector<Eigen::Index>& candidates)
+{
+  std::vector<Eigen::Index> entries(std::size_t(S.G.rows()), 0);
+  for (Eigen::Index c = 0; c < S.G.outerSize(); ++c)
+    for (Sparse::InnerIterator it(S.G, c); it; ++it)
+      if (it.value() != 0.0) ++entries[std::size_t(it.row())];
+  std::vector<Eigen::Index> held;
+  for (const Eigen::Index i : candidates) {
+    bool alone = false;
+    for (Sparse::InnerIterator it(S.G, i); it && !alone; ++it) alone = it.value() != 0.0 && entries[std::size_t(it.row())] == 1;
+    if (alone) held.push_back(i);
+  }
+  return held;
+}
+
+ModesPlan plan_natural_modes(const dae::MechanicalSystem& S, const std::vector<Eigen::Index>& locked, int count,
+                             EigenMethod method)
+{
+  if (count < 1) throw ConfigError("natural_modes: ask for at least one mode");
+  ModesPlan p;
+  const double n = double(S.n_dofs());
+  p.coordinates = S.n_dofs() - constraint_rows(S, locked).rows();
+  const Eigen::Index m = p.coordinates;
+  p.method = method != EigenMethod::automatic ? method
+             : m <= 1500 || 3 * Eigen::Index(count) + 40 >= m ? EigenMethod::dense
+                                                              : EigenMethod::lanczos;
+  // Measured on Morita's and Endo's arms, the slowest of them on a loaded 2-core machine
+  // (docs/validation.md §11): the dense solver holds at most six m × m matrices (the reduced
+  // pair, the Cholesky factor, the eigenvectors, workspace) and takes 6e-9 m³ s; Lanczos holds
+  // about 4.4 n × ncv doubles (the Krylov basis, the Ritz step's products) and takes
+  // 3.5e-6 n·ncv s (restarts included).
+  if (p.method == EigenMethod::dense) {
+    p.modes = std::min<Eigen::Index>(count, m);
+    p.memory_bytes = 6.0 * 8.0 * double(m) * double(m) + 200.0 * n;
+    p.seconds = 6e-9 * double(m) * double(m) * double(m);
+  } else {
+    p.modes = std::max<Eigen::Index>(0, std::min<Eigen::Index>(count, m - 1));
+    const double ncv = double(std::min(m, std::max(2 * p.modes + 1, p.modes + 20)));
+    p.memory_bytes = 4.4 * 8.0 * n * ncv + 400.0 * n;
+    p.seconds = 3.5e-6 * n * ncv;
+  }
+  return p;
+}
+
 NaturalModes natural_modes(const dae::MechanicalSystem& S, const std::vector<Eigen::Index>& locked, int count,
                            EigenMethod method)
 {
-  if (count < 1) throw ConfigError("natural_modes: ask for at least one mode");
+  const ModesPlan plan = plan_natural_modes(S, locked, count, method);
   const Sparse C = constraint_rows(S, locked);
-  const Eigen::Index free = S.n_dofs() - C.rows();
-  if (method == EigenMethod::automatic)
-    method = free <= 1500 || 3 * Eigen::Index(count) + 40 >= free ? EigenMethod::dense : EigenMethod::lanczos;
-  NaturalModes modes = method == EigenMethod::dense ? dense_modes(S, C, count) : lanczos_modes(S, C, count);
+  NaturalModes modes = plan.method == EigenMethod::dense ? dense_modes(S, C, count) : lanczos_modes(S, C, count);
+  modes.rigid = std::min(rigid_motions(S.K, C), modes.omega.size());
   // One sign per shape: its largest entry positive (shapes are defined up to sign).
   for (Eigen::Index j = 0; j < modes.shapes.cols(); ++j) {
     Eigen::Index at = 0;
@@ -203,6 +258,30 @@ NaturalModes natural_modes(const dae::MechanicalSystem& S, const std::vector<Eig
     if (modes.shapes(at, j) < 0.0) modes.shapes.col(j) *= -1.0;
   }
   return modes;
+}
+
+Eigen::VectorXd frequency_roundoff(const NaturalModes& modes, const dae::MechanicalSystem& S, const FeMesh* mesh)
+{
+  const bool own = !mesh || mesh->K.size() == 0;
+  const Sparse& K = own ? S.K : mesh->K;
+  const Sparse& M = own ? S.M : mesh->M;
+  // Σ |A_ij| |x_i| |x_j| over the stored entries.
+  auto absolute_form = [](const Sparse& A, const Eigen::VectorXd& x) {
+    double sum = 0.0;
+    for (Eigen::Index c = 0; c < A.outerSize(); ++c)
+      for (Sparse::InnerIterator it(A, c); it; ++it) sum += std::abs(it.value() * x[it.row()] * x[it.col()]);
+    return sum;
+  };
+  constexpr double eps = std::numeric_limits<double>::epsilon();
+  Eigen::VectorXd bound(modes.omega.size());
+  for (Eigen::Index j = 0; j < modes.omega.size(); ++j) {
+    const Eigen::VectorXd x = own || mesh->basis.size() == 0 ? Eigen::VectorXd(modes.shapes.col(j))
+                                                             : Eigen::VectorXd(mesh->basis * modes.shapes.col(j));
+    const double w = modes.omega[j], lambda = w * w;
+    const double delta = eps * (absolute_form(K, x) + (lambda + modes.shift) * absolute_form(M, x));
+    bound[j] = std::sqrt(lambda + delta) - w;
+  }
+  return bound;
 }
 
 std::vector<double> constrained_modes(const dae::MechanicalSystem& S, const std::vector<Eigen::Index>& locked,

@@ -351,6 +351,14 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
   for (const char* common : {"disturbance", "initial", "solver", "output"}) keys.push_back(common);
   const Section top(reader, root, "", keys);
   s.spec = parser.parse(top);
+  {  // where the mesh size came from, for messages about it (e.g. flexsim modes' round-off)
+    const YAML::Node& tree = root;
+    const YAML::Node disc = tree["discretization"];
+    const bool given = disc.IsDefined() && disc.IsMap() && static_cast<const YAML::Node&>(disc)["elements"].IsDefined();
+    const YAML::Node elements = given ? static_cast<const YAML::Node&>(disc)["elements"] : YAML::Node();
+    s.elements_location = given ? reader.location(elements, "discretization.elements") : "discretization.elements (the default)";
+    if (given && elements.IsScalar()) s.elements = elements.as<long>(0);  // the model's parser has checked it
+  }
 
   const Section solver =
       top.section("solver", {"t_end", "method", "rtol", "atol", "algebraic_atol", "max_order", "max_steps", "max_step"});

@@ -66,7 +66,8 @@ bool same_file(const struct stat& a, const struct stat& b) { return a.st_dev == 
 
 /// Throws unless `file` is absent or a regular file that is none of the inputs.
 void check_file(const std::string& file, const std::string& path, const std::vector<struct stat>& inputs,
-                const std::vector<std::string>& input_names, const std::string& origin, const char* what)
+                const std::vector<std::string>& input_names, const std::string& origin, const std::string& what,
+                const std::string& option)
 {
   struct stat st {};
   if (::stat(file.c_str(), &st) != 0) {
@@ -83,14 +84,15 @@ void check_file(const std::string& file, const std::string& path, const std::vec
   for (std::size_t i = 0; i < inputs.size(); ++i)
     if (same_file(st, inputs[i]))
       throw ConfigError(origin + ": " + shown + " is the input " + quoted(input_names[i]) + "; writing " + what +
-                        " there would destroy it: choose another output name (-o)");
+                        " there would destroy it: choose another output name (" + option + ")");
 }
 
 }  // namespace
 
-OutputTarget check_output(const std::string& path, const std::vector<std::string>& inputs, const std::string& origin)
+OutputTarget check_output(const std::string& path, const std::vector<std::string>& inputs, const std::string& origin,
+                          const OutputRole& role)
 {
-  if (path.empty()) throw ConfigError(origin + ": the trace path is empty");
+  if (path.empty()) throw ConfigError(origin + ": the " + role.noun + " path is empty");
   if (path.back() == '/') throw ConfigError(origin + ": " + quoted(path) + " ends with '/': name a file, not a directory");
   std::vector<struct stat> input_stats;
   std::vector<std::string> input_names;
@@ -114,11 +116,11 @@ OutputTarget check_output(const std::string& path, const std::vector<std::string
   if (!S_ISDIR(dst.st_mode)) throw ConfigError(origin + ": " + quoted(path) + ": " + quoted(dir) + " is not a directory");
   if (::access(dir.c_str(), W_OK | X_OK) != 0)
     throw ConfigError(origin + ": " + quoted(path) + ": cannot write in " + quoted(dir) + ": " + reason(errno));
-  check_file(out.target, path, input_stats, input_names, origin, "the trace");
+  check_file(out.target, path, input_stats, input_names, origin, "the " + role.noun, role.option);
   const auto dot = name.find_last_of('.');
   const std::string stem = dot == std::string::npos || dot == 0 ? name : name.substr(0, dot);
   out.partial = (dir == "." && out.target.find('/') == std::string::npos ? "" : dir + "/") + stem + ".partial.csv";
-  check_file(out.partial, out.partial, input_stats, input_names, origin, "the partial trace");
+  check_file(out.partial, out.partial, input_stats, input_names, origin, "the partial " + role.noun, role.option);
   return out;
 }
 

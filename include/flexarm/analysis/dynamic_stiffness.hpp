@@ -32,12 +32,17 @@ struct MemberField {
 /// The number of negative eigenvalues of a symmetric matrix.
 [[nodiscard]] int negative_eigenvalues(const Eigen::MatrixXd& symmetric);
 
+/// The sign of det S (+1, −1; 0 if a pivot vanishes), by sparse LU with partial pivoting: between
+/// its members' poles a dynamic stiffness's determinant changes sign at each simple root.
+[[nodiscard]] int determinant_sign(const Eigen::MatrixXd& S);
+
 /// The `count` lowest roots of a counting function: below(ω) = the number of natural
 /// frequencies below ω, a nondecreasing step function (Wittrick–Williams: J₀ + the negative
 /// eigenvalues of the exact dynamic stiffness). Each root is the bisection limit of a jump of
-/// below() (to a relative 4ε; a double root is returned twice), or, with `refine`, the count
-/// brackets it to a relative 1e-7 and refine(a, b) locates it there (e.g. a sign change of a
-/// characteristic function, which can be more precise than the count; NaN: keep the count's).
+/// below() (to a relative 4ε; a double root is returned twice), or, with `refine`, refine(a, b)
+/// locates it once the count has isolated it in (a, b] (e.g. a sign change of a characteristic
+/// function, which can be more precise than the count), else in the count's 1e-7 bracket (NaN:
+/// keep the count's). Every count is kept for the later roots' brackets.
 /// `scale` > 0: a frequency of the order of the first root, where the search starts; modes
 /// counted below 1e-4·scale are rigid motions, returned as 0.
 [[nodiscard]] std::vector<double> roots_by_count(const std::function<int(double)>& below, int count, double scale,

@@ -36,6 +36,8 @@ struct Scenario {
   long max_rows = 10000000;  ///< output.max_rows: the most rows a run may write
   FieldOutput field;         ///< output.field
   std::string method_location;  ///< "file:line:column: solver.method" (or "--set solver.method"), for messages
+  long elements = 0;              ///< discretization.elements as given (0: not given)
+  std::string elements_location;  ///< "file:line:column: discretization.elements" (or "--set …"), for messages
 
   /// The model section as its concrete type; throws Error if it is another model's.
   template <class Spec>

@@ -20,6 +20,14 @@ namespace arm {
 struct ContinuumArm;
 }
 
+}  // namespace flexarm::models
+
+namespace flexarm::analysis {
+struct FeMesh;
+}
+
+namespace flexarm::models {
+
 /// One quantity of the desired static state, from the model's closed forms and from the FE
 /// static solve (flexsim equilibrium prints them side by side).
 struct EquilibriumRow {
@@ -66,11 +74,17 @@ struct BuiltModel {
   double field_length = 0.0;
   std::function<dae::Functional(std::size_t quantity, double x)> field_at;
   /// The hub coordinates of `system` (s, θ as the arm has them; they keep their indices in a
-  /// modal arm): what `flexsim modes --hub locked` holds.
+  /// modal arm): what `flexsim modes --hub locked` holds, and their names ("slider", "motor").
   std::vector<Eigen::Index> hub_coordinates;
-  /// Optional: the lowest n natural frequencies [rad/s] of the continuum arm, hubs locked or
-  /// free, counted exactly (Wittrick–Williams; empty: the model has none).
-  std::function<std::vector<double>(bool hubs_locked, int n)> exact_frequencies;
+  std::vector<std::string> hub_names;
+  /// Optional: the lowest n natural frequencies [rad/s] of the continuum arm with the hub
+  /// coordinates in `held` (a subset of hub_coordinates) held at zero and the others free,
+  /// counted exactly (Wittrick–Williams; empty: the model has none).
+  std::function<std::vector<double>(const std::vector<Eigen::Index>& held, int n)> exact_frequencies;
+  /// The FE mesh behind `system` (analysis/modes.hpp: elements, how K's round-off grows with
+  /// them, a modal arm's mesh matrices and basis), for `flexsim modes`' round-off bound; null:
+  /// `system` is its own mesh, of unknown size.
+  std::shared_ptr<const analysis::FeMesh> fe_mesh;
   /// Optional: the arm as a distributed-parameter model (models/arm/continuum.hpp), for
   /// `flexsim reference` and `spectrum --exact`; null, with the reason in continuum_unavailable.
   std::shared_ptr<const arm::ContinuumArm> continuum;

@@ -12,6 +12,13 @@ struct OutputTarget {
   std::string partial;  ///< "<stem>.partial.csv" beside `target`: the rows of a failed or interrupted run
 };
 
+/// What a checked output holds, for check_output's messages: "the <noun>", "the partial
+/// <noun>", and the option that names another file.
+struct OutputRole {
+  std::string noun = "trace";
+  std::string option = "-o";
+};
+
 /// Checks that a trace can be written to `path` without destroying anything, and resolves
 /// symlinks (the trace is written through them, to the file they name). Throws ConfigError,
 /// "<origin>: <reason>", when `path` is empty, is (or points to) a directory or anything but
@@ -19,9 +26,9 @@ struct OutputTarget {
 /// so another name or a hard link of the config is caught too), lies in a directory that
 /// does not exist or cannot be written, or when its partial-trace name is a directory, a
 /// non-regular file or an input. `origin` says where the path came from ("-o", the config's
-/// "file:line:column: output.file").
+/// "file:line:column: output.file"); `role` what the file holds (default: a trace named by -o).
 [[nodiscard]] OutputTarget check_output(const std::string& path, const std::vector<std::string>& inputs = {},
-                                        const std::string& origin = "trace");
+                                        const std::string& origin = "trace", const OutputRole& role = {});
 
 /// Writes a uniquely named temporary file ".<name>.XXXXXX.tmp", created exclusively beside
 /// the target, while running; commit() flushes, fsyncs and renames it onto the target, and

@@ -310,6 +310,27 @@ std::vector<Eigen::Index> hub_coordinates(const ArmDofMap& dofs)
   return hub;
 }
 
+std::vector<std::string> hub_names(const ArmDofMap& dofs)
+{
+  std::vector<std::string> names;
+  if (dofs.s() >= 0) names.emplace_back("slider");
+  if (dofs.theta() >= 0) names.emplace_back("motor");
+  return names;
+}
+
+std::shared_ptr<const analysis::FeMesh> fe_mesh(const ArmDiscretization& disc, const ModalArm* reduced)
+{
+  auto mesh = std::make_shared<analysis::FeMesh>();
+  mesh->elements = disc.options.elements;
+  mesh->growth = disc.arm.beam.theory == BeamTheory::euler_bernoulli ? 4 : 2;
+  if (reduced) {
+    mesh->K = disc.system.K;
+    mesh->M = disc.system.M;
+    mesh->basis = reduced->basis;
+  }
+  return mesh;
+}
+
 ArmDiscretization assemble_arm(const ArmDescription& arm, const ArmDiscretizationOptions& options)
 {
   if (options.elements < 1) throw ConfigError("assemble_arm: need at least 1 element");

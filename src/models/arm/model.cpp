@@ -1,5 +1,6 @@
 #include "flexarm/models/arm/model.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <memory>
 
@@ -57,8 +58,10 @@ BuiltModel ArmModel::build() const
   mesh->dofs = disc.dofs;
   mesh->timoshenko = disc.timoshenko;
   auto basis = std::make_shared<Eigen::MatrixXd>();
+  std::shared_ptr<const analysis::FeMesh> mesh_of_modes = fe_mesh(disc);
   if (modes > 0) {
     ModalArm reduced = modal_arm(disc.system, hub_coordinates(dofs), modes, modal_ratio);
+    mesh_of_modes = fe_mesh(disc, &reduced);
     disc.system = std::move(reduced.system);
     *basis = std::move(reduced.basis);
   }
@@ -150,6 +153,8 @@ BuiltModel ArmModel::build() const
   };
   m.equilibrium_counts = {{"elements", discretization.elements}};
   m.hub_coordinates = hub_coordinates(dofs);
+  m.hub_names = hub_names(dofs);
+  m.fe_mesh = mesh_of_modes;
   m.system = std::move(disc.system);
   return m;
 }

@@ -1,5 +1,6 @@
 #include "flexarm/models/endo/model.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <memory>
 
@@ -31,8 +32,10 @@ BuiltModel Endo::build() const
   mesh->dofs = disc.dofs;
   mesh->timoshenko = disc.timoshenko;
   auto basis = std::make_shared<Eigen::MatrixXd>();
+  std::shared_ptr<const analysis::FeMesh> mesh_of_modes = arm::fe_mesh(disc);
   if (discretization.modes > 0) {  // q = V η: s, θ, the contact force's static shape, the modes
     ModalArm reduced = modal_arm(disc.system, hub, discretization.modes, discretization.modal_ratio);
+    mesh_of_modes = arm::fe_mesh(disc, &reduced);
     disc.system = std::move(reduced.system);
     *basis = std::move(reduced.basis);
   }
@@ -110,8 +113,11 @@ BuiltModel Endo::build() const
   };
   m.equilibrium_counts = {{"elements", N}};
   m.hub_coordinates = hub;
-  m.exact_frequencies = [a = arm](bool locked, int n) {
-    return locked ? exact_locked_hub_frequencies(a, n) : exact_free_hub_frequencies(a, n);
+  m.hub_names = arm::hub_names(disc.dofs);
+  m.fe_mesh = mesh_of_modes;
+  m.exact_frequencies = [a = arm, s = disc.dofs.s(), t = disc.dofs.theta()](const std::vector<Eigen::Index>& held, int n) {
+    auto is_held = [&](Eigen::Index i) { return std::find(held.begin(), held.end(), i) != held.end(); };
+    return exact_hub_frequencies(a, {is_held(s), is_held(t)}, n);
   };
   if (!boundary_control) {
     m.notes = arm::describe_drives(disc.arm, false);

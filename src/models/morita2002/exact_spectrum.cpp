@@ -39,20 +39,26 @@ double locked_motor_characteristic(const MoritaArm& arm, double omega)
 
 namespace {
 
-/// The count of either hub condition. The bending unknown is the absolute transverse
-/// displacement u = rθ − w (Morita's sign; u = −w with the motor locked), which obeys the same
-/// beam equation, with u(0) = 0 and u'(0) = θ: a free motor is the root node's slope dof with
-/// the motor's inertia J_m on it. The tip body on (u_E, φ_E): ½m(u̇_E − e_zφ̇_E)² + ½J_xφ̇_E²;
-/// the contact u_E − l_zφ_E = 0, eliminated.
-int count_below(const MoritaArm& arm, double omega, bool motor_free)
+/// How many members the count at ω cuts the arm into: short enough that their clamped–clamped
+/// frequencies lie above ω (J₀ = 0): bending k a < 4.730 (the first root of cos·cosh = 1),
+/// torsion α a < π; 5 % to spare. More members do for every lower ω too.
+int members_for(const MoritaArm& arm, double omega)
 {
-  if (!(omega > 0.0)) return 0;
+  const double w2 = omega * omega, beta = arm.mass_per_length * w2 / arm.bending_stiffness;
+  const double alpha2 = arm.torsional_inertia_per_length * w2 / arm.torsional_stiffness;
+  const double a_max = 0.95 * std::min(4.730040744862704 / std::pow(beta, 0.25), pi / std::sqrt(alpha2));
+  return std::max(1, int(std::ceil(arm.length / a_max)));
+}
+
+/// The exact dynamic stiffness at ω > 0 of either hub condition, on m members. The bending
+/// unknown is the absolute transverse displacement u = rθ − w (Morita's sign; u = −w with the
+/// motor locked), which obeys the same beam equation, with u(0) = 0 and u'(0) = θ: a free motor
+/// is the root node's slope dof with the motor's inertia J_m on it. The tip body on (u_E, φ_E):
+/// ½m(u̇_E − e_zφ̇_E)² + ½J_xφ̇_E²; the contact u_E − l_zφ_E = 0, eliminated.
+Eigen::MatrixXd dynamic_stiffness_at(const MoritaArm& arm, double omega, int m, bool motor_free)
+{
   const double L = arm.length, EI = arm.bending_stiffness, GJ = arm.torsional_stiffness, rho = arm.mass_per_length;
   const double w2 = omega * omega, beta = rho * w2 / EI, alpha2 = arm.torsional_inertia_per_length * w2 / GJ;
-  // Members short enough that their clamped–clamped frequencies lie above ω (J₀ = 0): bending
-  // k a < 4.730 (the first root of cos·cosh = 1), torsion α a < π; 5 % to spare.
-  const double a_max = 0.95 * std::min(4.730040744862704 / std::pow(beta, 0.25), pi / std::sqrt(alpha2));
-  const int m = std::max(1, int(std::ceil(L / a_max)));
   const double a = L / m;
   analysis::MemberField bend{Eigen::MatrixXd::Zero(4, 4), Eigen::MatrixXd::Zero(2, 4), Eigen::MatrixXd::Zero(2, 4)};
   bend.A(0, 1) = bend.A(1, 2) = bend.A(2, 3) = 1.0;
@@ -78,16 +84,24 @@ int count_below(const MoritaArm& arm, double omega, bool motor_free)
   D(uE, pE) += w2 * mt * ez;
   D(pE, uE) += w2 * mt * ez;
   D(pE, pE) -= w2 * (mt * ez * ez + arm.tip.inertia_x);
-  // Reduced dofs: all but u(0), u'(0) with the motor locked, and u_E = l_zφ_E.
+  // Reduced dofs: all but u(0), u'(0) with the motor locked, and u_E = l_zφ_E: TᵀDT for the
+  // T that copies the kept dofs and sets u_E from φ_E, written out (T is a selection).
   std::vector<Eigen::Index> kept;
   for (Eigen::Index i = 0; i < n; ++i)
     if (i != 0 && i != uE && (motor_free || i != 1)) kept.push_back(i);
-  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(n, Eigen::Index(kept.size()));
-  for (std::size_t j = 0; j < kept.size(); ++j) {
-    T(kept[j], Eigen::Index(j)) = 1.0;
-    if (kept[j] == pE) T(uE, Eigen::Index(j)) = lz;
-  }
-  return analysis::negative_eigenvalues(T.transpose() * D * T);
+  Eigen::MatrixXd R = D(kept, kept);
+  const Eigen::Index p = Eigen::Index(kept.size()) - 1;  // φ_E, the last dof
+  const Eigen::VectorXd coupling = D(kept, std::vector<Eigen::Index>{uE});
+  R.col(p) += lz * coupling;
+  R.row(p) += lz * coupling.transpose();
+  R(p, p) += lz * lz * D(uE, uE);
+  return R;
+}
+
+int count_below(const MoritaArm& arm, double omega, bool motor_free)
+{
+  if (!(omega > 0.0)) return 0;
+  return analysis::negative_eigenvalues(dynamic_stiffness_at(arm, omega, members_for(arm, omega), motor_free));
 }
 
 double frequency_scale(const MoritaArm& arm)
@@ -114,7 +128,15 @@ std::vector<double> exact_locked_motor_frequencies(const MoritaArm& arm, int cou
 
 std::vector<double> exact_free_motor_frequencies(const MoritaArm& arm, int count)
 {
-  return analysis::roots_by_count([&](double w) { return free_motor_count_below(arm, w); }, count, frequency_scale(arm));
+  // Once the count isolates a root in (lo, hi], the determinant of the dynamic stiffness on the
+  // members that serve hi (no member pole below hi) changes sign there once.
+  auto refine = [&](double lo, double hi) {
+    const int m = members_for(arm, hi);
+    return analysis::sign_change_in(
+        [&](double w) { return double(analysis::determinant_sign(dynamic_stiffness_at(arm, w, m, true))); }, lo, hi);
+  };
+  return analysis::roots_by_count([&](double w) { return free_motor_count_below(arm, w); }, count,
+                                  frequency_scale(arm), refine);
 }
 
 }  // namespace flexarm::models::morita2002

@@ -1,5 +1,6 @@
 #include "flexarm/models/morita2002/model.hpp"
 
+#include <algorithm>
 #include <memory>
 
 #include "flexarm/models/arm/continuum.hpp"
@@ -23,8 +24,10 @@ BuiltModel Morita2002::build() const
   mesh->dofs = disc.dofs;
   mesh->timoshenko = disc.timoshenko;
   auto basis = std::make_shared<Eigen::MatrixXd>();
+  std::shared_ptr<const analysis::FeMesh> mesh_of_modes = arm::fe_mesh(disc);
   if (discretization.modes > 0) {  // q = V η: θ, the contact force's static shape, the modes
     ModalArm reduced = modal_arm(disc.system, {theta}, discretization.modes, discretization.modal_ratio);
+    mesh_of_modes = arm::fe_mesh(disc, &reduced);
     disc.system = std::move(reduced.system);
     root_moment_fe = analysis::project(root_moment_fe, reduced.basis);
     *basis = std::move(reduced.basis);
@@ -95,8 +98,11 @@ BuiltModel Morita2002::build() const
     return basis->size() > 0 ? analysis::project(f, *basis) : f;
   };
   m.hub_coordinates = {theta};
+  m.hub_names = arm::hub_names(disc.dofs);
+  m.fe_mesh = mesh_of_modes;
   if (discretization.beam == BeamTheory::euler_bernoulli)  // Appendix A is the Euler–Bernoulli arm's
-    m.exact_frequencies = [a = arm](bool locked, int n) {
+    m.exact_frequencies = [a = arm, theta](const std::vector<Eigen::Index>& held, int n) {
+      const bool locked = std::find(held.begin(), held.end(), theta) != held.end();
       return locked ? exact_locked_motor_frequencies(a, n) : exact_free_motor_frequencies(a, n);
     };
   m.system = std::move(disc.system);

@@ -1,8 +1,10 @@
 #pragma once
 /// @file The one finite-element builder of every arm (models/arm/description.hpp) into a
 /// dae::MechanicalSystem; the papers' models are presets on it.
+#include <memory>
 #include <optional>
 
+#include "flexarm/analysis/modes.hpp"
 #include "flexarm/dae/mechanical_system.hpp"
 #include "flexarm/models/arm/description.hpp"
 #include "flexarm/models/arm_options.hpp"
@@ -106,7 +108,15 @@ struct ArmDiscretization {
 [[nodiscard]] dae::Functional twist_at(const ArmDiscretization& disc, double x);
 [[nodiscard]] dae::Functional bending_moment_at(const ArmDiscretization& disc, double x);
 
-/// The hub coordinates of q, in order (for statics, modes and the modal arm).
+/// The hub coordinates of q, in order (for statics, modes and the modal arm), and their
+/// names ("slider", "motor").
 [[nodiscard]] std::vector<Eigen::Index> hub_coordinates(const ArmDofMap& dofs);
+[[nodiscard]] std::vector<std::string> hub_names(const ArmDofMap& dofs);
+
+/// The mesh of `disc` as analysis::FeMesh: its elements and how round-off grows with them (4
+/// on an Euler–Bernoulli beam, 2 on a Timoshenko beam); with `reduced` (a modal arm made from
+/// disc.system), also disc.system's K and M and the basis.
+[[nodiscard]] std::shared_ptr<const analysis::FeMesh> fe_mesh(const ArmDiscretization& disc,
+                                                              const ModalArm* reduced = nullptr);
 
 }  // namespace flexarm::models::arm

@@ -36,4 +36,17 @@ namespace flexarm::models::endo {
 [[nodiscard]] int free_hub_count_below(const EndoArm& arm, double omega);
 [[nodiscard]] std::vector<double> exact_free_hub_frequencies(const EndoArm& arm, int count);
 
+/// Which hubs are held at zero (a locked or prescribed drive, or `modes --hub locked`); the
+/// others are free, their M or J on the root's displacement or rotation.
+struct HeldHubs {
+  bool slider = true;
+  bool motor = true;
+};
+
+/// The count and the lowest `count` frequencies with each hub held or free as `held` says:
+/// both held, the locked-hub ones above (refined by the characteristic function); neither,
+/// the free-hub ones; one held, the count's jumps (to a relative 4ε).
+[[nodiscard]] int hub_count_below(const EndoArm& arm, HeldHubs held, double omega);
+[[nodiscard]] std::vector<double> exact_hub_frequencies(const EndoArm& arm, HeldHubs held, int count);
+
 }  // namespace flexarm::models::endo
