@@ -16,6 +16,7 @@ add_executable(flexarm_tests
   trace/run_summary.test.cpp
   analysis/linear_closed_loop.test.cpp
   analysis/modes.test.cpp
+  analysis/dynamic_stiffness.test.cpp
   models/morita2002/discretization.test.cpp
   models/morita2002/closed_forms.test.cpp
   models/morita2002/exact_spectrum.test.cpp
@@ -51,6 +52,10 @@ if(FLEXARM_BUILD_APPS)
   add_test(NAME data_safety COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/data_safety.sh
                                     $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
   set_tests_properties(data_safety PROPERTIES LABELS quick)
+  # flexsim modes: like with like, round-off, sizes and rows before the work, option names.
+  add_test(NAME modes_checks COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/modes_checks.sh
+                                     $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(modes_checks PROPERTIES LABELS quick)
 endif()
 
 # The installed package works from another project (configure, build, run a consumer).

@@ -194,8 +194,14 @@ void check_roundoff(const std::vector<double>& relative, Eigen::Index rigid, con
     if (relative[j] > roundoff_warning) over.push_back(j + 1);
   }
   if (over.empty()) return;
-  const std::string modes = over.size() == 1 ? "mode " + std::to_string(over.front())
-                                             : "modes " + std::to_string(over.front()) + "-" + std::to_string(over.back());
+  std::string modes;  // "mode 1", "modes 1-3, 5"
+  for (std::size_t i = 0; i < over.size(); ++i) {
+    std::size_t last = i;
+    while (last + 1 < over.size() && over[last + 1] == over[last] + 1) ++last;
+    modes += (modes.empty() ? "" : ", ") + std::to_string(over[i]) + (last > i ? "-" + std::to_string(over[last]) : "");
+    i = last;
+  }
+  modes = (over.size() == 1 ? "mode " : "modes ") + modes;
   if (worst > roundoff_limit) refuse_roundoff(elements_location, modes, worst, anchor);
   std::fprintf(stderr, "flexsim: warning: the round-off of %s may exceed %g (up to %.1e relative)%s\n", modes.c_str(),
                roundoff_warning, worst,

@@ -230,7 +230,8 @@ ModesPlan plan_natural_modes(const dae::MechanicalSystem& S, const std::vector<E
   // (docs/validation.md §11): the dense solver holds at most six m × m matrices (the reduced
   // pair, the Cholesky factor, the eigenvectors, workspace) and takes 6e-9 m³ s; Lanczos holds
   // about 4.4 n × ncv doubles (the Krylov basis, the Ritz step's products) and takes
-  // 3.5e-6 n·ncv s (restarts included).
+  // 3.5e-6 n·ncv s (restarts included) plus, for many modes, the dense 6e-9 ncv³ s of its
+  // projected problems.
   if (p.method == EigenMethod::dense) {
     p.modes = std::min<Eigen::Index>(count, m);
     p.memory_bytes = 6.0 * 8.0 * double(m) * double(m) + 200.0 * n;
@@ -239,7 +240,7 @@ ModesPlan plan_natural_modes(const dae::MechanicalSystem& S, const std::vector<E
     p.modes = std::max<Eigen::Index>(0, std::min<Eigen::Index>(count, m - 1));
     const double ncv = double(std::min(m, std::max(2 * p.modes + 1, p.modes + 20)));
     p.memory_bytes = 4.4 * 8.0 * n * ncv + 400.0 * n;
-    p.seconds = 3.5e-6 * n * ncv;
+    p.seconds = 3.5e-6 * n * ncv + 6e-9 * ncv * ncv * ncv;
   }
   return p;
 }

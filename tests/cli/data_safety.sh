@@ -3,15 +3,7 @@
 # interruptions keep the complete rows, the time grid is exact, YAML is strict, runs are
 # bounded, messages are safe to print. Every check runs in a fresh temporary directory.
 # Usage: data_safety.sh FLEXSIM ROOT
-set -u
-flexsim=$(realpath "$1")
-root=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-passes=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-ok() { passes=$((passes + 1)); echo "ok   $*"; }
+source "$(dirname "$0")/harness.sh"
 pds="$root/data/morita2002/pds_step.yaml"
 short=(--set solver.t_end=0.01 --set discretization.elements=2 --set discretization.modes=all)
 

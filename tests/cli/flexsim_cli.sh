@@ -1,13 +1,6 @@
 #!/usr/bin/env bash
 # End-to-end checks of the flexsim CLI: exit codes, messages, outputs. Usage: flexsim_cli.sh FLEXSIM ROOT
-set -u
-flexsim=$1
-root=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-passes=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$(dirname "$0")/harness.sh"
 pass() { passes=$((passes + 1)); }
 
 # 1. Every bad config: exit 2, a message naming file, line and key, and no output file.

@@ -5,9 +5,12 @@
 #include <Eigen/Dense>
 #include <catch2/catch.hpp>
 
+#include "flexarm/analysis/modes.hpp"
+#include "flexarm/models/endo/discretization.hpp"
 #include "flexarm/models/endo/exact_spectrum.hpp"
 
 using namespace flexarm::models::endo;
+namespace analysis = flexarm::analysis;
 
 namespace {
 
@@ -155,4 +158,28 @@ TEST_CASE("endo exact spectrum: the Wittrick-Williams count steps by one at each
     // And each root is a sign change of the characteristic function.
     CHECK((locked_hub_characteristic(arm, r * (1 - 1e-8)) < 0) != (locked_hub_characteristic(arm, r * (1 + 1e-8)) < 0));
   }
+}
+
+TEST_CASE("endo exact spectrum: one hub held, one free, against the FE arm", "[endo]")
+{
+  // Slider held (a locked drive), motor free: neither the locked nor the free spectrum. The FE
+  // arm with the same hub held converges to it from above at h² (Timoshenko elements).
+  const EndoArm arm = endo_arm();
+  const auto exact = exact_hub_frequencies(arm, {true, false}, 3);
+  REQUIRE(exact.size() == 3);
+  CHECK(exact[0] == Approx(1895.0441442).epsilon(1e-9));
+  EndoDiscretizationOptions o;
+  o.elements = 64;
+  const auto d = assemble_endo(arm, o);
+  const auto fe = analysis::natural_modes(d.system, {d.dofs.s()}, 3);
+  for (std::size_t j = 0; j < 3; ++j) {
+    CHECK(fe.omega[Eigen::Index(j)] >= exact[j]);
+    CHECK(fe.omega[Eigen::Index(j)] == Approx(exact[j]).epsilon(3e-4));
+  }
+  // The general count is the locked and the free one where it must be.
+  for (const double w : {1000.0, 7000.0, 30000.0}) {
+    CHECK(hub_count_below(arm, {true, true}, w) == locked_hub_count_below(arm, w));
+    CHECK(hub_count_below(arm, {false, false}, w) == free_hub_count_below(arm, w));
+  }
+  CHECK(exact_hub_frequencies(arm, {false, false}, 3) == exact_free_hub_frequencies(arm, 3));
 }
