@@ -121,7 +121,7 @@ std::vector<Row> sweep(const Case& c, int max_n, int trace_max_n, double t_end, 
                                 std::abs(e.fe - e.closed_form) / std::max(std::abs(e.closed_form), 1e-300));
     if (model.exact_frequencies) {
       const auto fe = analysis::natural_modes(model.system, model.hub_coordinates, n_modes);
-      if (exact.empty()) exact = model.exact_frequencies(true, n_modes);
+      if (exact.empty()) exact = model.exact_frequencies(model.hub_coordinates, n_modes);  // hubs locked
       for (Eigen::Index i = 0; i < fe.omega.size() && i < n_modes; ++i)
         r.omega_error[std::size_t(i)] = fe.omega[i] / exact[std::size_t(i)] - 1;
     }

@@ -441,7 +441,9 @@ int main(int argc, char** argv)
       ->needs(shapes_option)
       ->capture_default_str();
   modes_cmd->footer("The model as configured: a modal arm (discretization.modes) gives its basis' modes; "
-                    "--set discretization.modes=all the full FE arm's.");
+                    "--set discretization.modes=all the full FE arm's.\nEach FE frequency carries a round-off bound "
+                    "(K's condition grows like N^4): above 1e-6 a warning, above 1e-2 a refusal naming the largest "
+                    "N (docs/validation.md section 11).");
 
   flexsim::SpectrumRequest spectrum_request;
   int spectrum_count = 0;

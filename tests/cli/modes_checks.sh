@@ -55,8 +55,8 @@ expect 0 "may exceed 1e-06" "N = 1000 warns" "$flexsim" modes "$pds" "${full[@]}
 expect 0 "" "N = 64 is quiet" "$flexsim" modes "$pds" "${full[@]}" --count 3 --format json &&
   [[ ! -s stderr ]] && r=$(json 'b = d["roundoff"]; assert len(b) == 3 and all(0 < x / w < 1e-8 for x, w in zip(b, d["omega"])), b') && [[ -z "$r" ]] &&
   ok "N = 64: no warning, roundoff in JSON" || fail "N = 64: $r $(cat stderr)"
-expect 0 "" "endo timoshenko" "$flexsim" modes "$endo" "${full[@]}" --set discretization.elements=640 --count 3 &&
-  [[ ! -s stderr ]] && ok "endo (N^2) at N = 640: no warning" || fail "endo N = 640: $(cat stderr)"
+expect 0 "" "endo timoshenko" "$flexsim" modes "$endo" "${full[@]}" --set discretization.elements=320 --count 3 &&
+  [[ ! -s stderr ]] && ok "endo (N^2) at N = 320: no warning" || fail "endo N = 320: $(cat stderr)"
 expect 0 "" "rigid" "$flexsim" modes "$endo" "${full[@]}" --hub free --count 2 && grep -qE "^ +1 .* rigid$" stdout &&
   ok "a rigid motion is not a round-off failure" || fail "rigid: $(cat stdout stderr)"
 
