@@ -49,6 +49,8 @@ struct Scenario {
   /// What the config asks for that a run will not do, or will take long over, for the verbs
   /// to say before they start (e.g. a torque pulse after solver.t_end).
   std::vector<std::string> notes;
+  long elements = 0;              ///< discretization.elements as given (0: not given)
+  std::string elements_location;  ///< "file:line:column: discretization.elements" (or "--set …"), for messages
 
   /// The model section as its concrete type; throws Error if it is another model's.
   template <class Spec>
