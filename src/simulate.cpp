@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -73,12 +75,11 @@ class IdaStepper final : public Stepper {
 /// of trace columns come straight from z (trace::LinearRows).
 class ExactStepper final : public Stepper {
  public:
-  ExactStepper(dae::ClosedLoopDae& dae, const SimulationOptions& options, const std::vector<trace::Column>* columns)
-      : dae_(dae), loop_(dae.system(), dae.controller(), dae.filter()), dt_(options.output_interval)
+  /// `loop`: dae's closed loop (analysis::LinearClosedLoop of its system, controller, filter).
+  ExactStepper(dae::ClosedLoopDae& dae, const SimulationOptions& options, const std::vector<trace::Column>* columns,
+               analysis::LinearClosedLoop&& loop)
+      : dae_(dae), loop_(std::move(loop)), dt_(options.output_interval)
   {
-    if (!propagates_exactly(dae.controller()))
-      throw ConfigError("solver.method: exact needs a stateless controller that declares itself linear; " +
-                        dae.controller().name() + " does not (use solver.method: ida)");
     full_ = loop_.step(dt_);
     input_.setZero(1 + dae.disturbance().size());
     input_[0] = 1.0;
@@ -106,7 +107,7 @@ class ExactStepper final : public Stepper {
       // An interval within round-off of Δt (a row moved onto a breakpoint or t_end): the full
       // step and a first-order correction, exact to ((h − Δt)·|A|)², far below round-off.
       z_ = full_.phi * z_ + full_.gamma * input_;
-      z_ += (h - dt_) * loop_.rate(z_, dae_.disturbance());
+      loop_.nudge(z_, h - dt_, dae_.disturbance());
     } else if (h > 0.0) {
       const auto partial = loop_.step(h);
       z_ = partial.phi * z_ + partial.gamma * input_;
@@ -156,6 +157,12 @@ class ExactStepper final : public Stepper {
 };
 
 }  // namespace
+
+double exact_roundoff_drift(const dae::MechanicalSystem& system, const control::Controller& controller,
+                            const dae::OutputFilter& filter, double t_end)
+{
+  return analysis::LinearClosedLoop(system, controller, filter).roundoff_drift(t_end);
+}
 
 bool motions_propagate_exactly(const dae::MechanicalSystem& system)
 {
@@ -217,8 +224,27 @@ SimulationResult run(dae::ClosedLoopDae& dae, const SimulationOptions& options, 
   if (result.method == Method::exact && !motions_propagate_exactly(dae.system()))
     throw ConfigError("solver.method: exact cannot carry a spline-table motion (it has no linear generator); use "
                       "solver.method: ida or auto");
-  if (result.method == Method::exact) stepper = std::make_unique<ExactStepper>(dae, options, columns);
-  else stepper = std::make_unique<IdaStepper>(dae, options);
+  if (result.method == Method::exact) {
+    if (!propagates_exactly(dae.controller()))
+      throw ConfigError("solver.method: exact needs a stateless controller that declares itself linear; " +
+                        dae.controller().name() + " does not (use solver.method: ida)");
+    analysis::LinearClosedLoop loop(dae.system(), dae.controller(), dae.filter());
+    const double drift = loop.roundoff_drift(t_end);
+    if (drift <= exact_drift_limit) {
+      stepper = std::make_unique<ExactStepper>(dae, options, columns, std::move(loop));
+    } else {
+      char why[400];
+      std::snprintf(why, sizeof why, "exact propagation would lose %.2g of the trace to round-off over t_end = %g s "
+                    "(eps x %.3g 1/s, the closed loop's fastest rate, x t_end; at most %.0e)", drift, t_end,
+                    drift / (std::numeric_limits<double>::epsilon() * t_end), exact_drift_limit);
+      if (options.method == Method::exact)
+        throw ConfigError(std::string("solver.method: exact: ") + why + ": shorten solver.t_end, make the fastest "
+                          "rate slower (fewer elements, less damping, smaller gains) or use solver.method: ida");
+      result.method = Method::ida;
+      result.method_reason = std::string("auto: ") + why + ", so IDA";
+    }
+  }
+  if (!stepper) stepper = std::make_unique<IdaStepper>(dae, options);
   std::vector<double> row;
   auto observe = [&](double t) {
     if (columns) {

@@ -216,3 +216,23 @@ TEST_CASE("Exact propagation holds for a nearly defective closed loop", "[simula
   spec.kd = 2 * sigma * mass;
   check_against_closed_form(spec);
 }
+
+TEST_CASE("Exact propagation gives way to IDA where its round-off over t_end would pass 1e-7", "[simulate][exact]")
+{
+  // α = 5e8 1/s (within the damping's range, 0.9e8 ω_b): ‖A‖₁ ≈ 3e10 1/s, so ε‖A‖₁ t_end =
+  // 6.1e-8 · (t_end / 0.01 s); at 0.02 s that is past the limit.
+  for (double t_end : {0.01, 0.02}) {
+    auto sc = test_support::morita_scenario("pds_step.yaml", {"damping.rayleigh.alpha=5e8", "solver.t_end=" + std::to_string(t_end)});
+    const auto model = sc.spec->build();
+    const auto tr = test_support::run(model, sc.simulation);
+    INFO("t_end = " << t_end << ": " << tr.summary.method << " (" << tr.summary.method_reason << ")");
+    if (t_end < 0.015) {
+      CHECK(tr.summary.method == "exact");
+    } else {
+      CHECK(tr.summary.method == "ida");
+      CHECK(tr.summary.method_reason.find("round-off") != std::string::npos);
+      sc.simulation.method = Method::exact;
+      CHECK_THROWS_AS(test_support::run(model, sc.simulation), ConfigError);
+    }
+  }
+}

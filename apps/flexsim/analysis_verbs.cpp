@@ -184,28 +184,46 @@ int spectrum(const SpectrumRequest& r)
   const flexarm::analysis::ClosedLoopSpectrum spectrum =
       flexarm::analysis::closed_loop_spectrum(system, *model.controller, model.instrument);
   std::vector<std::complex<double>> eig = spectrum.eigenvalues;
+  std::vector<double> errors = spectrum.errors;
   const double abscissa = spectrum.abscissa;
   // What a real part can be trusted to: the eigensolver's backward error, ε·max|λ| (a
-  // barely damped high mode's real part below it is not resolved).
+  // barely damped high mode's real part below it is not resolved); each eigenvalue's own
+  // bound multiplies that by its condition.
   const double roundoff = 2.220446049250313e-16 * spectrum.largest;
-  if (r.count && std::size_t(*r.count) < eig.size()) eig.resize(std::size_t(*r.count));
+  if (!spectrum.resolved()) {
+    char what[400];
+    std::snprintf(what, sizeof what,
+                  "spectrum: round-off leaves the spectral abscissa (%.3g 1/s) anywhere in [%.3g, %.3g] 1/s: an "
+                  "eigenvalue there is too ill-conditioned for double precision (the inputs' scales lie too far "
+                  "apart: a mode damped far beyond critical, a stiffness or gain orders of magnitude from the others)",
+                  abscissa, spectrum.abscissa_low, spectrum.abscissa_high);
+    throw flexarm::SolverError(0.0, what);
+  }
+  if (r.count && std::size_t(*r.count) < eig.size()) {
+    eig.resize(std::size_t(*r.count));
+    errors.resize(std::size_t(*r.count));
+  }
+  const double margin = std::max(abscissa - spectrum.abscissa_low, spectrum.abscissa_high - abscissa);
 
   if (r.format == "json") {
     std::printf("{\n  \"model\": \"%s\",\n  \"controller\": \"%s\",\n  \"states\": %ld,\n", model.name.c_str(),
                 model.controller->name().c_str(), long(spectrum.states));
     std::printf("  \"spectral_abscissa\": %.17g,\n  \"roundoff\": %.17g,\n", abscissa, roundoff);
+    std::printf("  \"abscissa_error\": %.17g,\n", margin);
+    print_list("errors", errors);
     print_eigenvalues(eig);
     return 0;
   }
   std::printf("closed-loop spectrum of %s (%s; %s control, %ld states)\n", printable(sc.source).c_str(),
               model.discretization.c_str(), model.controller->name().c_str(), long(spectrum.states));
-  std::printf("  spectral abscissa %.9g 1/s (the slowest decay rate is its negative)\n", abscissa);
-  if (std::abs(abscissa) <= 100.0 * roundoff)
-    std::printf("                    within 100 x round-off (eps max|lambda| = %.2g 1/s) of 0: no decay margin is "
+  std::printf("  spectral abscissa %.9g 1/s +- %.2g (the slowest decay rate is its negative)\n", abscissa, margin);
+  if (spectrum.abscissa_low <= 0.0 && spectrum.abscissa_high >= 0.0)
+    std::printf("                    0 is within round-off of it (eps max|lambda| = %.2g 1/s): no decay margin is "
                 "resolved\n", roundoff);
-  std::printf("  %4s %22s %22s %12s\n", "", "re [1/s]", "im [rad/s]", "zeta");
+  std::printf("  %4s %22s %22s %12s %10s\n", "", "re [1/s]", "im [rad/s]", "zeta", "+- [1/s]");
   for (std::size_t i = 0; i < eig.size(); ++i)
-    std::printf("  %4zu %22.15g %22.15g %12.4e\n", i + 1, eig[i].real(), eig[i].imag(), damping_ratio(eig[i]));
+    std::printf("  %4zu %22.15g %22.15g %12.4e %10.2g\n", i + 1, eig[i].real(), eig[i].imag(), damping_ratio(eig[i]),
+                errors[i]);
   return 0;
 }
 

@@ -190,6 +190,28 @@ void check_method(const Scenario& sc, const BuiltModel& model)
                                "generator); use ida or auto");
 }
 
+/// Exact propagation's round-off over t_end (flexarm::exact_roundoff_drift), where the
+/// propagator is quick to build (at most 1000 states; a larger one is checked as its run
+/// starts): beyond flexarm::exact_drift_limit, solver.method: exact is refused and auto runs
+/// IDA (e.method). Returns what validate says of it ("" where it was not estimated).
+std::string check_exact_drift(const Scenario& sc, const BuiltModel& model, flexarm::RunEstimate& e)
+{
+  if (e.method != flexarm::Method::exact || e.states > 1000 || !flexarm::motions_propagate_exactly(model.system))
+    return "";
+  const double drift = flexarm::exact_roundoff_drift(model.system, *model.controller, model.instrument, sc.simulation.t_end);
+  char note[200];
+  std::snprintf(note, sizeof note, "; round-off over t_end about %.1e", drift);
+  if (drift <= flexarm::exact_drift_limit) return note;
+  if (sc.simulation.method == flexarm::Method::exact) {
+    std::snprintf(note, sizeof note, "exact propagation would lose about %.1e of the trace to round-off over t_end "
+                  "(at most %.0e)", drift, flexarm::exact_drift_limit);
+    throw flexarm::ConfigError(sc.method_location + ": " + note + ": shorten solver.t_end, make the closed loop's "
+                               "fastest rate slower (fewer elements, less damping, smaller gains) or use ida");
+  }
+  e.method = flexarm::Method::ida;
+  return std::string(note) + ", too much for exact propagation: IDA instead";
+}
+
 /// Where a run's trace goes, and where that name came from (for messages).
 flexarm::trace::OutputTarget output_target(const Scenario& sc, const std::string& config,
                                            const std::optional<std::string>& output)
@@ -242,7 +264,8 @@ int run(const std::string& config, const std::optional<std::string>& output, con
   const std::optional<flexarm::trace::OutputTarget> field_out = field_target(sc, config, target);
   const BuiltModel model = sc.spec->build();
   check_method(sc, model);
-  (void)flexarm::check_resources(model, sc.simulation);
+  flexarm::RunEstimate estimate = flexarm::check_resources(model, sc.simulation);
+  (void)check_exact_drift(sc, model, estimate);
   flexarm::FieldSink field;
   if (field_out) {
     field.stations = flexarm::field_stations(model, sc.field.station_count, sc.field.stations, sc.field.stations_location);
@@ -336,14 +359,15 @@ int validate(const std::string& config, const std::vector<std::string>& sets)
   if (sc.field.enabled)
     (void)flexarm::field_stations(model, sc.field.station_count, sc.field.stations, sc.field.stations_location);
   check_method(sc, model);
-  const flexarm::RunEstimate e = flexarm::check_resources(model, sc.simulation);
+  flexarm::RunEstimate e = flexarm::check_resources(model, sc.simulation);
+  const std::string drift_note = check_exact_drift(sc, model, e);
   std::printf("%s: valid (%s, %s, %ld generalised coordinates, t_end = %g s)\n", printable(config).c_str(),
               model.controller->name().c_str(), model.discretization.c_str(), long(model.system.n_dofs()),
               sc.simulation.t_end);
-  std::printf("  run: %s, %ld rows (about %.3g MB of CSV; output.max_rows = %ld), about %.3g MB of memory "
+  std::printf("  run: %s%s, %ld rows (about %.3g MB of CSV; output.max_rows = %ld), about %.3g MB of memory "
               "(this machine allows %.3g MB)\n",
-              flexarm::method_name(e.method), e.rows, e.trace_bytes * 1e-6, sc.max_rows, e.memory_bytes * 1e-6,
-              e.memory_limit * 1e-6);
+              flexarm::method_name(e.method), drift_note.c_str(), e.rows, e.trace_bytes * 1e-6, sc.max_rows,
+              e.memory_bytes * 1e-6, e.memory_limit * 1e-6);
   return finish_stdout(0);
 }
 

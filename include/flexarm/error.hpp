@@ -20,6 +20,21 @@ class ConfigError : public Error {
   using Error::Error;
 };
 
+/// A computation that double precision cannot carry out on these inputs: a factorisation or
+/// an eigensolver that fails, or a result that fails its own round-off check, because the
+/// model's scales (masses, stiffnesses, damping, gains) lie too many orders of magnitude apart.
+/// It is bad input, as a ConfigError (flexsim exits with code 2, nothing written); the range
+/// checks of docs/config.md ("Numerical range") refuse most such inputs by key first.
+class NumericalError : public ConfigError {
+ public:
+  /// `stage`: what failed, e.g. "the modal basis: the eigensolver … failed".
+  explicit NumericalError(const std::string& stage)
+      : ConfigError(stage + " (the model's scales lie beyond what double precision resolves; docs/config.md, "
+                            "\"Numerical range\")")
+  {
+  }
+};
+
 /// The integrator (or a consistent-initialisation solve) failed. Carries the simulated time.
 class SolverError : public Error {
  public:

@@ -41,6 +41,15 @@ using RowObserver = std::function<void(const std::vector<double>& row)>;
 [[nodiscard]] Method resolve_method(Method requested, const control::Controller& controller,
                                     const dae::MechanicalSystem& system, std::string& reason);
 
+/// The most round-off (analysis::LinearClosedLoop::roundoff_drift over t_end) that exact
+/// propagation is allowed: above it, `auto` runs IDA instead and `exact` is refused.
+inline constexpr double exact_drift_limit = 1e-7;
+
+/// roundoff_drift over t_end of the exact propagator of `system` under `controller` with the
+/// output `filter` (it builds the propagator: O(n³) in the exact states).
+[[nodiscard]] double exact_roundoff_drift(const dae::MechanicalSystem& system, const control::Controller& controller,
+                                          const dae::OutputFilter& filter, double t_end);
+
 /// Integrates `dae` from a consistent state at t = 0 (at rest, or at the closed-loop
 /// equilibrium) to t_end. Each pulse of the disturbance drives the actuator it names (a name
 /// the system lacks throws ConfigError before anything runs). The disturbance's

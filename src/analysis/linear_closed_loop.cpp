@@ -111,13 +111,14 @@ LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const co
   // force). The elastic entries stay as computed: Ω² from the eigenvalues alone moved Morita's
   // 256-element arm by 4e-8 rad in θ.
   const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> modal(Ks, Ms);
-  if (modal.info() != Eigen::Success) throw Error("LinearClosedLoop: the constrained modes failed");
+  if (modal.info() != Eigen::Success || !modal.eigenvectors().allFinite())
+    throw NumericalError("the closed loop: the eigensolver of the constrained arm failed");
   // Eigenvalues are known to about ε·ω_max² absolutely: below 100ε·ω_max² a mode is rigid as
   // far as double precision can tell, and zero is as good a value as the solver's.
   const double top = std::max(modal.eigenvalues().maxCoeff(), 0.0);
   const double rigid = 100 * std::numeric_limits<double>::epsilon() * top;
   if (!(top > 0.0) || modal.eigenvalues().minCoeff() < -1e-9 * top)
-    throw Error("LinearClosedLoop: the constrained stiffness is not positive semi-definite");
+    throw NumericalError("the closed loop: the constrained stiffness is not positive semi-definite to double precision");
   const Eigen::MatrixXd& Phi = modal.eigenvectors();
   const Eigen::VectorXd omega2 = modal.eigenvalues().unaryExpr([rigid](double e) { return e > rigid ? e : 0.0; });
   // ΦᵀKΦ as computed (its off-diagonal round-off matches Φ's), with the rigid modes' rows and
@@ -196,13 +197,14 @@ LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const co
     a_by_w_ = Aw / gamma;
   }
 
+  nz_ = nz;
   if (filter.bandwidth > 0.0) {
-    // s̈ + √2 ω ṡ + ω² s = ω² f(z, d), with f affine in (z, d): probe it column by column.
-    const double w = filter.bandwidth;
+    // The instrument s̈ + √2 ω ṡ + ω² s = ω² f reads f = f0 + c z + g d, affine in (z, d):
+    // probe it column by column about z = 0. Its states are x = (s, ṡ/ω), so that the block
+    // ẋ = ω (F̂ x + (0, f)), F̂ = [0 1; −1 −√2], grows like ω and not ω².
+    omega_ = filter.bandwidth;
     const dae::Functional& input = system.reading(filter.reading).functional;
-    Eigen::VectorXd e = rest_mechanics(), d = Eigen::VectorXd::Zero(na);
-    // Probed about z = 0 (f affine): the constant part at z = 0, then each unit column.
-    e.setZero();
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(nz), d = Eigen::VectorXd::Zero(na);
     filter_f0_ = read(input, state(e, d));
     filter_by_z_.resize(nz);
     for (Index i = 0; i < nz; ++i) {
@@ -216,21 +218,6 @@ LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const co
       filter_by_d_[j] = read(input, state(e, d)) - filter_f0_;
       d[j] = 0.0;
     }
-    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(nz + 2, nz + 2);
-    A.topLeftCorner(nz, nz) = A_;
-    A(nz, nz + 1) = 1.0;
-    A(nz + 1, nz) = -w * w;
-    A(nz + 1, nz + 1) = -std::sqrt(2.0) * w;
-    A.block(nz + 1, 0, 1, nz) = w * w * filter_by_z_;
-    Eigen::VectorXd b = Eigen::VectorXd::Zero(nz + 2);
-    b.head(nz) = b_;
-    b[nz + 1] = w * w * filter_f0_;
-    Eigen::MatrixXd E = Eigen::MatrixXd::Zero(nz + 2, na);
-    E.topRows(nz) = E_;
-    E.row(nz + 1) = w * w * filter_by_d_;
-    A_ = A;
-    b_ = b;
-    E_ = E;
     filtered_ = true;
   }
 }
@@ -242,13 +229,16 @@ Eigen::VectorXd LinearClosedLoop::rest_mechanics() const
   return z;
 }
 
+double LinearClosedLoop::filter_input(const Eigen::VectorXd& z, const Eigen::VectorXd& d) const
+{
+  return filter_f0_ + filter_by_z_.dot(z.head(nz_)) + filter_by_d_.dot(d);
+}
+
 Eigen::VectorXd LinearClosedLoop::rest(const Eigen::VectorXd& d) const
 {
-  Eigen::VectorXd z = Eigen::VectorXd::Zero(A_.rows());
-  z.head(2 * r_ + nw_) = rest_mechanics();
-  if (filtered_) {  // at rest at the initial reading
-    z[z.size() - 2] = filter_f0_ + filter_by_z_.dot(rest_mechanics()) + filter_by_d_.dot(d);
-  }
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(size());
+  z.head(nz_) = rest_mechanics();
+  if (filtered_) z[nz_] = filter_input(z, d);  // at rest at the initial reading
   return z;
 }
 
@@ -261,33 +251,164 @@ Eigen::VectorXd LinearClosedLoop::equilibrium(const Eigen::VectorXd& d) const
   // difference of stiff positions, so the plain solve loses digits the refinement restores.
   const Eigen::PartialPivLU<Eigen::MatrixXd> lu(A_);
   const Eigen::VectorXd f = b_ + E_ * d;
-  Eigen::VectorXd z = -lu.solve(f);
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(size());
+  z.head(nz_) = -lu.solve(f);
   for (int pass = 0; pass < 2; ++pass) {
-    Eigen::VectorXd residual(z.size());
-    for (Index i = 0; i < A_.rows(); ++i) {
+    Eigen::VectorXd residual(nz_);
+    for (Index i = 0; i < nz_; ++i) {
       long double sum = f[i];
-      for (Index j = 0; j < A_.cols(); ++j) sum += static_cast<long double>(A_(i, j)) * z[j];
+      for (Index j = 0; j < nz_; ++j) sum += static_cast<long double>(A_(i, j)) * z[j];
       residual[i] = double(sum);
     }
-    z -= lu.solve(residual);
+    z.head(nz_) -= lu.solve(residual);
   }
+  if (filtered_) z[nz_] = filter_input(z, d);  // the instrument at rest at the static reading
   return z;
 }
 
+Eigen::VectorXd LinearClosedLoop::rate(const Eigen::VectorXd& z, const Eigen::VectorXd& d) const
+{
+  Eigen::VectorXd zdot(size());
+  zdot.head(nz_) = A_ * z.head(nz_) + (b_ + E_ * d);
+  if (filtered_) {
+    const double x1 = z[nz_], x2 = z[nz_ + 1];
+    zdot[nz_] = omega_ * x2;
+    zdot[nz_ + 1] = omega_ * (filter_input(z, d) - x1 - std::sqrt(2.0) * x2);
+  }
+  return zdot;
+}
+
+double LinearClosedLoop::roundoff_drift(double horizon) const
+{
+  return std::numeric_limits<double>::epsilon() * A_.cwiseAbs().colwise().sum().maxCoeff() * horizon;
+}
+
+void LinearClosedLoop::nudge(Eigen::VectorXd& z, double delta, const Eigen::VectorXd& d) const
+{
+  const Eigen::VectorXd zdot = rate(z, d);
+  z.head(nz_) += delta * zdot.head(nz_);
+  // ẋ = ω(…) carries ω times the round-off of x₂ = ṡ/ω: only a slow filter may take it.
+  if (filtered_ && omega_ * std::abs(delta) <= 1e-8) z.tail(2) += delta * zdot.tail(2);
+}
+
+Eigen::MatrixXd LinearClosedLoop::system_matrix() const
+{
+  if (!filtered_) return A_;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(size(), size());
+  A.topLeftCorner(nz_, nz_) = A_;
+  A(nz_, nz_ + 1) = omega_;
+  A(nz_ + 1, nz_) = -omega_;
+  A(nz_ + 1, nz_ + 1) = -std::sqrt(2.0) * omega_;
+  A.block(nz_ + 1, 0, 1, nz_) = omega_ * filter_by_z_;
+  return A;
+}
+
+Eigen::VectorXd LinearClosedLoop::forcing(const Eigen::VectorXd& d) const
+{
+  return rate(Eigen::VectorXd::Zero(size()), d);
+}
+
+namespace {
+
+/// l·e^{N} for a few rows l and ‖N‖₁ ≲ 3, by the Taylor series (terms until they stop
+/// counting).
+Eigen::MatrixXd rows_times_exp(const Eigen::MatrixXd& l, const Eigen::MatrixXd& N)
+{
+  Eigen::MatrixXd sum = l, term = l;
+  for (int k = 1; k <= 60; ++k) {
+    term = term * N / double(k);
+    sum += term;
+    if (term.cwiseAbs().maxCoeff() <= 0x1p-60 * sum.cwiseAbs().maxCoeff()) break;
+  }
+  return sum;
+}
+
+/// The level s of Eigen's scaling and squaring of a matrix with 1-norm `norm`: e^{N} is its
+/// Padé approximant at N/2^s, squared s times (MatrixExponential.h's rule, so that
+/// (2^{−s}N).exp() squared s times is bit for bit N.exp()).
+int eigen_squarings(double norm)
+{
+  if (norm < 2.097847961257068) return 0;
+  int s = 0;
+  std::frexp(norm / 5.371920351148152, &s);
+  return std::max(s, 0);
+}
+
+}  // namespace
+
 LinearClosedLoop::Step LinearClosedLoop::step(double h) const
 {
-  const Index n = A_.rows(), m = 1 + E_.cols();
-  Eigen::MatrixXd augmented = Eigen::MatrixXd::Zero(n + m, n + m);
+  const Index n = nz_, m = 1 + E_.cols(), nm = n + m;
+  Eigen::MatrixXd augmented = Eigen::MatrixXd::Zero(nm, nm);
   augmented.topLeftCorner(n, n) = h * A_;
   augmented.block(0, n, n, 1) = h * b_;
   augmented.topRightCorner(n, m - 1) = h * E_;
-  const Eigen::MatrixXd e = augmented.exp();
-  return {e.topLeftCorner(n, n), e.topRightCorner(n, m)};
+  if (!filtered_) {
+    const Eigen::MatrixXd e = augmented.exp();
+    return {e.topLeftCorner(n, n), e.topRightCorner(n, m)};
+  }
+  // With the instrument, e^{[N 0; K F]} = [e^N 0; X e^F] (N the mechanics above, K its input
+  // row, F its own block, all times h). One exponential of the whole matrix would scale and
+  // square the mechanics as often as the instrument's ωh asks, and an instrument much faster
+  // than the arm then spoils the arm (measured: ω = 1e8 rad/s moved θ(0.2 s) from 0.088 to
+  // 0.025 rad). Here e^N is the mechanics' own exponential, untouched by the instrument, and
+  // the instrument's rows follow the squaring from a level fine enough for both blocks:
+  // X ← X e^N + e^F X, e^F ← (e^F)², with e^N at the finer levels applied to X by its series.
+  const int sN = eigen_squarings(augmented.cwiseAbs().colwise().sum().maxCoeff());
+  const double wh = omega_ * h;
+  const Eigen::Matrix2d Fhat{{0.0, 1.0}, {-1.0, -std::sqrt(2.0)}};
+  Eigen::RowVectorXd input = Eigen::RowVectorXd::Zero(nm);  // f = input · (z, 1, d)
+  input.head(n) = filter_by_z_;
+  input[n] = filter_f0_;
+  input.tail(m - 1) = filter_by_d_;
+  // The finest level: both ‖N/2^s‖₁ and ‖F/2^s‖₁ at most 1/2, where the rows [X Φ_F] of the
+  // whole exponential are a short series.
+  int s = sN;
+  const double normN = augmented.cwiseAbs().colwise().sum().maxCoeff(), normF = (1.0 + std::sqrt(2.0)) * wh;
+  while (std::ldexp(std::max(normN, normF), -s) > 0.5) ++s;
+  const double tau = std::ldexp(1.0, -s);
+  Eigen::MatrixXd X = Eigen::MatrixXd::Zero(2, nm), xterm = X;
+  Eigen::Matrix2d Phi = Eigen::Matrix2d::Identity(), yterm = Phi;
+  for (int k = 1; k <= 60; ++k) {
+    xterm = (xterm * augmented * tau + yterm.col(1) * input * (wh * tau)) / double(k);
+    yterm = yterm * Fhat * (wh * tau) / double(k);
+    X += xterm;
+    Phi += yterm;
+    if (xterm.cwiseAbs().maxCoeff() <= 0x1p-60 * X.cwiseAbs().maxCoeff() &&
+        yterm.cwiseAbs().maxCoeff() <= 0x1p-60 * Phi.cwiseAbs().maxCoeff())
+      break;
+  }
+  Eigen::MatrixXd E = (std::ldexp(1.0, -sN) * augmented).exp();  // e^{N/2^sN}: Eigen's own Padé
+  for (int level = s - 1; level >= 0; --level) {
+    const Eigen::MatrixXd Xe = level + 1 > sN ? rows_times_exp(X, std::ldexp(1.0, -(level + 1)) * augmented)
+                                              : Eigen::MatrixXd(X * E);
+    X = Xe + Phi * X;
+    Phi = Phi * Phi;
+    if (level + 1 <= sN) E *= E;  // now e^{N/2^level}
+  }
+  Step out;
+  out.phi = Eigen::MatrixXd::Zero(n + 2, n + 2);
+  out.phi.topLeftCorner(n, n) = E.topLeftCorner(n, n);
+  out.phi.bottomLeftCorner(2, n) = X.leftCols(n);
+  out.phi.bottomRightCorner(2, 2) = Phi;
+  out.gamma = Eigen::MatrixXd::Zero(n + 2, m);
+  out.gamma.topRows(n) = E.topRightCorner(n, m);
+  out.gamma.bottomRows(2) = X.rightCols(m);
+  return out;
 }
 
 void LinearClosedLoop::decompose() const
 {
   if (decomposed_) return;
+  // The instrument's poles are ω(−1 ± i)/√2, exactly; an eigenvector (v, u) of the whole
+  // matrix over a mechanical one (λ, v) has (λ − ωF̂) u = ω (0, c v).
+  const std::complex<double> pole = omega_ * std::complex<double>(-1.0, 1.0) / std::sqrt(2.0);
+  auto with_instrument = [&](const Eigen::VectorXcd& mechanical) {
+    if (!filtered_) return mechanical;
+    Eigen::VectorXcd all(mechanical.size() + 2);
+    all << mechanical, pole, std::conj(pole);
+    return all;
+  };
   if (nw_ > 0) {  // the closed loop's own spectrum: A without the exosystem's rows and columns
     std::vector<Index> keep;
     for (Index i = 0; i < A_.rows(); ++i)
@@ -296,8 +417,10 @@ void LinearClosedLoop::decompose() const
     for (std::size_t i = 0; i < keep.size(); ++i)
       for (std::size_t j = 0; j < keep.size(); ++j) Ac(Index(i), Index(j)) = A_(keep[i], keep[j]);
     const Eigen::EigenSolver<Eigen::MatrixXd> eig(Ac, false);
-    if (eig.info() != Eigen::Success) throw Error("LinearClosedLoop: eigen-decomposition failed");
-    lambda_ = eig.eigenvalues();
+    if (eig.info() != Eigen::Success) throw NumericalError("the closed loop's eigen-decomposition failed");
+    lambda_ = with_instrument(eig.eigenvalues());
+    errors_ = Eigen::VectorXd::Constant(lambda_.size(), std::numeric_limits<double>::infinity());
+    if (filtered_) errors_.tail(2).setZero();
     decomposed_ = true;
     rcond_ = 0.0;  // from_rest does not apply to a driven loop
     return;
@@ -305,13 +428,43 @@ void LinearClosedLoop::decompose() const
   const Eigen::VectorXd d = Eigen::VectorXd::Zero(E_.cols());
   z_inf_ = equilibrium(d);
   const Eigen::EigenSolver<Eigen::MatrixXd> eig(A_);
-  if (eig.info() != Eigen::Success) throw Error("LinearClosedLoop: eigen-decomposition failed");
-  lambda_ = eig.eigenvalues();
-  V_ = eig.eigenvectors();
+  if (eig.info() != Eigen::Success) throw NumericalError("the closed loop's eigen-decomposition failed");
+  lambda_ = with_instrument(eig.eigenvalues());
+  V_ = Eigen::MatrixXcd::Zero(size(), size());
+  V_.topLeftCorner(nz_, nz_) = eig.eigenvectors();
+  if (filtered_) {
+    for (Index i = 0; i < nz_; ++i) {  // u = (1, λ/ω) c v / (1 + √2 λ/ω + (λ/ω)²)
+      const std::complex<double> l = lambda_[i] / omega_, cv = filter_by_z_.cast<std::complex<double>>().dot(V_.col(i).head(nz_));
+      const std::complex<double> u1 = cv / (1.0 + std::sqrt(2.0) * l + l * l);
+      V_(nz_, i) = u1;
+      V_(nz_ + 1, i) = l * u1;
+    }
+    for (Index j = 0; j < 2; ++j) {  // F̂ w = (p/ω) w: w = (1, p/ω)
+      V_(nz_, nz_ + j) = 1.0;
+      V_(nz_ + 1, nz_ + j) = lambda_[nz_ + j] / omega_;
+    }
+  }
   const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(V_);
   decomposed_ = true;  // the eigenvalues stand; only from_rest needs a well-conditioned basis
   rcond_ = lu.rcond();
   coefficients_ = lu.solve((rest(d) - z_inf_).cast<std::complex<double>>());
+  // The rows of V⁻¹ are the left eigenvectors scaled to yᴴx = 1 (the mechanical ones are
+  // zero on the filter's states), so each condition is ‖x‖‖y‖ over the mechanics.
+  const Eigen::MatrixXcd left = lu.inverse();
+  // The eigensolver's backward error, with margin: a random perturbation of ε‖A‖_F and the
+  // two solves' own round-off moved eigenvalues by up to 4.3 times ε‖A‖_F times the condition.
+  const double backward = 10.0 * std::numeric_limits<double>::epsilon() * A_.norm();
+  errors_ = Eigen::VectorXd::Zero(size());
+  for (Index i = 0; i < nz_; ++i) {
+    const double condition = V_.col(i).head(nz_).norm() * left.row(i).head(nz_).norm();
+    errors_[i] = std::isfinite(condition) ? backward * condition : std::numeric_limits<double>::infinity();
+  }
+}
+
+const Eigen::VectorXd& LinearClosedLoop::eigenvalue_errors() const
+{
+  decompose();
+  return errors_;
 }
 
 const Eigen::VectorXcd& LinearClosedLoop::eigenvalues() const
@@ -354,11 +507,11 @@ void LinearClosedLoop::to_dae(const Eigen::VectorXd& z, const Eigen::VectorXd& d
   y.segment(L.lambda(), L.n_constraints) = s.lambda;
   yp.segment(L.q(), L.n_q) = s.v;
   yp.segment(L.v(), L.n_q) = s.a;
-  if (filtered_) {
-    const Index f = z.size() - 2;
-    const Eigen::VectorXd zdot = A_.bottomRows(2) * z + b_.tail(2) + E_.bottomRows(2) * d;
-    y.segment(L.s(), 2) = z.segment(f, 2);
-    yp.segment(L.s(), 2) = zdot;
+  if (filtered_) {  // (s, ṡ) = (x₁, ω x₂), (ṡ, s̈) = ω ẋ
+    const Eigen::VectorXd zdot = rate(z, d);
+    y[L.s()] = z[nz_];
+    y[L.s() + 1] = omega_ * z[nz_ + 1];
+    yp.segment(L.s(), 2) = omega_ * zdot.tail(2);
   }
 }
 
@@ -391,17 +544,27 @@ ClosedLoopSpectrum closed_loop_spectrum(const dae::MechanicalSystem& system, con
   dae::MechanicalSystem homogeneous = system;
   homogeneous.motions.clear();
   const LinearClosedLoop loop(homogeneous, controller, filter);
+  const Eigen::VectorXcd& lambda = loop.eigenvalues();
+  const Eigen::VectorXd& error = loop.eigenvalue_errors();
   ClosedLoopSpectrum out;
   out.states = loop.size();
-  out.abscissa = -std::numeric_limits<double>::infinity();
-  for (const auto& l : loop.eigenvalues()) {
+  out.abscissa = out.abscissa_low = out.abscissa_high = -std::numeric_limits<double>::infinity();
+  std::vector<std::pair<std::complex<double>, double>> listed;
+  for (Index i = 0; i < lambda.size(); ++i) {
+    const auto l = lambda[i];
     out.abscissa = std::max(out.abscissa, l.real());
-    out.largest = std::max(out.largest, std::abs(l));
-    if (l.imag() >= 0.0) out.eigenvalues.push_back(l);
+    out.abscissa_low = std::max(out.abscissa_low, l.real() - error[i]);
+    out.abscissa_high = std::max(out.abscissa_high, l.real() + error[i]);
+    if (error[i] > 0.0) out.largest = std::max(out.largest, std::abs(l));  // the filter's exact poles aside
+    if (l.imag() >= 0.0) listed.emplace_back(l, error[i]);
   }
-  std::sort(out.eigenvalues.begin(), out.eigenvalues.end(), [](auto a, auto b) {
-    return a.imag() != b.imag() ? a.imag() < b.imag() : a.real() > b.real();
+  std::sort(listed.begin(), listed.end(), [](const auto& a, const auto& b) {
+    return a.first.imag() != b.first.imag() ? a.first.imag() < b.first.imag() : a.first.real() > b.first.real();
   });
+  for (const auto& [l, e] : listed) {
+    out.eigenvalues.push_back(l);
+    out.errors.push_back(e);
+  }
   return out;
 }
 

@@ -1,11 +1,17 @@
 #include "flexarm/analysis/linear_closed_loop.hpp"
 
 #include <cmath>
+#include <complex>
+#include <limits>
+#include <string>
+#include <vector>
 
+#include <Eigen/Eigenvalues>
 #include <catch2/catch.hpp>
 
 #include "flexarm/models/morita2002/closed_forms.hpp"
 #include "../support/morita.hpp"
+#include "../support/slider_contact.hpp"
 
 using namespace flexarm;
 using test_support::morita_scenario;
@@ -60,5 +66,112 @@ TEST_CASE("Closed-loop spectrum: stable, and the equilibrium is the desired stat
     const double theta_d = models::morita2002::desired_state(morita.arm, morita.desired_force).theta_d;
     CHECK(lti.read("contact_force", lti.equilibrium()) == Approx(2.0).epsilon(1e-8));
     CHECK(lti.read("theta", lti.equilibrium()) == Approx(theta_d).epsilon(1e-8));
+  }
+}
+
+TEST_CASE("The force instrument never changes the mechanics' propagator, whatever its bandwidth", "[analysis]")
+{
+  // It reads the mechanics and never feeds them: the mechanical blocks of step() are those
+  // without an instrument bit for bit (one exponential of both moved θ(0.2 s) from 0.088 to
+  // 0.025 rad at 1e8 rad/s), and the instrument's rows are those of the eigen-decomposition.
+  const auto sc = morita_scenario("pds_step.yaml", {"discretization.modes=all", "discretization.elements=4"});
+  const auto model = sc.spec->build();
+  const analysis::LinearClosedLoop bare(model.system, *model.controller);
+  const double h = 1e-3;
+  const auto reference = bare.step(h);
+  const Eigen::Index n = bare.size();
+  const Eigen::VectorXd d = Eigen::VectorXd::Zero(model.system.n_actuators());
+  Eigen::VectorXd input = Eigen::VectorXd::Zero(1 + d.size());
+  input[0] = 1.0;
+  for (double bandwidth : {200.0, 5000.0, 1e8, 1e300}) {
+    const analysis::LinearClosedLoop loop(model.system, *model.controller, {"contact_force", bandwidth});
+    const auto s = loop.step(h);
+    INFO("bandwidth " << bandwidth);
+    REQUIRE(loop.size() == n + 2);
+    CHECK(s.phi.topLeftCorner(n, n) == reference.phi);
+    CHECK(s.gamma.topRows(n) == reference.gamma);
+    CHECK(s.phi.topRightCorner(n, 2).isZero(0.0));
+    // Over 50 steps from rest, the filtered force against from_rest (an eigen-decomposition
+    // with the instrument's own poles and eigenvectors): the same to 1e-10 of f_d = 2 N.
+    Eigen::VectorXd z = loop.rest(d);
+    double worst = 0.0;
+    for (int k = 1; k <= 50; ++k) {
+      z = s.phi * z + s.gamma * input;
+      if (bandwidth < 1e100)  // the eigen-decomposition's basis is too ill-conditioned beyond
+        worst = std::max(worst, std::abs(loop.state(z, d).filtered - loop.from_rest(k * h).filtered));
+      else  // ω = 1e300: the instrument follows the force exactly
+        worst = std::max(worst, std::abs(loop.state(z, d).filtered - loop.read("contact_force", loop.state(z, d))));
+    }
+    CHECK(worst < 2e-10);
+  }
+}
+
+TEST_CASE("Each closed-loop eigenvalue carries a round-off bound that covers its error", "[analysis]")
+{
+  // The slider pressing a spring-held plate: one coordinate, (M + m_w) s̈ + k_d ṡ + (k_p + k_w) s,
+  // whose eigenvalues are known in closed form. Damped 1e9 times critically, the slow root
+  // −k/c is a tiny eigenvalue of a matrix of norm c/m: its computed real part is off by far
+  // more than ε|λ|, and its bound must say so.
+  for (double kd : {40.0, 1e12}) {
+    test_support::slider_contact::SliderContact spec;
+    spec.kd = kd;
+    const auto m = spec.build();
+    const analysis::ClosedLoopSpectrum sp = analysis::closed_loop_spectrum(m.system, *m.controller);
+    const double mass = spec.parameters.slider_mass + spec.parameters.plate_mass;
+    const double k = spec.kp + spec.parameters.plate_stiffness;
+    const double disc = kd * kd - 4.0 * mass * k;
+    std::vector<std::complex<double>> exact;
+    if (disc < 0.0) {
+      exact.emplace_back(-kd / (2 * mass), std::sqrt(-disc) / (2 * mass));
+    } else {  // without cancellation: the fast root and k/(mass · fast)
+      const double fast = -(kd + std::sqrt(disc)) / (2 * mass);
+      exact.emplace_back(fast, 0.0);
+      exact.emplace_back(k / (mass * fast), 0.0);
+    }
+    REQUIRE(sp.eigenvalues.size() == exact.size());
+    for (std::size_t i = 0; i < exact.size(); ++i) {
+      std::size_t nearest = 0;
+      for (std::size_t j = 0; j < sp.eigenvalues.size(); ++j)
+        if (std::abs(sp.eigenvalues[j] - exact[i]) < std::abs(sp.eigenvalues[nearest] - exact[i])) nearest = j;
+      const double error = std::abs(sp.eigenvalues[nearest] - exact[i]), bound = sp.errors[nearest];
+      INFO("k_d = " << kd << ": eigenvalue " << sp.eigenvalues[nearest] << ", exact " << exact[i] << ", error " << error
+                    << ", bound " << bound);
+      CHECK(error <= bound);
+      if (kd < 1e3) CHECK(bound <= 1e-13 * sp.largest);  // well-conditioned: a bound at round-off
+    }
+    CHECK(sp.abscissa_low <= sp.abscissa);
+    CHECK(sp.abscissa <= sp.abscissa_high);
+  }
+}
+
+TEST_CASE("The eigenvalues' round-off bounds are first-order perturbation bounds", "[analysis]")
+{
+  // A perturbation of A the size of the eigensolver's backward error, ε‖A‖_F, moves each
+  // eigenvalue, as two solves see it, by at most its bound (first order, with the bound's
+  // margin for the solves' own round-off): checked with a random one, on Morita's
+  // arm undamped (bounds at round-off) and damped at α = 1e8 1/s (1e7 times critically: the
+  // slow members of the overdamped pairs are ill-conditioned).
+  for (const char* alpha : {"0", "1e8"}) {
+    const auto sc = morita_scenario("pds_step.yaml", {"discretization.modes=all", "discretization.elements=4",
+                                                      std::string("damping.rayleigh.alpha=") + alpha});
+    const auto model = sc.spec->build();
+    const analysis::LinearClosedLoop loop(model.system, *model.controller);
+    const Eigen::MatrixXd A = loop.system_matrix();
+    const Eigen::VectorXcd& lambda = loop.eigenvalues();
+    const Eigen::VectorXd& bound = loop.eigenvalue_errors();
+    Eigen::MatrixXd R = Eigen::MatrixXd::Random(A.rows(), A.cols());
+    R *= std::numeric_limits<double>::epsilon() * A.norm() / R.norm();
+    const Eigen::VectorXcd moved = Eigen::EigenSolver<Eigen::MatrixXd>(A + R, false).eigenvalues();
+    double worst = 0.0, largest = 0.0;
+    for (Eigen::Index i = 0; i < lambda.size(); ++i) {
+      double nearest = HUGE_VAL;
+      for (Eigen::Index j = 0; j < moved.size(); ++j) nearest = std::min(nearest, std::abs(moved[j] - lambda[i]));
+      worst = std::max(worst, nearest / bound[i]);
+      largest = std::max(largest, bound[i] / std::abs(lambda[i]));
+    }
+    INFO("alpha = " << alpha << ": the largest move / bound " << worst << ", the largest bound / |lambda| " << largest);
+    CHECK(worst <= 1.0);
+    if (std::string(alpha) == "0") CHECK(largest < 1e-10);
+    else CHECK(largest > 1e-8);  // the slow overdamped roots: not to round-off
   }
 }

@@ -31,6 +31,9 @@ namespace flexarm::analysis {
 /// z(t + h) = Φ z(t) + Γ (1, d) from one matrix exponential of
 /// the augmented matrix [A, (b E); 0, 0] (scaling and squaring: no eigenvector basis, so
 /// non-normal and nearly defective A are fine). λ is recovered from the full equations.
+/// The output filter, if any, reads the mechanics and never feeds them: its two states x
+/// follow z, and its rows of the propagator are built around the mechanics' own exponential
+/// (step()), so that no bandwidth changes the mechanical trace by a single bit.
 /// Dense: n = 2(n_dofs − n_constraints) (+ 2 with the filter) states, O(n²) per row.
 class LinearClosedLoop {
  public:
@@ -57,6 +60,12 @@ class LinearClosedLoop {
 
   /// Closed-loop eigenvalues (of A), unsorted [1/s] (computed on first use).
   [[nodiscard]] const Eigen::VectorXcd& eigenvalues() const;
+  /// What round-off leaves of each eigenvalue, in the order of eigenvalues() [1/s]: the
+  /// eigensolver's backward error, taken as 10ε‖A‖_F, times the eigenvalue's condition
+  /// ‖x‖‖y‖/|yᴴx| (x, y its right and left eigenvectors), to first order; 0 for the filter's
+  /// two poles, which are exact. Infinite where no eigenvector basis was formed (a loop driven
+  /// by a motion).
+  [[nodiscard]] const Eigen::VectorXd& eigenvalue_errors() const;
   /// Response at t from rest (q = 0, v = 0, the filter at its initial reading), no
   /// disturbance, from the eigen-decomposition of A; throws Error when the eigenvector basis
   /// is ill-conditioned (reciprocal condition below 1e-12: A nearly defective), where step()
@@ -65,19 +74,26 @@ class LinearClosedLoop {
   /// The equilibrium the response tends to, without disturbance.
   [[nodiscard]] State equilibrium() const;
 
-  /// Number of first-order states z.
-  [[nodiscard]] Eigen::Index size() const { return A_.rows(); }
+  /// What round-off may cost a trace propagated over `horizon` [s], relative to its scale:
+  /// ε‖A‖₁·horizon, the backward error of the mechanics' exponential (ε‖Ah‖) summed over the
+  /// steps. Measured on Morita's arm under Rayleigh damping α = 1e8 … 1e12 (‖A‖₁ ≈ 50α), the
+  /// contact force against IDA at rtol 1e-10 was off by 0.15 to 0.4 times this.
+  [[nodiscard]] double roundoff_drift(double horizon) const;
+
+  /// Number of first-order states z (the mechanics', then the filter's two).
+  [[nodiscard]] Eigen::Index size() const { return nz_ + (filtered_ ? 2 : 0); }
   /// z at rest (q = 0, v = 0), the filter at its reading there under disturbance d.
   [[nodiscard]] Eigen::VectorXd rest(const Eigen::VectorXd& d) const;
   /// z at the closed-loop equilibrium under a constant disturbance d: −A⁻¹(b + E d).
   [[nodiscard]] Eigen::VectorXd equilibrium(const Eigen::VectorXd& d) const;
   /// ż = A z + b + E d.
-  [[nodiscard]] Eigen::VectorXd rate(const Eigen::VectorXd& z, const Eigen::VectorXd& d) const
-  {
-    return A_ * z + forcing(d);
-  }
+  [[nodiscard]] Eigen::VectorXd rate(const Eigen::VectorXd& z, const Eigen::VectorXd& d) const;
   /// The exact propagator over a time h.
   [[nodiscard]] Step step(double h) const;
+  /// z moved on by a time δ much shorter than the mechanics' time scales (|δ|·‖A‖ ≪ 1e-8):
+  /// z + δ ż, to second order in δ. The filter takes the step only where it is slow enough
+  /// too (ω|δ| ≤ 1e-8); a faster one is left where it is, off by |δ ṡ| at most.
+  void nudge(Eigen::VectorXd& z, double delta, const Eigen::VectorXd& d) const;
   /// The closed loop at z under disturbance d.
   [[nodiscard]] State state(const Eigen::VectorXd& z, const Eigen::VectorXd& d) const;
   /// The same as a consistent (y, ẏ) of dae::ClosedLoopDae with layout `L` (μ = 0; the
@@ -91,9 +107,10 @@ class LinearClosedLoop {
   };
   [[nodiscard]] Map q_map() const { return {0, q_by_z_}; }
   [[nodiscard]] Map v_map() const { return {r_, v_by_z_}; }
-  /// ż = A z + f(d), f(d) = b + E d: the first-order system.
-  [[nodiscard]] const Eigen::MatrixXd& system_matrix() const { return A_; }
-  [[nodiscard]] Eigen::VectorXd forcing(const Eigen::VectorXd& d) const { return b_ + E_ * d; }
+  /// ż = A z + f(d), f(d) = b + E d: the first-order system, the filter's block included
+  /// (its states x = (s, ṡ/ω)).
+  [[nodiscard]] Eigen::MatrixXd system_matrix() const;
+  [[nodiscard]] Eigen::VectorXd forcing(const Eigen::VectorXd& d) const;
   /// A linear reading of a state, e.g. system.reading("contact_force").functional.
   [[nodiscard]] static double read(const dae::Functional& f, const State& s);
   /// The system's reading called `name` (throws ConfigError if it has none).
@@ -106,6 +123,8 @@ class LinearClosedLoop {
   void decompose() const;
   /// (σ η, w, η̇) at rest: zero but for the motions' exosystem at w(0).
   [[nodiscard]] Eigen::VectorXd rest_mechanics() const;
+  /// The filter's input f at (z, d).
+  [[nodiscard]] double filter_input(const Eigen::VectorXd& z, const Eigen::VectorXd& d) const;
 
   const dae::MechanicalSystem& system_;
   Eigen::MatrixXd T_;                 ///< null(G) basis
@@ -115,13 +134,15 @@ class LinearClosedLoop {
   Eigen::VectorXd w0_;                ///< w(0)
   /// z = (σ η, γw, η̇): q = Q (σ η, γw), v = V (γw, η̇), v̇ = V_η η̈ + A_w γw.
   Eigen::MatrixXd q_by_z_, v_by_z_, a_by_w_;
-  Eigen::MatrixXd A_;                 ///< first-order system matrix
+  Eigen::Index nz_ = 0;               ///< mechanical states, 2r + nw
+  Eigen::MatrixXd A_;                 ///< the mechanics' first-order system matrix (nz × nz)
   Eigen::VectorXd b_;                 ///< constant forcing (the law's affine part)
   Eigen::MatrixXd E_;                 ///< disturbance input, one column per actuator
   Eigen::MatrixXd u_by_z_, u_by_d_;  ///< u = u0 + U_z z + U_d d
   Eigen::VectorXd u0_;
   bool filtered_ = false;
-  Eigen::RowVectorXd filter_by_z_, filter_by_d_;  ///< the filter's input f = f0 + c z + g d
+  double omega_ = 0.0;                            ///< the filter's bandwidth
+  Eigen::RowVectorXd filter_by_z_, filter_by_d_;  ///< the filter's input f = f0 + c z + g d (z mechanical)
   double filter_f0_ = 0.0;
   // Eigen-decomposition A = V Λ V⁻¹, on first use.
   mutable bool decomposed_ = false;
@@ -130,17 +151,26 @@ class LinearClosedLoop {
   mutable Eigen::VectorXcd coefficients_;  ///< V⁻¹(z(0) − z_∞) for the start at rest
   mutable Eigen::VectorXd z_inf_;
   mutable double rcond_ = 0.0;  ///< reciprocal condition estimate of V
+  mutable Eigen::VectorXd errors_;  ///< eigenvalue_errors()
 };
 
 /// The closed loop's spectrum about which prescribed motions act (their constraint rows held
 /// homogeneous, their generators left out): one eigenvalue per conjugate pair (im > 0) and the
-/// real ones, by increasing im, then decreasing re; the number of states; the spectral abscissa;
-/// and max |λ| (ε·max|λ| is the resolution of the real parts).
+/// real ones, by increasing im, then decreasing re, each with its round-off bound
+/// (LinearClosedLoop::eigenvalue_errors); the number of states; the spectral abscissa and the
+/// interval round-off leaves it in, [max(re − error), max(re + error)]; and max |λ| of the
+/// mechanics (ε·max|λ| is the resolution of the real parts of well-conditioned eigenvalues).
 struct ClosedLoopSpectrum {
   std::vector<std::complex<double>> eigenvalues;
+  std::vector<double> errors;
   Eigen::Index states = 0;
   double abscissa = 0.0;
+  double abscissa_low = 0.0, abscissa_high = 0.0;
   double largest = 0.0;
+  /// Whether round-off leaves the abscissa meaningful: known to within ±1e-6·max|λ| (it is
+  /// not where an eigenvalue at the abscissa is ill-conditioned, e.g. a mode damped 1e10
+  /// times critically, or a nearly defective pair).
+  [[nodiscard]] bool resolved() const { return abscissa_high - abscissa_low <= 2e-6 * largest; }
 };
 [[nodiscard]] ClosedLoopSpectrum closed_loop_spectrum(const dae::MechanicalSystem& system,
                                                       const control::Controller& controller,
