@@ -52,6 +52,7 @@ add_library(flexarm
   src/models/arm/continuum.cpp
   src/models/arm/discretization.cpp
   src/models/arm/model.cpp
+  src/models/arm/numerical_range.cpp
   src/models/morita2002/discretization.cpp
   src/models/morita2002/closed_forms.cpp
   src/models/morita2002/exact_spectrum.cpp

@@ -51,6 +51,10 @@ if(FLEXARM_BUILD_APPS)
   add_test(NAME data_safety COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/data_safety.sh
                                     $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
   set_tests_properties(data_safety PROPERTIES LABELS quick)
+  # Inputs beyond double precision's range: refused by key; the instrument never moves the arm.
+  add_test(NAME numeric_range COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/numeric_range.sh
+                                      $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(numeric_range PROPERTIES LABELS quick)
 endif()
 
 # The installed package works from another project (configure, build, run a consumer).

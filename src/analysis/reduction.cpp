@@ -1,6 +1,8 @@
 #include "flexarm/analysis/reduction.hpp"
 
 #include <algorithm>
+#include <optional>
+#include <stdexcept>
 
 #include <Eigen/Dense>
 #include <Eigen/SparseCholesky>
@@ -32,34 +34,57 @@ Sparse select(const Sparse& A, const std::vector<Index>& row_position, Index row
   return out;
 }
 
+/// The dense generalised solver's `count` lowest modes.
+Eigen::MatrixXd dense_lowest_modes(const Sparse& K, const Sparse& M, int count)
+{
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig{Eigen::MatrixXd(K), Eigen::MatrixXd(M)};
+  if (eig.info() != Eigen::Success || !eig.eigenvectors().allFinite())
+    throw NumericalError("the modal basis: the eigensolver of the arm with its hubs held failed");
+  return eig.eigenvectors().leftCols(count);
+}
+
+/// The `count` lowest modes by shift-invert Lanczos and Rayleigh–Ritz, or nothing where either
+/// fails (Spectra's tridiagonal solver fails, for one, on a mass matrix whose entries span
+/// ten orders of magnitude: a tip body 1e9 times the mass of an element).
+std::optional<Eigen::MatrixXd> lanczos_lowest_modes(const Sparse& K, const Sparse& M, int count)
+{
+  const Index n = K.rows();
+  using Op = Spectra::SymShiftInvert<double, Eigen::Sparse, Eigen::Sparse>;
+  using BOp = Spectra::SparseSymMatProd<double>;
+  try {
+    Op op(K, M);
+    BOp bop(M);
+    const Index nev = count, ncv = std::min(n, std::max(2 * nev + 1, nev + 20));
+    Spectra::SymGEigsShiftSolver<Op, BOp, Spectra::GEigsMode::ShiftInvert> lanczos(op, bop, nev, ncv, 0.0);
+    lanczos.init();
+    lanczos.compute(Spectra::SortRule::LargestMagn, 1000, 1e-12);
+    if (lanczos.info() != Spectra::CompInfo::Successful) return std::nullopt;
+    const Eigen::MatrixXd X = lanczos.eigenvectors();
+    const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ritz(X.transpose() * (K * X),
+                                                                          X.transpose() * (M * X));
+    if (ritz.info() != Eigen::Success) return std::nullopt;
+    Eigen::MatrixXd modes = X * ritz.eigenvectors();
+    if (!modes.allFinite()) return std::nullopt;
+    return modes;
+  } catch (const std::runtime_error&) {  // Spectra throws where an inner factorisation or eigensolver fails
+    return std::nullopt;
+  }
+}
+
 /// The `count` lowest modes of K φ = ω² M φ (K, M symmetric positive definite), M-orthonormal,
 /// ascending. Large problems: shift-invert Lanczos at σ = 0 (Spectra), then Rayleigh–Ritz in
-/// the converged subspace so that the modes are M-orthonormal to round-off; small ones, or
-/// most of the spectrum: the dense generalised solver.
+/// the converged subspace so that the modes are M-orthonormal to round-off; small ones, most
+/// of the spectrum, or where Lanczos fails on a problem the dense solver still takes: the
+/// dense generalised solver.
 Eigen::MatrixXd lowest_modes(const Sparse& K, const Sparse& M, int count)
 {
   const Index n = K.rows();
   if (count == 0) return Eigen::MatrixXd(n, 0);
-  if (n <= 200 || 3 * Index(count) + 40 >= n) {
-    const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig{Eigen::MatrixXd(K), Eigen::MatrixXd(M)};
-    if (eig.info() != Eigen::Success) throw Error("craig_bampton_basis: eigensolver failed");
-    return eig.eigenvectors().leftCols(count);
-  }
-  using Op = Spectra::SymShiftInvert<double, Eigen::Sparse, Eigen::Sparse>;
-  using BOp = Spectra::SparseSymMatProd<double>;
-  Op op(K, M);
-  BOp bop(M);
-  const Index nev = count, ncv = std::min(n, std::max(2 * nev + 1, nev + 20));
-  Spectra::SymGEigsShiftSolver<Op, BOp, Spectra::GEigsMode::ShiftInvert> lanczos(op, bop, nev, ncv, 0.0);
-  lanczos.init();
-  lanczos.compute(Spectra::SortRule::LargestMagn, 1000, 1e-12);
-  if (lanczos.info() != Spectra::CompInfo::Successful)
-    throw Error("craig_bampton_basis: shift-invert Lanczos did not converge for the " + std::to_string(count) +
-                " lowest modes");
-  const Eigen::MatrixXd X = lanczos.eigenvectors();
-  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ritz(X.transpose() * (K * X), X.transpose() * (M * X));
-  if (ritz.info() != Eigen::Success) throw Error("craig_bampton_basis: Rayleigh-Ritz step failed");
-  return X * ritz.eigenvectors();
+  if (n <= 200 || 3 * Index(count) + 40 >= n) return dense_lowest_modes(K, M, count);
+  if (auto modes = lanczos_lowest_modes(K, M, count)) return *std::move(modes);
+  if (n <= 4000) return dense_lowest_modes(K, M, count);
+  throw NumericalError("the modal basis: shift-invert Lanczos did not converge for the " + std::to_string(count) +
+                       " lowest modes of the arm with its hubs held");
 }
 
 }  // namespace
@@ -83,7 +108,8 @@ Eigen::MatrixXd craig_bampton_basis(const dae::MechanicalSystem& S, const std::v
   const Sparse Kib = select(S.K, interior_position, ni, boundary_position, nb);
   const Eigen::SimplicialLDLT<Sparse> kii(Kii);
   if (kii.info() != Eigen::Success || !(kii.vectorD().minCoeff() > 0.0))
-    throw Error("craig_bampton_basis: the interior stiffness is not positive definite");
+    throw NumericalError("the modal basis: the arm's stiffness with its hubs held is not positive definite to double "
+                         "precision");
 
   // Fixed-boundary modes, M-orthonormal.
   const Eigen::MatrixXd Phi = lowest_modes(Kii, Mii, modes);

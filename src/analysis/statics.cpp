@@ -1,5 +1,10 @@
 #include "flexarm/analysis/statics.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
 #include <Eigen/SparseLU>
 
 #include "flexarm/error.hpp"
@@ -44,7 +49,38 @@ StaticSolution static_solve(const dae::MechanicalSystem& S, const Eigen::VectorX
   for (Eigen::Index k = 0; k < nh; ++k) rhs[n + nc + k] = held[std::size_t(k)].value;
   Eigen::SparseLU<Sparse> lu(A);
   if (lu.info() != Eigen::Success) throw Error("static_solve: singular static system");
-  const Eigen::VectorXd x = lu.solve(rhs);
+  Eigen::VectorXd x = lu.solve(rhs);
+  // Every equation to its own round-off (componentwise backward error below 1e-12): a load
+  // 1e100 times a held coordinate's value would otherwise leave that value lost in the
+  // others' round-off (the slider at s_d = 0.1 m came out 0 under f_d = 1e100 N). An equation
+  // with nothing on its right (a coordinate held at 0) has no digits of its own to lose: the
+  // others' round-off, ε·Σ|A_ij|·max|x|, is as close as it can come. Iterative refinement
+  // restores what the factorisation allows; where it does not, no static state is resolved
+  // in double precision.
+  const Sparse absA = A.cwiseAbs();
+  const Eigen::VectorXd row_size = absA * Eigen::VectorXd::Ones(size);
+  auto backward_error = [&](const Eigen::VectorXd& r) {
+    const Eigen::VectorXd scale = absA * x.cwiseAbs() + rhs.cwiseAbs();
+    const double floor = std::numeric_limits<double>::epsilon() * x.cwiseAbs().maxCoeff();
+    double worst = 0.0;
+    for (Eigen::Index i = 0; i < size; ++i) {
+      if (rhs[i] == 0.0 && std::abs(r[i]) <= floor * row_size[i]) continue;
+      if (r[i] != 0.0) worst = std::max(worst, scale[i] > 0.0 ? std::abs(r[i]) / scale[i] : HUGE_VAL);
+    }
+    return worst;
+  };
+  if (!x.allFinite()) throw NumericalError("the static state is not finite (its loads overflow double precision)");
+  Eigen::VectorXd r = rhs - A * x;
+  for (int pass = 0; pass < 3 && backward_error(r) > 1e-12; ++pass) {
+    x += lu.solve(r);
+    r = rhs - A * x;
+  }
+  if (!x.allFinite() || backward_error(r) > 1e-12) {
+    char what[200];
+    std::snprintf(what, sizeof what, "the static state: its equations hold only to %.2g of their own size (its loads "
+                  "and held values lie too many orders of magnitude apart)", backward_error(r));
+    throw NumericalError(what);
+  }
 
   StaticSolution s;
   s.q = x.head(n);

@@ -350,7 +350,30 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
   keys.insert(keys.end(), parser.sections.begin(), parser.sections.end());
   for (const char* common : {"disturbance", "initial", "solver", "output"}) keys.push_back(common);
   const Section top(reader, root, "", keys);
-  s.spec = parser.parse(top);
+  {
+    // The spec is the parser's own (made non-const): it learns where its keys came from, for
+    // the checks its build makes on combinations of them.
+    const auto spec = std::const_pointer_cast<models::ModelSpec>(parser.parse(top));
+    // A dotted key's node by const lookups (which never insert; reset(), not =, which would
+    // rebind the tree's own nodes).
+    const auto node_at = [root](const std::string& key) {
+      YAML::Node node;
+      node.reset(root);
+      for (std::size_t at = 0; at <= key.size();) {
+        const std::size_t dot = std::min(key.find('.', at), key.size());
+        const YAML::Node& parent = node;
+        if (!parent.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+        const YAML::Node child = parent[key.substr(at, dot - at)];
+        if (!child.IsDefined()) return child;
+        node.reset(child);
+        at = dot + 1;
+      }
+      return node;
+    };
+    spec->keys.where = [reader, node_at](const std::string& key) { return reader.location(node_at(key), key); };
+    spec->keys.given = [node_at](const std::string& key) { return node_at(key).IsDefined(); };
+    s.spec = spec;
+  }
 
   const Section solver =
       top.section("solver", {"t_end", "method", "rtol", "atol", "algebraic_atol", "max_order", "max_steps", "max_step"});

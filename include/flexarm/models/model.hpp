@@ -77,6 +77,23 @@ struct BuiltModel {
   std::string continuum_unavailable = "the model has no continuum counterpart";
 };
 
+/// Where the config keys came from, for messages that name them after parsing (the numerical
+/// range checks of a build): "file:line:column: key", "--set key", or the key alone where no
+/// config is known.
+struct KeyLocations {
+  std::function<std::string(const std::string& key)> where;  ///< empty: the key alone
+  std::function<bool(const std::string& key)> given;         ///< empty: none is given
+  [[nodiscard]] std::string operator()(const std::string& key) const { return where ? where(key) : key; }
+  /// Several keys' locations, "; "-separated.
+  [[nodiscard]] std::string operator()(const std::vector<std::string>& keys) const
+  {
+    std::string out;
+    for (const auto& key : keys) out += (out.empty() ? "" : "; ") + (*this)(key);
+    return out;
+  }
+  [[nodiscard]] bool has(const std::string& key) const { return given && given(key); }
+};
+
 /// A model section of a scenario, parsed and checked: plain data that builds the model.
 class ModelSpec {
  public:
@@ -84,6 +101,8 @@ class ModelSpec {
   /// Assembles the system, binds the controller, solves the desired statics. Throws
   /// ConfigError for parameters that the types could not refuse.
   [[nodiscard]] virtual BuiltModel build() const = 0;
+  /// The keys' locations in the config this spec was parsed from (config::load_scenario sets them).
+  KeyLocations keys;
 };
 
 }  // namespace flexarm::models

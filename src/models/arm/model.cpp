@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "flexarm/models/arm/continuum.hpp"
+#include "flexarm/models/arm/numerical_range.hpp"
 #include "flexarm/analysis/reduction.hpp"
 #include "flexarm/analysis/statics.hpp"
 #include "flexarm/control/no_control.hpp"
@@ -49,6 +50,13 @@ analysis::StaticSolution statics(const dae::MechanicalSystem& S, const ArmDescri
 
 BuiltModel ArmModel::build() const
 {
+  ArmKeys names;  // a stiffness given by its factors names them
+  if (!keys.has("arm.bending_stiffness")) names.bending_stiffness = {"arm.youngs_modulus", "arm.second_moment_of_area"};
+  if (!keys.has("arm.shear_stiffness"))
+    names.shear_stiffness = {"arm.shear_coefficient", "arm.shear_modulus", "arm.area"};
+  check_numerical_range(arm, names, keys);
+  check_damping_range(arm, discretization.damping, modal_ratio, names, keys);
+  if (control == Control::pds) check_pd_range(arm, pds_gains.kp, pds_gains.kd, names, keys);
   ArmDiscretization disc = assemble_arm(arm, discretization);
   const ArmDofMap dofs = disc.dofs;
   // The field output's functionals on the full mesh, carried through the modal basis if any.
@@ -81,7 +89,8 @@ BuiltModel ArmModel::build() const
   m.desired_force = std::numeric_limits<double>::quiet_NaN();
   if (control == Control::pds) {
     const Eigen::Index hub = S.actuator("hub_torque");
-    const analysis::StaticSolution fe = statics(S, arm, dofs, lambda_d, {hub}, {});
+    const analysis::StaticSolution fe =
+        naming_keys(keys, {"contact.desired_force"}, [&] { return statics(S, arm, dofs, lambda_d, {hub}, {}); });
     const char* reading = moment_sensor == MomentSensor::strain_gauge ? "root_moment_gauge" : "root_moment_reaction";
     // The law's M_root is the load torque τ − Jθ̈ = −σ · root_moment_reaction; at rest τ_d.
     m.controller = std::make_unique<morita2002::PdsController>(pds_gains, fe.q[dofs.theta()], fe.u[hub], reading, -sigma);
@@ -92,8 +101,9 @@ BuiltModel ArmModel::build() const
                (moment_sensor == MomentSensor::strain_gauge ? "strain_gauge" : "consistent_reaction");
   } else if (control == Control::boundary) {
     const Eigen::Index slider = S.actuator("slider_force"), motor = S.actuator("hub_torque");
-    const analysis::StaticSolution fe =
-        statics(S, arm, dofs, lambda_d, {slider, motor}, {{dofs.s(), desired_slider_position}});
+    const analysis::StaticSolution fe = naming_keys(keys, {"contact.desired_force", "contact.desired_slider_position"}, [&] {
+      return statics(S, arm, dofs, lambda_d, {slider, motor}, {{dofs.s(), desired_slider_position}});
+    });
     endo::BoundaryGains tilde = boundary_gains;
     for (int i = 0; i < 4; ++i) tilde[std::size_t(i)] *= arm.slider.inertia;
     for (int i = 4; i < 8; ++i) tilde[std::size_t(i)] *= arm.motor.inertia;

@@ -7,6 +7,7 @@
 #include "flexarm/analysis/reduction.hpp"
 #include "flexarm/control/no_control.hpp"
 #include "flexarm/analysis/statics.hpp"
+#include "flexarm/models/arm/numerical_range.hpp"
 #include "flexarm/models/endo/closed_forms.hpp"
 #include "flexarm/models/endo/exact_spectrum.hpp"
 
@@ -14,6 +15,14 @@ namespace flexarm::models::endo {
 
 BuiltModel Endo::build() const
 {
+  arm::ArmKeys names;
+  names.bending_stiffness = {"arm.youngs_modulus", "arm.second_moment_of_area"};
+  names.shear_stiffness = {"arm.shear_coefficient", "arm.shear_modulus", "arm.area"};
+  {
+    const arm::ArmDescription a = describe(arm, discretization.slider, discretization.motor);
+    arm::check_numerical_range(a, names, keys);
+    arm::check_damping_range(a, discretization.damping, discretization.modal_ratio, names, keys);
+  }
   const double lambda_d = -desired_force;
   const DesiredState d = desired_state(arm, lambda_d, desired_slider_position);
   // The controller's view of the arm: its own E and G (eq. (3) with them gives its θ_d).
@@ -41,7 +50,9 @@ BuiltModel Endo::build() const
   const Eigen::VectorXd lambda = Eigen::VectorXd::Constant(1, lambda_d);
   analysis::StaticSolution fe{Eigen::VectorXd::Zero(S.n_dofs()), Eigen::VectorXd::Zero(S.n_actuators())};
   if (boundary_control)
-    fe = analysis::static_solve(S, lambda, {slider, motor}, {{s_index, desired_slider_position}});
+    fe = arm::naming_keys(keys, {"contact.desired_force", "contact.desired_slider_position"}, [&] {
+      return analysis::static_solve(S, lambda, {slider, motor}, {{s_index, desired_slider_position}});
+    });
 
   BuiltModel m;
   {

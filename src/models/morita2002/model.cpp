@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "flexarm/models/arm/continuum.hpp"
+#include "flexarm/models/arm/numerical_range.hpp"
 #include "flexarm/analysis/reduction.hpp"
 #include "flexarm/analysis/statics.hpp"
 #include "flexarm/models/morita2002/closed_forms.hpp"
@@ -13,6 +14,12 @@ namespace flexarm::models::morita2002 {
 
 BuiltModel Morita2002::build() const
 {
+  {
+    const arm::ArmDescription a = describe(arm, discretization.beam);
+    arm::check_numerical_range(a, {}, keys);
+    arm::check_damping_range(a, discretization.damping, discretization.modal_ratio, {}, keys);
+    arm::check_pd_range(a, gains.kp, gains.kd, {}, keys);
+  }
   const DesiredState d = desired_state(arm, desired_force);
   arm::ArmDiscretization disc = assemble_morita(arm, discretization, sensors);
   const Eigen::Index theta = disc.dofs.theta();
@@ -32,7 +39,8 @@ BuiltModel Morita2002::build() const
   const dae::MechanicalSystem& S = disc.system;
   const Eigen::Index hub = S.actuator("hub_torque");
   const Eigen::VectorXd lambda_d = Eigen::VectorXd::Constant(1, -desired_force);
-  const analysis::StaticSolution fe = analysis::static_solve(S, lambda_d, {hub});
+  const analysis::StaticSolution fe =
+      arm::naming_keys(keys, {"contact.desired_force"}, [&] { return analysis::static_solve(S, lambda_d, {hub}); });
 
   BuiltModel m;
   {
