@@ -68,6 +68,10 @@ if(FLEXARM_BUILD_APPS)
   add_test(NAME modes_checks COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/modes_checks.sh
                                      $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
   set_tests_properties(modes_checks PROPERTIES LABELS quick)
+  # Inputs beyond double precision's range: refused by key; the instrument never moves the arm.
+  add_test(NAME numeric_range COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/numeric_range.sh
+                                      $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(numeric_range PROPERTIES LABELS quick)
 endif()
 
 # The installed package works from another project (configure, build, run a consumer).

@@ -419,14 +419,34 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
   keys.insert(keys.end(), parser.sections.begin(), parser.sections.end());
   for (const char* common : {"disturbance", "initial", "solver", "output"}) keys.push_back(common);
   const Section top(reader, root, "", keys);
-  s.spec = parser.parse(top);
-  {  // where the mesh size came from, for messages about it (e.g. flexsim modes' round-off)
-    const YAML::Node& tree = root;
-    const YAML::Node disc = tree["discretization"];
-    const bool given = disc.IsDefined() && disc.IsMap() && static_cast<const YAML::Node&>(disc)["elements"].IsDefined();
-    const YAML::Node elements = given ? static_cast<const YAML::Node&>(disc)["elements"] : YAML::Node();
-    s.elements_location = given ? reader.location(elements, "discretization.elements") : "discretization.elements (the default)";
-    if (given && elements.IsScalar()) s.elements = elements.as<long>(0);  // the model's parser has checked it
+  {
+    // The spec is the parser's own (made non-const): it learns where its keys came from, for
+    // the checks its build makes on combinations of them.
+    const auto spec = std::const_pointer_cast<models::ModelSpec>(parser.parse(top));
+    // A dotted key's node by const lookups (which never insert; reset(), not =, which would
+    // rebind the tree's own nodes).
+    const auto node_at = [root](const std::string& key) {
+      YAML::Node node;
+      node.reset(root);
+      for (std::size_t at = 0; at <= key.size();) {
+        const std::size_t dot = std::min(key.find('.', at), key.size());
+        const YAML::Node& parent = node;
+        if (!parent.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+        const YAML::Node child = parent[key.substr(at, dot - at)];
+        if (!child.IsDefined()) return child;
+        node.reset(child);
+        at = dot + 1;
+      }
+      return node;
+    };
+    spec->keys.where = [reader, node_at](const std::string& key) { return reader.location(node_at(key), key); };
+    spec->keys.given = [node_at](const std::string& key) { return node_at(key).IsDefined(); };
+    s.spec = spec;
+    // Where the mesh size came from, for messages about it (e.g. flexsim modes' round-off).
+    const YAML::Node elements = node_at("discretization.elements");
+    s.elements_location = elements.IsDefined() ? reader.location(elements, "discretization.elements")
+                                               : "discretization.elements (the default)";
+    if (elements.IsDefined() && elements.IsScalar()) s.elements = elements.as<long>(0);  // checked by the model's parser
   }
 
   const Section solver =
