@@ -2,12 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
 
 #include <Eigen/Eigenvalues>
 
 #include "flexarm/analysis/linear_closed_loop.hpp"
+#include "flexarm/dae/closed_loop_dae.hpp"
 #include "flexarm/error.hpp"
 #include "flexarm/models/arm/continuum.hpp"
+#include "flexarm/models/arm/description.hpp"
 #include "flexarm/models/arm/discretization.hpp"
 
 namespace flexarm {
@@ -16,6 +21,17 @@ namespace {
 
 using analysis::Complex;
 using models::arm::ContinuumClosedLoop;
+
+/// Beyond this many elements the dense FE eigensolver that seeds the search costs more than
+/// the search itself; the series' frequency is bounded by what its spectrum resolves.
+constexpr int max_guess_elements = 128;
+
+std::string num(double v)
+{
+  char s[32];
+  std::snprintf(s, sizeof s, "%.4g", v);
+  return s;
+}
 
 const models::arm::ContinuumArm& continuum_of(const models::BuiltModel& model)
 {
@@ -33,7 +49,7 @@ analysis::LaplaceModel laplace(const ContinuumClosedLoop& loop)
 
 /// The FE closed loop's eigenvalues (upper half plane, by increasing im) on N elements with the
 /// beam's own element and the same damping.
-std::vector<Complex> fe_spectrum(const models::BuiltModel& model, int N)
+analysis::ClosedLoopSpectrum fe_spectrum(const models::BuiltModel& model, int N)
 {
   const models::arm::ContinuumArm& c = continuum_of(model);
   models::arm::ArmDiscretizationOptions o;
@@ -41,73 +57,347 @@ std::vector<Complex> fe_spectrum(const models::BuiltModel& model, int N)
   o.damping.beta = c.stiffness_damping;
   o.gauge_position = c.gauge_position;
   const models::arm::ArmDiscretization disc = models::arm::assemble_arm(c.arm, o);
-  return analysis::closed_loop_spectrum(disc.system, *model.controller).eigenvalues;
+  return analysis::closed_loop_spectrum(disc.system, *model.controller);
 }
 
-/// The series' frequency: as asked, or that of the 48th pole (ReferenceOptions).
-double frequency_of(const std::vector<Complex>& coarse, const ReferenceOptions& options)
+/// The imaginary parts > 0 of a spectrum, ascending.
+std::vector<double> oscillating(const std::vector<Complex>& spectrum)
 {
-  if (options.frequency < 0.0 || !std::isfinite(options.frequency))
-    throw ConfigError("the reference frequency must be > 0 (0: the default)");
-  if (options.frequency > 0.0) return options.frequency;
   std::vector<double> im;
-  for (const Complex& e : coarse)
+  for (const Complex& e : spectrum)
     if (e.imag() > 0.0) im.push_back(e.imag());
-  if (im.empty()) throw Error("the FE closed loop has no oscillating eigenvalue to set the series' frequency by");
   std::sort(im.begin(), im.end());
+  return im;
+}
+
+/// Just above the 48th oscillating pole of the FE closed loop (ReferenceOptions), or its highest;
+/// where nothing oscillates (every mode overdamped), the rectangle holds the real poles alone.
+double default_frequency(const std::vector<double>& im)
+{
+  if (im.empty()) return 1.0;
   return im[std::min(im.size(), ReferenceOptions::default_poles) - 1] * 1.001;
 }
 
-/// Guesses for the poles below 1.2 × the frequency: the FE spectrum on N elements, N doubled
-/// while fewer than three quarters of its eigenvalues lie above (an element resolves about its
-/// first N/2 bending modes well enough for Newton), up to 128; find_poles finds what they miss.
-std::vector<Complex> guesses(const models::BuiltModel& model, const ReferenceOptions& options,
-                             std::vector<Complex> spectrum, int N, double frequency)
+/// The series' frequency Ω: as asked, or the default. Asked, the octave (Ω/2, Ω] whose poles
+/// make the error estimate must hold some.
+double frequency_of(const std::vector<Complex>& coarse, const ReferenceOptions& options)
 {
+  const std::vector<double> im = oscillating(coarse);
+  const double w = options.frequency;
+  if (w == 0.0) return default_frequency(im);
+  if (!(w > 0.0) || !std::isfinite(w))
+    throw ConfigError(options.frequency_source + ": must be a finite frequency > 0 [rad/s]");
+  // (Above the spectrum's highest pole, guesses() decides.)
+  if (!im.empty() && w <= im.back() &&
+      std::none_of(im.begin(), im.end(), [w](double x) { return x > 0.5 * w && x <= w; })) {
+    const auto next = std::upper_bound(im.begin(), im.end(), 0.5 * w);
+    std::string what = options.frequency_source + " " + num(w) +
+                       ": no pole of the closed loop lies between W/2 and W, where the series takes its error "
+                       "estimate from";
+    if (next != im.end())
+      what += " (the next pole is at " + num(*next) + " rad/s: give at least " + num(*next * 1.001) + ")";
+    throw ConfigError(what);
+  }
+  return w;
+}
+
+/// Guesses for the poles below 1.2 Ω: the FE spectrum on N elements, N doubled while more than
+/// a quarter of its eigenvalues lie below (an element resolves about its first N/2 bending modes
+/// well enough for Newton), up to 128; find_poles finds what they miss. A frequency above both
+/// the default and the lowest quarter of 128 elements' oscillating eigenvalues is refused: the
+/// search would go on without guesses, at a cost without bound. Where N elements' lowest half
+/// already lies below it (N's estimate of what 2N resolve, a little high: an FE spectrum lies
+/// above the continuum's), it is refused before the finer spectrum is computed.
+std::vector<Complex> guesses(const models::BuiltModel& model, const ReferenceOptions& options,
+                             std::vector<Complex> spectrum, int N, double frequency, double standard)
+{
+  const auto refuse = [&](int elements, double largest) {
+    throw ConfigError(options.frequency_source + " " + num(frequency) +
+                      ": the pole search starts from the FE closed loop's eigenvalues on " + std::to_string(elements) +
+                      " elements, which resolve the continuum's poles up to about " + num(largest) +
+                      " rad/s (an element resolves about half of its modes); beyond, the search would have no "
+                      "guesses and no bound on its cost: give at most " + num(largest));
+  };
+  const auto resolved_to = [&](double fraction) {
+    const std::vector<double> im = oscillating(spectrum);
+    return std::max(standard, im.empty() ? 0.0 : im[std::size_t(double(im.size()) * fraction)] / 1.2);
+  };
   for (;;) {
     int below = 0;
     for (const Complex& e : spectrum) below += e.imag() <= 1.2 * frequency;
-    // Beyond 128 elements the dense eigensolver costs more than the search for what it misses.
-    if (options.guess_elements > 0 || 4 * below <= int(spectrum.size()) || N >= 128) return spectrum;
+    if (4 * below <= int(spectrum.size())) return spectrum;
+    const bool last = options.guess_elements > 0 || N >= max_guess_elements;
+    const double largest = resolved_to(last ? 0.25 : 0.5);
+    if (frequency > largest) refuse(last ? N : max_guess_elements, largest);
+    if (last) return spectrum;
     N *= 2;
-    spectrum = fe_spectrum(model, N);
+    spectrum = fe_spectrum(model, N).eigenvalues;
   }
 }
 
-analysis::PoleSet poles_of(const models::BuiltModel& model, const ContinuumClosedLoop& loop,
-                           const ReferenceOptions& options, double output_interval)
+/// The search rectangle [re_min, re_max] × [0, Ω] and what it leaves out.
+struct Rectangle {
+  double re_min = -1.0, re_max = 1.0;
+  int left_out = 0;    ///< FE eigenvalues below 1.2 Ω left of re_min
+  std::string reason;  ///< why they are
+};
+
+/// Right of every FE eigenvalue below 1.2 Ω (the right half plane included) and left of all of
+/// them, with half again as margin, but for two limits on the left: the Kelvin–Voigt
+/// damping's poles accumulate at −1/β (every stiffness k(1 + βs) vanishes there), which no
+/// rectangle may enclose: the edge stays at −0.8/β or right of it; and poles that decay by
+/// e^{−50} within one output interval matter at t = 0 alone (`fastest`, −∞ for spectrum).
+Rectangle rectangle(const std::vector<Complex>& g, double frequency, double beta, double fastest)
+{
+  Rectangle r;
+  const double damping_limit = beta > 0.0 ? -0.8 / beta : -std::numeric_limits<double>::infinity();
+  const double limit = std::max(damping_limit, fastest);
+  double lo = 0.0, hi = 0.0;
+  for (const Complex& e : g) {
+    if (e.imag() > 1.2 * frequency) continue;
+    hi = std::max(hi, e.real());
+    if (e.real() > limit) lo = std::min(lo, e.real());
+  }
+  r.re_max = 1.5 * hi + 1.0;
+  r.re_min = 1.5 * lo - 1.0;
+  // Past the limit: halfway between it and the leftmost eigenvalue inside.
+  if (r.re_min <= limit) r.re_min = 0.5 * (limit + lo);
+  for (const Complex& e : g) r.left_out += e.imag() <= 1.2 * frequency && e.real() <= r.re_min;
+  if (r.left_out > 0)
+    r.reason = limit == damping_limit
+                   ? "the Kelvin-Voigt damping's poles accumulate at -1/beta = " + num(-1.0 / beta) +
+                         " 1/s, which the rectangle may not enclose"
+                   : "they decay by e^-50 within one output interval";
+  return r;
+}
+
+struct Search {
+  analysis::PoleSet poles;
+  Rectangle rectangle;
+};
+
+/// `fastest`: the rectangle's limit on the left (rectangle()); `horizon`: the series' t_end, 0 for
+/// the poles alone.
+Search search(const models::BuiltModel& model, const ContinuumClosedLoop& loop, const ReferenceOptions& options,
+              double fastest, double horizon)
 {
   const int N0 = options.guess_elements > 0 ? options.guess_elements : 64;
-  const std::vector<Complex> coarse = fe_spectrum(model, N0);
-  const double frequency = frequency_of(coarse, options);
-  const std::vector<Complex> g = guesses(model, options, coarse, N0, frequency);
-  // The rectangle: right of every pole (the axis included: undamped arms), left to the slowest
-  // guess's decay and half again. A damped arm's poles that decay faster than 1/(2β) (Kelvin–Voigt
-  // poles gather at −1/β) or by e^{-50} within one output interval are left out (they matter at
-  // t = 0 alone); that edge is put in the widest gap between the guesses' real parts.
-  const double beta = loop.arm().stiffness_damping;
-  double re_min = -1.0;
-  const double cut = beta > 0.0 ? -std::min(0.5 / beta, 50.0 / output_interval) : -1e300;
-  std::vector<double> re;
-  for (const Complex& e : g)
-    if (e.imag() <= 1.2 * frequency && e.real() > cut) re_min = std::min(re_min, 1.5 * e.real() - 1.0), re.push_back(e.real());
-  if (beta > 0.0 && re_min < cut) {
-    std::sort(re.begin(), re.end());
-    double best = cut, width = 0.0;
-    for (std::size_t k = 0; k + 1 < re.size(); ++k)
-      if (re[k] < 0.5 * cut && re[k + 1] - re[k] > width) width = re[k + 1] - re[k], best = 0.5 * (re[k] + re[k + 1]);
-    re_min = re.empty() || re.front() > 0.5 * cut ? cut : best;
+  const analysis::ClosedLoopSpectrum fe = fe_spectrum(model, N0);
+  const std::vector<Complex>& coarse = fe.eigenvalues;
+  double frequency = frequency_of(coarse, options);
+  Search out;
+  // A pole that grows by more than 1 % by t_end belongs in the series (those above the frequency
+  // that grow less are barely damped modes like the rest of its truncation): the default
+  // frequency reaches the highest one of the FE closed loop; an asked frequency below it is
+  // refused. A real part within 100 x the eigensolver's round-off ε·max|λ| of 0 is not resolved.
+  const double resolved = 100.0 * std::numeric_limits<double>::epsilon() * fe.largest;
+  ReferenceOptions shown = options;  // for guesses()' message, where the default was raised
+  for (const Complex& e : coarse) {
+    if (e.real() <= resolved || e.real() * horizon <= 0.01 || e.imag() <= frequency) continue;
+    if (options.frequency == 0.0) {
+      frequency = 1.001 * e.imag();
+      shown.frequency_source = "the default frequency, raised to the FE closed loop's growing pole at " +
+                               num(e.real()) + " + " + num(e.imag()) + "i 1/s,";
+      continue;
+    }
+    throw ConfigError(options.frequency_source + " " + num(frequency) + ": the FE closed loop grows at " +
+                      num(e.real()) + " + " + num(e.imag()) + "i 1/s, above it, by a factor " +
+                      num(std::exp(e.real() * horizon)) + " by t_end; give at least " + num(1.001 * e.imag()) +
+                      " so that the series has that growth");
   }
-  return analysis::find_poles(laplace(loop), g, re_min, 1.0, frequency);
+  // A pole at s = 0 (in the FE spectrum: within its round-off of 0) is a rigid-body motion that
+  // no drive or control holds: a step's response grows like t there, which a series of
+  // exponentials does not represent.
+  if (horizon > 0.0)
+    for (const Complex& e : coarse)
+      if (std::abs(e) <= resolved)
+        throw ConfigError("the reference needs every hub held by a drive or a control law: with " +
+                          models::arm::describe_drives(loop.arm().arm, model.controller->name() != "none") +
+                          " the arm has a rigid-body motion (a closed-loop pole at s = 0, where the response to "
+                          "a constant input grows without bound); lock a hub (drive: locked) or control it");
+  const std::vector<Complex> g = guesses(model, shown, coarse, N0, frequency, default_frequency(oscillating(coarse)));
+  out.rectangle = rectangle(g, frequency, loop.arm().stiffness_damping, fastest);
+  out.poles = analysis::find_poles(laplace(loop), g, out.rectangle.re_min, out.rectangle.re_max, frequency);
+  return out;
+}
+
+/// Whether the column is a state of the continuum that no finite input makes jump: positions,
+/// velocities, elastic loads, the filtered force. A drive's multiplier (the force that makes a
+/// locked or prescribed hub follow), a load's rate and a command follow the input at once. (A
+/// locked hub's coordinate is 0 by its constraint: its terms are round-off alone.)
+bool continuous(const trace::Column& c, const models::arm::ArmDescription& arm)
+{
+  using Kind = trace::Column::Source::Kind;
+  if (c.source.kind == Kind::filtered) return true;
+  if (c.source.kind != Kind::reading) return false;
+  for (const char* jumps : {"slider_force_reaction", "hub_torque_reaction", "root_shear_rate", "root_moment_rate"})
+    if (c.source.name == jumps) return false;
+  const auto locked = [](const models::arm::Hub& h) { return h.drive.drive == models::arm::Drive::locked; };
+  if (locked(arm.slider) && (c.source.name == "s" || c.source.name == "s_dot")) return false;
+  if (locked(arm.motor) && (c.source.name == "theta" || c.source.name == "theta_dot")) return false;
+  return true;
+}
+
+/// The FE model's trace columns at its closed-loop equilibrium under the disturbance acting at
+/// t (where `run` starts with initial.state: equilibrium, and where a stable loop settles).
+std::vector<double> fe_static_row(const models::BuiltModel& model, const SimulationOptions& simulation, double t)
+{
+  dae::ClosedLoopDae dae(model.system, *model.controller, model.instrument);
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(model.system.n_actuators());
+  for (const auto& p : simulation.disturbance.pulses)
+    if (p.start <= t && t < p.end) d[model.system.actuator(p.actuator)] += p.value;
+  dae.set_disturbance(d);
+  // F(t, y, 0) = 0 holds every equation, the algebraic ones included: (y, 0) is consistent.
+  const Eigen::VectorXd y = dae.steady_state(t), yp = Eigen::VectorXd::Zero(dae.size());
+  std::vector<double> row;
+  trace::evaluate(model.columns, dae, t, y, yp, row);
+  return row;
+}
+
+/// The motion of a prescribed hub as a Laplace input, or a refusal naming its config line.
+analysis::LaplaceInput motion_input(const models::arm::Hub& h, int channel, bool from_equilibrium)
+{
+  const dae::Motion& motion = *h.drive.motion;
+  const std::string& where = h.drive.location.empty() ? std::string("the prescribed motion") : h.drive.location;
+  if (from_equilibrium)
+    throw ConfigError(where + ": a loop driven by a prescribed motion has no equilibrium to start from; the "
+                              "reference starts it from rest (initial.state: rest)");
+  dae::Exosystem x;
+  if (!motion.exosystem(x))
+    throw ConfigError(where + ": the reference needs a motion with a linear generator that starts from rest, "
+                              "a cosine_ramp; " + motion.describe() + " has no generator");
+  if (motion.value(0.0) != 0.0 || motion.rate(0.0) != 0.0)
+    throw ConfigError(where + ": the reference starts from rest, and " + motion.describe() + " starts with g = " +
+                      num(motion.value(0.0)) + ", dg/dt = " + num(motion.rate(0.0)) +
+                      "; a cosine_ramp starts with both 0");
+  // g(s) = c (sI − S)⁻¹ w₀ = Σ (cV)_i (V⁻¹w₀)_i / (s − ν_i).
+  const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> eig(x.S.cast<Complex>());
+  const Eigen::MatrixXcd V = eig.eigenvectors();
+  const Eigen::VectorXcd left = x.c.cast<Complex>() * V, right = V.partialPivLu().solve(x.w0.cast<Complex>());
+  analysis::LaplaceInput in{channel, 0.0, {}, {}};
+  for (Eigen::Index i = 0; i < V.cols(); ++i)
+    if (std::abs(left[i] * right[i]) > 0.0) {
+      in.nu.push_back(std::abs(eig.eigenvalues()[i]) < 1e-12 ? Complex(0.0) : eig.eigenvalues()[i]);
+      in.beta.push_back(left[i] * right[i]);
+    }
+  return in;
+}
+
+/// A column of the reference: a continuum output, or a disturbance written as configured.
+struct Entry {
+  std::string name, unit;
+  int output = -1;         ///< index into the continuum's outputs, or
+  int disturbed = -1;      ///< the actuator (0 slider, 1 motor) whose disturbance it is
+  std::size_t column = 0;  ///< index into model.columns
+  bool continuous = false;
+};
+
+/// The largest of value(e) over the outputs of each unit: a scale for round-off, which the
+/// boundary system shares among the quantities it solves for.
+template <class Value>
+std::map<std::string, double> unit_peaks(const std::vector<Entry>& entries, const Value& value)
+{
+  std::map<std::string, double> peak;
+  for (const Entry& e : entries)
+    if (e.output >= 0) peak[e.unit] = std::max(peak[e.unit], value(e));
+  return peak;
+}
+
+/// The self-check at each input's start (docs/theory.md §12): its response starts at 0 in the
+/// columns no input makes jump. A misfit there beyond the error estimate (and round-off) is made
+/// by poles the series lacks. Up to 10 times the estimate, poles it knows it lacks explain it:
+/// where the rectangle leaves poles out on the left, those (they decay faster than
+/// e^{re_min t}), and each column's share is counted in its estimate from then on (the misfit
+/// itself, or for a column that may jump its share in the Laplace transform); otherwise the
+/// truncation at Ω, whose estimate is scaled to cover it. Beyond, the series lacks poles that
+/// matter, and the reference fails (SolverError).
+void check_starts(analysis::ResidueSeries& series, const std::vector<Entry>& entries,
+                  const std::vector<analysis::LaplaceInput>& inputs, const ReferenceTrace& trace,
+                  const SimulationOptions& simulation, const ReferenceOptions& options)
+{
+  constexpr double unexplained = 10.0;
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    const analysis::ResidueSeries::Onset o = series.onset(i);
+    const auto peak = unit_peaks(entries, [&](const Entry& e) { return o.magnitude[e.output]; });
+    double ratio = 1.0;
+    const Entry* worst = nullptr;
+    for (const Entry& e : entries) {
+      if (!e.continuous || e.output < 0) continue;
+      const double misfit = std::abs(o.value[e.output]);
+      const double allowed = o.error[e.output] + analysis::ResidueSeries::roundoff * peak.at(e.unit);
+      if (misfit > ratio * allowed) {
+        ratio = misfit / allowed;
+        worst = &e;
+      }
+    }
+    if (!worst) continue;
+    if (ratio > unexplained) {
+      const std::string lacking =
+          trace.left_out > 0 ? "left of re_min = " + num(trace.poles.re_min) + " 1/s (" + trace.left_out_reason + ")"
+                             : "in the rectangle re [" + num(trace.poles.re_min) + ", " + num(trace.poles.re_max) +
+                                   "] 1/s, im [0, " + num(trace.poles.im_max) + "] rad/s or above it (raise " +
+                                   options.frequency_source + ")";
+      char what[300];
+      std::snprintf(what, sizeof what, "%s is %.3g %s at t = %.9g s, where it must be %s, %.3g times its error estimate",
+                    worst->name.c_str(), o.value[worst->output], worst->unit.c_str(), inputs[i].start,
+                    simulation.start_at_equilibrium || inputs[i].start > 0.0 ? "continuous" : "0 (the rest state)",
+                    ratio);
+      throw SolverError(inputs[i].start, "the continuum reference fails its own check: " + std::string(what) +
+                                             " there: the series lacks poles that matter, " + lacking +
+                                             "; nothing was written");
+    }
+    if (trace.left_out > 0) {
+      Eigen::VectorXd amount = series.transform_gap(i, 4.0 * std::abs(trace.poles.re_min) + trace.poles.re_max);
+      for (const Entry& e : entries)
+        if (e.continuous && e.output >= 0) amount[e.output] = std::max(amount[e.output], std::abs(o.value[e.output]));
+      series.count_left_out(i, amount, trace.poles.re_min);
+    } else {
+      series.scale_estimate(i, ratio);
+    }
+  }
+}
+
+/// The continuum's statics against the FE model's: both exact at the nodes (measured 1e-13 on
+/// the shipped configs), the FE's up to its round-off, which grows like N⁴ with its elements.
+constexpr double statics_tolerance = 1e-7;
+
+/// Unless a motion drives the loop, its static state (where the loop is stable, the one its
+/// rows settle to) must be the FE model's under the disturbance acting at t_end.
+void check_statics(const analysis::ResidueSeries& series, const std::vector<Entry>& entries,
+                   const std::vector<analysis::LaplaceInput>& inputs, const models::BuiltModel& model,
+                   const SimulationOptions& simulation)
+{
+  for (const analysis::LaplaceInput& in : inputs)
+    if (in.channel == ContinuumClosedLoop::slider_motion || in.channel == ContinuumClosedLoop::motor_motion) return;
+  const std::vector<double> fe = fe_static_row(model, simulation, simulation.t_end);
+  const Eigen::VectorXd settled = series.final_value();
+  Eigen::VectorXd magnitude = Eigen::VectorXd::Zero(settled.size());
+  for (std::size_t i = 0; i < inputs.size(); ++i) magnitude += series.onset(i).magnitude;
+  const auto peak = unit_peaks(entries, [&](const Entry& e) {
+    return std::max(std::abs(settled[e.output]), std::abs(fe[e.column + 1]));
+  });
+  for (const Entry& e : entries) {
+    if (e.output < 0) continue;
+    const double a = settled[e.output], b = fe[e.column + 1];
+    if (std::abs(a - b) <= statics_tolerance * peak.at(e.unit) + analysis::ResidueSeries::roundoff * magnitude[e.output])
+      continue;
+    char what[400];
+    std::snprintf(what, sizeof what,
+                  "the continuum reference fails its own check: its static state has %s = %.9g %s, the FE "
+                  "model's %.9g; nothing was written",
+                  e.name.c_str(), a, e.unit.c_str(), b);
+    throw SolverError(simulation.t_end, what);
+  }
 }
 
 }  // namespace
 
-analysis::PoleSet continuum_poles(const models::BuiltModel& model, const ReferenceOptions& options)
+ContinuumSearch continuum_search(const models::BuiltModel& model, const ReferenceOptions& options)
 {
   (void)continuum_of(model);
   const ContinuumClosedLoop loop(model.continuum, model.controller.get(), {});
-  return poles_of(model, loop, options, 1e-3);
+  const Search s = search(model, loop, options, -std::numeric_limits<double>::infinity(), 0.0);
+  return {s.poles, s.rectangle.left_out, s.rectangle.reason};
 }
 
 ReferenceTrace reference(const models::BuiltModel& model, const SimulationOptions& simulation,
@@ -119,18 +409,14 @@ ReferenceTrace reference(const models::BuiltModel& model, const SimulationOption
   using Kind = trace::Column::Source::Kind;
   std::vector<ContinuumClosedLoop::Output> outputs;
   std::vector<double> bandwidth;
-  struct Entry {
-    std::string name, unit;
-    int output = -1;      ///< index into outputs, or
-    int disturbed = -1;   ///< the actuator (0 slider, 1 motor) whose disturbance it is
-  };
   std::vector<Entry> entries;
   ReferenceTrace trace;
   {
     const ContinuumClosedLoop probe(model.continuum, nullptr, {});
-    for (const trace::Column& c : model.columns) {
+    for (std::size_t k = 0; k < model.columns.size(); ++k) {
+      const trace::Column& c = model.columns[k];
       const auto& src = c.source;
-      Entry e{c.name, c.unit};
+      Entry e{c.name, c.unit, -1, -1, k, continuous(c, arm)};
       if (src.kind == Kind::reading && probe.has_reading(src.name)) {
         outputs.push_back({ContinuumClosedLoop::Output::Kind::reading, src.name});
         bandwidth.push_back(0.0);
@@ -156,47 +442,37 @@ ReferenceTrace reference(const models::BuiltModel& model, const SimulationOption
   // Inputs: the set points from rest (or the equilibrium as the start), the pulses, the motions.
   std::vector<analysis::LaplaceInput> inputs;
   Eigen::VectorXd initial = Eigen::VectorXd::Zero(Eigen::Index(outputs.size()));
-  if (simulation.start_at_equilibrium) {
-    if (arm.slider.drive.drive == models::arm::Drive::prescribed || arm.motor.drive.drive == models::arm::Drive::prescribed)
-      throw ConfigError("the reference starts a prescribed motion from rest, not from an equilibrium");
-    initial = loop.transfer(0.0).col(ContinuumClosedLoop::setpoints).real();
-  } else {
-    inputs.push_back({ContinuumClosedLoop::setpoints, 0.0, {0.0}, {1.0}});
+  for (int hub = 0; hub < 2; ++hub) {
+    const models::arm::Hub& h = hub == 0 ? arm.slider : arm.motor;
+    if (h.present && h.drive.drive == models::arm::Drive::prescribed)
+      inputs.push_back(motion_input(h, hub == 0 ? ContinuumClosedLoop::slider_motion : ContinuumClosedLoop::motor_motion,
+                                    simulation.start_at_equilibrium));
   }
+  if (simulation.start_at_equilibrium) initial = loop.transfer(0.0).col(ContinuumClosedLoop::setpoints).real();
+  else inputs.push_back({ContinuumClosedLoop::setpoints, 0.0, {0.0}, {1.0}});
   for (const auto& p : simulation.disturbance.pulses) {
-    const int channel = p.actuator == "slider_force" ? ContinuumClosedLoop::slider_disturbance
-                        : p.actuator == "hub_torque" ? ContinuumClosedLoop::motor_disturbance
-                                                     : -1;
-    if (channel < 0) throw ConfigError("the reference has no actuator " + p.actuator + " to disturb");
+    // As in run: the actuator the FE model declares (a locked or prescribed hub's drive takes
+    // the pulse into its reaction).
+    const int hub = p.actuator == "slider_force" ? 0 : p.actuator == "hub_torque" ? 1 : -1;
+    if (hub < 0 || model.system.find_actuator(p.actuator) < 0 || !(hub == 0 ? arm.slider : arm.motor).present)
+      throw ConfigError((p.location.empty() ? "disturbance" : p.location) + ": the model has no actuator " +
+                        p.actuator + " to disturb");
+    const int channel = hub == 0 ? ContinuumClosedLoop::slider_disturbance : ContinuumClosedLoop::motor_disturbance;
     inputs.push_back({channel, p.start, {0.0}, {p.value}});
     inputs.push_back({channel, p.end, {0.0}, {-p.value}});
   }
-  for (int hub = 0; hub < 2; ++hub) {
-    const models::arm::Hub& h = hub == 0 ? arm.slider : arm.motor;
-    if (!h.present || h.drive.drive != models::arm::Drive::prescribed) continue;
-    const dae::Motion& motion = *h.drive.motion;
-    dae::Exosystem x;
-    if (!motion.exosystem(x))
-      throw ConfigError("the reference needs a prescribed motion with a linear generator (cosine_ramp, sine); " +
-                        motion.describe() + " has none");
-    if (motion.value(0.0) != 0.0 || motion.rate(0.0) != 0.0)
-      throw ConfigError("the reference starts from rest: the motion " + motion.describe() + " must start with g = dg/dt = 0");
-    // g(s) = c (sI − S)⁻¹ w₀ = Σ (cV)_i (V⁻¹w₀)_i / (s − ν_i).
-    const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> eig(x.S.cast<Complex>());
-    const Eigen::MatrixXcd V = eig.eigenvectors();
-    const Eigen::VectorXcd left = x.c.cast<Complex>() * V, right = V.partialPivLu().solve(x.w0.cast<Complex>());
-    analysis::LaplaceInput in{hub == 0 ? ContinuumClosedLoop::slider_motion : ContinuumClosedLoop::motor_motion, 0.0, {}, {}};
-    for (Eigen::Index i = 0; i < V.cols(); ++i)
-      if (std::abs(left[i] * right[i]) > 0.0) {
-        in.nu.push_back(std::abs(eig.eigenvalues()[i]) < 1e-12 ? Complex(0.0) : eig.eigenvalues()[i]);
-        in.beta.push_back(left[i] * right[i]);
-      }
-    inputs.push_back(in);
-  }
 
-  trace.poles = poles_of(model, loop, options, simulation.output_interval);
-  const analysis::ResidueSeries series(lm, trace.poles, inputs, initial, bandwidth, simulation.t_end);
+  const Search found = search(model, loop, options, -50.0 / simulation.output_interval, simulation.t_end);
+  trace.poles = found.poles;
+  trace.left_out = found.rectangle.left_out;
+  trace.left_out_reason = found.rectangle.reason;
+  analysis::ResidueSeries series(lm, trace.poles, inputs, initial, bandwidth, simulation.t_end);
   trace.terms = series.terms();
+  // The largest real part resolved: within 100 ε|p| of 0 it is round-off (a barely damped mode).
+  for (const Complex& p : trace.poles.poles) {
+    const bool resolved = std::abs(p.real()) > 100.0 * std::numeric_limits<double>::epsilon() * std::abs(p);
+    trace.abscissa = std::max(trace.abscissa, resolved ? p.real() : 0.0);
+  }
 
   trace.header.push_back("t");
   for (const Entry& e : entries) {
@@ -204,6 +480,11 @@ ReferenceTrace reference(const models::BuiltModel& model, const SimulationOption
     trace.units.push_back(e.unit);
   }
   for (const Entry& e : entries) trace.header.push_back(e.name + "_error");
+
+  // The self-check, before any row.
+  check_starts(series, entries, inputs, trace, simulation, options);
+  check_statics(series, entries, inputs, model, simulation);
+
   const long rows = output_rows(simulation.t_end, simulation.output_interval);
   std::vector<double> row(trace.header.size());
   for (long k = 0; k < rows; ++k) {

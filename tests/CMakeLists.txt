@@ -51,6 +51,10 @@ if(FLEXARM_BUILD_APPS)
   add_test(NAME data_safety COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/data_safety.sh
                                     $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
   set_tests_properties(data_safety PROPERTIES LABELS quick)
+  # The exact verifier's refusals: up front, naming the option or the config line.
+  add_test(NAME exact_verifier COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/exact_verifier.sh
+                                       $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(exact_verifier PROPERTIES LABELS quick)
 endif()
 
 # The installed package works from another project (configure, build, run a consumer).

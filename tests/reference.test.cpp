@@ -5,6 +5,7 @@
 // bounds the change to a finer series.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -181,4 +182,167 @@ TEST_CASE("reference: no continuum counterpart of mass-proportional damping")
   const config::Scenario sc = shipped("endo/prescribed_rotation.yaml", {"damping.rayleigh.alpha=1"});
   const models::BuiltModel m = sc.spec->build();
   CHECK_THROWS_AS(reference(m, sc.simulation, {}, [](const std::vector<double>&) {}), ConfigError);
+}
+
+// The series checks itself where the answer is known (docs/theory.md §12): these are the
+// inputs for which it did not.
+namespace {
+
+ReferenceOptions small_search(double frequency)
+{
+  ReferenceOptions o;
+  o.frequency = frequency;
+  o.guess_elements = 16;  // a 16-element FE spectrum seeds the search: the lowest poles suffice here
+  return o;
+}
+
+Series reference_with(const config::Scenario& sc, const ReferenceOptions& o)
+{
+  Series s;
+  s.trace = reference(sc.spec->build(), sc.simulation, o, [&](const std::vector<double>& r) { s.rows.push_back(r); });
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("reference: an unstable loop's series has its growing poles and grows as the FE run does")
+{
+  // Morita's PDS law with K_s = -3 (or K_d = -10): the FE closed loop has a real pole at +1.619
+  // (+45.5 and +19.1), right of the rectangle's old edge at re = 1; the series without it was
+  // bounded and started at theta = 0.091 rad instead of the rest state.
+  struct Case {
+    std::string gain;
+    double t_end, growth;
+  };
+  for (const Case& c : {Case{"controller.ks=-3", 1.0, 1.6189735}, Case{"controller.kd=-10", 0.2, 45.500405}}) {
+    INFO(c.gain);
+    const auto scenario = [&](int elements) {
+      return shipped("morita2002/pds_step.yaml", {"controller.allow_unproven_gains=true", c.gain,
+                                                  "solver.t_end=" + std::to_string(c.t_end), "discretization.modes=all",
+                                                  "discretization.elements=" + std::to_string(elements)});
+    };
+    const config::Scenario sc = scenario(16);
+    const Series ref = reference_with(sc, small_search(2000.0));
+    CHECK(std::abs(ref.trace.abscissa - c.growth) <= 1e-5 * c.growth);
+    const std::size_t theta = ref.col("theta"), err = ref.col("theta_error");
+    CHECK(std::abs(ref.rows.front()[theta]) <= ref.rows.front()[err]);
+    // The FE closed loop, solved exactly, grows the same way: θ(t_end) on 16 elements agrees to
+    // its discretisation error, bounded by twice its change to 32 elements (Hermite elements
+    // converge like h⁴).
+    const auto fe_theta = [&](int elements) {
+      const models::BuiltModel m = scenario(elements).spec->build();
+      const analysis::LinearClosedLoop fe(m.system, *m.controller, m.instrument);
+      return fe.read("theta", fe.from_rest(c.t_end));
+    };
+    const double a = fe_theta(16), a32 = fe_theta(32), b = ref.rows.back()[theta];
+    INFO("theta(t_end): FE " << a << " (32 elements " << a32 << "), reference " << b);
+    CHECK(std::abs(a - b) <= 2.0 * std::abs(a - a32) + ref.rows.back()[err]);
+  }
+}
+
+TEST_CASE("spectrum --exact: the rectangle reaches right of every FE eigenvalue, the right half plane included")
+{
+  const config::Scenario sc = shipped("morita2002/pds_step.yaml", {"controller.allow_unproven_gains=true",
+                                                                   "controller.ks=-3"});
+  const ContinuumSearch s = continuum_search(sc.spec->build(), small_search(2000.0));
+  CHECK(s.poles.re_max > 1.62);
+  CHECK(std::any_of(s.poles.poles.begin(), s.poles.poles.end(),
+                    [](Complex p) { return std::abs(p - 1.6189735) < 1e-5; }));
+}
+
+TEST_CASE("reference with Kelvin-Voigt damping: the poles right of -0.8/beta are in the series, the rest in the estimate")
+{
+  // beta = 1e-2 s: the FE closed loop's real pole at -60 lay left of the old edge (-31.9): the
+  // series started at theta = -0.035 rad with every error estimate 0. Now the t = 0 misfit is
+  // within the estimate, and the FE run (16 elements) lies within it at every row checked.
+  // The real poles: the FE closed loop's on 64 elements (flexsim spectrum), -60.0129867 and
+  // -49.7350360 1/s.
+  for (const auto& [beta, real_pole] : {std::pair{"damping.rayleigh.beta=1e-2", -60.0129867},
+                                        std::pair{"damping.rayleigh.beta=3e-3", -49.7350360}}) {
+    INFO(beta);
+    const config::Scenario sc = shipped("morita2002/pds_step.yaml", {beta, "solver.t_end=0.05", "discretization.modes=all",
+                                                                     "discretization.elements=16"});
+    const Series ref = reference_with(sc, small_search(0.0));
+    CHECK(ref.trace.left_out > 0);
+    const double p = real_pole;
+    CHECK(std::any_of(ref.trace.poles.poles.begin(), ref.trace.poles.poles.end(),
+                      [p](Complex q) { return q.imag() == 0.0 && std::abs(q.real() - p) <= 1e-6 * std::abs(p); }));
+    const test_support::Trace fe = test_support::run(sc.spec->build(), sc.simulation);
+    // (Later the estimate falls below the FE's own error, 1e-7 ... 1e-6 here.)
+    for (const char* column : {"theta", "contact_force", "tau", "root_moment"})
+      for (const double t : {0.0, 0.001, 0.01, 0.05}) {
+        const auto k = std::size_t(std::lround(t / 1e-3));
+        INFO(column << " at t = " << t);
+        const double err = ref.rows[k][ref.col(std::string(column) + "_error")];
+        CHECK(std::abs(fe.rows[k][fe.col(column)] - ref.rows[k][ref.col(column)]) <= err);
+      }
+  }
+}
+
+TEST_CASE("reference: a frequency whose last octave holds no pole, or beyond what the guesses resolve, is refused")
+{
+  const config::Scenario sc = shipped("morita2002/pds_step.yaml", {"solver.t_end=0.1"});
+  const models::BuiltModel m = sc.spec->build();
+  for (const double w : {1.0, 1e-300, 50.0, 1e6, 1e12}) {
+    INFO("frequency " << w);
+    ReferenceOptions o;
+    o.frequency = w;
+    o.frequency_source = "--frequency";
+    bool observed = false;
+    try {
+      (void)reference(m, sc.simulation, o, [&](const std::vector<double>&) { observed = true; });
+      FAIL("accepted");
+    } catch (const ConfigError& e) {
+      const std::string what = e.what();
+      CHECK(what.rfind("--frequency", 0) == 0);
+      CHECK(what.find(w > 1e5 ? "give at most" : "give at least") != std::string::npos);
+    }
+    CHECK_FALSE(observed);
+  }
+}
+
+TEST_CASE("ResidueSeries::onset: a pole left out of the series shows as its response's jump at the start")
+{
+  const models::BuiltModel m = shipped("morita2002/pds_step.yaml").spec->build();
+  using Output = ContinuumClosedLoop::Output;
+  const ContinuumClosedLoop loop(m.continuum, m.controller.get(), {{Output::Kind::reading, "theta"}});
+  const analysis::LaplaceModel lm = laplace(loop);
+  const ContinuumClosedLoop bare(m.continuum, m.controller.get(), {});
+  const std::vector<analysis::LaplaceInput> step{{ContinuumClosedLoop::setpoints, 0.0, {0.0}, {1.0}}};
+  models::arm::ArmDiscretizationOptions o;
+  o.elements = 16;
+  const auto g = analysis::closed_loop_spectrum(models::arm::assemble_arm(m.continuum->arm, o).system, *m.controller)
+                     .eigenvalues;
+  analysis::PoleSet all = analysis::find_poles(laplace(bare), g, -100.0, 1.0, 2000.0);
+  const analysis::ResidueSeries complete(lm, all, step, Eigen::VectorXd::Zero(1), {0.0}, 1.0);
+  const auto full = complete.onset(0);
+  CHECK(std::abs(full.value[0]) <= full.error[0]);
+  // Without its slowest pole (the hub's, at -0.206 + 13.7i) θ starts 0.13 rad off rest.
+  analysis::PoleSet partial = all;
+  partial.poles.erase(std::find_if(partial.poles.begin(), partial.poles.end(),
+                                   [](Complex p) { return std::abs(p.imag() - 13.6988691) < 1e-3; }));
+  const analysis::ResidueSeries lacking(lm, partial, step, Eigen::VectorXd::Zero(1), {0.0}, 1.0);
+  const auto off = lacking.onset(0);
+  CHECK(std::abs(off.value[0]) > 1e3 * off.error[0]);
+  // Its Laplace transform at a real σ shows the same: σ|Y − Ŷ| ≈ |c| σ/|σ − p|.
+  CHECK(lacking.transform_gap(0, 1e4)[0] > 0.5 * std::abs(off.value[0]));
+  CHECK(complete.transform_gap(0, 1e4)[0] < 1e-3 * std::abs(off.value[0]));
+}
+
+TEST_CASE("reference: a series that fails its own check is a SolverError before any row")
+{
+  // beta = 2e-2 s on Morita's arm: the Kelvin-Voigt creep poles near -1/beta, outside every
+  // rectangle, carry the high modes' static deflections; the series starts 1.48 rad/s off the
+  // rest state in theta_dot, 43 times its estimate.
+  const config::Scenario sc = shipped("morita2002/pds_step.yaml", {"damping.rayleigh.beta=2e-2", "solver.t_end=0.1",
+                                                                   "discretization.modes=all",
+                                                                   "discretization.elements=16"});
+  bool observed = false;
+  try {
+    (void)reference(sc.spec->build(), sc.simulation, small_search(0.0), [&](const std::vector<double>&) { observed = true; });
+    FAIL("accepted");
+  } catch (const SolverError& e) {
+    CHECK(std::string(e.what()).find("fails its own check: theta_dot") != std::string::npos);
+  }
+  CHECK_FALSE(observed);
 }

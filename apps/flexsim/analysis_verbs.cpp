@@ -130,14 +130,16 @@ int exact_spectrum(const flexarm::config::Scenario& sc, const flexarm::models::B
 {
   flexarm::ReferenceOptions options;
   options.frequency = r.frequency;
-  flexarm::analysis::PoleSet set;
+  options.frequency_source = "--frequency";
+  flexarm::ContinuumSearch search;
   try {
-    set = flexarm::continuum_poles(model, options);
+    search = flexarm::continuum_search(model, options);
   } catch (const ConfigError&) {
     throw;
   } catch (const flexarm::Error& e) {
     throw flexarm::SolverError(0.0, std::string("the exact closed-loop poles: ") + e.what());
   }
+  const flexarm::analysis::PoleSet& set = search.poles;
   std::vector<std::complex<double>> eig = set.poles;
   if (model.instrument.bandwidth > 0.0)
     eig.push_back(model.instrument.bandwidth * std::complex<double>(-1.0, 1.0) / std::sqrt(2.0));
@@ -152,6 +154,7 @@ int exact_spectrum(const flexarm::config::Scenario& sc, const flexarm::models::B
                 model.controller->name().c_str());
     std::printf("  \"rectangle\": [%.17g, %.17g, %.17g],\n  \"counted\": %d,\n", set.re_min, set.re_max, set.im_max,
                 set.counted);
+    std::printf("  \"fe_left_out\": %d,\n", search.left_out);
     std::printf("  \"spectral_abscissa\": %.17g,\n", abscissa);
     print_eigenvalues(eig);
     return 0;
@@ -161,6 +164,9 @@ int exact_spectrum(const flexarm::config::Scenario& sc, const flexarm::models::B
   std::printf("  %d poles in re [%.6g, %.6g] 1/s, im [0, %.6g] rad/s, each counted by the argument principle%s\n",
               set.counted, set.re_min, set.re_max, set.im_max,
               model.instrument.bandwidth > 0.0 ? "; plus the force instrument's pole" : "");
+  std::printf("  every FE closed-loop eigenvalue with |im| up to 1.2 x %.6g rad/s lies in it", set.im_max);
+  if (search.left_out > 0) std::printf(", but %d left of it (%s)", search.left_out, search.reason.c_str());
+  std::printf("\n");
   std::printf("  spectral abscissa %.9g 1/s of the poles listed (the slowest decay rate there is its negative)\n", abscissa);
   std::printf("  %4s %22s %22s %12s\n", "", "re [1/s]", "im [rad/s]", "zeta");
   for (std::size_t i = 0; i < eig.size(); ++i)
@@ -225,11 +231,14 @@ int reference(const ReferenceRequest& r)
   const flexarm::models::BuiltModel model = sc.spec->build();
   flexarm::ReferenceOptions options;
   options.frequency = r.frequency;
+  options.frequency_source = "--frequency";
   std::vector<std::vector<double>> rows;
   flexarm::ReferenceTrace trace;
   try {
     trace = flexarm::reference(model, sc.simulation, options, [&](const std::vector<double>& row) { rows.push_back(row); });
   } catch (const ConfigError&) {
+    throw;
+  } catch (const flexarm::SolverError&) {  // the self-check: it says what failed
     throw;
   } catch (const flexarm::Error& e) {
     throw flexarm::SolverError(0.0, std::string("the continuum reference: ") + e.what());
@@ -247,6 +256,12 @@ int reference(const ReferenceRequest& r)
   std::printf("continuum reference of %s (%s control)\n", printable(sc.source).c_str(), model.controller->name().c_str());
   std::printf("  poles             %d in re [%.6g, %.6g] 1/s, im [0, %.6g] rad/s (argument principle), %zu terms\n",
               trace.poles.counted, trace.poles.re_min, trace.poles.re_max, trace.poles.im_max, trace.terms);
+  if (trace.left_out > 0)
+    std::printf("                    %d FE eigenvalues left of re_min (%s): counted in the error estimate\n",
+                trace.left_out, trace.left_out_reason.c_str());
+  if (trace.abscissa > 0.0)
+    std::printf("  unstable          the closed loop grows like e^(%.6g t): the series has its growing poles\n",
+                trace.abscissa);
   std::printf("  %-24s %16s %16s %12s\n", "column", "at t_end", "max |error est.|", "after 0.1 s");
   for (std::size_t j = 0; j < n; ++j) {
     double worst = 0.0, late = 0.0;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
@@ -383,6 +384,17 @@ int equilibrium(const std::string& config, const std::vector<std::string>& sets,
   return finish_stdout(0);
 }
 
+/// --frequency [rad/s]: one message for every value that is not a finite number > 0 (CLI11's
+/// PositiveNumber prints its range as a 309-digit number and lets nan through).
+const CLI::Validator frequency_value(
+    [](std::string& text) -> std::string {
+      char* end = nullptr;
+      const double w = std::strtod(text.c_str(), &end);
+      if (end != text.c_str() && *end == '\0' && std::isfinite(w) && w > 0.0) return {};
+      return "must be a finite frequency > 0 in rad/s (e.g. 3e4), got '" + printable(text, 40) + "'";
+    },
+    "W > 0");
+
 }  // namespace
 
 int main(int argc, char** argv)
@@ -450,11 +462,14 @@ int main(int argc, char** argv)
   spectrum_cmd->add_option("--format", spectrum_request.format, "text or json")
       ->check(CLI::IsMember({"text", "json"}))
       ->capture_default_str();
-  spectrum_cmd->add_flag("--exact", spectrum_request.exact,
-                         "the continuum closed loop's poles (roots of its exact characteristic function, counted)");
+  auto* spectrum_exact =
+      spectrum_cmd->add_flag("--exact", spectrum_request.exact,
+                             "the continuum closed loop's poles (roots of its exact characteristic function, counted)");
   spectrum_cmd->add_option("--frequency", spectrum_request.frequency,
-                           "with --exact: poles up to this |im| [rad/s] (default 1000 x the arm's first frequency scale)")
-      ->check(CLI::PositiveNumber);
+                           "with --exact: poles up to this |im| [rad/s] (default: just above the FE closed loop's "
+                           "48th oscillating pole)")
+      ->check(frequency_value)
+      ->needs(spectrum_exact);
 
   flexsim::ReferenceRequest reference_request;
   std::string reference_output;
@@ -465,7 +480,7 @@ int main(int argc, char** argv)
   reference_cmd->add_option("--set", reference_request.sets, "override a config value: key.path=value (repeatable)");
   reference_cmd->add_option("--frequency", reference_request.frequency,
                             "poles up to this |im| [rad/s] enter the series; those above half of it estimate its error")
-      ->check(CLI::PositiveNumber);
+      ->check(frequency_value);
   reference_cmd->add_flag("-q,--quiet", reference_request.quiet, "no summary");
   reference_cmd->footer("Columns: those of flexsim run that the continuum defines, then <column>_error for each "
                         "(docs/trace.md).\nExit codes: 0 ok, 2 bad input, 3 the pole search or the series failed "

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include "flexarm/error.hpp"
 
@@ -29,7 +30,10 @@ Complex newton(const LaplaceModel& m, Complex s, int level, const std::vector<Co
   for (int it = 0, stalled = 0; it < 80 && stalled < 3; ++it) {
     const double scale = std::max(std::abs(s), 1.0), h = 1e-7 * scale;
     const Complex f = m.characteristic(s, level);
-    if (f == 0.0) break;
+    if (f == 0.0) {  // exactly on a root (a rigid-body motion's pole at 0)
+      last = 0.0;
+      break;
+    }
     const Complex fp = (m.characteristic(s + h, level) - m.characteristic(s - h, level)) / (2.0 * h);
     if (fp == 0.0) break;
     // Newton on f/Π(s − p) over the roots already found: it cannot return to them.
@@ -139,7 +143,8 @@ PoleSet find_poles(const LaplaceModel& model, const std::vector<Complex>& guesse
   for (const Complex& g0 : guesses) {
     if (g0.imag() < 0.0 || g0.real() < re_min || g0.real() > re_max || g0.imag() > 1.2 * im_max) continue;
     const Complex p = newton(model, g0, model.level_for(1.5 * std::abs(g0)));
-    if (!std::isfinite(p.real()) || !std::isfinite(p.imag())) continue;
+    // A root outside the rectangle is not counted there (fill() finds one that a guess missed).
+    if (!std::isfinite(p.real()) || !std::isfinite(p.imag()) || !(p.real() > re_min && p.real() < re_max)) continue;
     found.push_back(p.imag() < 0.0 ? std::conj(p) : p);
   }
   // One entry per root: two guesses that reach the same root are one root, unless the count
@@ -278,10 +283,14 @@ Complex filter_at(double bandwidth, Complex s)
 
 ResidueSeries::ResidueSeries(const LaplaceModel& model, const PoleSet& poles, const std::vector<LaplaceInput>& inputs,
                              const Eigen::VectorXd& initial, const std::vector<double>& bandwidth, double t_end)
-    : initial_(initial)
+    : model_(model), inputs_(inputs), bandwidth_(bandwidth), factor_(inputs.size(), 1.0), initial_(initial)
 {
   const auto no = initial.size();
   const double half = 0.5 * poles.im_max;
+  const auto add = [this](Term term) {
+    term.size = term.c.cwiseAbs();
+    terms_.push_back(std::move(term));
+  };
   // Every singularity, for the radii: the poles and their conjugates, the inputs' and filters' poles.
   std::vector<Complex> all;
   for (const Complex& p : poles.poles) {
@@ -333,10 +342,11 @@ ResidueSeries::ResidueSeries(const LaplaceModel& model, const PoleSet& poles, co
       const double r = std::min(gap(all, c, 0.0) / 3.0, 0.3 * std::max(std::abs(c), 1.0));
       const Eigen::MatrixXcd R = circle_integral([&](Complex s) { return Eigen::MatrixXcd(model.transfer(s)); }, c,
                                                  r, 32);
-      for (const auto& in : inputs) {
+      for (std::size_t i = 0; i < inputs.size(); ++i) {
+        const LaplaceInput& in = inputs[i];
         Eigen::VectorXcd coefficient = weight * R.col(in.channel) * input_at(in, c);
         for (Eigen::Index o = 0; o < no; ++o) coefficient[o] *= filter_at(bandwidth[std::size_t(o)], c);
-        terms_.push_back({c, in.start, coefficient, fine});
+        add({c, in.start, coefficient, fine, i, true});
       }
       continue;
     }
@@ -348,15 +358,17 @@ ResidueSeries::ResidueSeries(const LaplaceModel& model, const PoleSet& poles, co
     for (int kq = 0; kq < n; ++kq) {
       const Complex z = r * std::polar(1.0, 2 * kPi * (kq + 0.5) / n), s = c + z;
       const Eigen::MatrixXcd G = model.transfer(s);
-      for (const auto& in : inputs) {
+      for (std::size_t i = 0; i < inputs.size(); ++i) {
+        const LaplaceInput& in = inputs[i];
         Eigen::VectorXcd coefficient = weight * G.col(in.channel) * input_at(in, s) * (z / double(n));
         for (Eigen::Index o = 0; o < no; ++o) coefficient[o] *= filter_at(bandwidth[std::size_t(o)], s);
-        terms_.push_back({s, in.start, coefficient, fine});
+        add({s, in.start, coefficient, fine, i, true});
       }
     }
   }
   // The inputs' own poles (the final values, a forced motion) and the filters' poles.
-  for (const auto& in : inputs) {
+  for (std::size_t input = 0; input < inputs.size(); ++input) {
+    const LaplaceInput& in = inputs[input];
     for (std::size_t i = 0; i < in.nu.size(); ++i) {
       const Complex nu = in.nu[i];
       if (gap(all, nu, -1.0) < 1e-9 * std::max(std::abs(nu), 1.0))
@@ -364,7 +376,7 @@ ResidueSeries::ResidueSeries(const LaplaceModel& model, const PoleSet& poles, co
       const Eigen::MatrixXcd G = model.transfer(nu);
       Eigen::VectorXcd coefficient = G.col(in.channel) * in.beta[i];
       for (Eigen::Index o = 0; o < no; ++o) coefficient[o] *= filter_at(bandwidth[std::size_t(o)], nu);
-      terms_.push_back({nu, in.start, coefficient, false});
+      add({nu, in.start, coefficient, false, input, false});
     }
     for (Eigen::Index o = 0; o < no; ++o) {
       const double w = bandwidth[std::size_t(o)];
@@ -374,28 +386,81 @@ ResidueSeries::ResidueSeries(const LaplaceModel& model, const PoleSet& poles, co
         const Eigen::MatrixXcd G = model.transfer(pf);
         Eigen::VectorXcd coefficient = Eigen::VectorXcd::Zero(no);
         coefficient[o] = G(o, in.channel) * input_at(in, pf) * residue;
-        terms_.push_back({pf, in.start, coefficient, false});
+        add({pf, in.start, coefficient, false, input, true});
       }
     }
   }
 }
 
+bool ResidueSeries::acts(double start, double t)
+{
+  // An input switched on at 0 acts from the first row; a later one from just after its time
+  // (a row on a breakpoint is its left limit, as in flexsim run).
+  return start > 0.0 ? t > start : t >= 0.0;
+}
+
 ResidueSeries::Value ResidueSeries::at(double t) const
 {
   const auto no = initial_.size();
-  Eigen::VectorXcd all = Eigen::VectorXcd::Zero(no), fine = Eigen::VectorXcd::Zero(no);
-  for (const Term& term : terms_) {
-    // An input switched on at 0 acts from the first row; a later one from just after its time
-    // (a row on a breakpoint is its left limit, as in flexsim run).
-    if (term.start > 0.0 ? !(t > term.start) : t < 0.0) continue;
-    const Complex e = std::exp(term.p * (t - term.start));
-    all += term.c * e;
-    if (term.fine) fine += (term.c * e).cwiseAbs();
-  }
+  Eigen::VectorXcd all = Eigen::VectorXcd::Zero(no);
   Value v;
+  v.error = roundoff * initial_.cwiseAbs();
+  for (const Term& term : terms_) {
+    if (!acts(term.start, t)) continue;
+    const Eigen::VectorXcd ce = term.c * std::exp(term.p * (t - term.start));
+    all += ce;
+    v.error += (term.fine ? factor_[term.input] + roundoff : roundoff) * std::exp(term.p.real() * (t - term.start)) *
+               term.size;
+  }
+  for (const LeftOut& l : left_out_) {
+    const double start = inputs_[l.input].start;
+    if (acts(start, t)) v.error += l.amount * std::exp(l.rate * (t - start));
+  }
   v.y = initial_ + all.real();
-  v.error = fine.real();
   return v;
+}
+
+ResidueSeries::Onset ResidueSeries::onset(std::size_t input) const
+{
+  const auto no = initial_.size();
+  Eigen::VectorXcd sum = Eigen::VectorXcd::Zero(no);
+  Onset o{Eigen::VectorXd::Zero(no), Eigen::VectorXd::Zero(no), Eigen::VectorXd::Zero(no)};
+  for (const Term& term : terms_) {
+    if (term.input != input) continue;
+    sum += term.c;
+    o.magnitude += term.size;
+    o.error += (term.fine ? factor_[input] + roundoff : roundoff) * term.size;
+  }
+  o.value = sum.real();
+  return o;
+}
+
+Eigen::VectorXd ResidueSeries::transform_gap(std::size_t input, double sigma) const
+{
+  const LaplaceInput& in = inputs_[input];
+  const auto no = initial_.size();
+  // Y(σ): the transfer times the input's transform (and the filter); Ŷ(σ): Σ c/(σ − p). The
+  // series takes the real part of its complex terms, conjugates included: Re of the sum is
+  // the transform of the real response at a real σ.
+  Eigen::VectorXcd exact = model_.transfer(sigma).col(in.channel) * input_at(in, sigma);
+  for (Eigen::Index o = 0; o < no; ++o) exact[o] *= filter_at(bandwidth_[std::size_t(o)], sigma);
+  Eigen::VectorXcd series = Eigen::VectorXcd::Zero(no);
+  for (const Term& term : terms_)
+    if (term.input == input) series += term.c / (sigma - term.p);
+  return sigma * (exact.real() - series.real()).cwiseAbs();
+}
+
+void ResidueSeries::count_left_out(std::size_t input, const Eigen::VectorXd& amount, double rate)
+{
+  left_out_.push_back({input, amount, rate});
+}
+
+Eigen::VectorXd ResidueSeries::final_value() const
+{
+  Eigen::VectorXcd sum = Eigen::VectorXcd::Zero(initial_.size());
+  for (const Term& term : terms_)
+    if (!term.transient && term.p == 0.0) sum += term.c;
+  return initial_ + sum.real();
 }
 
 }  // namespace flexarm::analysis

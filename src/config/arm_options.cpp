@@ -43,6 +43,7 @@ models::arm::HubDrive read_hub_drive(const Section& hub)
     return d;
   }
   if (!hub.has("motion")) hub.fail("motion", "required for drive: prescribed ({type: cosine_ramp, amplitude, omega}, ...)");
+  d.location = hub.reader().location(hub.node("motion"), hub.path("motion"));
   const Section m = hub.section("motion", {"type", "amplitude", "omega", "rate", "times", "values"});
   const std::string type = m.choice("type", "", {"cosine_ramp", "sine", "ramp", "table", "step"});
   auto allow = [&](std::initializer_list<const char*> used) {

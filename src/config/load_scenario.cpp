@@ -441,6 +441,7 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
       if (!list[i].IsMap()) p.fail("", "expected {start, end, torque}");
       control::Pulse pulse;
       pulse.actuator = "hub_torque";
+      pulse.location = reader.location(list[i], dist.path("torque_pulses") + "[" + std::to_string(i) + "]");
       pulse.start = p.real("start", std::nullopt, non_negative, ">= 0");
       pulse.end = p.real("end", std::nullopt);
       pulse.value = p.real("torque", std::nullopt);

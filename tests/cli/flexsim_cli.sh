@@ -226,7 +226,7 @@ assert all(len(p) == 2 and p[1] >= 0 for p in e) and all(a[1] <= b[1] for a, b i
 assert abs(e[-1][1] - 28975.53) < 0.01 and d["spectral_abscissa"] == max(p[0] for p in e), d
 PY
 for cfg in "$root"/data/*/*.yaml; do
-  "$flexsim" reference "$cfg" --frequency 5000 --set solver.t_end=0.2 -q -o "$work/each.csv" 2>"$work/stderr" &&
+  "$flexsim" reference "$cfg" --frequency 6000 --set solver.t_end=0.2 -q -o "$work/each.csv" 2>"$work/stderr" &&
     pass || fail "reference on $cfg: $(cat "$work/stderr")"
 done
 

@@ -48,9 +48,14 @@ struct LaplaceInput {
 /// The response: Y at each output o, from `initial` (a constant, e.g. an equilibrium) plus each
 /// input's response, output o optionally through a second-order Butterworth low-pass at
 /// `bandwidth[o]` > 0 (from rest, as the inputs). `at(t)` sums the poles with |im| ≤ im_max and
-/// estimates the error by the sum's change from those with |im| ≤ im_max/2.
+/// estimates the error by the sum's change from those with |im| ≤ im_max/2, plus what
+/// count_left_out() added, plus the sum's round-off.
 class ResidueSeries {
  public:
+  /// Relative round-off of a term: the residue's quadrature ((1/3)³² on 32 nodes) and the
+  /// boundary system's solution; the shipped configs' statics agree with the FE's to 1e-13.
+  static constexpr double roundoff = 1e-12;
+  /// transform_gap() evaluates `model` again: what its functions refer to must outlive the series.
   ResidueSeries(const LaplaceModel& model, const PoleSet& poles, const std::vector<LaplaceInput>& inputs,
                 const Eigen::VectorXd& initial, const std::vector<double>& bandwidth, double t_end);
   struct Value {
@@ -59,15 +64,49 @@ class ResidueSeries {
   [[nodiscard]] Value at(double t) const;
   [[nodiscard]] std::size_t terms() const { return terms_.size(); }
 
+  /// Input `input`'s response at its own start, per output: the value it takes there (the sum
+  /// of its terms), the error estimate's share in it (without count_left_out's), and Σ |c|.
+  struct Onset {
+    Eigen::VectorXd value, error, magnitude;
+  };
+  [[nodiscard]] Onset onset(std::size_t input) const;
+  /// σ |Y(σ) − Ŷ(σ)| per output at a real σ > every pole's real part, for input `input`'s response
+  /// from its start: Y the exact transform, Ŷ the series' own. The poles the series leaves out
+  /// (and those above im_max) make the difference, each residue c weighted by σ/(σ − p).
+  [[nodiscard]] Eigen::VectorXd transform_gap(std::size_t input, double sigma) const;
+  /// Adds amount[o]·e^{rate (t − start)} to output o's error estimate from input `input`'s start
+  /// on: the share of poles left out of the series that all decay faster than e^{rate t}.
+  void count_left_out(std::size_t input, const Eigen::VectorXd& amount, double rate);
+  /// Multiplies the last octave's share in the error estimate of input `input`'s response.
+  void scale_estimate(std::size_t input, double factor) { factor_[input] *= factor; }
+  /// The value the response settles to when every closed-loop pole decays: `initial` plus the
+  /// steps' final values (their inputs' poles at 0).
+  [[nodiscard]] Eigen::VectorXd final_value() const;
+
  private:
-  /// c·e^{p(t − start)} for t ≥ start, into output o; `fine`: beyond im_max/2.
+  /// c·e^{p(t − start)} for t ≥ start, into output o; `fine`: beyond im_max/2; `transient`: a
+  /// closed-loop or filter pole, not one of the input's own (whose terms are what remains).
   struct Term {
     Complex p;
     double start;
     Eigen::VectorXcd c;
     bool fine;
+    std::size_t input;
+    bool transient;
+    Eigen::VectorXd size = {};  ///< |c|: |c e^{p t}| = |c| e^{t re p}
   };
+  struct LeftOut {
+    std::size_t input;
+    Eigen::VectorXd amount;
+    double rate;
+  };
+  [[nodiscard]] static bool acts(double start, double t);
+  LaplaceModel model_;
+  std::vector<LaplaceInput> inputs_;
+  std::vector<double> bandwidth_;
   std::vector<Term> terms_;
+  std::vector<LeftOut> left_out_;
+  std::vector<double> factor_;  ///< per input, on its fine terms' share of the error
   Eigen::VectorXd initial_;
 };
 

@@ -13,6 +13,7 @@ struct Pulse {
   double start = 0.0;  ///< [s]
   double end = 0.0;    ///< [s], > start
   double value = 0.0;  ///< in the actuator's unit
+  std::string location = {};  ///< "file:line:column: disturbance.torque_pulses[i]" (or "--set …"), for messages
 };
 
 /// Sum of pulses. Its jumps are integration breakpoints: the integrator stops at each, and

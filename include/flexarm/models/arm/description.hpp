@@ -21,6 +21,7 @@ enum class Drive { actuated, locked, prescribed };
 struct HubDrive {
   Drive drive = Drive::actuated;
   dae::MotionPtr motion;  ///< for Drive::prescribed
+  std::string location = {};  ///< "file:line:column: motor.motion" (or "--set …"), for messages
 };
 
 /// A rigid hub the beam is clamped to. Absent: its coordinate is not in q at all (the beam's
