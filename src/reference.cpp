@@ -103,24 +103,25 @@ double frequency_of(const std::vector<Complex>& coarse, const ReferenceOptions& 
 
 /// Guesses for the poles below 1.2 Ω: the FE spectrum on N elements, N doubled while more than
 /// a quarter of its eigenvalues lie below (an element resolves about its first N/2 bending modes
-/// well enough for Newton), up to 128; find_poles finds what they miss. A frequency above both
-/// the default and the lowest quarter of 128 elements' oscillating eigenvalues is refused: the
-/// search would go on without guesses, at a cost without bound. Where N elements' lowest half
-/// already lies below it (N's estimate of what 2N resolve, a little high: an FE spectrum lies
-/// above the continuum's), it is refused before the finer spectrum is computed.
+/// well enough for Newton), up to 128; find_poles finds what they miss, at a cost that grows fast
+/// beyond: a frequency above both the default and 1.3 times the lowest quarter of 128 elements'
+/// oscillating eigenvalues is refused (measured: Endo's arm, 70 poles to 4e5 rad/s, 1.27 times,
+/// in 10 s; Morita's, 155 poles to 1.6e5 rad/s, 1.5 times, in 45 s). Where N elements' lowest
+/// half already puts the bound below it (N's estimate of what 2N resolve, a little high: an FE
+/// spectrum lies above the continuum's), it is refused before the finer spectrum is computed.
 std::vector<Complex> guesses(const models::BuiltModel& model, const ReferenceOptions& options,
                              std::vector<Complex> spectrum, int N, double frequency, double standard)
 {
   const auto refuse = [&](int elements, double largest) {
     throw ConfigError(options.frequency_source + " " + num(frequency) +
                       ": the pole search starts from the FE closed loop's eigenvalues on " + std::to_string(elements) +
-                      " elements, which resolve the continuum's poles up to about " + num(largest) +
-                      " rad/s (an element resolves about half of its modes); beyond, the search would have no "
-                      "guesses and no bound on its cost: give at most " + num(largest));
+                      " elements, which resolve the continuum's poles to about " + num(largest / 1.3) +
+                      " rad/s (an element resolves about half of its modes); beyond 1.3 times that the search would "
+                      "go on without guesses, at a cost without bound: give at most " + num(largest));
   };
   const auto resolved_to = [&](double fraction) {
     const std::vector<double> im = oscillating(spectrum);
-    return std::max(standard, im.empty() ? 0.0 : im[std::size_t(double(im.size()) * fraction)] / 1.2);
+    return std::max(standard, im.empty() ? 0.0 : 1.3 * im[std::size_t(double(im.size()) * fraction)] / 1.2);
   };
   for (;;) {
     int below = 0;

@@ -285,8 +285,7 @@ TEST_CASE("reference: a frequency whose last octave holds no pole, or beyond wha
   const models::BuiltModel m = sc.spec->build();
   for (const double w : {1.0, 1e-300, 50.0, 1e6, 1e12}) {
     INFO("frequency " << w);
-    ReferenceOptions o;
-    o.frequency = w;
+    ReferenceOptions o = small_search(w);
     o.frequency_source = "--frequency";
     bool observed = false;
     try {

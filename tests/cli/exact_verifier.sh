@@ -45,7 +45,7 @@ expect 2 "--frequency 1: no pole of the closed loop lies between W/2 and W" "ref
 grep -q "give at least 13.7" stderr || fail "reference --frequency 1: no frequency that works: $(cat stderr)"
 expect 2 "--frequency 1e+12: the pole search starts from the FE closed loop's eigenvalues" "spectrum --exact --frequency 1e12" \
   "$flexsim" spectrum "$pds" --exact --frequency 1e12
-grep -q "give at most 1.1" stderr || fail "spectrum --exact --frequency 1e12: no frequency that works: $(cat stderr)"
+grep -q "give at most 1.5" stderr || fail "spectrum --exact --frequency 1e12: no frequency that works: $(cat stderr)"
 
 # Prescribed motions: the refusal names the hub's motion and its line, and recommends the one
 # motion that starts from rest.
