@@ -483,7 +483,7 @@ int main(int argc, char** argv)
       ->check(frequency_value);
   reference_cmd->add_flag("-q,--quiet", reference_request.quiet, "no summary");
   reference_cmd->footer("Columns: those of flexsim run that the continuum defines, then <column>_error for each "
-                        "(docs/trace.md).\nExit codes: 0 ok, 2 bad input, 3 the pole search or the series failed "
+                        "(docs/trace.md).\nExit codes: 0 ok, 2 bad input, 3 the pole search failed or the series failed its self-check "
                         "(nothing written).");
 
   try {
