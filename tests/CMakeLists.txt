@@ -72,6 +72,10 @@ if(FLEXARM_BUILD_APPS)
   add_test(NAME numeric_range COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/numeric_range.sh
                                       $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
   set_tests_properties(numeric_range PROPERTIES LABELS quick)
+  # The exact verifier's refusals: up front, naming the option or the config line.
+  add_test(NAME exact_verifier COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/exact_verifier.sh
+                                       $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(exact_verifier PROPERTIES LABELS quick)
 endif()
 
 # The installed package works from another project (configure, build, run a consumer).
