@@ -4,7 +4,8 @@
 #   install-deps.sh --fuzz   also clang, its runtimes and OpenMP (SUNDIALS needs it), for scripts/fuzz.sh (CI)
 set -euo pipefail
 packages=(build-essential cmake libeigen3-dev libsundials-dev libsuitesparse-dev catch2
-          libyaml-cpp-dev libcli11-dev libbenchmark-dev libspectra-dev python3-matplotlib python3-scipy)
+          libyaml-cpp-dev libcli11-dev libbenchmark-dev libspectra-dev python3-matplotlib python3-scipy
+          python3-hypothesis python3-yaml)
 [[ "${1:-}" == "--fuzz" ]] && packages+=(clang libclang-rt-14-dev libomp-14-dev)
 missing=()
 for p in "${packages[@]}"; do

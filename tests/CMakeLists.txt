@@ -51,6 +51,22 @@ if(FLEXARM_BUILD_APPS)
   add_test(NAME data_safety COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/data_safety.sh
                                     $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
   set_tests_properties(data_safety PROPERTIES LABELS quick)
+  # Issue 17 E: the schema-driven property test (tests/property; Debian's python3-hypothesis,
+  # hence /usr/bin/python3). Quick: the probe's fast reproducers and a seeded sample of drawn
+  # configs within about a minute; long: the slow reproducers (the continuum verbs, big models).
+  # Exit 77 (skipped, with a message) where hypothesis is missing.
+  find_program(FLEXARM_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(FLEXARM_SYSTEM_PYTHON3)
+    set(property_test ${FLEXARM_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/property/flexsim_properties.py
+                      $<TARGET_FILE:flexsim>)
+    if(FLEXARM_SANITIZE)  # no address-space limit under ASan, longer times
+      list(APPEND property_test --sanitized)
+    endif()
+    add_test(NAME flexsim_properties COMMAND ${property_test} --quick)
+    set_tests_properties(flexsim_properties PROPERTIES LABELS quick SKIP_RETURN_CODE 77 TIMEOUT 900)
+    add_test(NAME flexsim_properties_slow COMMAND ${property_test} --regressions slow --properties none)
+    set_tests_properties(flexsim_properties_slow PROPERTIES LABELS long SKIP_RETURN_CODE 77 TIMEOUT 1800)
+  endif()
 endif()
 
 # The installed package works from another project (configure, build, run a consumer).
