@@ -523,7 +523,7 @@ def main():
     p.add_argument("--quick", action="store_true", help="the ctest subset: the fast regressions and a few "
                    "examples of each property (about a minute)")
     p.add_argument("--examples", type=int, default=200, help="examples per property (default 200)")
-    p.add_argument("--properties", default="all", help="comma-separated: " + ", ".join(PROPERTIES))
+    p.add_argument("--properties", default="all", help="all, none, or comma-separated: " + ", ".join(PROPERTIES))
     p.add_argument("--regressions", choices=["fast", "slow", "all", "none"], default="all")
     p.add_argument("--only", help="run only the regression cases whose id starts with this")
     p.add_argument("--seed", type=int, help="another reproducible draw (default: derandomized)")
@@ -551,17 +551,19 @@ def main():
         print(f"{'FAIL' if fails else 'ok  '} {reg.id} ({time.monotonic() - t0:.1f} s)", flush=True)
         session.record("regression", fails)
 
-    names = list(PROPERTIES) if a.properties == "all" else a.properties.split(",")
+    names = (list(PROPERTIES) if a.properties == "all" else [] if a.properties == "none"
+             else a.properties.split(","))
     if a.quick and a.properties == "all":
         names = list(QUICK)
     # --quick: about a minute in all; the properties get what the regressions left (at least 10 s)
     budget = a.budget or (max(QUICK_SECONDS - (time.monotonic() - start), 10.0) if a.quick else None)
     if a.quick and a.sanitized:
         budget = 60.0
-    session.deadline = time.monotonic() + budget if budget else None
+    shares = {name: QUICK.get(name, 2) ** 0.5 for name in names}  # contract gets the largest slice
     for name in names if not a.only else []:
         n = QUICK.get(name, 2) if a.quick else a.examples
         t0 = time.monotonic()
+        session.deadline = t0 + budget * shares[name] / sum(shares.values()) if budget else None
         run_property(session, name, n, a.seed)
         print(f"property {name}: {session.examples[name]} examples in {time.monotonic() - t0:.1f} s", flush=True)
 

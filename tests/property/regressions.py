@@ -376,7 +376,8 @@ def null_refused(key):
 def motion_named(r, ctx):
     if r.rc == 0:
         return []
-    return [] if "motor.motion" in r.stderr else [f"exit {r.rc} without naming motor.motion: {r.stderr.strip()[:200]}"]
+    first = (r.stderr.strip().splitlines() or [""])[0]
+    return [] if "motor.motion" in r.stderr else [f"exit {r.rc} without naming motor.motion: {first[:200]}"]
 
 
 def warned_or_refused(word):
@@ -631,9 +632,9 @@ REGRESSIONS = [
     Reg("C2-run", "run refuses N = 10⁶ from the config alone (exit 2, < 1 s, < 100 MB)", "run", PDS,
         ("discretization.elements=1000000", "discretization.modes=all"), ("-o", "out.csv", "-q"), memory_mb=100,
         timeout_s=10, cpu_s=1.0, expect=refused("discretization.elements", "memory")),
-    Reg("C3-reference-streams", "reference streams its rows: 10⁶ rows in 250 MB", "reference", PDS,
-        ("solver.t_end=1000",), ("-o", "out.csv", "-q"), memory_mb=250, timeout_s=300, fsize=None,
-        expect=rc_in(0), slow=True),
+    Reg("C3-reference-streams", "reference streams its rows: 2e6 rows (about 460 MB held at 230 B a row) in "
+        "300 MB of address space", "reference", PDS, ("solver.t_end=2000",), ("-o", "out.csv", "-q"),
+        memory_mb=300, timeout_s=300, expect=rc_in(0), slow=True),
     Reg("C4-modes-dense", "modes --method dense checks its size: refused up front", "modes", PDS,
         ("discretization.modes=all", "discretization.elements=3000"), ("--method", "dense"),
         timeout_s=20, cpu_s=2.0, expect=refused("--method", "discretization.elements", "memory")),
@@ -794,7 +795,7 @@ REGRESSIONS = [
                                         "controller.youngs_modulus=1.7976931348623157e308", "arm.area=5e-324"),
         expect=runs_or_refused("arm.area", "controller.youngs_modulus")),
     Reg("P7-reference-inertia-1e-300", "reference with motor.inertia = 1e-300: an answer, exit 2 or exit 3 within "
-        "its memory (64 MB + margin), never 'out of memory ... please report'", "reference",
+        "1 GB, never 'out of memory ... please report'", "reference",
         "data/morita2002/pd_disturbance.yaml", ("motor.inertia=1e-300", "solver.t_end=0.05"), ("-o", "out.csv", "-q"),
         memory_mb=1000, timeout_s=120, expect=rc_in(0, 2, 3), slow=True),
     Reg("P7-spectrum-exact-inertia-1e-300", "as P7-reference-inertia-1e-300 for spectrum --exact", "spectrum", PDS,
