@@ -493,7 +493,7 @@ PROPERTIES = {
     "exact-equals-ida": (method_cases, judge_methods),
     "reference": (reference_cases, judge_reference),
 }
-QUICK = {"contract": 60, "settles": 8, "filter-is-output-only": 8, "exact-equals-ida": 8}
+QUICK = {"contract": 120, "settles": 8, "filter-is-output-only": 8, "exact-equals-ida": 8}
 QUICK_SECONDS = 45.0
 
 
@@ -559,11 +559,16 @@ def main():
     budget = a.budget or (max(QUICK_SECONDS - (time.monotonic() - start), 10.0) if a.quick else None)
     if a.quick and a.sanitized:
         budget = 60.0
-    shares = {name: QUICK.get(name, 2) ** 0.5 for name in names}  # contract gets the largest slice
-    for name in names if not a.only else []:
+    # Each property gets a slice of what is left (contract, the largest, last: it gets what the
+    # others did not use).
+    names = sorted(names, key=lambda name: name == "contract")
+    shares = {name: QUICK.get(name, 2) ** 0.5 for name in names}
+    end = time.monotonic() + budget if budget else None
+    for i, name in enumerate(names if not a.only else []):
         n = QUICK.get(name, 2) if a.quick else a.examples
         t0 = time.monotonic()
-        session.deadline = t0 + budget * shares[name] / sum(shares.values()) if budget else None
+        left = sum(shares[m] for m in names[i:])
+        session.deadline = t0 + (end - t0) * shares[name] / left if budget else None
         run_property(session, name, n, a.seed)
         print(f"property {name}: {session.examples[name]} examples in {time.monotonic() - t0:.1f} s", flush=True)
 
