@@ -22,6 +22,7 @@
 #include "flexarm/analysis/linear_closed_loop.hpp"
 #include "flexarm/analysis/modes.hpp"
 #include "flexarm/config/load_scenario.hpp"
+#include "flexarm/error.hpp"
 #include "flexarm/reference.hpp"
 #include "flexarm/scenario_runner.hpp"
 
@@ -226,7 +227,13 @@ int main(int argc, char** argv)
   summary << "{\n  \"max_n\": " << max_n << ",\n  \"trace_max_n\": " << trace_max_n << ",\n  \"t_end\": " << t_end
           << ",\n  \"cases\": [\n";
   for (std::size_t k = 0; k < cases.size(); ++k) {
-    const Exact exact = exact_of(cases[k], t_end, reference_frequency);
+    Exact exact;
+    try {
+      exact = exact_of(cases[k], t_end, reference_frequency);
+    } catch (const Error& e) {  // e.g. a --reference-frequency without a pole in its last octave for this case
+      std::fprintf(stderr, "flexarm_convergence: %s: %s\n", cases[k].name.c_str(), e.what());
+      return 2;
+    }
     const auto rows = sweep(cases[k], max_n, trace_max_n, t_end, exact);
     write_csv(out / (cases[k].name + ".csv"), rows);
     summary << "    {\"name\": \"" << cases[k].name << "\", \"element\": \"" << cases[k].element << "\", \"config\": \"data/"

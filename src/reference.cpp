@@ -358,9 +358,24 @@ void check_starts(analysis::ResidueSeries& series, const std::vector<Entry>& ent
   }
 }
 
-/// The continuum's statics against the FE model's: both exact at the nodes (measured 1e-13 on
-/// the shipped configs), the FE's up to its round-off, which grows like N⁴ with its elements.
+/// The continuum's statics against the FE model's: both exact at the nodes for Hermite and
+/// exact Timoshenko elements (measured 1e-13 on the shipped configs), the FE's up to its
+/// round-off, which grows like N⁴ with its elements.
 constexpr double statics_tolerance = 1e-7;
+
+/// How far the FE model's own statics are from exact: the largest relative gap between its
+/// static solve and its closed forms (BuiltModel::equilibrium), 0 where it has none. An element
+/// that is not exact at the nodes (the linear Timoshenko element: root moment 8e-3 off on
+/// Endo's arm at 64 elements) carries that error into every static value the loop feeds back.
+double fe_statics_error(const models::BuiltModel& model)
+{
+  double worst = 0.0;
+  for (const models::EquilibriumRow& r : model.equilibrium) {
+    const double size = std::max(std::abs(r.closed_form), std::abs(r.fe));
+    if (size > 0.0 && std::isfinite(size)) worst = std::max(worst, std::abs(r.fe - r.closed_form) / size);
+  }
+  return worst;
+}
 
 /// Unless a motion drives the loop, its static state (where the loop is stable, the one its
 /// rows settle to) must be the FE model's under the disturbance acting at t_end.
@@ -377,10 +392,11 @@ void check_statics(const analysis::ResidueSeries& series, const std::vector<Entr
   const auto peak = unit_peaks(entries, [&](const Entry& e) {
     return std::max(std::abs(settled[e.output]), std::abs(fe[e.column + 1]));
   });
+  const double tolerance = statics_tolerance + fe_statics_error(model);
   for (const Entry& e : entries) {
     if (e.output < 0) continue;
     const double a = settled[e.output], b = fe[e.column + 1];
-    if (std::abs(a - b) <= statics_tolerance * peak.at(e.unit) + analysis::ResidueSeries::roundoff * magnitude[e.output])
+    if (std::abs(a - b) <= tolerance * peak.at(e.unit) + analysis::ResidueSeries::roundoff * magnitude[e.output])
       continue;
     char what[400];
     std::snprintf(what, sizeof what,

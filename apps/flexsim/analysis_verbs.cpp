@@ -255,8 +255,10 @@ int modes(const ModesRequest& r)
     refuse_roundoff(sc.elements_location, "the lowest modes", anchor->at(int(sc.elements)), anchor);
   const flexarm::models::BuiltModel model = sc.spec->build();
   if (r.exact && !model.exact_frequencies)
-    throw ConfigError("--exact: model " + model.name + " (" + model.discretization +
-                      ") has no exact characteristic equation; models morita2002 (Euler-Bernoulli) and endo have");
+    throw ConfigError("--exact: the exact natural frequencies are those of models morita2002 (Euler-Bernoulli) and "
+                      "endo; for model " + model.name + " (" + model.discretization +
+                      ") the continuum's exact closed-loop poles are in spectrum --exact and its exact response "
+                      "in reference");
   // --hub free frees what the analysis would hold, not a hub the config's drive holds (locked,
   // or prescribed: a motion holds its hub in the homogeneous problem); FE and exact alike.
   const std::vector<Eigen::Index> held =
@@ -321,7 +323,7 @@ int modes(const ModesRequest& r)
   std::printf("natural modes of %s (%s; %s): %s, %s\n", printable(sc.source).c_str(), model.discretization.c_str(),
               model.name.c_str(), hubs.c_str(), fe.method.c_str());
   if (fewer)
-    std::printf("  %zu modes, not the %d asked for: %s\n", omega.size(), r.count,
+    std::printf("  %zu modes, not the %d asked for by --count: %s\n", omega.size(), r.count,
                 plan.method == flexarm::analysis::EigenMethod::lanczos
                     ? "shift-invert Lanczos gives at most one fewer than the free coordinates"
                     : model.fe_mesh && model.fe_mesh->basis.size() > 0

@@ -44,7 +44,10 @@ models::ModelSize arm_size(const models::arm::ArmDofMap& dofs, int modes, const 
   for (const auto& [hub, actuator] : {std::pair{slider, "slider_force"}, std::pair{motor, "hub_torque"}}) {
     if (!hub) continue;
     z.actuators.emplace_back(actuator);
-    if (hub->drive != models::arm::Drive::actuated) ++z.constraints;
+    if (hub->drive != models::arm::Drive::actuated) {
+      ++z.constraints;
+      z.held.emplace_back(actuator);
+    }
     dae::Exosystem generator;
     if (hub->drive == models::arm::Drive::prescribed && hub->motion && !hub->motion->exosystem(generator))
       z.exact_applies = false;

@@ -621,6 +621,12 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
                         (declared.empty() ? std::string() : " (its actuators: " + declared + ")") +
                         ": add a motor section or remove the pulses");
     }
+    // On a motor its drive holds, a pulse would move nothing but the drive's reaction.
+    if (!sim.disturbance.pulses.empty() &&
+        std::find(s.size->held.begin(), s.size->held.end(), "hub_torque") != s.size->held.end())
+      throw ConfigError(s.pulses_location + ": torque pulses act on the motor (hub_torque), and this arm's motor is "
+                        "held by its drive (locked or prescribed): they would change only its reaction "
+                        "(hub_torque_reaction), not the arm's motion; make the motor actuated or remove the pulses");
     models::ModelSize fe_only = *s.size;
     fe_only.modes = 0;
     // Blame the key that makes the build large: the modes where the basis dominates.

@@ -81,5 +81,16 @@ printf 'controller:\n  type: none\n' >>free.yaml
 expect 2 "with slider unactuated, motor unactuated the arm has a rigid-body motion (a closed-loop pole at s = 0" \
   "reference of a free-free uncontrolled arm" "$flexsim" reference free.yaml --set solver.t_end=0.1 -o out.csv
 
+# The self-check holds the FE model's statics to what its element makes exact: the linear
+# Timoshenko element's statics are off by its own discretisation error (the root moment 8e-3 on
+# Endo's arm), which the loop feeds back; the continuum reference is the same for every element.
+rm -f out.csv
+if "$flexsim" reference "$root/data/endo/step.yaml" --set discretization.timoshenko_element=linear \
+  --set solver.t_end=0.2 --frequency 6000 -q -o out.csv 2>stderr && [[ -s out.csv ]]; then
+  ok "reference of an arm on linear Timoshenko elements"
+else
+  fail "reference of an arm on linear Timoshenko elements: $(head -c 400 stderr)"
+fi
+
 echo "$passes passed, $failures failed"
 [[ $failures -eq 0 ]]

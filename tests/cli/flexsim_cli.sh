@@ -167,7 +167,7 @@ assert all(f >= e for f, e in zip(fe, w)), (fe, w)  # consistent FE frequencies 
 assert abs(w[0] - 5803.978) < 0.01 and d["hub"] == "locked", d
 PY
 "$flexsim" modes "$root/data/arm/morita_pds_step.yaml" --exact >/dev/null 2>"$work/stderr"
-[[ $? -eq 2 && "$(cat "$work/stderr")" == *"no exact characteristic equation"* ]] && pass || fail "modes --exact on model arm: $(cat "$work/stderr")"
+[[ $? -eq 2 && "$(cat "$work/stderr")" == *"the continuum's exact closed-loop poles are in spectrum --exact"* ]] && pass || fail "modes --exact on model arm: $(cat "$work/stderr")"
 "$flexsim" modes "$root/data/morita2002/pds_step.yaml" --count 3 --stations 5 --shapes "$work/shapes.csv" >/dev/null &&
   [[ "$(head -1 "$work/shapes.csv")" == "mode,omega,x,w,torsion" && $(($(wc -l <"$work/shapes.csv") - 1)) -eq 15 ]] &&
   pass || fail "modes --shapes"

@@ -96,7 +96,7 @@ expect 2 "name a file for the mode shapes" "shapes directory" "$flexsim" modes "
 expect 2 "--stations requires --shapes" "stations alone" "$flexsim" modes "$pds" --stations 10 &&
   ok "--stations without --shapes refused" || true
 expect 0 "" "count beyond the basis" "$flexsim" modes "$pds" --count 100000 &&
-  grep -q "16 modes, not the 100000 asked for: the modal arm has no more" stdout &&
+  grep -q "16 modes, not the 100000 asked for by --count: the modal arm has no more" stdout &&
   ok "a modal arm's 16 modes, said so" || fail "count beyond the basis: $(head -3 stdout)"
 expect 0 "" "count json" "$flexsim" modes "$pds" --count 100000 --format json &&
   r=$(json 'assert d["requested"] == 100000 and d["available"] == 16 and len(d["omega"]) == 16, d') && [[ -z "$r" ]] &&

@@ -143,6 +143,17 @@ expect 2 '\xff' "non-UTF-8 value" "$flexsim" validate c.yaml --set $'model=m\xff
 
 # ---------------------------------------------------------------- 4. signals
 set -m  # job control: a background job would otherwise start with SIGINT ignored
+# wait_exit PID: its exit status; under job control `wait` also returns 128 + SIGSTOP (147) when it
+# sees the job stopped by kill -STOP before the SIGCONT, and the job then still runs.
+wait_exit() {
+  local rc
+  while true; do
+    wait "$1"
+    rc=$?
+    [[ $rc -eq 147 ]] && kill -0 "$1" 2>/dev/null && continue
+    return $rc
+  done
+}
 # Every signal that would end a run keeps its rows: the partial, exit 128 + n, no temporary
 # file, an old trace and a user's <name>.tmp untouched. The runs go in parallel, each in its own
 # directory; SIGPIPE (kill -PIPE) is ignored.
@@ -197,7 +208,7 @@ p=$!
 wait_for_temps
 sleep 0.5
 kill -STOP $p && kill -INT $p && kill -TERM $p && kill -CONT $p
-wait $p
+wait_exit $p
 rc=$?
 [[ $rc -eq 143 && "$(cat stderr)" == *"stopped at once; the rows so far are not kept"* && -z "$(temps)" &&
   ! -e two.partial.csv && "$(cat two.csv)" == "old results" ]] && ok "a second signal: at once, temporary removed, old file kept" ||
@@ -242,7 +253,7 @@ p=$!
 wait_for_temps
 sleep 0.05
 kill -STOP $p && kill -HUP $p && kill -CONT $p
-wait $p
+wait_exit $p
 rc=$?
 [[ $rc -eq 129 && "$(cat stderr)" == *"interrupted by SIGHUP after the row at mode "* && -z "$(temps)" && ! -e big.csv ]] &&
   complete_rows big.partial.csv && ok "modes --shapes, SIGHUP while writing: $(rows big.partial.csv) rows kept" ||
