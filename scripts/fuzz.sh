@@ -7,7 +7,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
 out=build-fuzz
-CXX=clang++ cmake -S . -B "$out" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLEXARM_BUILD_FUZZER=ON \
+# -O1 with line tables only, as the sanitizer run (a fraction of -O2 -g's build time).
+CXX=clang++ cmake -S . -B "$out" -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
+  -DFLEXARM_BUILD_FUZZER=ON \
   -DFLEXARM_BUILD_TESTS=OFF -DFLEXARM_BUILD_APPS=OFF -DFLEXARM_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build "$out" -j"$(nproc)" --target fuzz_load_scenario >/dev/null
 mkdir -p "$out/corpus"

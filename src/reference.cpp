@@ -144,15 +144,19 @@ struct Rectangle {
 };
 
 /// Right of every FE eigenvalue below 1.2 Ω (the right half plane included) and left of all of
-/// them, with half again as margin, but for two limits on the left: the Kelvin–Voigt
+/// them, with half again as margin, but for three limits on the left: the Kelvin–Voigt
 /// damping's poles accumulate at −1/β (every stiffness k(1 + βs) vanishes there), which no
-/// rectangle may enclose: the edge stays at −0.8/β or right of it; and poles that decay by
-/// e^{−50} within one output interval matter at t = 0 alone (`fastest`, −∞ for spectrum).
+/// rectangle may enclose: the edge stays at −0.8/β or right of it; poles that decay by
+/// e^{−50} within one output interval matter at t = 0 alone (`fastest`, −∞ for spectrum); and
+/// the continuum's discretisation grows with |s| (ContinuumClosedLoop::members_for): a search
+/// sized for Ω reaches 4 Ω to the left (a motor inertia of 1e-300 puts a real pole of the FE
+/// loop at −8.5e5 1/s and of the full mesh further: unbounded memory before this limit).
 Rectangle rectangle(const std::vector<Complex>& g, double frequency, double beta, double fastest)
 {
   Rectangle r;
   const double damping_limit = beta > 0.0 ? -0.8 / beta : -std::numeric_limits<double>::infinity();
-  const double limit = std::max(damping_limit, fastest);
+  const double reach = -4.0 * frequency;
+  const double limit = std::max({damping_limit, fastest, reach});
   double lo = 0.0, hi = 0.0;
   for (const Complex& e : g) {
     if (e.imag() > 1.2 * frequency) continue;
@@ -168,7 +172,9 @@ Rectangle rectangle(const std::vector<Complex>& g, double frequency, double beta
     r.reason = limit == damping_limit
                    ? "the Kelvin-Voigt damping's poles accumulate at -1/beta = " + num(-1.0 / beta) +
                          " 1/s, which the rectangle may not enclose"
-                   : "they decay by e^-50 within one output interval";
+               : limit == fastest ? "they decay by e^-50 within one output interval"
+                                  : "they lie further left than 4 times the frequency, " + num(frequency) +
+                                        " rad/s, where the search's cost has no bound; a higher frequency reaches them";
   return r;
 }
 
@@ -475,8 +481,9 @@ ReferenceTrace reference(const models::BuiltModel& model, const SimulationOption
       throw ConfigError((p.location.empty() ? "disturbance" : p.location) + ": the model has no actuator " +
                         p.actuator + " to disturb");
     const int channel = hub == 0 ? ContinuumClosedLoop::slider_disturbance : ContinuumClosedLoop::motor_disturbance;
-    inputs.push_back({channel, p.start, {0.0}, {p.value}});
-    inputs.push_back({channel, p.end, {0.0}, {-p.value}});
+    // A pulse from t_end on does not act in the rows (run notes it), nor does its end.
+    if (p.start < simulation.t_end) inputs.push_back({channel, p.start, {0.0}, {p.value}});
+    if (p.end < simulation.t_end) inputs.push_back({channel, p.end, {0.0}, {-p.value}});
   }
 
   const Search found = search(model, loop, options, -50.0 / simulation.output_interval, simulation.t_end);

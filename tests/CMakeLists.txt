@@ -32,6 +32,9 @@ add_executable(flexarm_tests
   exact.test.cpp
   config/load_scenario.test.cpp)
 target_link_libraries(flexarm_tests PRIVATE flexarm::flexarm flexarm::config Catch2::Catch2 flexarm_warnings)
+if(FLEXARM_SANITIZE)  # Catch2's own main is not what the sanitizers are for (a minute to build)
+  set_source_files_properties(main.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=all")
+endif()
 if(NOT FLEXARM_SANITIZE)  # the sanitizers interpose malloc themselves
   target_sources(flexarm_tests PRIVATE support/counting_malloc.cpp)
   target_compile_definitions(flexarm_tests PRIVATE FLEXARM_COUNTING_MALLOC)
@@ -45,37 +48,22 @@ catch_discover_tests(flexarm_tests TEST_SPEC "~[long]" PROPERTIES LABELS quick)
 catch_discover_tests(flexarm_tests TEST_SPEC "[long]" PROPERTIES LABELS long)
 
 if(FLEXARM_BUILD_APPS)
-  add_test(NAME flexsim_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/flexsim_cli.sh
+  # The CLI's scripted checks (tests/cli/<name>.sh FLEXSIM ROOT), each a quick test:
+  #   flexsim_cli      every verb end to end against the shipped configs
+  #   data_safety      outputs, interruption, the time grid, strict YAML, limits, messages
+  #   summary_checks   the run summary (linear range, JSON, readable numbers), the numerics' limits
+  #   output_safety    descriptor outputs as streams, partials never replaced, every signal, names
+  #   refuse_early     estimates from the config alone refuse before the work; notes; --set blame
+  #   modes_checks     flexsim modes: like with like, round-off, sizes and rows before the work
+  #   numeric_range    inputs beyond double precision's range refused by key; the instrument
+  #                    never moves the arm
+  #   exact_verifier   the exact verifier's refusals: up front, naming the option or config line
+  foreach(script flexsim_cli data_safety summary_checks output_safety refuse_early modes_checks numeric_range
+                 exact_verifier)
+    add_test(NAME ${script} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${script}.sh
                                     $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(flexsim_cli PROPERTIES LABELS quick)
-  # Issue 7: outputs, interruption, the time grid, strict YAML, limits, messages.
-  add_test(NAME data_safety COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/data_safety.sh
-                                    $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(data_safety PROPERTIES LABELS quick)
-  # The run summary (linear range, JSON, readable numbers) and the messages at the numerics' limits.
-  add_test(NAME summary_checks COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/summary_checks.sh
-                                       $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(summary_checks PROPERTIES LABELS quick)
-  # Descriptor outputs as streams, partials never replaced, every signal, derived names.
-  add_test(NAME output_safety COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/output_safety.sh
-                                      $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(output_safety PROPERTIES LABELS quick)
-  # Estimates from the config alone refuse before the work; notes; --set blame.
-  add_test(NAME refuse_early COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/refuse_early.sh
-                                     $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(refuse_early PROPERTIES LABELS quick)
-  # flexsim modes: like with like, round-off, sizes and rows before the work, option names.
-  add_test(NAME modes_checks COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/modes_checks.sh
-                                     $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(modes_checks PROPERTIES LABELS quick)
-  # Inputs beyond double precision's range: refused by key; the instrument never moves the arm.
-  add_test(NAME numeric_range COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/numeric_range.sh
-                                      $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(numeric_range PROPERTIES LABELS quick)
-  # The exact verifier's refusals: up front, naming the option or the config line.
-  add_test(NAME exact_verifier COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/exact_verifier.sh
-                                       $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(exact_verifier PROPERTIES LABELS quick)
+    set_tests_properties(${script} PROPERTIES LABELS quick)
+  endforeach()
   # The schema-driven property test (tests/property; Debian's python3-hypothesis,
   # hence /usr/bin/python3). Quick: the probe's fast reproducers and a seeded sample of drawn
   # configs within about a minute; long: the slow reproducers (the continuum verbs, big models).

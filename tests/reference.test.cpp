@@ -350,3 +350,20 @@ TEST_CASE("reference: a series that fails its own check is a SolverError before 
   }
   CHECK_FALSE(observed);
 }
+
+TEST_CASE("reference: a short t_end gives the rows of a long one, where its wide clusters must be split")
+{
+  // At t_end = 0.01 s poles 5 rad/s apart make one cluster, and Endo's pair near -4 with the
+  // pole at -4.28 + 0.70i cannot be isolated from the step's pole at 0 by one contour.
+  const Series shorter = reference_of(shipped("endo/step.yaml", {"solver.t_end=0.01"}), 6000.0);
+  const Series longer = reference_of(shipped("endo/step.yaml", {"solver.t_end=0.1"}), 6000.0);
+  REQUIRE(shorter.rows.size() == 11);
+  for (const std::string name : {"theta", "s", "contact_force", "root_moment"}) {
+    const std::size_t j = shorter.col(name), je = shorter.col(name + "_error");
+    for (std::size_t k = 0; k < shorter.rows.size(); ++k) {
+      INFO(name << " at t = " << shorter.rows[k][0]);
+      CHECK(std::abs(shorter.rows[k][j] - longer.rows[k][j]) <=
+            shorter.rows[k][je] + longer.rows[k][je] + 1e-12 * std::abs(longer.rows[k][j]));
+    }
+  }
+}

@@ -77,6 +77,10 @@ std::string number(const char* format, double value) { return flexarm::models::f
 /// The most a solve may take before `modes` refuses it, on the machine its cost model was
 /// measured on (docs/validation.md §11).
 constexpr double max_solve_seconds = 120.0;
+/// spectrum's dense eigen-decomposition with both eigenvector sets (for each eigenvalue's error
+/// bound): CPU seconds per n³ states, measured on Morita's full arm on a 2-core machine
+/// (20 s at n = 1026, 160 s at n = 2050).
+constexpr double dense_spectrum_seconds_per_n3 = 1.9e-8;
 
 /// The most exact roots `modes --exact` computes: each Wittrick–Williams count is a dense
 /// eigenvalue problem whose size grows with the root, and there are as many counts as roots.
@@ -417,19 +421,25 @@ int exact_spectrum(const flexarm::config::Scenario& sc, const flexarm::models::B
 int spectrum(const SpectrumRequest& r)
 {
   const flexarm::config::Scenario sc = load_config(r.config, r.sets);
-  // The dense closed loop's size, from the config before the build where it says it.
-  const auto check_states = [&](Eigen::Index coordinates, Eigen::Index constraints) {
+  // The dense closed loop's size and time, from the config before the build where it says
+  // it: refused beyond max_solve_seconds, as modes refuses, and announced beyond a few seconds.
+  const auto check_states = [&](Eigen::Index coordinates, Eigen::Index constraints, bool announce) {
     const Eigen::Index states = 2 * (coordinates - constraints) + 2;
-    if (states > 6000)
+    const double n = double(states), seconds = dense_spectrum_seconds_per_n3 * n * n * n;
+    if (states > 6000 || seconds > max_solve_seconds)
       throw ConfigError(printable(sc.source) + ": the closed loop has about " + std::to_string(states) +
-                        " states; spectrum solves it densely (at most 6000): use fewer elements or a modal arm "
-                        "(discretization.modes)");
+                        " states; spectrum solves it densely, which would take " +
+                        flexarm::format_duration(seconds) + " (at most " + number("%.0f", max_solve_seconds) +
+                        " s, and 6000 states): use fewer elements or a modal arm (discretization.modes)");
+    if (announce && seconds > flexarm::announced_seconds)
+      std::fprintf(stderr, "flexsim: note: the dense eigen-decomposition of the closed loop's %ld states takes %s\n",
+                   long(states), flexarm::format_duration(seconds).c_str());
   };
-  if (!r.exact && sc.size) check_states(sc.size->coordinates, sc.size->constraints);
+  if (!r.exact && sc.size) check_states(sc.size->coordinates, sc.size->constraints, true);
   const flexarm::models::BuiltModel model = sc.spec->build();
   if (r.exact) return exact_spectrum(sc, model, r);
   const flexarm::dae::MechanicalSystem& system = model.system;
-  check_states(system.n_dofs(), system.n_constraints());
+  check_states(system.n_dofs(), system.n_constraints(), !sc.size);
   const flexarm::analysis::ClosedLoopSpectrum spectrum =
       flexarm::analysis::closed_loop_spectrum(system, *model.controller, model.instrument);
   std::vector<std::complex<double>> eig = spectrum.eigenvalues;

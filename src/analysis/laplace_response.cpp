@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <sstream>
 #include <utility>
@@ -272,6 +273,31 @@ Complex input_at(const LaplaceInput& in, Complex s)
   return u;
 }
 
+/// The poles in groups linked by distances below `distance` (single linkage): poles of different
+/// groups lie at least `distance` apart.
+std::vector<std::vector<Complex>> linked(const std::vector<Complex>& poles, double distance)
+{
+  std::vector<int> group(poles.size(), -1);
+  int groups = 0;
+  for (std::size_t k = 0; k < poles.size(); ++k) {
+    if (group[k] >= 0) continue;
+    group[k] = groups;
+    for (std::vector<std::size_t> open{k}; !open.empty();) {
+      const std::size_t i = open.back();
+      open.pop_back();
+      for (std::size_t j = 0; j < poles.size(); ++j)
+        if (group[j] < 0 && std::abs(poles[j] - poles[i]) < distance) {
+          group[j] = groups;
+          open.push_back(j);
+        }
+    }
+    ++groups;
+  }
+  std::vector<std::vector<Complex>> out(static_cast<std::size_t>(groups));
+  for (std::size_t k = 0; k < poles.size(); ++k) out[std::size_t(group[k])].push_back(poles[k]);
+  return out;
+}
+
 /// ω_c²/(s² + √2 ω_c s + ω_c²), or 1 without a filter.
 Complex filter_at(double bandwidth, Complex s)
 {
@@ -312,48 +338,55 @@ ResidueSeries::ResidueSeries(const LaplaceModel& model, const PoleSet& poles, co
     return d;
   };
 
-  // Clusters: poles closer than 0.05/t_end are summed together by a contour of their own.
-  const double cluster = 0.05 / t_end;
-  std::vector<bool> taken(poles.poles.size(), false);
-  for (std::size_t k = 0; k < poles.poles.size(); ++k) {
-    if (taken[k]) continue;
-    std::vector<Complex> group{poles.poles[k]};
-    for (std::size_t j = k + 1; j < poles.poles.size(); ++j)
-      if (!taken[j] && std::abs(poles.poles[j] - poles.poles[k]) < cluster) {
-        group.push_back(poles.poles[j]);
-        taken[j] = true;
-      }
+  // Residue of G at a simple pole, on a circle a third of the way to the next singularity.
+  const auto add_simple = [&](Complex c, double weight) {
+    const bool fine = std::abs(c.imag()) > half;
+    const double r = std::min(gap(all, c, 0.0) / 3.0, 0.3 * std::max(std::abs(c), 1.0));
+    const Eigen::MatrixXcd R = circle_integral([&](Complex s) { return Eigen::MatrixXcd(model.transfer(s)); }, c, r, 32);
+    for (std::size_t i = 0; i < inputs.size(); ++i) {
+      const LaplaceInput& in = inputs[i];
+      Eigen::VectorXcd coefficient = weight * R.col(in.channel) * input_at(in, c);
+      for (Eigen::Index o = 0; o < no; ++o) coefficient[o] *= filter_at(bandwidth[std::size_t(o)], c);
+      add({c, in.start, coefficient, fine, i, true});
+    }
+  };
+
+  // Clusters: poles closer than 0.05/t_end are summed together by a contour of their own (their
+  // residues, of size 1/d, cancel over t ≤ t_end to d·t: 20 times the residues' round-off).
+  // A cluster that no contour isolates from an input's or a filter's pole (a short t_end makes
+  // clusters wide) is split at an eighth of its distance, down to 1e-3/t_end, where summing
+  // neighbours apart costs at most 3 digits of the residues' 13.
+  const double floor = 1e-3 / t_end;
+  std::function<void(const std::vector<Complex>&, double)> sum_cluster;
+  sum_cluster = [&](const std::vector<Complex>& members, double cluster) {
     Complex c = 0.0;
-    for (const Complex& p : group) c += p;
-    c /= double(group.size());
+    for (const Complex& p : members) c += p;
+    c /= double(members.size());
     double spread = 0.0;
-    for (const Complex& p : group) spread = std::max(spread, std::abs(p - c));
+    for (const Complex& p : members) spread = std::max(spread, std::abs(p - c));
+    std::vector<Complex> group = members;
     // A pole closer to the real axis than the cluster size is one cluster with its conjugate.
     const bool real = std::abs(c.imag()) < cluster;
     if (real) {
       spread = std::max(spread, std::abs(c.imag()));
       c = c.real();
-      if (group.size() == 1 && poles.poles[k].imag() != 0.0) group.push_back(std::conj(poles.poles[k]));
+      if (group.size() == 1 && members[0].imag() != 0.0) group.push_back(std::conj(members[0]));
     }
     const double weight = real ? 1.0 : 2.0;
-    const bool fine = std::abs(c.imag()) > half;
     if (group.size() == 1) {
-      // Residue of G at a simple pole, on a circle a third of the way to the next singularity.
-      const double r = std::min(gap(all, c, 0.0) / 3.0, 0.3 * std::max(std::abs(c), 1.0));
-      const Eigen::MatrixXcd R = circle_integral([&](Complex s) { return Eigen::MatrixXcd(model.transfer(s)); }, c,
-                                                 r, 32);
-      for (std::size_t i = 0; i < inputs.size(); ++i) {
-        const LaplaceInput& in = inputs[i];
-        Eigen::VectorXcd coefficient = weight * R.col(in.channel) * input_at(in, c);
-        for (Eigen::Index o = 0; o < no; ++o) coefficient[o] *= filter_at(bandwidth[std::size_t(o)], c);
-        add({c, in.start, coefficient, fine, i, true});
-      }
-      continue;
+      add_simple(c, weight);
+      return;
     }
-    // A cluster: (1/2πi)∮ G U L e^{s(t − start)} ds, summed node by node at each t.
+    // (1/2πi)∮ G U L e^{s(t − start)} ds, summed node by node at each t.
     double r = std::max(3 * spread, 0.5 / t_end);
     r = std::min(r, gap(others, c, spread * 1.01 + 1e-300) / 3.0);
-    if (!(r > 1.5 * spread)) throw Error("ResidueSeries: the pole cluster at " + str(c) + " is too close to another pole");
+    if (!(r > 1.5 * spread)) {
+      if (cluster / 8.0 < floor)
+        throw Error("ResidueSeries: the pole cluster at " + str(c) + " is too close to another pole");
+      for (const auto& part : linked(members, cluster / 8.0)) sum_cluster(part, cluster / 8.0);
+      return;
+    }
+    const bool fine = std::abs(c.imag()) > half;
     const int n = 64;
     for (int kq = 0; kq < n; ++kq) {
       const Complex z = r * std::polar(1.0, 2 * kPi * (kq + 0.5) / n), s = c + z;
@@ -365,7 +398,8 @@ ResidueSeries::ResidueSeries(const LaplaceModel& model, const PoleSet& poles, co
         add({s, in.start, coefficient, fine, i, true});
       }
     }
-  }
+  };
+  for (const auto& part : linked(poles.poles, 0.05 / t_end)) sum_cluster(part, 0.05 / t_end);
   // The inputs' own poles (the final values, a forced motion) and the filters' poles.
   for (std::size_t input = 0; input < inputs.size(); ++input) {
     const LaplaceInput& in = inputs[input];

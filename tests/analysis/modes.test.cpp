@@ -147,8 +147,8 @@ TEST_CASE("frequency_roundoff bounds the round-off and grows like N^4 (Hermite) 
     o.elements = N;
     const auto d = models::endo::assemble_endo(models::endo::endo_arm(), o);
     const auto hubs = models::arm::hub_coordinates(d.dofs);
-    const auto m = analysis::natural_modes(d.system, hubs, 3);
-    return worst(m, analysis::frequency_roundoff(m, d.system));
+    const auto modes = analysis::natural_modes(d.system, hubs, 3);
+    return worst(modes, analysis::frequency_roundoff(modes, d.system));
   };
   CHECK(endo(64) / endo(32) == Approx(4.0).epsilon(0.1));
 }

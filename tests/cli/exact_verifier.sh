@@ -3,17 +3,8 @@
 # before the work, names the option or the config line, and writes nothing; they recommend only
 # what works (docs/theory.md §12). The numerics of the self-check are in tests/reference.test.cpp.
 # Usage: exact_verifier.sh FLEXSIM ROOT
-set -u
-flexsim=$(realpath "$1")
-root=$(realpath "$2")
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+source "$(dirname "$0")/lib.sh"
 cd "$work" || exit 1
-failures=0
-passes=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-ok() { passes=$((passes + 1)); echo "ok   $*"; }
-pds="$root/data/morita2002/pds_step.yaml"
 # expect RC FRAGMENT NAME CMD...: the exit code, a fragment of stderr, and no out.csv written.
 expect() {
   local rc=$1 fragment=$2 name=$3

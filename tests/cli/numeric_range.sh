@@ -2,14 +2,7 @@
 # Inputs beyond what double precision resolves: refused with exit 2 naming their keys (never
 # an internal error, never a wrong answer with exit 0), and the output-only force instrument
 # never touching the arm's motion. Usage: numeric_range.sh FLEXSIM ROOT
-set -u
-flexsim=$(realpath "$1")
-root=$(realpath "$2")
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-passes=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$(dirname "$0")/lib.sh"
 pass() { passes=$((passes + 1)); }
 morita=$root/data/morita2002/pds_step.yaml
 arm=$root/data/arm/morita_pds_step.yaml

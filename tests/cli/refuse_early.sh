@@ -2,16 +2,8 @@
 # Configs are read strictly and every run is refused before the work, never after: the build
 # and run estimates from the config alone, the notes every verb says before it starts, and
 # --set attribution. Usage: refuse_early.sh FLEXSIM ROOT
-set -u
-flexsim=$1
-root=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+source "$(dirname "$0")/lib.sh"
 cd "$work" || exit 1
-failures=0
-passes=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-ok() { echo "ok   $*"; passes=$((passes + 1)); }
 now() { date +%s%N; }
 
 # N = 10^6 for every model and every verb that builds one: refused from the config alone, in
@@ -48,7 +40,7 @@ ms=$((($(now) - start) / 1000000))
 [[ $rc -eq 2 && "$(cat stderr)" == *"the run (exact, 8000002 states) needs about"* ]] &&
   ok "validate N = 1e6: the run refused in $ms ms" || fail "validate N = 1e6: exit $rc: $(head -c 300 stderr)"
 
-# spectrum's dense closed loop (at most 6000 states) is refused before the build too.
+# spectrum's dense closed loop (at most 120 s of eigen-decomposition) is refused before the build too.
 start=$(now)
 "$flexsim" spectrum "$root/data/endo/step.yaml" --set discretization.elements=1000000 --set discretization.modes=all \
   >stdout 2>stderr
@@ -57,6 +49,15 @@ ms=$((($(now) - start) / 1000000))
 [[ $rc -eq 2 && ( "$(cat stderr)" == *"the closed loop has about 4000004 states"* ||
                   "$(cat stderr)" == *"of memory, more than this machine allows"* ) && $ms -lt 2000 ]] &&
   ok "spectrum N = 1e6: refused in $ms ms" || fail "spectrum N = 1e6: exit $rc after $ms ms: $(head -c 300 stderr)"
+# ... and one that fits in memory but whose eigen-decomposition would take an hour (N = 700 full
+# FE, 5602 states) the same way, saying how long.
+start=$(now)
+"$flexsim" spectrum "$root/data/morita2002/pds_step.yaml" --set discretization.elements=700 \
+  --set discretization.modes=all >stdout 2>stderr
+rc=$?
+ms=$((($(now) - start) / 1000000))
+[[ $rc -eq 2 && "$(cat stderr)" == *"5602 states; spectrum solves it densely, which would take about"* && $ms -lt 2000 ]] &&
+  ok "spectrum N = 700: refused in $ms ms" || fail "spectrum N = 700: exit $rc after $ms ms: $(head -c 300 stderr)"
 
 # A long set-up is said before it starts (exact propagation's at N = 400: about 3 min); the
 # run is killed once the note is out.

@@ -3,17 +3,8 @@
 # model's range, readable numbers, the JSON summary, unproven gains, the start that IDA or the
 # consistent initialisation cannot make, the equilibrium of a locked hub.
 # Usage: summary_checks.sh FLEXSIM ROOT
-set -u
-flexsim=$(realpath "$1")
-root=$(realpath "$2")
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+source "$(dirname "$0")/lib.sh"
 cd "$work" || exit 1
-failures=0
-passes=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-ok() { passes=$((passes + 1)); echo "ok   $*"; }
-pds="$root/data/morita2002/pds_step.yaml"
 rotation="$root/data/arm/morita_prescribed_rotation.yaml"
 small=(--set discretization.elements=8 --set discretization.modes=all)
 # json FILE EXPR: evaluates a Python expression of the parsed object j (strict: NaN and
