@@ -79,6 +79,10 @@ if(FLEXARM_BUILD_APPS)
     set_tests_properties(flexsim_properties PROPERTIES LABELS quick SKIP_RETURN_CODE 77 TIMEOUT 900)
     add_test(NAME flexsim_properties_slow COMMAND ${property_test} --regressions slow --properties none)
     set_tests_properties(flexsim_properties_slow PROPERTIES LABELS long SKIP_RETURN_CODE 77 TIMEOUT 1800)
+    # scripts/plot_trace.py on every kind of trace (Debian's python3-matplotlib; 77: skipped).
+    add_test(NAME plot_trace COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/plot_trace.sh $<TARGET_FILE:flexsim>
+                                     ${PROJECT_SOURCE_DIR} ${FLEXARM_SYSTEM_PYTHON3})
+    set_tests_properties(plot_trace PROPERTIES LABELS quick SKIP_RETURN_CODE 77)
   endif()
 endif()
 

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -27,10 +28,12 @@
 #include "signals.hpp"
 
 #include "flexarm/config/load_scenario.hpp"
+#include "flexarm/dae/closed_loop_dae.hpp"
 #include "flexarm/error.hpp"
 #include "flexarm/models/model.hpp"
 #include "flexarm/scenario_runner.hpp"
 #include "flexarm/simulate.hpp"
+#include "flexarm/trace/columns.hpp"
 #include "flexarm/trace/csv_writer.hpp"
 #include "flexarm/version.hpp"
 
@@ -106,7 +109,7 @@ void print_summary(const Scenario& sc, const BuiltModel& model, const std::strin
   else
     std::printf("  contact force     final %.7g N, range %.6g to %.6g N; low-passed %.7g N\n", s.final_force,
                 s.min_force, s.max_force, s.final_force_filtered);
-  if (target) std::printf("  overshoot         %.4g %%\n", 100.0 * s.overshoot);
+  if (target) std::printf("  overshoot         %.4g %% (of the raw contact force, beyond f_d)\n", 100.0 * s.overshoot);
   if (s.min_force < 0.0)
     std::printf("  note              f < 0 from t = %.4g s (min %.4g N): the model's contact is bilateral, so the\n"
                 "                    tip pulled the surface there; a real contact would have opened\n",
@@ -117,7 +120,7 @@ void print_summary(const Scenario& sc, const BuiltModel& model, const std::strin
     std::printf("  settling time     not settled by t = %g s (inside the 2 %% band only since %.4g s; run longer)\n",
                 s.t_end, s.settling_time);
   else if (target)
-    std::printf("  settling time     %.4g s (2 %% band)\n", s.settling_time);
+    std::printf("  settling time     %.4g s (2 %% band of the raw contact force)\n", s.settling_time);
   if (!std::isnan(s.decay_rate))
     std::printf("  error decay       rate %.3g 1/s (fit of ln|f - f_d| from 10 %% to 0.1 %% of f_d, t = %.4g-%.4g s)\n",
                 s.decay_rate, s.decay_from, s.decay_to);
@@ -474,29 +477,63 @@ int validate(const std::string& config, const std::vector<std::string>& sets)
   return finish_stdout(0);
 }
 
+/// A model without closed-form statics: the FE closed loop's static state with no disturbance
+/// acting, as `<column>_d` for each trace column that a static state does not make 0 or a copy
+/// (rates, residuals, disturbances, the low-passed force).
+std::vector<flexarm::models::EquilibriumRow> fe_static_state(const Scenario& sc, const BuiltModel& model)
+{
+  if (model.system.has_motions())
+    throw flexarm::ConfigError(printable(sc.source) + ": a loop driven by a prescribed motion has no static state "
+                               "(the motion moves it); flexsim run shows where it goes");
+  flexarm::dae::ClosedLoopDae dae(model.system, *model.controller, model.instrument);
+  const Eigen::VectorXd y = dae.steady_state(0.0), yp = Eigen::VectorXd::Zero(dae.size());
+  std::vector<double> row;
+  flexarm::trace::evaluate(model.columns, dae, 0.0, y, yp, row);
+  const auto ends = [](const std::string& name, const char* tail) {
+    const std::string t = tail;
+    return name.size() >= t.size() && name.compare(name.size() - t.size(), t.size(), t) == 0;
+  };
+  std::vector<flexarm::models::EquilibriumRow> rows;
+  for (std::size_t j = 0; j < model.columns.size(); ++j) {
+    const auto& c = model.columns[j];
+    if (ends(c.name, "_dot") || ends(c.name, "_rate") || ends(c.name, "_residual") || ends(c.name, "_disturbance") ||
+        ends(c.name, "_filtered"))
+      continue;
+    rows.push_back({c.name + "_d", c.unit, std::numeric_limits<double>::quiet_NaN(), row[j + 1]});
+  }
+  return rows;
+}
+
 int equilibrium(const std::string& config, const std::vector<std::string>& sets, const std::string& format)
 {
   const Scenario sc = flexsim::load_config(config, sets);
   const BuiltModel model = sc.spec->build();
-  if (model.equilibrium.empty())
-    throw flexarm::ConfigError(config + ": model " + model.name + " has no closed-form statics to compare");
-  const auto& rows = model.equilibrium;
+  const bool closed_forms = !model.equilibrium.empty();
+  const std::vector<flexarm::models::EquilibriumRow> rows = closed_forms ? model.equilibrium : fe_static_state(sc, model);
   // JSON has no NaN or infinity, and a non-finite static state answers nothing: the
   // closed forms and the FE solve are functions of the input, so it is out of range.
   for (const auto& r : rows)
-    for (const double v : {r.closed_form, r.fe})
+    for (const double v : {closed_forms ? r.closed_form : 0.0, r.fe})
       if (!std::isfinite(v))
         throw flexarm::ConfigError(printable(config) + ": the static state is not finite (" + r.key + " = " +
                                    std::to_string(v) + "): an input is out of the range where it can be computed " +
                                    "(e.g. contact.desired_force)");
   if (format == "json") {
     std::printf("{\n");
-    for (const auto& r : rows) std::printf("  \"%s\": %.17g,\n", r.key.c_str(), r.closed_form);
+    if (closed_forms)
+      for (const auto& r : rows) std::printf("  \"%s\": %.17g,\n", r.key.c_str(), r.closed_form);
     for (const auto& [key, value] : model.equilibrium_counts) std::printf("  \"%s\": %ld,\n", key.c_str(), value);
     std::printf("  \"fe\": {\n");
     for (std::size_t i = 0; i < rows.size(); ++i)
       std::printf("    \"%s\": %.17g%s\n", rows[i].key.c_str(), rows[i].fe, i + 1 < rows.size() ? "," : "");
     std::printf("  }\n}\n");
+    return finish_stdout(0);
+  }
+  if (!closed_forms) {
+    std::printf("static state of the closed loop (%s, %s; model %s has no closed-form statics to compare)\n",
+                printable(sc.source).c_str(), model.discretization_brief.c_str(), model.name.c_str());
+    std::printf("  %-22s %-5s %22s\n", "quantity", "unit", "FE static solve");
+    for (const auto& r : rows) std::printf("  %-22s %-5s %22.15g\n", r.key.c_str(), r.unit.c_str(), r.fe);
     return finish_stdout(0);
   }
   std::printf("%s (%s, %s)\n", model.equilibrium_heading.c_str(), printable(sc.source).c_str(),
@@ -552,7 +589,7 @@ int main(int argc, char** argv)
   validate_cmd->add_option("config", config, "scenario YAML file")->required();
   validate_cmd->add_option("--set", sets, "override a config value: key.path=value (repeatable)");
 
-  auto* eq_cmd = app.add_subcommand("equilibrium", "desired static state: the model's closed forms vs the FE static solve");
+  auto* eq_cmd = app.add_subcommand("equilibrium", "desired static state: the model's closed forms vs the FE static solve (without closed forms: the FE static state)");
   eq_cmd->add_option("config", config, "scenario YAML file")->required();
   eq_cmd->add_option("--set", sets, "override a config value: key.path=value (repeatable)");
   eq_cmd->add_option("--format", format, "text or json")->check(CLI::IsMember({"text", "json"}))->capture_default_str();

@@ -93,7 +93,9 @@ RunSummary SummaryAccumulator::finish(const integrator::IdaStats& stats, double 
 {
   RunSummary s = s_;
   const double fd = s.desired_force;
-  s.overshoot = force_ != none && fd != 0.0 && !std::isnan(fd) ? std::max(0.0, (max_force_ - fd) / fd) : 0.0;
+  // Beyond f_d in the direction it lies from 0 (a pull, f_d < 0, overshoots below it).
+  const double beyond = fd > 0.0 ? max_force_ - fd : fd - s.min_force;
+  s.overshoot = force_ != none && fd != 0.0 && !std::isnan(fd) && s.rows > 0 ? std::max(0.0, beyond / std::abs(fd)) : 0.0;
   if (force_ != none && s.rows > 0) s.max_force = max_force_;
   s.settling_time = settled_since_;
   const Fit& f = fit_;

@@ -196,5 +196,21 @@ PY
 [[ $? -eq 2 ]] && grep -q "prescribed motion has no equilibrium" stderr && ok "a prescribed motion: no equilibrium (exit 2)" ||
   fail "prescribed motion equilibrium: $(cat stderr)"
 
+# ---------------------------------------------------------------- 7. equilibrium without closed forms
+# model: arm has no closed forms of its own: flexsim equilibrium prints the FE closed loop's static
+# state. Morita's PDS arm written as model: arm must have Morita's closed-form θ_d, (16)-(18).
+"$flexsim" equilibrium "$root/data/arm/morita_pds_step.yaml" >stdout 2>stderr &&
+  arm=$(awk '$1 == "theta_d" { print $3 }' stdout) &&
+  paper=$("$flexsim" equilibrium "$pds" | awk '$1 == "theta_d" { print $3 }') &&
+  awk -v a="$arm" -v p="$paper" 'BEGIN { d = a - p; if (d < 0) d = -d; exit !(a != "" && d <= 1e-12 * p) }' &&
+  ok "equilibrium of model: arm: the FE static state, theta_d $arm as the paper's closed form $paper" ||
+  fail "equilibrium of model: arm: $(cat stdout stderr)"
+"$flexsim" equilibrium "$root/data/arm/endo_step.yaml" --format json >eq.json 2>stderr &&
+  /usr/bin/python3 -c "import json, sys; d = json.load(open('eq.json')); sys.exit(abs(d['fe']['contact_force_d'] - 100) > 1e-9)" &&
+  ok "equilibrium --format json of model: arm: fe.contact_force_d = f_d" || fail "equilibrium json of model: arm: $(cat eq.json stderr)"
+"$flexsim" equilibrium "$rotation" >stdout 2>stderr
+[[ $? -eq 2 ]] && grep -q "a loop driven by a prescribed motion has no static state" stderr &&
+  ok "equilibrium of a prescribed motion: exit 2" || fail "equilibrium of a prescribed motion: $(cat stderr)"
+
 echo "$passes passed, $failures failed"
 [[ $failures -eq 0 ]]

@@ -534,7 +534,9 @@ def main():
     p.add_argument("--keep", action="store_true", help="keep the work folders")
     p.add_argument("--verbose", action="store_true", help="print every example drawn")
     a = p.parse_args()
-    Limits.configure(verb_s=a.timeout or (20.0 if a.quick else None), sanitized=a.sanitized)
+    # The quick run's cases take under 2 s each alone; 60 s per verb (the default) leaves room for a
+    # loaded CI machine and still catches a hang.
+    Limits.configure(verb_s=a.timeout, sanitized=a.sanitized)
     runner = oracle.Runner(a.flexsim, keep=a.keep)
     start = time.monotonic()
     session = Session(runner, a.stop_first, a.log)

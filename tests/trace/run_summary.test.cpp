@@ -60,6 +60,15 @@ TEST_CASE("Settling time is the start of the last streak inside the 2 % band", "
   CHECK(summarise({{0.0, 0.0, 0, 0, 0}, {0.1, 1.5, 0, 0, 0}}).overshoot == 0.0);
 }
 
+TEST_CASE("A negative desired force overshoots below it", "[trace][summary]")
+{
+  // f_d = −0.5 N reached through −0.7 N: 40 % beyond it; staying above it (−0.4 N) is none.
+  CHECK(summarise({{0.0, 0.0, 0, 0, 0}, {0.1, -0.7, 0, 0, 0}, {0.2, -0.5, 0, 0, 0}}, -0.5).overshoot == Approx(0.4));
+  CHECK(summarise({{0.0, 0.0, 0, 0, 0}, {0.1, -0.4, 0, 0, 0}}, -0.5).overshoot == 0.0);
+  // The same trace mirrored at f_d > 0 gives the same figure.
+  CHECK(summarise({{0.0, 0.0, 0, 0, 0}, {0.1, 0.7, 0, 0, 0}, {0.2, 0.5, 0, 0, 0}}, 0.5).overshoot == Approx(0.4));
+}
+
 TEST_CASE("A pull on the bilateral contact and a rise of V are reported", "[trace][summary]")
 {
   const auto s = summarise({{0.0, 0.5, 0, 0, 1.0},
