@@ -36,7 +36,7 @@ TEST_CASE("IDA runs agree with the exact solution of the semi-discrete closed lo
     }
     INFO(sensor << ": max |theta - exact| = " << dtheta << " rad, max |f - exact| = " << dforce
                 << " N, filtered " << dfiltered << " N");
-    CHECK(dtheta < 1e-7);  // rtol = 1e-8 on θ ~ 0.1 rad, accumulated over ~10^5 steps
+    CHECK(dtheta < 1e-7);  // the config's rtol = 1e-6 on θ ~ 0.1 rad: a local tolerance of 1e-7
     CHECK(dforce < 1e-3);
     CHECK(dfiltered < 1e-4);
   }

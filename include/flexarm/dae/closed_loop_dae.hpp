@@ -29,14 +29,15 @@ struct StateLayout {
   [[nodiscard]] Eigen::Index size() const { return mu() + n_constraints; }
 };
 
-/// Gear–Gupta–Leimkuhler stabilised form of M q̈ + C q̇ + K q = B(u + d) + Gᵀλ, G q = 0:
+/// Gear–Gupta–Leimkuhler stabilised form of M q̈ + C q̇ + K q = B(u + d) + Gᵀλ, G q = g(t)
+/// (g the prescribed hub motions, 0 in the rows of the contact and of locked hubs):
 ///
 ///     q̇ − v + Gᵀμ                 = 0      (differential, μ → 0 on exact solutions)
 ///     M v̇ + C v + K q − B(u + d) − Gᵀλ = 0  (differential)
 ///     ẋ − g(t, m, x)               = 0      (controller states, differential)
 ///     u − c(t, m, x)               = 0      (controller output, algebraic)
-///     G q                          = 0      (position constraint, algebraic)
-///     G v                          = 0      (velocity constraint, algebraic)
+///     G q − g(t)                   = 0      (position constraint, algebraic)
+///     G v − ġ(t)                   = 0      (velocity constraint, algebraic)
 ///
 /// with m the readings the controller binds (linear in q, v, v̇, u + d, λ). An optional output
 /// filter adds a second-order Butterworth low-pass of one reading (OutputFilter) as two more

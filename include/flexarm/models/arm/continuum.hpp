@@ -82,7 +82,8 @@ class ContinuumClosedLoop {
   /// The outputs' transforms per unit input: outputs × n_channels, Y(s) = G(s) w(s).
   [[nodiscard]] Eigen::MatrixXcd transfer(Complex s) const;
   /// det 𝒜(s) with `members` members (its zeros do not depend on them; its value up to a
-  /// positive factor and a sign does): throws Error when the factorisation fails.
+  /// positive factor and a sign does): 0 where 𝒜(s) is singular to its factorisation (s is a
+  /// root); throws Error where the determinant overflows.
   [[nodiscard]] Complex determinant(Complex s, int members) const;
   /// Members for which every member's transfer matrix at |s| ≤ s_abs stays below e^{3/2}.
   [[nodiscard]] int members_for(double s_abs) const;
