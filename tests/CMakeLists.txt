@@ -1,7 +1,8 @@
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
-# Sources mirror the headers they test (tests/<folder>/<header>.test.cpp).
+# Unit tests mirror the headers they test (tests/<folder>/<header>.test.cpp); the capability
+# tests of several headers together (reference, simulate, accuracy, exact) sit at the top.
 add_executable(flexarm_tests
   main.cpp
   fe/hermite_beam.test.cpp

@@ -16,6 +16,7 @@
 #include "flexarm/analysis/modes.hpp"
 #include "flexarm/config/load_scenario.hpp"
 #include "flexarm/error.hpp"
+#include "flexarm/math_constants.hpp"
 #include "flexarm/models/arm_options.hpp"
 #include "flexarm/reference.hpp"
 #include "flexarm/scenario_runner.hpp"
@@ -28,7 +29,6 @@ namespace {
 using flexarm::ConfigError;
 using flexarm::printable;
 
-constexpr double two_pi = 6.283185307179586476925286766559;
 
 void print_list(const char* key, const std::vector<double>& values, bool last = false)
 {
@@ -316,7 +316,7 @@ int modes(const ModesRequest& r)
                 long(plan.coordinates));
     const std::vector<double>& shown = r.exact ? exact : omega;
     std::vector<double> hz;
-    for (double w : shown) hz.push_back(w / two_pi);
+    for (double w : shown) hz.push_back(w / (2.0 * flexarm::pi));
     print_list("omega", shown);
     if (r.exact) print_list("fe_omega", omega);
     print_list("roundoff", roundoff);
@@ -341,10 +341,10 @@ int modes(const ModesRequest& r)
   for (std::size_t j = 0; j < omega.size(); ++j) {
     const std::string off = Eigen::Index(j) < fe.rigid ? "rigid" : number("%.1e", relative[j]);
     if (r.exact)
-      std::printf("  %4zu %22.15g %14.8g %22.15g %10.2e %10s\n", j + 1, exact[j], exact[j] / two_pi, omega[j],
+      std::printf("  %4zu %22.15g %14.8g %22.15g %10.2e %10s\n", j + 1, exact[j], exact[j] / (2.0 * flexarm::pi), omega[j],
                   exact[j] > 0.0 ? (omega[j] - exact[j]) / exact[j] : omega[j] - exact[j], off.c_str());
     else
-      std::printf("  %4zu %22.15g %14.8g %10s\n", j + 1, omega[j], omega[j] / two_pi, off.c_str());
+      std::printf("  %4zu %22.15g %14.8g %10s\n", j + 1, omega[j], omega[j] / (2.0 * flexarm::pi), off.c_str());
   }
   if (shapes) std::printf("  shapes            %s (%zu stations)\n", printable(shapes->path).c_str(), xs.size());
   return 0;

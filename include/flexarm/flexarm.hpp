@@ -4,6 +4,7 @@
 /// YAML loading is flexarm::config: include flexarm/config/load_scenario.hpp.
 #include "flexarm/version.hpp"
 #include "flexarm/error.hpp"
+#include "flexarm/math_constants.hpp"
 
 #include "flexarm/fe/element_traits.hpp"
 #include "flexarm/fe/quadrature.hpp"

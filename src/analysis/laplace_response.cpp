@@ -8,12 +8,12 @@
 #include <utility>
 
 #include "flexarm/error.hpp"
+#include "flexarm/math_constants.hpp"
 
 namespace flexarm::analysis {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 std::string str(Complex z)
 {
@@ -55,8 +55,8 @@ Complex newton(const LaplaceModel& m, Complex s, int level, const std::vector<Co
 /// Reduces the imaginary part of a logarithm to (−π, π].
 Complex reduce(Complex w)
 {
-  double im = std::remainder(w.imag(), 2 * kPi);
-  if (im <= -kPi) im += 2 * kPi;
+  double im = std::remainder(w.imag(), 2 * pi);
+  if (im <= -pi) im += 2 * pi;
   return {w.real(), im};
 }
 
@@ -84,7 +84,7 @@ class Winding {
         f0 = f1;
       }
     }
-    const double n = total / (2 * kPi);
+    const double n = total / (2 * pi);
     if (std::abs(n - std::round(n)) > 0.05) throw Error("find_poles: the winding number is not an integer");
     return int(std::lround(n));
   }
@@ -163,7 +163,7 @@ PoleSet find_poles(const LaplaceModel& model, const std::vector<Complex>& guesse
     const auto f = [&](Complex s) { return model.characteristic(s, level); };
     const double r = 50 * tol;
     std::vector<Complex> circle;
-    for (int k = 0; k < 8; ++k) circle.push_back(p + r * std::polar(1.0, 2 * kPi * k / 8));
+    for (int k = 0; k < 8; ++k) circle.push_back(p + r * std::polar(1.0, 2 * pi * k / 8));
     const int inside = winding(f, circle);
     if (inside > same) poles.push_back(p);
   }
@@ -258,7 +258,7 @@ auto circle_integral(const F& f, Complex c, double r, int n)
   using Value = decltype(f(c));
   Value sum;
   for (int k = 0; k < n; ++k) {
-    const Complex z = r * std::polar(1.0, 2 * kPi * (k + 0.5) / n);
+    const Complex z = r * std::polar(1.0, 2 * pi * (k + 0.5) / n);
     const Value v = f(c + z) * (z / double(n));
     if (k == 0) sum = v;
     else sum += v;
@@ -389,7 +389,7 @@ ResidueSeries::ResidueSeries(const LaplaceModel& model, const PoleSet& poles, co
     const bool fine = std::abs(c.imag()) > half;
     const int n = 64;
     for (int kq = 0; kq < n; ++kq) {
-      const Complex z = r * std::polar(1.0, 2 * kPi * (kq + 0.5) / n), s = c + z;
+      const Complex z = r * std::polar(1.0, 2 * pi * (kq + 0.5) / n), s = c + z;
       const Eigen::MatrixXcd G = model.transfer(s);
       for (std::size_t i = 0; i < inputs.size(); ++i) {
         const LaplaceInput& in = inputs[i];

@@ -10,12 +10,12 @@
 
 #include "flexarm/analysis/bisect.hpp"
 #include "flexarm/analysis/dynamic_stiffness.hpp"
+#include "flexarm/math_constants.hpp"
 
 namespace flexarm::models::endo {
 
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
 
 struct Dispersion {
   double mu1, mu2;  ///< roots μ = λ², μ₁ > μ₂ (μ₂ < 0 always)

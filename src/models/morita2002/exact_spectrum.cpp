@@ -8,11 +8,11 @@
 
 #include "flexarm/analysis/bisect.hpp"
 #include "flexarm/analysis/dynamic_stiffness.hpp"
+#include "flexarm/math_constants.hpp"
 
 namespace flexarm::models::morita2002 {
 
 namespace {
-constexpr double pi = 3.14159265358979323846;
 }
 
 double locked_motor_characteristic(const MoritaArm& arm, double omega)
