@@ -11,6 +11,7 @@
 #include "flexarm/analysis/linear_closed_loop.hpp"
 #include "flexarm/dae/closed_loop_dae.hpp"
 #include "flexarm/error.hpp"
+#include "flexarm/scenario_runner.hpp"
 #include "flexarm/models/arm/continuum.hpp"
 #include "flexarm/models/arm/description.hpp"
 #include "flexarm/models/arm/discretization.hpp"
@@ -26,12 +27,7 @@ using models::arm::ContinuumClosedLoop;
 /// the search itself; the series' frequency is bounded by what its spectrum resolves.
 constexpr int max_guess_elements = 128;
 
-std::string num(double v)
-{
-  char s[32];
-  std::snprintf(s, sizeof s, "%.4g", v);
-  return s;
-}
+std::string num(double v) { return readable(v, 4); }
 
 const models::arm::ContinuumArm& continuum_of(const models::BuiltModel& model)
 {
@@ -245,22 +241,6 @@ bool continuous(const trace::Column& c, const models::arm::ArmDescription& arm)
   return true;
 }
 
-/// The FE model's trace columns at its closed-loop equilibrium under the disturbance acting at
-/// t (where `run` starts with initial.state: equilibrium, and where a stable loop settles).
-std::vector<double> fe_static_row(const models::BuiltModel& model, const SimulationOptions& simulation, double t)
-{
-  dae::ClosedLoopDae dae(model.system, *model.controller, model.instrument);
-  Eigen::VectorXd d = Eigen::VectorXd::Zero(model.system.n_actuators());
-  for (const auto& p : simulation.disturbance.pulses)
-    if (p.start <= t && t < p.end) d[model.system.actuator(p.actuator)] += p.value;
-  dae.set_disturbance(d);
-  // F(t, y, 0) = 0 holds every equation, the algebraic ones included: (y, 0) is consistent.
-  const Eigen::VectorXd y = dae.steady_state(t), yp = Eigen::VectorXd::Zero(dae.size());
-  std::vector<double> row;
-  trace::evaluate(model.columns, dae, t, y, yp, row);
-  return row;
-}
-
 /// The motion of a prescribed hub as a Laplace input, or a refusal naming its config line.
 analysis::LaplaceInput motion_input(const models::arm::Hub& h, int channel, bool from_equilibrium)
 {
@@ -391,7 +371,7 @@ void check_statics(const analysis::ResidueSeries& series, const std::vector<Entr
 {
   for (const analysis::LaplaceInput& in : inputs)
     if (in.channel == ContinuumClosedLoop::slider_motion || in.channel == ContinuumClosedLoop::motor_motion) return;
-  const std::vector<double> fe = fe_static_row(model, simulation, simulation.t_end);
+  const std::vector<double> fe = static_row(model, simulation, simulation.t_end);
   const Eigen::VectorXd settled = series.final_value();
   Eigen::VectorXd magnitude = Eigen::VectorXd::Zero(settled.size());
   for (std::size_t i = 0; i < inputs.size(); ++i) magnitude += series.onset(i).magnitude;

@@ -8,8 +8,10 @@
 #include <string>
 
 #include "flexarm/analysis/linear_closed_loop.hpp"
+#include "flexarm/dae/closed_loop_dae.hpp"
 #include "flexarm/error.hpp"
 #include "flexarm/simulate.hpp"
+#include "flexarm/trace/columns.hpp"
 
 namespace flexarm {
 
@@ -210,6 +212,20 @@ trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOpt
   s.gains_proven = model.gains_proven;
   if (!model.gains_proven) s.spectral_abscissa = spectral_abscissa(model);
   return s;
+}
+
+std::vector<double> static_row(const models::BuiltModel& model, const SimulationOptions& simulation, double t)
+{
+  dae::ClosedLoopDae dae(model.system, *model.controller, model.instrument);
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(model.system.n_actuators());
+  for (const auto& p : simulation.disturbance.pulses)
+    if (p.start <= t && t < p.end) d[model.system.actuator(p.actuator)] += p.value;
+  dae.set_disturbance(d);
+  // F(t, y, 0) = 0 holds every equation, the algebraic ones included: (y, 0) is consistent.
+  const Eigen::VectorXd y = dae.steady_state(t), yp = Eigen::VectorXd::Zero(dae.size());
+  std::vector<double> row;
+  trace::evaluate(model.columns, dae, t, y, yp, row);
+  return row;
 }
 
 }  // namespace flexarm

@@ -28,12 +28,10 @@
 #include "signals.hpp"
 
 #include "flexarm/config/load_scenario.hpp"
-#include "flexarm/dae/closed_loop_dae.hpp"
 #include "flexarm/error.hpp"
 #include "flexarm/models/model.hpp"
 #include "flexarm/scenario_runner.hpp"
 #include "flexarm/simulate.hpp"
-#include "flexarm/trace/columns.hpp"
 #include "flexarm/trace/csv_writer.hpp"
 #include "flexarm/version.hpp"
 
@@ -485,10 +483,9 @@ std::vector<flexarm::models::EquilibriumRow> fe_static_state(const Scenario& sc,
   if (model.system.has_motions())
     throw flexarm::ConfigError(printable(sc.source) + ": a loop driven by a prescribed motion has no static state "
                                "(the motion moves it); flexsim run shows where it goes");
-  flexarm::dae::ClosedLoopDae dae(model.system, *model.controller, model.instrument);
-  const Eigen::VectorXd y = dae.steady_state(0.0), yp = Eigen::VectorXd::Zero(dae.size());
-  std::vector<double> row;
-  flexarm::trace::evaluate(model.columns, dae, 0.0, y, yp, row);
+  flexarm::SimulationOptions undisturbed = sc.simulation;
+  undisturbed.disturbance.pulses.clear();
+  const std::vector<double> row = flexarm::static_row(model, undisturbed, 0.0);
   const auto ends = [](const std::string& name, const char* tail) {
     const std::string t = tail;
     return name.size() >= t.size() && name.compare(name.size() - t.size(), t.size(), t) == 0;

@@ -37,6 +37,12 @@ struct FieldSink {
 [[nodiscard]] std::vector<double> field_stations(const models::BuiltModel& model, int count,
                                                  const std::vector<double>& given, const std::string& where);
 
+/// The trace row (t, then model.columns) at the closed loop's static state under the
+/// disturbance acting at t: where `run` starts with initial.state: equilibrium, and where a
+/// stable loop settles.
+[[nodiscard]] std::vector<double> static_row(const models::BuiltModel& model, const SimulationOptions& simulation,
+                                             double t);
+
 /// run_model with a field output as well. A non-finite field value is a SolverError too.
 trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOptions& options, const RowSink& sink,
                             const FieldSink& field);
