@@ -40,6 +40,8 @@ add_library(flexarm
   src/trace/columns.cpp
   src/trace/linear_rows.cpp
   src/trace/csv_writer.cpp
+  src/trace/csv_table.cpp
+  src/trace/trace_difference.cpp
   src/trace/run_summary.cpp
   src/analysis/null_space.cpp
   src/analysis/statics.cpp

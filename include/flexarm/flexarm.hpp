@@ -34,6 +34,8 @@
 #include "flexarm/trace/columns.hpp"
 #include "flexarm/trace/linear_rows.hpp"
 #include "flexarm/trace/run_summary.hpp"
+#include "flexarm/trace/trace_difference.hpp"
+#include "flexarm/trace/csv_table.hpp"
 #include "flexarm/trace/csv_writer.hpp"
 
 #include "flexarm/analysis/null_space.hpp"

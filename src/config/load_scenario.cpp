@@ -413,6 +413,7 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
   for (const auto& kv : root) present.push_back(kv.first.as<std::string>());
   Scenario s;
   s.source = path;
+  s.text = content;
   s.model = Section(reader, root, "", present).choice("model", default_model, names);
   const ModelParser& parser = models.at(s.model);
   std::vector<std::string> keys{"model"};

@@ -74,6 +74,43 @@ std::string partial_name(const std::string& target, int n)
   return beside(target, fitted(directory_of(target), "", stem_of(name_of(target)), suffix));
 }
 
+/// Creates ".<name>.XXXXXX.tmp" exclusively beside `out`'s target, with the mode (and owner) a
+/// plain create or the file it replaces would have; returns its descriptor and sets `name`.
+int create_temporary(const OutputTarget& out, std::string& name)
+{
+  const std::string origin = out.origin.empty() ? "" : out.origin + ": ";
+  const std::string dir = directory_of(out.target);
+  const std::string pattern = beside(out.target, fitted(dir, ".", name_of(out.target), ".XXXXXX.tmp"));
+  std::vector<char> chars(pattern.begin(), pattern.end());
+  chars.push_back('\0');
+  const int fd = ::mkostemps(chars.data(), 4, O_CLOEXEC);  // O_CREAT | O_EXCL: never an existing file
+  if (fd < 0)
+    throw ConfigError(origin + quoted(out.path) + ": cannot create a temporary file in " + quoted(dir) + ": " +
+                      reason(errno));
+  name = chars.data();
+  // mkstemp makes the file 0600.
+  struct stat st {};
+  if (::stat(out.target.c_str(), &st) == 0) {
+    (void)::fchmod(fd, st.st_mode & 07777);
+    if (::geteuid() == 0) (void)::fchown(fd, st.st_uid, st.st_gid);
+  } else {
+    const mode_t mask = ::umask(0);
+    ::umask(mask);
+    (void)::fchmod(fd, 0666 & ~mask);
+  }
+  return fd;
+}
+
+/// Makes a rename in `file`'s directory durable; a file system that cannot is no reason to fail.
+void sync_directory_of(const std::string& file)
+{
+  const int dir = ::open(directory_of(file).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dir >= 0) {
+    (void)::fsync(dir);
+    ::close(dir);
+  }
+}
+
 /// rename(2) that never replaces a file: false, errno EEXIST, when `to` exists.
 bool rename_new(const std::string& from, const std::string& to)
 {
@@ -269,26 +306,7 @@ CsvWriter::CsvWriter(OutputTarget target, std::vector<std::string> columns)
       throw ConfigError(origin + quoted(out_.path) + ": cannot use descriptor " + std::to_string(out_.descriptor) +
                         ": " + reason(errno));
   } else {
-    const std::string dir = directory_of(out_.target);
-    const std::string pattern = beside(out_.target, fitted(dir, ".", name_of(out_.target), ".XXXXXX.tmp"));
-    std::vector<char> name(pattern.begin(), pattern.end());
-    name.push_back('\0');
-    fd_ = ::mkostemps(name.data(), 4, O_CLOEXEC);  // O_CREAT | O_EXCL: never an existing file
-    if (fd_ < 0)
-      throw ConfigError(origin + quoted(out_.path) + ": cannot create a temporary file in " + quoted(dir) + ": " +
-                        reason(errno));
-    temporary_ = name.data();
-    // mkstemp makes the file 0600; give it the mode (and owner) a plain create or the file it
-    // replaces would have.
-    struct stat st {};
-    if (::stat(out_.target.c_str(), &st) == 0) {
-      (void)::fchmod(fd_, st.st_mode & 07777);
-      if (::geteuid() == 0) (void)::fchown(fd_, st.st_uid, st.st_gid);
-    } else {
-      const mode_t mask = ::umask(0);
-      ::umask(mask);
-      (void)::fchmod(fd_, 0666 & ~mask);
-    }
+    fd_ = create_temporary(out_, temporary_);
   }
   for (std::size_t i = 0; i < columns_.size(); ++i) {
     buffer_ += columns_[i];
@@ -370,11 +388,7 @@ void CsvWriter::commit()
   if (streamed()) return;
   if (::rename(temporary_.c_str(), out_.target.c_str()) != 0) fail("cannot move the trace into place", errno);
   temporary_.clear();
-  const int dir = ::open(directory_of(out_.target).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dir >= 0) {  // make the rename durable; a file system that cannot is no reason to fail
-    (void)::fsync(dir);
-    ::close(dir);
-  }
+  sync_directory_of(out_.target);
 }
 
 std::string CsvWriter::keep_partial()
@@ -411,6 +425,36 @@ std::string CsvWriter::keep_partial()
   temporary_.clear();  // the rows stay where they are
   throw WriteError(quoted(out_.partial) + ": cannot keep the partial trace (" + reason(error) + "); its rows are in " +
                    quoted(left));
+}
+
+void write_text_file(const OutputTarget& target, const std::string& text)
+{
+  if (target.descriptor >= 0) throw Error("write_text_file: " + quoted(target.path) + " is a stream, not a file");
+  std::string temporary;
+  const int fd = create_temporary(target, temporary);
+  const auto fail = [&](const std::string& doing, int error) {
+    ::close(fd);
+    ::unlink(temporary.c_str());
+    throw WriteError(quoted(target.target) + ": " + doing + ": " + reason(error));
+  };
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) fail("writing failed", n < 0 ? errno : ENOSPC);
+    done += std::size_t(n);
+  }
+  if (::fsync(fd) != 0 && errno != EINVAL) fail("writing failed (fsync)", errno);
+  if (::close(fd) != 0 && errno != EINTR) {
+    ::unlink(temporary.c_str());
+    throw WriteError(quoted(target.target) + ": writing failed: " + reason(errno));
+  }
+  if (::rename(temporary.c_str(), target.target.c_str()) != 0) {
+    const int error = errno;
+    ::unlink(temporary.c_str());
+    throw WriteError(quoted(target.target) + ": cannot move the file into place: " + reason(error));
+  }
+  sync_directory_of(target.target);
 }
 
 }  // namespace flexarm::trace

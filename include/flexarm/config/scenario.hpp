@@ -29,6 +29,7 @@ struct FieldOutput {
 /// section, parsed by that model's parser into a ModelSpec.
 struct Scenario {
   std::string source;  ///< the config file it came from (for messages)
+  std::string text;    ///< the config's text as read (a trace's provenance)
   std::string model;   ///< the config's `model`, e.g. "morita2002"
   std::shared_ptr<const models::ModelSpec> spec;
   SimulationOptions simulation;

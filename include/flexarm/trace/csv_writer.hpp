@@ -40,6 +40,12 @@ struct OutputTarget {
 /// boundary) where the name would exceed the directory's limit on a name's length.
 [[nodiscard]] std::string derived_name(const std::string& path, const std::string& suffix);
 
+/// Writes `text` as the whole of a file `target` (checked by check_output; not a descriptor)
+/// the way CsvWriter writes a trace: into a temporary file beside it, flushed, fsynced and
+/// renamed onto it, so that the file appears only complete. Throws WriteError naming the file
+/// and the system's reason (the temporary file removed).
+void write_text_file(const OutputTarget& target, const std::string& text);
+
 /// Writes a uniquely named temporary file ".<name>.XXXXXX.tmp" (the name shortened where it
 /// would be too long), created exclusively beside the target, while running; commit() flushes,
 /// fsyncs and renames it onto the target, and keep_partial() moves its complete rows to a

@@ -1,24 +1,25 @@
-#include "analysis_verbs.hpp"
-#include "output_file.hpp"
-#include "signals.hpp"
-
+// flexsim modes: natural frequencies (with round-off bounds) and mode shapes of the arm a
+// config describes, and with --exact the continuum arm's.
 #include <algorithm>
 #include <cmath>
-#include <complex>
 #include <cstdio>
 #include <limits>
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
-#include "flexarm/analysis/linear_closed_loop.hpp"
+#include "../output_file.hpp"
+#include "../signals.hpp"
+#include "../verb.hpp"
+
 #include "flexarm/analysis/modes.hpp"
 #include "flexarm/config/load_scenario.hpp"
 #include "flexarm/error.hpp"
 #include "flexarm/math_constants.hpp"
 #include "flexarm/models/arm_options.hpp"
-#include "flexarm/reference.hpp"
 #include "flexarm/scenario_runner.hpp"
 #include "flexarm/trace/csv_writer.hpp"
 
@@ -29,13 +30,18 @@ namespace {
 using flexarm::ConfigError;
 using flexarm::printable;
 
+struct ModesRequest {
+  ConfigInput input;
+  std::string hub = "locked";  ///< locked | free
+  int count = 10;
+  bool exact = false;
+  std::string format = "text";  ///< text | json
+  std::optional<std::string> shapes;  ///< CSV path of the mode shapes
+  int stations = 21;
+  std::string method = "auto";  ///< auto | dense | lanczos
+};
 
-void print_list(const char* key, const std::vector<double>& values, bool last = false)
-{
-  std::printf("  \"%s\": [", key);
-  for (std::size_t i = 0; i < values.size(); ++i) std::printf("%s%.17g", i ? ", " : "", values[i]);
-  std::printf("]%s\n", last ? "" : ",");
-}
+std::string number(const char* format, double value) { return flexarm::models::format_number(format, value); }
 
 /// The mode shapes as a long CSV: mode, omega, x, then the model's field quantities; returns
 /// the exit code (write_guarded).
@@ -71,16 +77,6 @@ int write_shapes(const flexarm::trace::OutputTarget& target, const flexarm::mode
         return std::string(where);
       });
 }
-
-std::string number(const char* format, double value) { return flexarm::models::format_number(format, value); }
-
-/// The most a solve may take before `modes` refuses it, on the machine its cost model was
-/// measured on (docs/validation.md §11).
-constexpr double max_solve_seconds = 120.0;
-/// spectrum's dense eigen-decomposition with both eigenvector sets (for each eigenvalue's error
-/// bound): CPU seconds per n³ states, measured on Morita's full arm on a 2-core machine
-/// (20 s at n = 1026, 160 s at n = 2050).
-constexpr double dense_spectrum_seconds_per_n3 = 1.9e-8;
 
 /// The most exact roots `modes --exact` computes: each Wittrick–Williams count is a dense
 /// eigenvalue problem whose size grows with the root, and there are as many counts as roots.
@@ -162,11 +158,11 @@ constexpr int anchor_elements = 64;
 /// (nullopt if the config cannot be rebuilt so), hubs held as `locked` says.
 std::optional<RoundoffAnchor> reference_anchor(const ModesRequest& r, bool locked)
 {
-  std::vector<std::string> sets = r.sets;
+  std::vector<std::string> sets = r.input.sets;
   for (const char* s : {"discretization.modes=all", "damping.modal_ratio=0"}) sets.emplace_back(s);
   sets.push_back("discretization.elements=" + std::to_string(anchor_elements));
   try {
-    const flexarm::config::Scenario sc = flexarm::config::load_scenario(r.config, sets);
+    const flexarm::config::Scenario sc = flexarm::config::load_scenario(r.input.config, sets);
     const flexarm::models::BuiltModel model = sc.spec->build();
     const std::vector<Eigen::Index> held =
         locked ? model.hub_coordinates : flexarm::analysis::held_by_constraints(model.system, model.hub_coordinates);
@@ -236,20 +232,11 @@ std::string describe_hubs(const flexarm::models::BuiltModel& model, bool locked,
   return held.empty() ? "hubs free" : "--hub free: " + text;
 }
 
-}  // namespace
-
-flexarm::config::Scenario load_config(const std::string& config, const std::vector<std::string>& sets)
-{
-  flexarm::config::Scenario sc = flexarm::config::load_scenario(config, sets);
-  for (const auto& note : sc.notes) std::fprintf(stderr, "flexsim: note: %s\n", printable(note, 4000).c_str());
-  return sc;
-}
-
 int modes(const ModesRequest& r)
 {
-  const flexarm::config::Scenario sc = load_config(r.config, r.sets);
+  const flexarm::config::Scenario sc = load_config(r.input);
   std::optional<flexarm::trace::OutputTarget> shapes;  // checked before any work
-  if (r.shapes) shapes = flexarm::trace::check_output(*r.shapes, {r.config}, "--shapes", "the mode shapes");
+  if (r.shapes) shapes = flexarm::trace::check_output(*r.shapes, {r.input.config}, "--shapes", "the mode shapes");
   const bool locked = r.hub == "locked";
   // Round-off on a mesh finer than anchor_elements: predicted from the arm on that mesh before
   // this one is built, then checked on the figures computed.
@@ -306,22 +293,26 @@ int modes(const ModesRequest& r)
   const std::string hubs = describe_hubs(model, locked, held);
   const bool fewer = std::size_t(r.count) > omega.size();
   if (r.format == "json") {
-    std::printf("{\n  \"model\": \"%s\",\n  \"hub\": \"%s\",\n  \"method\": \"%s\",\n  \"coordinates\": %ld,\n",
-                model.name.c_str(), r.hub.c_str(), fe.method.c_str(), long(model.system.n_dofs()));
-    std::string names;
+    Json held_names = Json::array();
     for (std::size_t i = 0; i < model.hub_coordinates.size() && i < model.hub_names.size(); ++i)
       if (std::find(held.begin(), held.end(), model.hub_coordinates[i]) != held.end())
-        names += (names.empty() ? "\"" : ", \"") + model.hub_names[i] + "\"";
-    std::printf("  \"held\": [%s],\n  \"requested\": %d,\n  \"available\": %ld,\n", names.c_str(), r.count,
-                long(plan.coordinates));
+        held_names.push_back(model.hub_names[i]);
     const std::vector<double>& shown = r.exact ? exact : omega;
     std::vector<double> hz;
     for (double w : shown) hz.push_back(w / (2.0 * flexarm::pi));
-    print_list("omega", shown);
-    if (r.exact) print_list("fe_omega", omega);
-    print_list("roundoff", roundoff);
-    print_list("hz", hz, true);
-    std::printf("}\n");
+    Json j;
+    j["model"] = model.name;
+    j["hub"] = r.hub;
+    j["method"] = fe.method;
+    j["coordinates"] = long(model.system.n_dofs());
+    j["held"] = held_names;
+    j["requested"] = r.count;
+    j["available"] = long(plan.coordinates);
+    j["omega"] = finite_list(shown);
+    if (r.exact) j["fe_omega"] = finite_list(omega);
+    j["roundoff"] = finite_list(roundoff);
+    j["hz"] = finite_list(hz);
+    print_json(j);
     return 0;
   }
   std::printf("natural modes of %s (%s; %s): %s, %s\n", printable(sc.source).c_str(), model.discretization.c_str(),
@@ -350,228 +341,36 @@ int modes(const ModesRequest& r)
   return 0;
 }
 
-namespace {
-
-/// −re/|λ|: a mode's damping ratio (0 at λ = 0).
-double damping_ratio(std::complex<double> l) { return std::abs(l) > 0.0 ? -l.real() / std::abs(l) : 0.0; }
-
-/// The JSON object's last two keys: `eigenvalues` as [re, im] pairs and their `damping_ratio`.
-void print_eigenvalues(const std::vector<std::complex<double>>& eig)
-{
-  std::printf("  \"eigenvalues\": [");
-  for (std::size_t i = 0; i < eig.size(); ++i) std::printf("%s[%.17g, %.17g]", i ? ", " : "", eig[i].real(), eig[i].imag());
-  std::printf("],\n  \"damping_ratio\": [");
-  for (std::size_t i = 0; i < eig.size(); ++i) std::printf("%s%.17g", i ? ", " : "", damping_ratio(eig[i]));
-  std::printf("]\n}\n");
-}
-
-/// The continuum closed loop's poles (spectrum --exact), with the instrument's two as in the FE
-/// spectrum; a failed search is a solver failure (exit 3).
-int exact_spectrum(const flexarm::config::Scenario& sc, const flexarm::models::BuiltModel& model,
-                   const SpectrumRequest& r)
-{
-  flexarm::ReferenceOptions options;
-  options.frequency = r.frequency;
-  options.frequency_source = "--frequency";
-  flexarm::ContinuumSearch search;
-  try {
-    search = flexarm::continuum_search(model, options);
-  } catch (const ConfigError&) {
-    throw;
-  } catch (const flexarm::Error& e) {
-    throw flexarm::SolverError(0.0, std::string("the exact closed-loop poles: ") + e.what());
-  }
-  const flexarm::analysis::PoleSet& set = search.poles;
-  std::vector<std::complex<double>> eig = set.poles;
-  if (model.instrument.bandwidth > 0.0)
-    eig.push_back(model.instrument.bandwidth * std::complex<double>(-1.0, 1.0) / std::sqrt(2.0));
-  std::sort(eig.begin(), eig.end(), [](auto a, auto b) {
-    return a.imag() != b.imag() ? a.imag() < b.imag() : a.real() > b.real();
-  });
-  double abscissa = -std::numeric_limits<double>::infinity();
-  for (const auto& e : eig) abscissa = std::max(abscissa, e.real());
-  if (r.count && std::size_t(*r.count) < eig.size()) eig.resize(std::size_t(*r.count));
-  if (r.format == "json") {
-    std::printf("{\n  \"model\": \"%s\",\n  \"controller\": \"%s\",\n  \"exact\": true,\n", model.name.c_str(),
-                model.controller->name().c_str());
-    std::printf("  \"rectangle\": [%.17g, %.17g, %.17g],\n  \"counted\": %d,\n", set.re_min, set.re_max, set.im_max,
-                set.counted);
-    std::printf("  \"fe_left_out\": %d,\n", search.left_out);
-    std::printf("  \"spectral_abscissa\": %.17g,\n", abscissa);
-    print_eigenvalues(eig);
-    return 0;
-  }
-  std::printf("exact closed-loop poles of %s (the continuum arm; %s control)\n", printable(sc.source).c_str(),
-              model.controller->name().c_str());
-  std::printf("  %d poles in re [%.6g, %.6g] 1/s, im [0, %.6g] rad/s, each counted by the argument principle%s\n",
-              set.counted, set.re_min, set.re_max, set.im_max,
-              model.instrument.bandwidth > 0.0 ? "; plus the force instrument's pole" : "");
-  std::printf("  every FE closed-loop eigenvalue with |im| up to 1.2 x %.6g rad/s lies in it", set.im_max);
-  if (search.left_out > 0) std::printf(", but %d left of it (%s)", search.left_out, search.reason.c_str());
-  std::printf("\n");
-  std::printf("  spectral abscissa %.9g 1/s of the poles listed (the slowest decay rate there is its negative)\n", abscissa);
-  std::printf("  %4s %22s %22s %12s\n", "", "re [1/s]", "im [rad/s]", "zeta");
-  for (std::size_t i = 0; i < eig.size(); ++i)
-    std::printf("  %4zu %22.15g %22.15g %12.4e\n", i + 1, eig[i].real(), eig[i].imag(), damping_ratio(eig[i]));
-  return 0;
-}
 
 }  // namespace
 
-int spectrum(const SpectrumRequest& r)
+Verb add_modes(CLI::App& app)
 {
-  const flexarm::config::Scenario sc = load_config(r.config, r.sets);
-  // The dense closed loop's size and time, from the config before the build where it says
-  // it: refused beyond max_solve_seconds, as modes refuses, and announced beyond a few seconds.
-  const auto check_states = [&](Eigen::Index coordinates, Eigen::Index constraints, bool announce) {
-    const Eigen::Index states = 2 * (coordinates - constraints) + 2;
-    const double n = double(states), seconds = dense_spectrum_seconds_per_n3 * n * n * n;
-    if (states > 6000 || seconds > max_solve_seconds)
-      throw ConfigError(printable(sc.source) + ": the closed loop has about " + std::to_string(states) +
-                        " states; spectrum solves it densely, which would take " +
-                        flexarm::format_duration(seconds) + " (at most " + number("%.0f", max_solve_seconds) +
-                        " s, and 6000 states): use fewer elements or a modal arm (discretization.modes)");
-    if (announce && seconds > flexarm::announced_seconds)
-      std::fprintf(stderr, "flexsim: note: the dense eigen-decomposition of the closed loop's %ld states takes %s\n",
-                   long(states), flexarm::format_duration(seconds).c_str());
-  };
-  if (!r.exact && sc.size) check_states(sc.size->coordinates, sc.size->constraints, true);
-  const flexarm::models::BuiltModel model = sc.spec->build();
-  if (r.exact) return exact_spectrum(sc, model, r);
-  const flexarm::dae::MechanicalSystem& system = model.system;
-  check_states(system.n_dofs(), system.n_constraints(), !sc.size);
-  const flexarm::analysis::ClosedLoopSpectrum spectrum =
-      flexarm::analysis::closed_loop_spectrum(system, *model.controller, model.instrument);
-  std::vector<std::complex<double>> eig = spectrum.eigenvalues;
-  std::vector<double> errors = spectrum.errors;
-  const double abscissa = spectrum.abscissa;
-  // What a real part can be trusted to: the eigensolver's backward error, ε·max|λ| (a
-  // barely damped high mode's real part below it is not resolved); each eigenvalue's own
-  // bound multiplies that by its condition.
-  const double roundoff = 2.220446049250313e-16 * spectrum.largest;
-  if (!spectrum.resolved()) {
-    char what[400];
-    std::snprintf(what, sizeof what,
-                  "spectrum: round-off leaves the spectral abscissa (%.3g 1/s) anywhere in [%.3g, %.3g] 1/s: an "
-                  "eigenvalue there is too ill-conditioned for double precision (the inputs' scales lie too far "
-                  "apart: a mode damped far beyond critical, a stiffness or gain orders of magnitude from the others)",
-                  abscissa, spectrum.abscissa_low, spectrum.abscissa_high);
-    throw flexarm::SolverError(0.0, what);
-  }
-  if (r.count && std::size_t(*r.count) < eig.size()) {
-    eig.resize(std::size_t(*r.count));
-    errors.resize(std::size_t(*r.count));
-  }
-  const double margin = std::max(abscissa - spectrum.abscissa_low, spectrum.abscissa_high - abscissa);
-
-  if (r.format == "json") {
-    std::printf("{\n  \"model\": \"%s\",\n  \"controller\": \"%s\",\n  \"states\": %ld,\n", model.name.c_str(),
-                model.controller->name().c_str(), long(spectrum.states));
-    std::printf("  \"spectral_abscissa\": %.17g,\n  \"roundoff\": %.17g,\n", abscissa, roundoff);
-    std::printf("  \"abscissa_error\": %.17g,\n", margin);
-    print_list("errors", errors);
-    print_eigenvalues(eig);
-    return 0;
-  }
-  std::printf("closed-loop spectrum of %s (%s; %s control, %ld states)\n", printable(sc.source).c_str(),
-              model.discretization.c_str(), model.controller->name().c_str(), long(spectrum.states));
-  std::printf("  spectral abscissa %.9g 1/s +- %.2g (the slowest decay rate is its negative)\n", abscissa, margin);
-  if (spectrum.abscissa_low <= 0.0 && spectrum.abscissa_high >= 0.0)
-    std::printf("                    0 is within round-off of it (eps max|lambda| = %.2g 1/s): no decay margin is "
-                "resolved\n", roundoff);
-  std::printf("  %4s %22s %22s %12s %10s\n", "", "re [1/s]", "im [rad/s]", "zeta", "+- [1/s]");
-  for (std::size_t i = 0; i < eig.size(); ++i)
-    std::printf("  %4zu %22.15g %22.15g %12.4e %10.2g\n", i + 1, eig[i].real(), eig[i].imag(), damping_ratio(eig[i]),
-                errors[i]);
-  return 0;
-}
-
-
-int reference(const ReferenceRequest& r)
-{
-  const flexarm::config::Scenario sc = load_config(r.config, r.sets);
-  flexarm::trace::OutputTarget target;
-  if (r.output) {
-    target = flexarm::trace::check_output(*r.output, {r.config}, "-o", "the reference");
-  } else {
-    const std::string fallback = flexarm::trace::derived_name(sc.output_file, "_reference.csv");
-    const std::string origin = "the default reference name (" + printable(fallback) + ")";
-    if (!sc.output_file_given) refuse_descriptor_stem(r.config, origin);
-    target = flexarm::trace::check_output(fallback, {r.config}, origin, "the reference");
-  }
-  const flexarm::models::BuiltModel model = sc.spec->build();
-  flexarm::ReferenceOptions options;
-  options.frequency = r.frequency;
-  options.frequency_source = "--frequency";
-  // Rows are written as they are computed; the file opens at the first, when the columns are
-  // known. The summary's figures are gathered on the way: per column its value at t_end and
-  // its largest error estimate, overall and after 0.1 s.
-  std::unique_ptr<OutputFile> out;
-  std::vector<OutputFile*> outputs;  // write_guarded reads it after a failure: then it holds `out`
-  std::vector<double> last, worst, late;
-  long rows = 0;
-  flexarm::ReferenceTrace trace;
-  const auto observe = [&](const flexarm::ReferenceTrace& so_far, const std::vector<double>& row) {
-    for (const double v : row)
-      if (!std::isfinite(v)) throw flexarm::SolverError(row[0], "the continuum reference is not finite");
-    if (!out) {
-      out = std::make_unique<OutputFile>(target, so_far.header);
-      outputs.push_back(out.get());
-      worst.assign(so_far.units.size(), 0.0);
-      late = worst;
-    }
-    out->write(row);
-    last = row;
-    ++rows;
-    const std::size_t n = worst.size();
-    for (std::size_t j = 0; j < n; ++j) {
-      worst[j] = std::max(worst[j], row[1 + n + j]);
-      if (row[0] >= 0.1) late[j] = std::max(late[j], row[1 + n + j]);
-    }
-    stop_if_asked();
-  };
-  const int code = write_guarded(
-      outputs,
-      [&] {
-        try {
-          trace = flexarm::reference(model, sc.simulation, options, observe);
-        } catch (const ConfigError&) {
-          throw;
-        } catch (const flexarm::SolverError&) {
-          throw;
-        } catch (const flexarm::WriteError&) {
-          throw;
-        } catch (const flexarm::Error& e) {
-          throw flexarm::SolverError(last.empty() ? 0.0 : last[0], std::string("the continuum reference: ") + e.what());
-        }
-        if (out) out->commit();
-      },
-      [&] {
-        char at[64] = "";
-        if (!last.empty()) std::snprintf(at, sizeof at, "t = %.9g s", last[0]);
-        return std::string(at);
-      });
-  if (code != 0) return code;
-  if (r.quiet) return 0;
-  std::printf("continuum reference of %s (%s control)\n", printable(sc.source).c_str(), model.controller->name().c_str());
-  std::printf("  poles             %d in re [%.6g, %.6g] 1/s, im [0, %.6g] rad/s (argument principle), %zu terms\n",
-              trace.poles.counted, trace.poles.re_min, trace.poles.re_max, trace.poles.im_max, trace.terms);
-  if (trace.left_out > 0)
-    std::printf("                    %d FE eigenvalues left of re_min (%s): counted in the error estimate\n",
-                trace.left_out, trace.left_out_reason.c_str());
-  if (trace.abscissa > 0.0)
-    std::printf("  unstable          the closed loop grows like e^(%.6g t): the series has its growing poles\n",
-                trace.abscissa);
-  std::printf("  %-24s %16s %16s %12s\n", "column", "at t_end", "max |error est.|", "after 0.1 s");
-  for (std::size_t j = 0; j < worst.size(); ++j)
-    std::printf("  %-24s %16.9g %16.3g %12.3g\n", trace.header[1 + j].c_str(), last[1 + j], worst[j], late[j]);
-  if (!trace.skipped.empty()) {
-    std::printf("  not in the reference (no continuum value):");
-    for (const auto& s : trace.skipped) std::printf(" %s", s.c_str());
-    std::printf("\n");
-  }
-  std::printf("  trace             %s (%ld rows)\n", printable(target.path).c_str(), rows);
-  return 0;
+  auto r = std::make_shared<ModesRequest>();
+  CLI::App* cmd = app.add_subcommand("modes", "natural frequencies and mode shapes of the arm the config describes");
+  add_config_options(*cmd, r->input);
+  cmd->add_option("--hub", r->hub,
+                  "locked (hub coordinates held) or free (held only where the config's drive is locked or prescribed)")
+      ->check(CLI::IsMember({"locked", "free"}))
+      ->capture_default_str();
+  cmd->add_option("--count", r->count, "how many of the lowest modes")->check(CLI::Range(1, 100000))->capture_default_str();
+  cmd->add_flag("--exact", r->exact,
+                "also the continuum arm's exact frequencies (counted by Wittrick-Williams), hubs held as the FE's");
+  add_format_option(*cmd, r->format);
+  cmd->add_option("--method", r->method,
+                  "eigensolver: auto (dense up to 1500 free coordinates), dense, or lanczos (sparse shift-invert)")
+      ->check(CLI::IsMember({"auto", "dense", "lanczos"}))
+      ->capture_default_str();
+  CLI::Option* shapes = cmd->add_option("--shapes", r->shapes, "write the mode shapes to this CSV (mode,omega,x,<field>)");
+  cmd->add_option("--stations", r->stations, "stations of --shapes along the arm (with --shapes only)")
+      ->check(CLI::Range(2, 100000))
+      ->needs(shapes)
+      ->capture_default_str();
+  cmd->footer("The model as configured: a modal arm (discretization.modes) gives its basis' modes; "
+              "--set discretization.modes=all the full FE arm's.\nEach FE frequency carries a round-off bound "
+              "(K's condition grows like N^4): above 1e-6 a warning, above 1e-2 a refusal naming the largest "
+              "N (docs/validation.md section 11).");
+  return {cmd, [r] { return modes(*r); }};
 }
 
 }  // namespace flexsim

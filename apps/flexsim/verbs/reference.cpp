@@ -1,0 +1,168 @@
+// flexsim reference: the continuum closed loop's exact response (a residue series over its
+// poles) as a trace with an error estimate per column, and a sidecar saying what produced it.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "../output_file.hpp"
+#include "../sidecar.hpp"
+#include "../signals.hpp"
+#include "../verb.hpp"
+
+#include "flexarm/error.hpp"
+#include "flexarm/reference.hpp"
+#include "flexarm/trace/csv_writer.hpp"
+
+namespace flexsim {
+
+namespace {
+
+using flexarm::ConfigError;
+using flexarm::printable;
+
+struct ReferenceRequest {
+  ConfigInput input;
+  std::optional<std::string> output;  ///< default: <trace stem>_reference.csv
+  double frequency = 0.0;             ///< poles up to this |im| [rad/s] (0: the default)
+  bool quiet = false;
+};
+
+int reference(const ReferenceRequest& r)
+{
+  const flexarm::config::Scenario sc = load_config(r.input);
+  flexarm::trace::OutputTarget target;
+  if (r.output) {
+    target = flexarm::trace::check_output(*r.output, {r.input.config}, "-o", "the reference");
+  } else {
+    const std::string fallback = flexarm::trace::derived_name(sc.output_file, "_reference.csv");
+    const std::string origin = "the default reference name (" + printable(fallback) + ")";
+    if (!sc.output_file_given) refuse_descriptor_stem(r.input.config, origin);
+    target = flexarm::trace::check_output(fallback, {r.input.config}, origin, "the reference");
+  }
+  const std::optional<flexarm::trace::OutputTarget> sidecar = sidecar_target(target, {r.input.config});
+  const flexarm::models::BuiltModel model = sc.spec->build();
+  flexarm::ReferenceOptions options;
+  options.frequency = r.frequency;
+  options.frequency_source = "--frequency";
+  // Rows are written as they are computed; the file opens at the first, when the columns are
+  // known. The summary's figures are gathered on the way: per column its value at t_end and
+  // its largest error estimate, overall and after 0.1 s.
+  std::unique_ptr<OutputFile> out;
+  std::vector<OutputFile*> outputs;  // write_guarded reads it after a failure: then it holds `out`
+  std::vector<double> last, worst, late;
+  long rows = 0;
+  flexarm::ReferenceTrace trace;
+  const auto observe = [&](const flexarm::ReferenceTrace& so_far, const std::vector<double>& row) {
+    for (const double v : row)
+      if (!std::isfinite(v)) throw flexarm::SolverError(row[0], "the continuum reference is not finite");
+    if (!out) {
+      out = std::make_unique<OutputFile>(target, so_far.header);
+      outputs.push_back(out.get());
+      worst.assign(so_far.units.size(), 0.0);
+      late = worst;
+    }
+    out->write(row);
+    last = row;
+    ++rows;
+    const std::size_t n = worst.size();
+    for (std::size_t j = 0; j < n; ++j) {
+      worst[j] = std::max(worst[j], row[1 + n + j]);
+      if (row[0] >= 0.1) late[j] = std::max(late[j], row[1 + n + j]);
+    }
+    stop_if_asked();
+  };
+  const int code = write_guarded(
+      outputs,
+      [&] {
+        try {
+          trace = flexarm::reference(model, sc.simulation, options, observe);
+        } catch (const ConfigError&) {
+          throw;
+        } catch (const flexarm::SolverError&) {
+          throw;
+        } catch (const flexarm::WriteError&) {
+          throw;
+        } catch (const flexarm::Error& e) {
+          throw flexarm::SolverError(last.empty() ? 0.0 : last[0], std::string("the continuum reference: ") + e.what());
+        }
+        if (out) out->commit();
+      },
+      [&] {
+        char at[64] = "";
+        if (!last.empty()) std::snprintf(at, sizeof at, "t = %.9g s", last[0]);
+        return std::string(at);
+      });
+  if (code != 0) return code;
+  if (sidecar) {
+    Json j = provenance("reference", r.input, sc);
+    j["method"] = "residue series over the continuum closed loop's poles";
+    std::vector<std::string> units{"s"};  // t, the columns, then their error estimates
+    for (int twice = 0; twice < 2; ++twice) units.insert(units.end(), trace.units.begin(), trace.units.end());
+    j["columns"] = column_list(trace.header, units);
+    Json columns = Json::object();
+    for (std::size_t c = 0; c < worst.size(); ++c)
+      columns[trace.header[1 + c]] = {{"at_t_end", finite_or_null(last[1 + c])},
+                                      {"max_error_estimate", finite_or_null(worst[c])},
+                                      {"max_error_estimate_after_0.1_s", finite_or_null(late[c])}};
+    j["summary"] = {{"poles",
+                     {{"counted", trace.poles.counted},
+                      {"rectangle", finite_list({trace.poles.re_min, trace.poles.re_max, trace.poles.im_max})}}},
+                    {"terms", trace.terms},
+                    {"fe_left_out", trace.left_out},
+                    {"abscissa", finite_or_null(trace.abscissa)},
+                    {"not_in_reference", trace.skipped},
+                    {"rows", rows},
+                    {"columns", columns}};
+    write_sidecar(*sidecar, target.path, j);
+  }
+  if (r.quiet) return 0;
+  std::printf("continuum reference of %s (%s control)\n", printable(sc.source).c_str(), model.controller->name().c_str());
+  std::printf("  poles             %d in re [%.6g, %.6g] 1/s, im [0, %.6g] rad/s (argument principle), %zu terms\n",
+              trace.poles.counted, trace.poles.re_min, trace.poles.re_max, trace.poles.im_max, trace.terms);
+  if (trace.left_out > 0)
+    std::printf("                    %d FE eigenvalues left of re_min (%s): counted in the error estimate\n",
+                trace.left_out, trace.left_out_reason.c_str());
+  if (trace.abscissa > 0.0)
+    std::printf("  unstable          the closed loop grows like e^(%.6g t): the series has its growing poles\n",
+                trace.abscissa);
+  std::printf("  %-24s %16s %16s %12s\n", "column", "at t_end", "max |error est.|", "after 0.1 s");
+  for (std::size_t j = 0; j < worst.size(); ++j)
+    std::printf("  %-24s %16.9g %16.3g %12.3g\n", trace.header[1 + j].c_str(), last[1 + j], worst[j], late[j]);
+  if (!trace.skipped.empty()) {
+    std::printf("  not in the reference (no continuum value):");
+    for (const auto& s : trace.skipped) std::printf(" %s", s.c_str());
+    std::printf("\n");
+  }
+  std::printf("  trace             %s (%ld rows)\n", printable(target.path).c_str(), rows);
+  return 0;
+}
+
+}  // namespace
+
+Verb add_reference(CLI::App& app)
+{
+  auto r = std::make_shared<ReferenceRequest>();
+  auto output = std::make_shared<std::string>();
+  CLI::App* cmd = app.add_subcommand(
+      "reference", "exact response of the continuum closed loop (residue series over its poles), with error estimates");
+  add_config_options(*cmd, r->input);
+  CLI::Option* output_option = cmd->add_option("-o,--output", *output, "CSV path (default: <trace stem>_reference.csv)");
+  cmd->add_option("--frequency", r->frequency,
+                  "poles up to this |im| [rad/s] enter the series; those above half of it estimate its error")
+      ->check(frequency_value);
+  cmd->add_flag("-q,--quiet", r->quiet, "no summary");
+  cmd->footer("Columns: those of flexsim run that the continuum defines, then <column>_error for each "
+              "(docs/trace.md).\nBeside the file, <file>.json says what produced it. Exit codes: 0 ok, 2 bad input, "
+              "3 the pole search or the series'\nself-check failed (nothing written) or a row is not finite (rows so "
+              "far kept as <name>.partial.csv),\n128 + n ended by signal n (likewise).");
+  return {cmd, [r, output, output_option] {
+            if (output_option->count()) r->output = *output;
+            return reference(*r);
+          }};
+}
+
+}  // namespace flexsim

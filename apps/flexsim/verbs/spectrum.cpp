@@ -1,0 +1,209 @@
+// flexsim spectrum: eigenvalues of the controlled FE closed loop (its spectral abscissa,
+// damping and each eigenvalue's round-off bound), and with --exact the continuum loop's poles.
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "../verb.hpp"
+
+#include "flexarm/analysis/linear_closed_loop.hpp"
+#include "flexarm/error.hpp"
+#include "flexarm/models/arm_options.hpp"
+#include "flexarm/reference.hpp"
+#include "flexarm/resource_estimate.hpp"
+
+namespace flexsim {
+
+namespace {
+
+using flexarm::ConfigError;
+using flexarm::printable;
+
+struct SpectrumRequest {
+  ConfigInput input;
+  std::optional<int> count;
+  std::string format = "text";
+  bool exact = false;      ///< the continuum closed loop's poles
+  double frequency = 0.0;  ///< with exact: up to this |im| [rad/s] (0: the default)
+};
+
+std::string number(const char* format, double value) { return flexarm::models::format_number(format, value); }
+
+/// spectrum's dense eigen-decomposition with both eigenvector sets (for each eigenvalue's error
+/// bound): CPU seconds per n³ states, measured on Morita's full arm on a 2-core machine
+/// (20 s at n = 1026, 160 s at n = 2050).
+constexpr double dense_spectrum_seconds_per_n3 = 1.9e-8;
+/// −re/|λ|: a mode's damping ratio (0 at λ = 0).
+double damping_ratio(std::complex<double> l) { return std::abs(l) > 0.0 ? -l.real() / std::abs(l) : 0.0; }
+/// The JSON object's last two keys: `eigenvalues` as [re, im] pairs and their `damping_ratio`.
+void add_eigenvalues(Json& j, const std::vector<std::complex<double>>& eig)
+{
+  Json pairs = Json::array(), zeta = Json::array();
+  for (const auto& e : eig) {
+    pairs.push_back({finite_or_null(e.real()), finite_or_null(e.imag())});
+    zeta.push_back(finite_or_null(damping_ratio(e)));
+  }
+  j["eigenvalues"] = pairs;
+  j["damping_ratio"] = zeta;
+}
+
+/// The continuum closed loop's poles (spectrum --exact), with the instrument's two as in the FE
+/// spectrum; a failed search is a solver failure (exit 3).
+int exact_spectrum(const flexarm::config::Scenario& sc, const flexarm::models::BuiltModel& model,
+                   const SpectrumRequest& r)
+{
+  flexarm::ReferenceOptions options;
+  options.frequency = r.frequency;
+  options.frequency_source = "--frequency";
+  flexarm::ContinuumSearch search;
+  try {
+    search = flexarm::continuum_search(model, options);
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const flexarm::Error& e) {
+    throw flexarm::SolverError(0.0, std::string("the exact closed-loop poles: ") + e.what());
+  }
+  const flexarm::analysis::PoleSet& set = search.poles;
+  std::vector<std::complex<double>> eig = set.poles;
+  if (model.instrument.bandwidth > 0.0)
+    eig.push_back(model.instrument.bandwidth * std::complex<double>(-1.0, 1.0) / std::sqrt(2.0));
+  std::sort(eig.begin(), eig.end(), [](auto a, auto b) {
+    return a.imag() != b.imag() ? a.imag() < b.imag() : a.real() > b.real();
+  });
+  double abscissa = -std::numeric_limits<double>::infinity();
+  for (const auto& e : eig) abscissa = std::max(abscissa, e.real());
+  if (r.count && std::size_t(*r.count) < eig.size()) eig.resize(std::size_t(*r.count));
+  if (r.format == "json") {
+    Json j;
+    j["model"] = model.name;
+    j["controller"] = model.controller->name();
+    j["exact"] = true;
+    j["rectangle"] = finite_list({set.re_min, set.re_max, set.im_max});
+    j["counted"] = set.counted;
+    j["fe_left_out"] = search.left_out;
+    j["spectral_abscissa"] = finite_or_null(abscissa);
+    add_eigenvalues(j, eig);
+    print_json(j);
+    return 0;
+  }
+  std::printf("exact closed-loop poles of %s (the continuum arm; %s control)\n", printable(sc.source).c_str(),
+              model.controller->name().c_str());
+  std::printf("  %d poles in re [%.6g, %.6g] 1/s, im [0, %.6g] rad/s, each counted by the argument principle%s\n",
+              set.counted, set.re_min, set.re_max, set.im_max,
+              model.instrument.bandwidth > 0.0 ? "; plus the force instrument's pole" : "");
+  std::printf("  every FE closed-loop eigenvalue with |im| up to 1.2 x %.6g rad/s lies in it", set.im_max);
+  if (search.left_out > 0) std::printf(", but %d left of it (%s)", search.left_out, search.reason.c_str());
+  std::printf("\n");
+  std::printf("  spectral abscissa %.9g 1/s of the poles listed (the slowest decay rate there is its negative)\n", abscissa);
+  std::printf("  %4s %22s %22s %12s\n", "", "re [1/s]", "im [rad/s]", "zeta");
+  for (std::size_t i = 0; i < eig.size(); ++i)
+    std::printf("  %4zu %22.15g %22.15g %12.4e\n", i + 1, eig[i].real(), eig[i].imag(), damping_ratio(eig[i]));
+  return 0;
+}
+
+int spectrum(const SpectrumRequest& r)
+{
+  const flexarm::config::Scenario sc = load_config(r.input);
+  // The dense closed loop's size and time, from the config before the build where it says
+  // it: refused beyond max_solve_seconds, as modes refuses, and announced beyond a few seconds.
+  const auto check_states = [&](Eigen::Index coordinates, Eigen::Index constraints, bool announce) {
+    const Eigen::Index states = 2 * (coordinates - constraints) + 2;
+    const double n = double(states), seconds = dense_spectrum_seconds_per_n3 * n * n * n;
+    if (states > 6000 || seconds > max_solve_seconds)
+      throw ConfigError(printable(sc.source) + ": the closed loop has about " + std::to_string(states) +
+                        " states; spectrum solves it densely, which would take " +
+                        flexarm::format_duration(seconds) + " (at most " + number("%.0f", max_solve_seconds) +
+                        " s, and 6000 states): use fewer elements or a modal arm (discretization.modes)");
+    if (announce && seconds > flexarm::announced_seconds)
+      std::fprintf(stderr, "flexsim: note: the dense eigen-decomposition of the closed loop's %ld states takes %s\n",
+                   long(states), flexarm::format_duration(seconds).c_str());
+  };
+  if (!r.exact && sc.size) check_states(sc.size->coordinates, sc.size->constraints, true);
+  const flexarm::models::BuiltModel model = sc.spec->build();
+  if (r.exact) return exact_spectrum(sc, model, r);
+  const flexarm::dae::MechanicalSystem& system = model.system;
+  check_states(system.n_dofs(), system.n_constraints(), !sc.size);
+  const flexarm::analysis::ClosedLoopSpectrum spectrum =
+      flexarm::analysis::closed_loop_spectrum(system, *model.controller, model.instrument);
+  std::vector<std::complex<double>> eig = spectrum.eigenvalues;
+  std::vector<double> errors = spectrum.errors;
+  const double abscissa = spectrum.abscissa;
+  // What a real part can be trusted to: the eigensolver's backward error, ε·max|λ| (a
+  // barely damped high mode's real part below it is not resolved); each eigenvalue's own
+  // bound multiplies that by its condition.
+  const double roundoff = 2.220446049250313e-16 * spectrum.largest;
+  if (!spectrum.resolved()) {
+    char what[400];
+    std::snprintf(what, sizeof what,
+                  "spectrum: round-off leaves the spectral abscissa (%.3g 1/s) anywhere in [%.3g, %.3g] 1/s: an "
+                  "eigenvalue there is too ill-conditioned for double precision (the inputs' scales lie too far "
+                  "apart: a mode damped far beyond critical, a stiffness or gain orders of magnitude from the others)",
+                  abscissa, spectrum.abscissa_low, spectrum.abscissa_high);
+    throw flexarm::SolverError(0.0, what);
+  }
+  if (r.count && std::size_t(*r.count) < eig.size()) {
+    eig.resize(std::size_t(*r.count));
+    errors.resize(std::size_t(*r.count));
+  }
+  const double margin = std::max(abscissa - spectrum.abscissa_low, spectrum.abscissa_high - abscissa);
+
+  if (r.format == "json") {
+    Json j;
+    j["model"] = model.name;
+    j["controller"] = model.controller->name();
+    j["states"] = long(spectrum.states);
+    j["spectral_abscissa"] = finite_or_null(abscissa);
+    j["roundoff"] = finite_or_null(roundoff);
+    j["abscissa_error"] = finite_or_null(margin);
+    j["errors"] = finite_list(errors);
+    add_eigenvalues(j, eig);
+    print_json(j);
+    return 0;
+  }
+  std::printf("closed-loop spectrum of %s (%s; %s control, %ld states)\n", printable(sc.source).c_str(),
+              model.discretization.c_str(), model.controller->name().c_str(), long(spectrum.states));
+  std::printf("  spectral abscissa %.9g 1/s +- %.2g (the slowest decay rate is its negative)\n", abscissa, margin);
+  if (spectrum.abscissa_low <= 0.0 && spectrum.abscissa_high >= 0.0)
+    std::printf("                    0 is within round-off of it (eps max|lambda| = %.2g 1/s): no decay margin is "
+                "resolved\n", roundoff);
+  std::printf("  %4s %22s %22s %12s %10s\n", "", "re [1/s]", "im [rad/s]", "zeta", "+- [1/s]");
+  for (std::size_t i = 0; i < eig.size(); ++i)
+    std::printf("  %4zu %22.15g %22.15g %12.4e %10.2g\n", i + 1, eig[i].real(), eig[i].imag(), damping_ratio(eig[i]),
+                errors[i]);
+  return 0;
+}
+
+
+}  // namespace
+
+Verb add_spectrum(CLI::App& app)
+{
+  auto r = std::make_shared<SpectrumRequest>();
+  auto count = std::make_shared<int>(0);
+  CLI::App* cmd =
+      app.add_subcommand("spectrum", "eigenvalues of the controlled FE closed loop, its spectral abscissa and damping");
+  add_config_options(*cmd, r->input);
+  CLI::Option* count_option =
+      cmd->add_option("--count", *count, "keep the n eigenvalues of smallest |im|")->check(CLI::Range(1, 1000000));
+  add_format_option(*cmd, r->format);
+  CLI::Option* exact =
+      cmd->add_flag("--exact", r->exact,
+                    "the continuum closed loop's poles (roots of its exact characteristic function, counted)");
+  cmd->add_option("--frequency", r->frequency,
+                  "with --exact: poles up to this |im| [rad/s] (default: just above the FE closed loop's "
+                  "48th oscillating pole)")
+      ->check(frequency_value)
+      ->needs(exact);
+  return {cmd, [r, count, count_option] {
+            if (count_option->count()) r->count = *count;
+            return spectrum(*r);
+          }};
+}
+
+}  // namespace flexsim

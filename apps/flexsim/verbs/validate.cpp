@@ -1,0 +1,63 @@
+// flexsim validate: check a config (keys, types, ranges, what run would refuse) without running it.
+#include <cstdio>
+#include <memory>
+#include <optional>
+
+#include "../run_checks.hpp"
+#include "../sidecar.hpp"
+#include "../verb.hpp"
+
+#include "flexarm/error.hpp"
+#include "flexarm/scenario_runner.hpp"
+#include "flexarm/simulate.hpp"
+
+namespace flexsim {
+
+namespace {
+
+using flexarm::printable;
+using flexarm::config::Scenario;
+using flexarm::models::BuiltModel;
+
+int validate(const ConfigInput& input)
+{
+  const std::string& config = input.config;
+  const Scenario sc = load_config(input);
+  // What run would refuse: an output name that would destroy a file, a run too large.
+  (void)field_target(sc, config, output_target(sc, config, std::nullopt));
+  if (sc.size) (void)flexarm::check_resources(*sc.size, sc.simulation);
+  // Building the model checks what the types cannot (e.g. the static system is solvable).
+  const BuiltModel model = sc.spec->build();
+  if (sc.field.enabled)
+    (void)flexarm::field_stations(model, sc.field.station_count, sc.field.stations, sc.field.stations_location);
+  check_method(sc, model);
+  flexarm::RunEstimate e = flexarm::check_resources(model, sc.simulation);
+  const std::string drift_note = check_exact_drift(sc, model, e);
+  std::printf("%s: valid (%s, %s, %ld generalised coordinates, t_end = %g s)\n", printable(config).c_str(),
+              model.controller->name().c_str(), model.discretization.c_str(), long(model.system.n_dofs()),
+              sc.simulation.t_end);
+  std::printf("  run: %s%s, %ld rows (about %.3g MB of CSV; output.max_rows = %ld), about %.3g MB of memory "
+              "(this machine allows %.3g MB)\n",
+              flexarm::method_name(e.method), drift_note.c_str(), e.rows, e.trace_bytes * 1e-6, sc.max_rows,
+              e.memory_bytes * 1e-6, e.memory_limit * 1e-6);
+  if (sc.field.enabled)
+    std::printf("  field: %ld rows (about %.3g MB of CSV), counted against output.max_rows with the trace's\n",
+                sc.field_rows, double(sc.field_rows) * double(2 + model.field_quantities.size()) * 24e-6);
+  if (sc.size)
+    std::printf("  set-up: building the model %s%s%s\n", flexarm::format_duration(sc.build.seconds).c_str(),
+                e.method == flexarm::Method::exact ? ", exact propagation's set-up " : "",
+                e.method == flexarm::Method::exact ? flexarm::format_duration(e.setup_seconds).c_str() : "");
+  return 0;
+}
+
+}  // namespace
+
+Verb add_validate(CLI::App& app)
+{
+  auto input = std::make_shared<ConfigInput>();
+  CLI::App* cmd = app.add_subcommand("validate", "check a config (keys, types, ranges) without running it");
+  add_config_options(*cmd, *input);
+  return {cmd, [input] { return validate(*input); }};
+}
+
+}  // namespace flexsim
