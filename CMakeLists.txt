@@ -72,9 +72,11 @@ target_include_directories(flexarm PUBLIC
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(flexarm PROPERTIES EXPORT_NAME flexarm POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(flexarm
-  PUBLIC Eigen3::Eigen
-  PRIVATE ${FLEXARM_SUNDIALS_TARGETS} $<BUILD_INTERFACE:Spectra::Spectra> $<BUILD_INTERFACE:flexarm_warnings>)
+target_link_libraries(flexarm PUBLIC Eigen3::Eigen PRIVATE ${FLEXARM_SUNDIALS_TARGETS})
+# Spectra (headers) and the warnings are for compiling flexarm alone: as include directories and
+# options, not links, so that neither reaches a consumer's link line, the build tree's export included.
+target_include_directories(flexarm SYSTEM PRIVATE $<TARGET_PROPERTY:Spectra::Spectra,INTERFACE_INCLUDE_DIRECTORIES>)
+target_compile_options(flexarm PRIVATE ${FLEXARM_WARNINGS})
 
 # flexarm::config: strict YAML scenarios (yaml-cpp) and each model's config section.
 find_package(yaml-cpp REQUIRED)
@@ -87,21 +89,34 @@ add_library(flexarm_config
   src/models/arm/config.cpp)
 add_library(flexarm::config ALIAS flexarm_config)
 set_target_properties(flexarm_config PROPERTIES EXPORT_NAME config POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(flexarm_config PUBLIC flexarm yaml-cpp PRIVATE $<BUILD_INTERFACE:flexarm_warnings>)
+target_link_libraries(flexarm_config PUBLIC flexarm yaml-cpp)
+target_compile_options(flexarm_config PRIVATE ${FLEXARM_WARNINGS})
 
-# Install: headers, the library, and a CMake package (find_package(flexarm CONFIG)).
-install(TARGETS flexarm flexarm_config EXPORT flexarmTargets
+# The CMake package, find_package(flexarm CONFIG [COMPONENTS config]): the core's targets in
+# flexarmTargets.cmake, the config component's (and yaml-cpp) in flexarmConfigTargets.cmake, read
+# only when the component is asked for. Installed (cmake --install) under lib/cmake/flexarm, and
+# usable from this build tree as it is (flexarm_DIR=<build>, or the build folder in CMAKE_PREFIX_PATH).
+install(TARGETS flexarm EXPORT flexarmTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS flexarm_config EXPORT flexarmConfigTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/flexarm DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${PROJECT_BINARY_DIR}/include/flexarm/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/flexarm)
-install(EXPORT flexarmTargets NAMESPACE flexarm:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flexarm)
+set(flexarm_package_dir ${CMAKE_INSTALL_LIBDIR}/cmake/flexarm)
+foreach(export_set flexarmTargets flexarmConfigTargets)
+  install(EXPORT ${export_set} NAMESPACE flexarm:: DESTINATION ${flexarm_package_dir})
+  export(EXPORT ${export_set} NAMESPACE flexarm:: FILE ${PROJECT_BINARY_DIR}/${export_set}.cmake)
+endforeach()
+configure_package_config_file(cmake/flexarmConfig.cmake.in ${PROJECT_BINARY_DIR}/package/flexarmConfig.cmake
+  INSTALL_DESTINATION ${flexarm_package_dir})
 configure_package_config_file(cmake/flexarmConfig.cmake.in ${PROJECT_BINARY_DIR}/flexarmConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flexarm)
+  INSTALL_DESTINATION ${PROJECT_BINARY_DIR} INSTALL_PREFIX ${PROJECT_BINARY_DIR})
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/flexarmConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
-install(FILES ${PROJECT_BINARY_DIR}/flexarmConfig.cmake ${PROJECT_BINARY_DIR}/flexarmConfigVersion.cmake
-  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flexarm)
+install(FILES ${PROJECT_BINARY_DIR}/package/flexarmConfig.cmake ${PROJECT_BINARY_DIR}/flexarmConfigVersion.cmake
+  DESTINATION ${flexarm_package_dir})
 
 if(FLEXARM_BUILD_APPS)
   add_subdirectory(apps/flexsim)

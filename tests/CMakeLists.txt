@@ -87,12 +87,21 @@ if(FLEXARM_BUILD_APPS)
   endif()
 endif()
 
-# The installed package works from another project (configure, build, run a consumer).
+# flexarm's CMake package works from another project (configure, build, run tests/package):
+#   package_config            COMPONENTS config, installed (cmake --install into a fresh prefix)
+#   package_core              no component, installed, yaml-cpp unfindable: the core needs none
+#   package_core_build_tree   no component, flexarm_DIR the build tree itself, nothing installed
+#   package_unknown_component COMPONENTS no_such_component fails to configure, naming it
 # Not in a sanitizer build: the consumer would need the sanitizer runtimes too.
 if(NOT FLEXARM_SANITIZE)
-  add_test(NAME package_consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/run.sh
-                                         ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-  set_tests_properties(package_consumer PROPERTIES LABELS quick)
+  foreach(check "package_config install config" "package_core install core"
+                "package_core_build_tree build-tree core" "package_unknown_component build-tree unknown")
+    separate_arguments(check)
+    list(POP_FRONT check name)
+    add_test(NAME ${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/run.sh
+                                  ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${check})
+    set_tests_properties(${name} PROPERTIES LABELS quick)
+  endforeach()
 endif()
 
 # The custom-controller example (a user's own controller through the library API).

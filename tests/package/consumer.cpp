@@ -1,9 +1,11 @@
-// Uses the installed package through the umbrella header: the static equilibrium and a
-// 10 ms PDS step of the Morita arm, and a scenario loaded through flexarm::config.
+// Uses flexarm's package through the umbrella header: the static equilibrium and a 10 ms PDS
+// step of the Morita arm; with CONSUMER_CONFIG also a scenario loaded through flexarm::config.
 #include <cmath>
 #include <cstdio>
 
+#ifdef CONSUMER_CONFIG
 #include <flexarm/config/load_scenario.hpp>
+#endif
 #include <flexarm/flexarm.hpp>
 
 int main()
@@ -18,6 +20,7 @@ int main()
   options.t_end = 0.01;
   long rows = 0;
   flexarm::simulate(dae, options, [&](double, const Eigen::VectorXd&, const Eigen::VectorXd&) { ++rows; });
+#ifdef CONSUMER_CONFIG
   const auto sc = flexarm::config::parse_scenario("model: morita2002\narm: {length: 0.85, mass_per_length: 0.307, "
                                                   "torsional_inertia_per_length: 4.11e-5, bending_stiffness: 5.43, "
                                                   "torsional_stiffness: 7.61}\nmotor: {inertia: 0.137}\ntip_body: "
@@ -28,4 +31,8 @@ int main()
   std::printf("flexarm %s: theta_d = %.6f rad, %ld rows, %s model with %zu trace columns\n", FLEXARM_VERSION_STRING,
               desired.theta_d, rows, model.name.c_str(), model.columns.size());
   return rows == 11 && std::abs(desired.theta_d - 0.0931462511) < 1e-9 && model.columns.size() == 15 ? 0 : 1;
+#else
+  std::printf("flexarm %s: theta_d = %.6f rad, %ld rows (core only)\n", FLEXARM_VERSION_STRING, desired.theta_d, rows);
+  return rows == 11 && std::abs(desired.theta_d - 0.0931462511) < 1e-9 ? 0 : 1;
+#endif
 }
