@@ -15,9 +15,12 @@ add_executable(flexarm_tests
   integrator/ida_integrator.test.cpp
   control/controller.test.cpp
   trace/run_summary.test.cpp
+  trace/csv_writer.test.cpp
+  trace/linear_rows.test.cpp
   analysis/linear_closed_loop.test.cpp
   analysis/modes.test.cpp
   analysis/dynamic_stiffness.test.cpp
+  analysis/laplace_response.test.cpp
   models/morita2002/discretization.test.cpp
   models/morita2002/closed_forms.test.cpp
   models/morita2002/exact_spectrum.test.cpp
@@ -26,12 +29,14 @@ add_executable(flexarm_tests
   models/endo/exact_spectrum.test.cpp
   models/endo/discretization.test.cpp
   models/arm/arm.test.cpp
+  models/arm/continuum.test.cpp
   models/slider_contact.test.cpp
   reference.test.cpp
   simulate.test.cpp
   accuracy.test.cpp
   exact.test.cpp
-  config/load_scenario.test.cpp)
+  config/load_scenario.test.cpp
+  config/section.test.cpp)
 target_link_libraries(flexarm_tests PRIVATE flexarm::flexarm flexarm::config Catch2::Catch2 flexarm_warnings)
 if(FLEXARM_SANITIZE)  # Catch2's own main is not what the sanitizers are for (a minute to build)
   set_source_files_properties(main.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=all")
