@@ -175,3 +175,56 @@ TEST_CASE("The eigenvalues' round-off bounds are first-order perturbation bounds
     else CHECK(largest > 1e-8);  // the slow overdamped roots: not to round-off
   }
 }
+
+TEST_CASE("A reading's modal residues rebuild its response from rest, and the envelope bounds it",
+          "[analysis][settling]")
+{
+  // f(t) = f(∞) + Σ r_k e^{λ_k t} against from_rest (the same decomposition's z(t) read through
+  // the full state, λ recovered): equal to round-off. The envelope Σ|r_k| e^{re λ_k t} bounds
+  // |f(t) − f(∞)| at every t, so the sampled response is inside the band from the estimate on.
+  const auto sc = morita_scenario("pds_step.yaml", {"discretization.modes=all", "discretization.elements=6"});
+  const auto model = sc.spec->build();
+  const analysis::LinearClosedLoop loop(model.system, *model.controller, model.instrument);
+  const auto& force = model.system.reading("contact_force").functional;
+  const Eigen::VectorXcd r = loop.residues(force);
+  REQUIRE(r.size() == loop.size());
+  const double final = loop.read(force, loop.equilibrium());
+  CHECK(final == Approx(2.0).epsilon(1e-8));
+  for (double t : {0.0, 0.01, 0.3, 2.0}) {
+    const std::complex<double> sum = (r.array() * (loop.eigenvalues().array() * t).exp()).sum();
+    INFO("t = " << t);
+    CHECK(std::abs(sum.imag()) < 1e-10);
+    CHECK(final + sum.real() == Approx(loop.read(force, loop.from_rest(t))).margin(1e-9));
+  }
+  const analysis::ClosedLoopSpectrum spectrum = analysis::closed_loop_spectrum(model.system, *model.controller,
+                                                                               model.instrument);
+  REQUIRE(spectrum.amplitudes.size() == spectrum.eigenvalues.size());
+  CHECK(spectrum.response == "contact_force");
+  CHECK(spectrum.response_final == Approx(final).epsilon(1e-12));
+  // The instrument's pair −ω(1 − i)/√2 is labelled and carries nothing of the raw force.
+  std::size_t instrument = 0;
+  for (std::size_t i = 0; i < spectrum.sources.size(); ++i)
+    if (spectrum.sources[i] == "instrument") {
+      ++instrument;
+      CHECK(std::abs(spectrum.eigenvalues[i] - model.instrument.bandwidth * std::complex<double>(-1, 1) / std::sqrt(2.0)) <
+            1e-9);
+      CHECK(spectrum.amplitudes[i] == 0.0);
+    }
+  CHECK(instrument == 1);
+  const analysis::SettlingEstimate settling = analysis::settling_estimate(spectrum, 0.02);
+  REQUIRE(std::isfinite(settling.time));
+  REQUIRE(!settling.dominant.empty());
+  double shares = 0.0;
+  for (const double s : settling.shares) shares += s;
+  CHECK(shares <= 1.0 + 1e-12);
+  CHECK(settling.shares.front() >= settling.shares.back());
+  for (int k = 0; k <= 400; ++k) {
+    const double t = settling.time * (1.0 + 0.01 * k);
+    CHECK(std::abs(loop.read(force, loop.from_rest(t)) - final) <= 0.02 * final * (1.0 + 1e-9));
+  }
+  // The envelope is met: just before the estimate, its value is above the band (the bisection's end).
+  double envelope = 0.0;
+  for (std::size_t k = 0; k < spectrum.amplitudes.size(); ++k)
+    envelope += spectrum.amplitudes[k] * std::exp(spectrum.eigenvalues[k].real() * settling.time * (1 - 1e-6));
+  CHECK(envelope > 0.02 * final);
+}

@@ -136,4 +136,17 @@ if "$flexsim" modes c.yaml --format json --count 3 --exact >modes.json 2>stderr 
 else
   fail "the analysis verbs' JSON: $(cat stderr modes.json spectrum.json eq.json | head -c 800)"
 fi
+# spectrum labels each pole, gives its share of the force's step response and a settling
+# bound; a modal arm's poles beyond the modes its basis lacks are "truncation".
+if "$flexsim" spectrum c.yaml --format json >modal.json 2>stderr &&
+  json modal.json 'j["sources"].count("instrument") == 1 and j["response"]["reading"] == "contact_force"
+    and abs(j["response"]["final"] - 2) < 1e-9 and j["settling_estimate"]["time"] > 0 and j["truncation_frequency"] > 0
+    and all(s == "truncation" for s, e in zip(j["sources"], j["eigenvalues"]) if e[1] >= j["truncation_frequency"])
+    and "truncation" in j["sources"] and len(j["response"]["amplitudes"]) == len(j["eigenvalues"])' &&
+  "$flexsim" spectrum c.yaml "${short[@]}" --format json >full.json 2>>stderr &&
+  json full.json 'j["truncation_frequency"] is None and "truncation" not in j["sources"]'; then
+  ok "spectrum: poles labelled (arm, instrument, truncation), their force amplitudes and a settling bound"
+else
+  fail "spectrum's labels: $(cat stderr modal.json | head -c 800)"
+fi
 finish

@@ -13,6 +13,8 @@
 #include "../verb.hpp"
 
 #include "flexarm/analysis/linear_closed_loop.hpp"
+#include "flexarm/analysis/modes.hpp"
+#include "flexarm/config/load_scenario.hpp"
 #include "flexarm/error.hpp"
 #include "flexarm/models/arm_options.hpp"
 #include "flexarm/reference.hpp"
@@ -51,6 +53,71 @@ void add_eigenvalues(Json& j, const std::vector<std::complex<double>>& eig)
   }
   j["eigenvalues"] = pairs;
   j["damping_ratio"] = zeta;
+}
+
+/// The band of the settling estimate, as the run summary's settling time: ±2 % of the final value.
+constexpr double settling_band = 0.02;
+
+/// Where a modal arm's spectrum stops being the arm's: the lowest hub-locked frequency of the
+/// full FE arm that the modal arm lacks (its own hub-locked frequencies agree with the full
+/// arm's below it); 0 for a full FE arm or where the full arm cannot be built.
+double truncation_frequency(const ConfigInput& input, const flexarm::models::BuiltModel& model)
+{
+  if (!model.fe_mesh || model.fe_mesh->basis.cols() == 0) return 0.0;
+  std::vector<std::string> sets = input.sets;
+  sets.emplace_back("discretization.modes=all");
+  try {
+    const flexarm::models::BuiltModel full = flexarm::config::load_scenario(input.config, sets).spec->build();
+    const int count = int(model.fe_mesh->basis.cols()) + 1;
+    const Eigen::VectorXd modal = flexarm::analysis::natural_modes(model.system, model.hub_coordinates, count).omega;
+    const Eigen::VectorXd all = flexarm::analysis::natural_modes(full.system, full.hub_coordinates, count).omega;
+    for (Eigen::Index k = 0; k < all.size(); ++k)
+      if (k >= modal.size() || std::abs(modal[k] - all[k]) > 1e-6 * all[k]) return all[k];
+  } catch (const flexarm::Error&) {
+  }
+  return 0.0;
+}
+
+/// Each eigenvalue's source, "arm" made "truncation" from a modal arm's truncation_frequency
+/// on: there the basis, not the arm, sets the poles (the arm has more of them there).
+std::vector<std::string> labelled_sources(const flexarm::analysis::ClosedLoopSpectrum& spectrum, double truncation)
+{
+  std::vector<std::string> sources = spectrum.sources;
+  for (std::size_t i = 0; i < sources.size(); ++i)
+    if (truncation > 0.0 && sources[i] == "arm" && spectrum.eigenvalues[i].imag() >= truncation)
+      sources[i] = "truncation";
+  return sources;
+}
+
+/// The settling estimate and the dominant poles, after the heading.
+void print_settling(const flexarm::analysis::ClosedLoopSpectrum& spectrum,
+                    const flexarm::analysis::SettlingEstimate& settling, const std::vector<std::string>& sources,
+                    const std::string& unit)
+{
+  const char* name = spectrum.response.c_str();
+  if (std::isnan(settling.time)) {
+    std::printf("  settling estimate %s from rest (%.4g to %.4g %s): none (%s)\n", name, spectrum.response_start,
+                spectrum.response_final, unit.c_str(),
+                spectrum.response_final == 0.0 ? "its final value is 0"
+                                               : "a term grows, or terms that do not decay fill the band");
+    return;
+  }
+  std::printf("  settling estimate %s from rest (%.4g to %.4g %s) within %g %% of its final value by t = %.4g s at\n"
+              "                    the latest (the modal envelope; flexsim run measures the trace's own)\n",
+              name, spectrum.response_start, spectrum.response_final, unit.c_str(), 100.0 * settling_band,
+              settling.time);
+  std::printf("  dominant poles    the terms that make up the envelope then:\n");
+  for (std::size_t k = 0; k < settling.dominant.size(); ++k) {
+    const std::size_t i = settling.dominant[k];
+    std::printf("                    #%-3zu %11.4g %+11.4gi  %-10s %3.0f %%\n", i + 1, spectrum.eigenvalues[i].real(),
+                spectrum.eigenvalues[i].imag(), sources[i].c_str(), 100.0 * settling.shares[k]);
+  }
+  // The slowest pole the abscissa names may be one the reading barely sees.
+  std::size_t slowest = 0;
+  for (std::size_t i = 1; i < spectrum.eigenvalues.size(); ++i)
+    if (spectrum.eigenvalues[i].real() > spectrum.eigenvalues[slowest].real()) slowest = i;
+  std::printf("  slowest pole      #%zu (%s) carries %.3g %s of %s's step response\n", slowest + 1,
+              sources[slowest].c_str(), spectrum.amplitudes[slowest], unit.c_str(), name);
 }
 
 /// The continuum closed loop's poles (spectrum --exact), with the instrument's two as in the FE
@@ -147,11 +214,16 @@ int spectrum(const SpectrumRequest& r)
                   abscissa, spectrum.abscissa_low, spectrum.abscissa_high);
     throw flexarm::SolverError(0.0, what);
   }
+  const double truncation = truncation_frequency(r.input, model);
+  const std::vector<std::string> sources = labelled_sources(spectrum, truncation);
+  const flexarm::analysis::SettlingEstimate settling = flexarm::analysis::settling_estimate(spectrum, settling_band);
   if (r.count && std::size_t(*r.count) < eig.size()) {
     eig.resize(std::size_t(*r.count));
     errors.resize(std::size_t(*r.count));
   }
   const double margin = std::max(abscissa - spectrum.abscissa_low, spectrum.abscissa_high - abscissa);
+  const bool amplitudes = !spectrum.amplitudes.empty();
+  const std::string unit = amplitudes ? system.reading(spectrum.response).unit : "";
 
   if (r.format == "json") {
     Json j;
@@ -162,20 +234,47 @@ int spectrum(const SpectrumRequest& r)
     j["roundoff"] = finite_or_null(roundoff);
     j["abscissa_error"] = finite_or_null(margin);
     j["errors"] = finite_list(errors);
+    j["sources"] = std::vector<std::string>(sources.begin(), sources.begin() + long(eig.size()));
+    j["truncation_frequency"] = truncation > 0.0 ? Json(truncation) : Json(nullptr);
+    if (amplitudes) {
+      j["response"] = {{"reading", spectrum.response},
+                       {"unit", unit},
+                       {"start", finite_or_null(spectrum.response_start)},
+                       {"final", finite_or_null(spectrum.response_final)},
+                       {"amplitudes", finite_list({spectrum.amplitudes.begin(),
+                                                   spectrum.amplitudes.begin() + long(eig.size())})}};
+      Json dominant = Json::array();
+      for (std::size_t k = 0; k < settling.dominant.size(); ++k)
+        dominant.push_back({{"index", settling.dominant[k] + 1}, {"share", settling.shares[k]}});
+      j["settling_estimate"] = {{"band", settling_band}, {"time", finite_or_null(settling.time)},
+                                {"dominant", dominant}};
+    } else {
+      j["response"] = nullptr;
+      j["settling_estimate"] = nullptr;
+    }
     add_eigenvalues(j, eig);
     print_json(j);
     return 0;
   }
   std::printf("closed-loop spectrum of %s (%s; %s control, %ld states)\n", printable(sc.source).c_str(),
               model.discretization.c_str(), model.controller->name().c_str(), long(spectrum.states));
+  if (amplitudes) print_settling(spectrum, settling, sources, unit);
+  if (truncation > 0.0)
+    std::printf("  truncation        from %.6g rad/s on, the modal arm lacks modes the full FE arm has: poles there\n"
+                "                    are the basis' (source truncation; --set discretization.modes=all for the arm's)\n",
+                truncation);
   std::printf("  spectral abscissa %.9g 1/s +- %.2g (the slowest decay rate is its negative)\n", abscissa, margin);
   if (spectrum.abscissa_low <= 0.0 && spectrum.abscissa_high >= 0.0)
     std::printf("                    0 is within round-off of it (eps max|lambda| = %.2g 1/s): no decay margin is "
                 "resolved\n", roundoff);
-  std::printf("  %4s %22s %22s %12s %10s\n", "", "re [1/s]", "im [rad/s]", "zeta", "+- [1/s]");
-  for (std::size_t i = 0; i < eig.size(); ++i)
-    std::printf("  %4zu %22.15g %22.15g %12.4e %10.2g\n", i + 1, eig[i].real(), eig[i].imag(), damping_ratio(eig[i]),
-                errors[i]);
+  const std::string amplitude_heading = amplitudes ? "in " + spectrum.response + " [" + unit + "]" : "";
+  std::printf("  %4s %22s %22s %12s %10s  %-10s %s\n", "", "re [1/s]", "im [rad/s]", "zeta", "+- [1/s]", "source",
+              amplitude_heading.c_str());
+  for (std::size_t i = 0; i < eig.size(); ++i) {
+    const std::string amplitude = amplitudes ? number("%.3g", spectrum.amplitudes[i]) : "";
+    std::printf("  %4zu %22.15g %22.15g %12.4e %10.2g  %-10s %s\n", i + 1, eig[i].real(), eig[i].imag(),
+                damping_ratio(eig[i]), errors[i], sources[i].c_str(), amplitude.c_str());
+  }
   return 0;
 }
 

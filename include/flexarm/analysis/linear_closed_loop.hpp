@@ -73,6 +73,11 @@ class LinearClosedLoop {
   [[nodiscard]] State from_rest(double t) const;
   /// The equilibrium the response tends to, without disturbance.
   [[nodiscard]] State equilibrium() const;
+  /// A reading's response from rest to that equilibrium, mode by mode:
+  /// reading(t) = reading(∞) + Σ_k r_k e^{λ_k t} over eigenvalues() (a conjugate pair's two
+  /// terms conjugate). Empty where from_rest() does not apply (an ill-conditioned eigenvector
+  /// basis, a loop driven by a motion).
+  [[nodiscard]] Eigen::VectorXcd residues(const dae::Functional& reading) const;
 
   /// What round-off may cost a trace propagated over `horizon` [s], relative to its scale:
   /// ε‖A‖₁·horizon, the backward error of the mechanics' exponential (ε‖Ah‖) summed over the
@@ -163,6 +168,15 @@ class LinearClosedLoop {
 struct ClosedLoopSpectrum {
   std::vector<std::complex<double>> eigenvalues;
   std::vector<double> errors;
+  /// What each eigenvalue belongs to: "instrument" (the force instrument's pair) or "arm" (the
+  /// controlled arm; the controller is stateless, so it adds no states of its own).
+  std::vector<std::string> sources;
+  /// The response of `response` (the instrument's reading) from rest to its equilibrium, per
+  /// eigenvalue: its amplitude |r_k| in reading(t) − reading(∞) (a pair's two terms together,
+  /// 2|r_k|); empty where it is not defined (LinearClosedLoop::residues).
+  std::string response;
+  std::vector<double> amplitudes;
+  double response_start = 0.0, response_final = 0.0;  ///< the reading at rest and at equilibrium
   Eigen::Index states = 0;
   double abscissa = 0.0;
   double abscissa_low = 0.0, abscissa_high = 0.0;
@@ -175,5 +189,21 @@ struct ClosedLoopSpectrum {
 [[nodiscard]] ClosedLoopSpectrum closed_loop_spectrum(const dae::MechanicalSystem& system,
                                                       const control::Controller& controller,
                                                       const dae::OutputFilter& filter = {});
+
+/// How long the response of ClosedLoopSpectrum::response takes to settle from rest into a band
+/// of ±`band`·|reading(∞)| about its final value, bounded from the modes: the envelope
+/// E(t) = Σ_k a_k e^{re λ_k t} ≥ |reading(t) − reading(∞)| (a_k the amplitudes) falls below the
+/// band at `time` and stays there (E decreases), so the response has settled by then at the
+/// latest. `dominant`: the eigenvalues (indices into the spectrum's lists) whose terms make up
+/// most of E at that time, largest first, with their shares. A term whose real part lies within
+/// its round-off bound of 0 counts as one that stays (its amplitude taken out of the band). NaN
+/// time where it is not defined (no amplitudes, a final value of 0) or never settles (a term
+/// that grows beyond its bound, or staying terms that fill the band).
+struct SettlingEstimate {
+  double time = 0.0;
+  std::vector<std::size_t> dominant;
+  std::vector<double> shares;  ///< of E(time), in the order of `dominant`
+};
+[[nodiscard]] SettlingEstimate settling_estimate(const ClosedLoopSpectrum& spectrum, double band = 0.02);
 
 }  // namespace flexarm::analysis
