@@ -15,9 +15,6 @@ if(FLEXARM_SANITIZE OR FLEXARM_BUILD_FUZZER)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
-if(FLEXARM_BUILD_FUZZER)
-  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for libFuzzer in every object
-endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -90,6 +87,9 @@ add_library(flexarm_config
   src/models/endo/config.cpp
   src/models/arm/config.cpp)
 add_library(flexarm::config ALIAS flexarm_config)
+if(FLEXARM_BUILD_FUZZER)  # libFuzzer's coverage where the fuzzer's input goes: the config loader
+  target_compile_options(flexarm_config PRIVATE -fsanitize=fuzzer-no-link)
+endif()
 set_target_properties(flexarm_config PROPERTIES EXPORT_NAME config POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(flexarm_config PUBLIC flexarm yaml-cpp)
 target_compile_options(flexarm_config PRIVATE ${FLEXARM_WARNINGS})

@@ -87,7 +87,7 @@ Exact exact_of(const Case& c, double t_end, double frequency)
   });
   e.trace.columns = rt.header;
   e.poles = rt.poles.poles;  // the series' own, searched once
-  if (model.instrument.bandwidth > 0.0) e.poles.push_back(model.instrument.bandwidth * std::complex<double>(-1.0, 1.0) / std::sqrt(2.0));
+  if (model.instrument.bandwidth > 0.0) e.poles.push_back(model.instrument.pole());
   const std::size_t n = rt.units.size();
   for (const char* name : {"theta", "s", "contact_force", "contact_force_filtered"})
     for (std::size_t j = 1; j <= n; ++j)

@@ -21,6 +21,7 @@
 #include "flexarm/dae/mechanical_system.hpp"
 #include "flexarm/dae/residual_problem.hpp"
 #include "flexarm/dae/closed_loop_dae.hpp"
+#include "flexarm/dae/output_filter.hpp"
 
 #include "flexarm/integrator/ida_integrator.hpp"
 

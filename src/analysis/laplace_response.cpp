@@ -7,6 +7,7 @@
 #include <sstream>
 #include <utility>
 
+#include "flexarm/dae/output_filter.hpp"
 #include "flexarm/error.hpp"
 #include "flexarm/math_constants.hpp"
 
@@ -298,12 +299,7 @@ std::vector<std::vector<Complex>> linked(const std::vector<Complex>& poles, doub
   return out;
 }
 
-/// ω_c²/(s² + √2 ω_c s + ω_c²), or 1 without a filter.
-Complex filter_at(double bandwidth, Complex s)
-{
-  if (bandwidth <= 0.0) return 1.0;
-  return bandwidth * bandwidth / (s * s + std::sqrt(2.0) * bandwidth * s + bandwidth * bandwidth);
-}
+Complex filter_at(double bandwidth, Complex s) { return dae::OutputFilter::transfer(bandwidth, s); }
 
 }  // namespace
 
@@ -327,7 +323,7 @@ ResidueSeries::ResidueSeries(const LaplaceModel& model, const PoleSet& poles, co
   for (const auto& in : inputs) others.insert(others.end(), in.nu.begin(), in.nu.end());
   for (double w : bandwidth)
     if (w > 0.0) {
-      const Complex pf = w * Complex(-1.0, 1.0) / std::sqrt(2.0);
+      const Complex pf = dae::OutputFilter::pole(w);
       others.push_back(pf);
       others.push_back(std::conj(pf));
     }
@@ -416,7 +412,8 @@ ResidueSeries::ResidueSeries(const LaplaceModel& model, const PoleSet& poles, co
       const double w = bandwidth[std::size_t(o)];
       if (w <= 0.0) continue;
       for (const double sign : {1.0, -1.0}) {
-        const Complex pf = w * Complex(-1.0, sign) / std::sqrt(2.0), residue = w * w / (pf - std::conj(pf));
+        const Complex pf = sign > 0.0 ? dae::OutputFilter::pole(w) : std::conj(dae::OutputFilter::pole(w)),
+                      residue = w * w / (pf - std::conj(pf));
         const Eigen::MatrixXcd G = model.transfer(pf);
         Eigen::VectorXcd coefficient = Eigen::VectorXcd::Zero(no);
         coefficient[o] = G(o, in.channel) * input_at(in, pf) * residue;

@@ -273,7 +273,7 @@ Eigen::VectorXd LinearClosedLoop::rate(const Eigen::VectorXd& z, const Eigen::Ve
   if (filtered_) {
     const double x1 = z[nz_], x2 = z[nz_ + 1];
     zdot[nz_] = omega_ * x2;
-    zdot[nz_ + 1] = omega_ * (filter_input(z, d) - x1 - std::sqrt(2.0) * x2);
+    zdot[nz_ + 1] = omega_ * (filter_input(z, d) - x1 - dae::OutputFilter::two_zeta() * x2);
   }
   return zdot;
 }
@@ -298,7 +298,7 @@ Eigen::MatrixXd LinearClosedLoop::system_matrix() const
   A.topLeftCorner(nz_, nz_) = A_;
   A(nz_, nz_ + 1) = omega_;
   A(nz_ + 1, nz_) = -omega_;
-  A(nz_ + 1, nz_ + 1) = -std::sqrt(2.0) * omega_;
+  A(nz_ + 1, nz_ + 1) = -dae::OutputFilter::two_zeta() * omega_;
   A.block(nz_ + 1, 0, 1, nz_) = omega_ * filter_by_z_;
   return A;
 }
@@ -356,7 +356,7 @@ LinearClosedLoop::Step LinearClosedLoop::step(double h) const
   // X ← X e^N + e^F X, e^F ← (e^F)², with e^N at the finer levels applied to X by its series.
   const int sN = eigen_squarings(augmented.cwiseAbs().colwise().sum().maxCoeff());
   const double wh = omega_ * h;
-  const Eigen::Matrix2d Fhat{{0.0, 1.0}, {-1.0, -std::sqrt(2.0)}};
+  const Eigen::Matrix2d Fhat{{0.0, 1.0}, {-1.0, -dae::OutputFilter::two_zeta()}};
   Eigen::RowVectorXd input = Eigen::RowVectorXd::Zero(nm);  // f = input · (z, 1, d)
   input.head(n) = filter_by_z_;
   input[n] = filter_f0_;
@@ -364,7 +364,7 @@ LinearClosedLoop::Step LinearClosedLoop::step(double h) const
   // The finest level: both ‖N/2^s‖₁ and ‖F/2^s‖₁ at most 1/2, where the rows [X Φ_F] of the
   // whole exponential are a short series.
   int s = sN;
-  const double normN = augmented.cwiseAbs().colwise().sum().maxCoeff(), normF = (1.0 + std::sqrt(2.0)) * wh;
+  const double normN = augmented.cwiseAbs().colwise().sum().maxCoeff(), normF = (1.0 + dae::OutputFilter::two_zeta()) * wh;
   while (std::ldexp(std::max(normN, normF), -s) > 0.5) ++s;
   const double tau = std::ldexp(1.0, -s);
   Eigen::MatrixXd X = Eigen::MatrixXd::Zero(2, nm), xterm = X;
@@ -402,7 +402,7 @@ void LinearClosedLoop::decompose() const
   if (decomposed_) return;
   // The instrument's poles are ω(−1 ± i)/√2, exactly; an eigenvector (v, u) of the whole
   // matrix over a mechanical one (λ, v) has (λ − ωF̂) u = ω (0, c v).
-  const std::complex<double> pole = omega_ * std::complex<double>(-1.0, 1.0) / std::sqrt(2.0);
+  const std::complex<double> pole = dae::OutputFilter::pole(omega_);
   auto with_instrument = [&](const Eigen::VectorXcd& mechanical) {
     if (!filtered_) return mechanical;
     Eigen::VectorXcd all(mechanical.size() + 2);
@@ -435,7 +435,7 @@ void LinearClosedLoop::decompose() const
   if (filtered_) {
     for (Index i = 0; i < nz_; ++i) {  // u = (1, λ/ω) c v / (1 + √2 λ/ω + (λ/ω)²)
       const std::complex<double> l = lambda_[i] / omega_, cv = filter_by_z_.cast<std::complex<double>>().dot(V_.col(i).head(nz_));
-      const std::complex<double> u1 = cv / (1.0 + std::sqrt(2.0) * l + l * l);
+      const std::complex<double> u1 = cv / (1.0 + dae::OutputFilter::two_zeta() * l + l * l);
       V_(nz_, i) = u1;
       V_(nz_ + 1, i) = l * u1;
     }

@@ -131,7 +131,7 @@ ClosedLoopDae::ClosedLoopDae(const MechanicalSystem& system, const control::Cont
     typ.emplace_back(s1, s1, 1.0);
     ty.emplace_back(s1, s2, -1.0);
     typ.emplace_back(s2, s2, 1.0);
-    ty.emplace_back(s2, s2, std::sqrt(2.0) * w);
+    ty.emplace_back(s2, s2, OutputFilter::two_zeta() * w);
     ty.emplace_back(s2, s1, w * w);
     for (const auto& term : filter_input_->terms) {
       const auto [col, in_yp] = column_of(term);
@@ -249,7 +249,7 @@ void ClosedLoopDae::residual(double t, const ConstVector& y, const ConstVector& 
   if (L.n_filter > 0) {
     const double w = filter_.bandwidth, s1 = y[L.s()], s2 = y[L.s() + 1];
     r[L.s()] = yp[L.s()] - s2;
-    r[L.s() + 1] = yp[L.s() + 1] + std::sqrt(2.0) * w * s2 + w * w * (s1 - read(*filter_input_, y, yp));
+    r[L.s() + 1] = yp[L.s() + 1] + OutputFilter::two_zeta() * w * s2 + w * w * (s1 - read(*filter_input_, y, yp));
   }
   r.segment(L.lambda(), nc).noalias() = S.G * q;
   r.segment(L.mu(), nc).noalias() = S.G * v;

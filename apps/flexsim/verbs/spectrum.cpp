@@ -139,7 +139,7 @@ int exact_spectrum(const flexarm::config::Scenario& sc, const flexarm::models::B
   const flexarm::analysis::PoleSet& set = search.poles;
   std::vector<std::complex<double>> eig = set.poles;
   if (model.instrument.bandwidth > 0.0)
-    eig.push_back(model.instrument.bandwidth * std::complex<double>(-1.0, 1.0) / std::sqrt(2.0));
+    eig.push_back(model.instrument.pole());
   std::sort(eig.begin(), eig.end(), [](auto a, auto b) {
     return a.imag() != b.imag() ? a.imag() < b.imag() : a.real() > b.real();
   });

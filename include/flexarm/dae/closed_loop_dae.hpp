@@ -5,6 +5,7 @@
 
 #include <Eigen/SparseCore>
 
+#include "flexarm/dae/output_filter.hpp"
 #include "flexarm/control/controller.hpp"
 #include "flexarm/dae/mechanical_system.hpp"
 #include "flexarm/dae/residual_problem.hpp"
@@ -45,11 +46,6 @@ struct StateLayout {
 /// free of the aliasing a filter applied to sampled output would suffer. Both constraint levels are
 /// enforced exactly at every step: no drift, no penalty, no Baumgarte parameters. λ, μ and u
 /// are algebraic. d is an input disturbance held constant per integration interval.
-/// s̈ + 2ζω_c ṡ + ω_c² s = ω_c² m_k with ζ = 1/√2: unit static gain, −40 dB/decade above ω_c.
-struct OutputFilter {
-  std::string reading = "contact_force";  ///< a reading the model declares
-  double bandwidth = 0.0;                 ///< ω_c [rad/s]; 0: no filter
-};
 
 class ClosedLoopDae final : public ResidualProblem {
  public:
