@@ -10,39 +10,10 @@
 #include <Eigen/SparseLU>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "flexarm/analysis/balance.hpp"
 #include "flexarm/error.hpp"
 
 namespace flexarm::analysis {
-
-namespace {
-
-/// S⁻¹ B S with S = diag(d), powers of two that balance B's row and column norms
-/// (Parlett–Reinsch): a beam's state mixes w with its third derivative, entries 1 to k⁴.
-Eigen::MatrixXd balance(const Eigen::MatrixXd& B, Eigen::VectorXd& d)
-{
-  const Eigen::Index n = B.rows();
-  d = Eigen::VectorXd::Ones(n);
-  Eigen::MatrixXd C = B;
-  for (bool changed = true; changed;) {
-    changed = false;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const double c = C.col(i).cwiseAbs().sum() - std::abs(C(i, i)), r = C.row(i).cwiseAbs().sum() - std::abs(C(i, i));
-      if (c == 0.0 || r == 0.0) continue;
-      double f = 1.0;
-      while (c * f * 4 < r / f && f < 1e150) f *= 2;
-      while (c * f > 4 * r / f && f > 1e-150) f /= 2;
-      if (f != 1.0 && c * f + r / f < 0.95 * (c + r)) {
-        C.col(i) *= f;
-        C.row(i) /= f;
-        d[i] *= f;
-        changed = true;
-      }
-    }
-  }
-  return C;
-}
-
-}  // namespace
 
 Eigen::MatrixXd dynamic_stiffness(const MemberField& f, double a)
 {

@@ -52,6 +52,12 @@ Complex newton(const LaplaceModel& m, Complex s, int level, const std::vector<Co
   return s;
 }
 
+/// A zero of the characteristic function met on a counting contour (f vanishes at a sample, or
+/// its phase cannot be resolved there): the contour's edge through `at` has to move.
+struct OnContour {
+  Complex at;
+};
+
 /// Reduces the imaginary part of a logarithm to (−π, π].
 Complex reduce(Complex w)
 {
@@ -93,8 +99,9 @@ class Winding {
   [[nodiscard]] Complex value(Complex s) const
   {
     const Complex v = f_(s);
-    if (v == 0.0 || !std::isfinite(v.real()) || !std::isfinite(v.imag()))
-      throw Error("find_poles: the characteristic function vanishes or overflows on the counting contour, at " + str(s));
+    if (v == 0.0) throw OnContour{s};
+    if (!std::isfinite(v.real()) || !std::isfinite(v.imag()))
+      throw Error("find_poles: the characteristic function overflows on the counting contour, at " + str(s));
     return v;
   }
   /// The known factors' phase from a to b, and log g's change there (reduced).
@@ -116,7 +123,7 @@ class Winding {
     const Complex m = 0.5 * (a + b), fm = value(m);
     const Complex w1 = g_change(a, m, fa, fm), w2 = g_change(m, b, fm, fb), w = g_change(a, b, fa, fb);
     if (std::abs(w1) < 0.4 && std::abs(w2) < 0.4 && std::abs(w - w1 - w2) < 1e-9) return w.imag() + known_turn(a, b);
-    if (depth > 60) throw Error("find_poles: the counting contour cannot be resolved near " + str(m));
+    if (depth > 60) throw OnContour{m};  // a zero on the piece, between its samples
     return along(a, m, fa, fm, depth + 1) + along(m, b, fm, fb, depth + 1);
   }
 
@@ -134,18 +141,19 @@ bool before(Complex a, Complex b)
   return std::abs(a.imag()) != std::abs(b.imag()) ? std::abs(a.imag()) < std::abs(b.imag()) : a.real() > b.real();
 }
 
-}  // namespace
-
-PoleSet find_poles(const LaplaceModel& model, const std::vector<Complex>& guesses, double re_min, double re_max,
-                   double im_max)
+PoleSet poles_in(const LaplaceModel& model, const std::vector<Complex>& guesses, double re_min, double re_max,
+                 double im_max)
 {
-  if (!(re_min < re_max) || !(im_max > 0.0)) throw Error("find_poles: an empty rectangle");
+  // The rectangle is closed, to 2⁻³⁰ of its width: a pole on re = re_min or re_max (Newton's
+  // round-off either side of it) belongs to it, and the counting contour's sides pass outside.
+  const double step = std::ldexp(re_max - re_min, -30);
+  const auto inside = [&](Complex p) { return p.real() >= re_min - step && p.real() <= re_max + step; };
   std::vector<Complex> found;
   for (const Complex& g0 : guesses) {
     if (g0.imag() < 0.0 || g0.real() < re_min || g0.real() > re_max || g0.imag() > 1.2 * im_max) continue;
     const Complex p = newton(model, g0, model.level_for(1.5 * std::abs(g0)));
     // A root outside the rectangle is not counted there (fill() finds one that a guess missed).
-    if (!std::isfinite(p.real()) || !std::isfinite(p.imag()) || !(p.real() > re_min && p.real() < re_max)) continue;
+    if (!std::isfinite(p.real()) || !std::isfinite(p.imag()) || !inside(p)) continue;
     found.push_back(p.imag() < 0.0 ? std::conj(p) : p);
   }
   // One entry per root: two guesses that reach the same root are one root, unless the count
@@ -164,14 +172,17 @@ PoleSet find_poles(const LaplaceModel& model, const std::vector<Complex>& guesse
     const double r = 50 * tol;
     std::vector<Complex> circle;
     for (int k = 0; k < 8; ++k) circle.push_back(p + r * std::polar(1.0, 2 * pi * k / 8));
-    const int inside = winding(f, circle);
-    if (inside > same) poles.push_back(p);
+    const int inside_circle = winding(f, circle);
+    if (inside_circle > same) poles.push_back(p);
   }
-  for (Complex& p : poles)
+  const auto snap_real = [](Complex& p) {
     if (std::abs(p.imag()) < 1e-12 * std::max(std::abs(p), 1.0)) p = p.real();
+  };
+  for (Complex& p : poles) snap_real(p);
   std::sort(poles.begin(), poles.end(), before);
 
-  // The rectangle's top in the gap between the poles around im_max.
+  // The rectangle's top in the gap between the poles around im_max; a pole on it (none above
+  // im_max) is inside, the edge passing 2⁻³⁰ im_max above it.
   double top = im_max;
   {
     double below = 0.0, above = std::numeric_limits<double>::infinity();
@@ -180,11 +191,15 @@ PoleSet find_poles(const LaplaceModel& model, const std::vector<Complex>& guesse
       else above = std::min(above, p.imag());
     }
     if (std::isfinite(above)) top = 0.5 * (below + above);
+    else if (below == im_max) top = im_max + std::ldexp(im_max, -30);
   }
   double smallest_im = std::numeric_limits<double>::infinity();
   for (const Complex& p : poles)
     if (p.imag() > 0.0) smallest_im = std::min(smallest_im, p.imag());
-  const double bottom = -0.5 * std::min(smallest_im, 1e-3 * top);
+  // The band |im| ≤ δ holds no complex pole known: the real axis's poles are counted inside
+  // [−δ, top], and the strips that look for complex ones run from +δ up (an edge along the
+  // axis would pass through the real poles).
+  double bottom = -0.5 * std::min(smallest_im, 1e-3 * top), lifted = -bottom;
   PoleSet out;
   out.re_min = re_min;
   out.re_max = re_max;
@@ -198,11 +213,49 @@ PoleSet find_poles(const LaplaceModel& model, const std::vector<Complex>& guesse
     known.push_back(p);
     if (p.imag() != 0.0) known.push_back(std::conj(p));
   }
+  // The counting contour's sides run along re = re_min and re_max unless a root lies on one
+  // (within `step`): then that side moves out by steps of that much, so that the root is
+  // inside, off the contour.
+  double left = re_min, right = re_max;
+  const auto clear = [&](double& side, double out_by) {
+    for (int moved = 0; moved < 8; ++moved) {
+      if (std::none_of(known.begin(), known.end(), [&](Complex p) { return std::abs(p.real() - side) < step; }))
+        return;
+      side += out_by;
+    }
+  };
+  // The zeros in [left, right] × [lo, hi]; a zero met on a horizontal edge is the caller's to
+  // move (OnContour).
+  const auto count = [&](double lo, double hi) {
+    for (int moved = 0;; ++moved) {
+      clear(left, -step);
+      clear(right, step);
+      try {
+        return Winding(f, known).around({Complex(left, lo), Complex(right, lo), Complex(right, hi), Complex(left, hi)});
+      } catch (const OnContour& e) {
+        if (moved >= 16 || (e.at.real() != left && e.at.real() != right)) throw;
+        (e.at.real() == left ? left : right) += e.at.real() == left ? -step : step;
+      }
+    }
+  };
+  // Complex zeros with lo < im ≤ hi (lo = 0: above the band).
   const auto count_in = [&](double lo, double hi) {
-    return Winding(f, known).around({Complex(re_min, lo), Complex(re_max, lo), Complex(re_max, hi), Complex(re_min, hi)});
+    for (int moved = 0;; ++moved) {
+      const double from = lo > 0.0 ? lo : lifted;
+      if (hi <= from) return 0;
+      try {
+        return count(from, hi);
+      } catch (const OnContour& e) {
+        if (moved >= 16 || from != lifted || e.at.imag() != from) throw;
+        lifted *= 0.5;
+      }
+    }
   };
   const auto found_in = [&](double lo, double hi) {
     return int(std::count_if(out.poles.begin(), out.poles.end(), [&](Complex p) { return p.imag() > lo && p.imag() <= hi; }));
+  };
+  const auto is_known = [&](Complex p) {
+    return std::any_of(known.begin(), known.end(), [&](Complex q) { return std::abs(q - p) < 1e-6 * std::abs(p); });
   };
   // Roots the guesses missed: deflated Newton from points spread over the strip whose count
   // exceeds its roots, the strip halved until every count is explained.
@@ -217,8 +270,9 @@ PoleSet find_poles(const LaplaceModel& model, const std::vector<Complex>& guesse
       for (int k = 1; k <= 4; ++k) {
         const Complex start(x, lo + (hi - lo) * k / 5.0);
         const Complex p = newton(model, start, model.level_for(1.5 * std::abs(start)), known);
-        if (!std::isfinite(p.real()) || !(p.imag() > lo && p.imag() <= hi && p.real() > re_min && p.real() < re_max)) continue;
-        if (std::any_of(known.begin(), known.end(), [&](Complex q) { return std::abs(q - p) < 1e-6 * std::abs(p); }))
+        // Above the band only: a real root Newton reaches (im ~ 1e-17) is fill_axis()'s.
+        if (!std::isfinite(p.real()) || !(p.imag() > std::max(lo, lifted) && p.imag() <= hi && inside(p)) ||
+            is_known(p))
           continue;
         out.poles.push_back(p);
         known.push_back(p);
@@ -227,26 +281,88 @@ PoleSet find_poles(const LaplaceModel& model, const std::vector<Complex>& guesse
       }
     if (depth >= 24) return;
     // Halve where the line keeps furthest from the roots known (a count line through a root
-    // cannot be resolved).
-    double mid = 0.5 * (lo + hi), clearance = -1.0;
+    // cannot be resolved); a line that meets a zero all the same gives way to the next.
+    std::vector<std::pair<double, double>> lines;  // (clearance, y), the clearest first
     for (const double fraction : {0.5, 0.42, 0.58, 0.34, 0.66}) {
       const double y = lo + fraction * (hi - lo);
       double c = std::numeric_limits<double>::infinity();
       for (const Complex& p : known) c = std::min(c, std::abs(p.imag() - y));
-      if (c > clearance) clearance = c, mid = y;
+      lines.emplace_back(c, y);
     }
-    fill(lo, mid, depth + 1);
-    fill(mid, hi, depth + 1);
+    std::stable_sort(lines.begin(), lines.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    for (std::size_t i = 0;; ++i) {
+      const double mid = lines[i].second;
+      try {
+        fill(lo, mid, depth + 1);
+        fill(mid, hi, depth + 1);
+        return;
+      } catch (const OnContour& e) {
+        if (e.at.imag() != mid || i + 1 == lines.size()) throw;
+      }
+    }
   };
-  fill(0.0, top, 0);
+  // Real roots the guesses missed: the band [−δ, δ] counted against the real poles known, and
+  // deflated Newton from points spread along the axis while it holds more.
+  const auto fill_axis = [&] {
+    const auto real_known = [&] {
+      return int(std::count_if(out.poles.begin(), out.poles.end(), [](Complex p) { return p.imag() == 0.0; }));
+    };
+    const double band = -bottom;
+    if (count(-band, band) <= real_known()) return;
+    for (int k = 0; k < 16; ++k) {
+      const Complex start(re_min + (re_max - re_min) * (k + 0.5) / 16, 0.0);
+      Complex p = newton(model, start, model.level_for(1.5 * std::abs(start)), known);
+      if (!std::isfinite(p.real()) || !std::isfinite(p.imag())) continue;
+      snap_real(p);
+      if (p.imag() != 0.0 || !inside(p) || is_known(p)) continue;
+      out.poles.push_back(p);
+      known.push_back(p);
+      if (count(-band, band) <= real_known()) return;
+    }
+  };
+  // A zero met on the top edge (there being no pole known near it) moves the edge up.
+  for (int moved = 0;; ++moved) {
+    try {
+      fill(0.0, top, 0);
+      out.counted = count(bottom, top);
+      if (out.counted > int(out.poles.size())) {
+        fill_axis();
+        out.counted = count(bottom, top);
+      }
+      break;
+    } catch (const OnContour& e) {
+      if (moved >= 16 || (e.at.imag() != top && e.at.imag() != bottom)) throw;
+      if (e.at.imag() == bottom) {
+        bottom *= 0.5;
+        continue;
+      }
+      const double was = top;
+      top += std::ldexp(std::max(top, 1.0), -30);
+      out.im_max = top;
+      for (const Complex& p : poles)
+        if (p.imag() > was && p.imag() <= top) out.poles.push_back(p);
+    }
+  }
   std::sort(out.poles.begin(), out.poles.end(), before);
-  out.counted = Winding(f, known).around(
-      {Complex(re_min, bottom), Complex(re_max, bottom), Complex(re_max, top), Complex(re_min, top)});
   if (out.counted != int(out.poles.size()))
     throw Error("find_poles: the argument principle counts " + std::to_string(out.counted) + " poles in [" +
                 std::to_string(re_min) + ", " + std::to_string(re_max) + "] x [0, " + std::to_string(top) + "], " +
                 std::to_string(out.poles.size()) + " were found (a missing guess)");
   return out;
+}
+
+}  // namespace
+
+PoleSet find_poles(const LaplaceModel& model, const std::vector<Complex>& guesses, double re_min, double re_max,
+                   double im_max)
+{
+  if (!(re_min < re_max) || !(im_max > 0.0)) throw Error("find_poles: an empty rectangle");
+  try {
+    return poles_in(model, guesses, re_min, re_max, im_max);
+  } catch (const OnContour& e) {
+    throw Error("find_poles: the counting contour meets a zero of the characteristic function that no edge could "
+                "move off, at " + str(e.at));
+  }
 }
 
 namespace {

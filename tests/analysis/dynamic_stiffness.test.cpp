@@ -1,14 +1,16 @@
 #include "flexarm/analysis/dynamic_stiffness.hpp"
 
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <utility>
 #include <vector>
 
 #include <catch2/catch.hpp>
 
-#include <Eigen/Core>
+#include <Eigen/Dense>
 
+#include "flexarm/analysis/balance.hpp"
 #include "flexarm/analysis/bisect.hpp"
 
 using namespace flexarm;
@@ -51,6 +53,39 @@ TEST_CASE("roots_by_count: each root isolated by the count, then refined; the co
   // from the top of the range, 24 and more per root (67 here, 1.7 per root).
   INFO(count.calls << " counts");
   CHECK(count.calls <= 4 * roots);
+}
+
+TEST_CASE("balance: an exact similarity that brings a beam's field matrix's eigenvalues back",
+          "[analysis][dynamic_stiffness]")
+{
+  // y' = A y for (w, w', M, Q) of a beam at s = iω: λ⁴ = ρω²/EI, |λ| = k. Unbalanced, the
+  // entries span 1/EI to ρω² (2e14 at ω = 1e7) and an eigensolver's error ε‖A‖ swamps k.
+  const double rho = 2.0, EI = 8.0;
+  for (double w : {1e3, 1e7, 1e10}) {
+    const double k = std::pow(rho * w * w / EI, 0.25);
+    Eigen::MatrixXcd A = Eigen::MatrixXcd::Zero(4, 4);
+    A(0, 1) = 1.0;
+    A(1, 2) = 1.0 / EI;
+    A(2, 3) = -1.0;
+    A(3, 0) = rho * std::complex<double>(0.0, w) * std::complex<double>(0.0, w);
+    Eigen::VectorXd d;
+    const Eigen::MatrixXcd C = analysis::balance(A, d);
+    INFO("omega = " << w << ", k = " << k);
+    for (Eigen::Index i = 0; i < 4; ++i) {
+      int e = 0;
+      CHECK(std::frexp(d[i], &e) == 0.5);  // a power of two: the similarity is exact
+    }
+    CHECK((d.cwiseInverse().asDiagonal() * A * d.asDiagonal() - C).norm() == 0.0);
+    const Eigen::VectorXcd lambda = C.eigenvalues();
+    for (Eigen::Index i = 0; i < 4; ++i) CHECK(std::abs(lambda[i]) == Approx(k).epsilon(1e-12));
+    CHECK(C.cwiseAbs().maxCoeff() <= 4 * k);  // every entry of the order of k
+  }
+  // Real matrices too (dynamic_stiffness's): a zero row or column is left as it is.
+  Eigen::MatrixXd B(2, 2);
+  B << 1.0, 1e12, 0.0, 2.0;
+  Eigen::VectorXd d;
+  CHECK(analysis::balance(B, d) == B);
+  CHECK(d == Eigen::VectorXd::Ones(2));
 }
 
 TEST_CASE("determinant_sign: the sign of det without forming it", "[analysis][dynamic_stiffness]")

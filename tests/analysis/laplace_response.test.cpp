@@ -1,5 +1,6 @@
 #include "flexarm/analysis/laplace_response.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
@@ -115,6 +116,83 @@ TEST_CASE("find_poles: a double root is kept twice; a real root is real", "[anal
   CHECK(real.poles[0].real() == Approx(-2.0).epsilon(1e-14));
   CHECK_THROWS_WITH(analysis::find_poles(first, {}, 1.0, 1.0, 1.0), Catch::Contains("an empty rectangle"));
   CHECK_THROWS_WITH(analysis::find_poles(first, {}, -1.0, 1.0, 0.0), Catch::Contains("an empty rectangle"));
+}
+
+namespace {
+
+/// Π (s − r_k) over real roots r_k and, for complex r_k, their conjugates too: a characteristic
+/// function with its roots exactly where a test puts them.
+LaplaceModel with_roots(std::vector<Complex> roots)
+{
+  return {[](Complex) { return Eigen::MatrixXcd::Constant(1, 1, 1.0); },
+          [roots](Complex s, int) {
+            Complex f = 1.0;
+            for (const Complex& r : roots) f *= r.imag() == 0.0 ? s - r : (s - r) * (s - std::conj(r));
+            return f;
+          },
+          [](double) { return 1; }};
+}
+
+/// find_poles in the rectangle finds `roots` (upper half, each once), whatever the guesses.
+void check_finds(const std::vector<Complex>& roots, const std::vector<Complex>& guesses, double re_min, double re_max,
+                 double im_max)
+{
+  INFO("rectangle [" << re_min << ", " << re_max << "] x [0, " << im_max << "], " << guesses.size() << " guesses");
+  PoleSet set;
+  REQUIRE_NOTHROW(set = analysis::find_poles(with_roots(roots), guesses, re_min, re_max, im_max));
+  CHECK(set.counted == int(roots.size()));
+  REQUIRE(set.poles.size() == roots.size());
+  for (const Complex& r : roots) {
+    INFO("root " << r.real() << " + " << r.imag() << "i");
+    const auto at = std::count_if(set.poles.begin(), set.poles.end(),
+                                  [&](Complex p) { return std::abs(p - r) <= 1e-12 * std::max(1.0, std::abs(r)); });
+    CHECK(at == 1);
+    if (r.imag() == 0.0)
+      for (const Complex& p : set.poles)
+        if (std::abs(p - r) <= 1e-6) CHECK(p.imag() == 0.0);  // a real root stays real
+  }
+}
+
+}  // namespace
+
+TEST_CASE("find_poles: real poles on the real axis, wherever the contour's samples fall",
+          "[analysis][laplace_response]")
+{
+  // s + 2 in [−5, 1]: −2 = −5 + 8·6/16 is one of the bottom edge's sample points (the strips'
+  // edge along the axis used to meet f = 0 there); −5.3 puts it between samples.
+  for (double re_min : {-5.0, -5.3, -3.0, -2.5}) {
+    check_finds({-2.0}, {Complex(-1.7, 0.2)}, re_min, 1.0, 1.0);
+    check_finds({-2.0}, {}, re_min, 1.0, 1.0);  // no guess: the axis's count finds it
+  }
+  // s(s + 1): −1 at re_min = −1 (a corner), 0 and −1 both samples of [−3, 1].
+  for (double re_min : {-1.0, -3.0, -2.0})
+    for (const std::vector<Complex>& g : {std::vector<Complex>{-0.9, 0.1}, std::vector<Complex>{}})
+      check_finds({0.0, -1.0}, g, re_min, 1.0, 1.0);
+  // A pole exactly at re_min and at re_max: the rectangle is closed, the side moves out.
+  check_finds({-4.0, 0.5}, {-3.9, 0.4}, -4.0, 0.5, 2.0);
+  check_finds({-4.0, 0.5}, {}, -4.0, 0.5, 2.0);
+  // At an edge's halving midpoints: (1 + 2k)/32 of the width from re_min.
+  check_finds({-5.0 + 6.0 / 32, -5.0 + 6.0 * 7 / 32}, {}, -5.0, 1.0, 1.0);
+  check_finds({-5.0 + 6.0 / 64}, {Complex(-4.9, 0.0)}, -5.0, 1.0, 1.0);
+  // Real and complex together, the complex pair on the left side and on a sample of the right one.
+  check_finds({-2.0, Complex(-0.5, 1.0), Complex(-5.0, 0.75)}, {Complex(-0.4, 1.1), Complex(-4.9, 0.7)}, -5.0, 1.0,
+              2.0);
+  check_finds({-2.0, Complex(1.0, 1.0)}, {Complex(0.9, 1.1)}, -5.0, 1.0, 2.0);
+  check_finds({-2.0, Complex(1.0, 1.0)}, {}, -5.0, 1.0, 2.0);
+}
+
+TEST_CASE("find_poles: a zero on the top edge or on a halving line", "[analysis][laplace_response]")
+{
+  // A pole at im = im_max exactly, none above: the top passes just above it.
+  check_finds({Complex(-0.5, 2.0)}, {Complex(-0.45, 1.9)}, -2.0, 1.0, 2.0);
+  // A pole no guess leads to exactly on the top edge (a sample of it), and on the strip's first
+  // halving line (im = top/2).
+  check_finds({Complex(-0.5, 0.3), Complex(-1.25, 2.0)}, {Complex(-0.5, 0.3)}, -2.0, 1.0, 2.0);
+  check_finds({Complex(-0.5, 0.3), Complex(-1.25, 1.0)}, {Complex(-0.5, 0.3)}, -2.0, 1.0, 2.0);
+  // Outside the rectangle: not found, not counted.
+  const PoleSet set = analysis::find_poles(with_roots({-2.0, Complex(-0.5, 1.0)}), {}, -1.0, 1.0, 2.0);
+  REQUIRE(set.poles.size() == 1);
+  CHECK(std::abs(set.poles[0] - Complex(-0.5, 1.0)) < 1e-12);
 }
 
 TEST_CASE("ResidueSeries: the step response of the poles below im_max, and its error estimate",

@@ -33,7 +33,11 @@ struct PoleSet {
 /// rectangle dropped), duplicates merged, then the zeros in the rectangle counted by the
 /// winding number of its boundary (adaptive steps: log f changes by < 0.4 per step). The
 /// rectangle: im up to `im_max` (moved into the widest gap between poles near it), re from
-/// `re_min` to `re_max` > every pole. Throws Error when the count differs from the poles found.
+/// `re_min` to `re_max` > every pole, closed (a pole on a side is in it). No counting edge runs
+/// through a root: real poles are counted by a contour that crosses the axis at the sides only,
+/// complex ones in strips above the band |im| < δ, real ones no guess led to by Newton along
+/// the axis, and a side, top or halving line that meets a zero moves off it (by 2⁻³⁰ of the
+/// width or height). Throws Error when the count differs from the poles found.
 [[nodiscard]] PoleSet find_poles(const LaplaceModel& model, const std::vector<Complex>& guesses, double re_min,
                                  double re_max, double im_max);
 

@@ -9,6 +9,7 @@
 #include <Eigen/SparseLU>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "flexarm/analysis/balance.hpp"
 #include "flexarm/error.hpp"
 #include "flexarm/models/arm/discretization.hpp"
 
@@ -129,6 +130,14 @@ Eigen::VectorXd state_scale(const ContinuumArm& c, Complex s, int n)
   return d;
 }
 
+/// The field matrix in the scaled state ŷ = diag(state_scale)⁻¹ y: Â = D⁻¹AD, entries of the
+/// order of the wavenumber.
+Eigen::MatrixXcd scaled_field_matrix(const ContinuumArm& c, Complex s)
+{
+  const Eigen::VectorXd dy = state_scale(c, s, c.arm.torsion.present ? 6 : 4);
+  return dy.cwiseInverse().asDiagonal() * field_matrix(c, s) * dy.asDiagonal();
+}
+
 }  // namespace
 
 ContinuumClosedLoop::ContinuumClosedLoop(std::shared_ptr<const ContinuumArm> arm, const control::Controller* controller,
@@ -193,8 +202,13 @@ double ContinuumClosedLoop::frequency_scale() const
 
 int ContinuumClosedLoop::members_for(double s_abs) const
 {
-  const Eigen::MatrixXcd A = field_matrix(*arm_, Complex(0.0, std::max(s_abs, frequency_scale())));
-  const Eigen::VectorXcd lambda = A.eigenvalues();
+  // The field matrix's entries (1, 1/EI, ρω², …) span many orders of magnitude at high ω, where
+  // an eigensolver's error ε‖A‖ would swamp the wavenumbers (|λ| = 1205 for k = 707 at 1e6 rad/s
+  // on the unit tests' arm): its eigenvalues are taken after the exact similarity by the wave's
+  // magnitudes (assemble()'s scaling), balanced on top (Timoshenko's and torsion's waves).
+  const Complex s(0.0, std::max(s_abs, frequency_scale()));
+  Eigen::VectorXd d;
+  const Eigen::VectorXcd lambda = analysis::balance(scaled_field_matrix(*arm_, s), d).eigenvalues();
   double largest = 0.0;
   for (Eigen::Index i = 0; i < lambda.size(); ++i) largest = std::max(largest, std::abs(lambda[i]));
   return std::max(2, int(std::ceil(largest * arm_->arm.beam.length / 1.5)));
@@ -254,7 +268,7 @@ ContinuumClosedLoop::System ContinuumClosedLoop::assemble(Complex s, int members
   put(Lin{}.add(L.y(0, PSI), 1.0).add(L.theta(), -1.0));
   if (twist) put(Lin{}.add(L.y(0, TWIST), 1.0));
   // Members: ŷ_j − Φ̂ ŷ_{j−1} = 0 in scaled states (one exponential per distinct length).
-  const Eigen::MatrixXcd Ahat = dy.cwiseInverse().asDiagonal() * field_matrix(c, s) * dy.asDiagonal();
+  const Eigen::MatrixXcd Ahat = scaled_field_matrix(c, s);
   std::map<double, Eigen::MatrixXcd> transfer;
   for (int j = 1; j <= E; ++j) {
     const double len = L.nodes[std::size_t(j)] - L.nodes[std::size_t(j) - 1];

@@ -20,6 +20,7 @@ using models::arm::ContinuumArm;
 using models::arm::ContinuumClosedLoop;
 using models::arm::Drive;
 using Complex = std::complex<double>;
+using Complex = std::complex<double>;
 using Output = ContinuumClosedLoop::Output;
 
 namespace {
@@ -307,14 +308,41 @@ TEST_CASE("ContinuumClosedLoop: members_for and frequency_scale", "[models][arm]
   CHECK(loop.frequency_scale() == Approx(1.87510407 * 1.87510407 * std::sqrt(8.0 / (2.0 * 0.0625))).epsilon(0.01));
 }
 
-// A known defect (reported, not fixed here): members_for takes the eigenvalues of the
-// unbalanced field matrix (entries 1, 1/EI and ρω²), which lose all accuracy once ρω² is far
-// above 1/EI: at ω = 3e6 rad/s it finds |λ| = 8222 for k = 1225 (2741 members for 409). Remove
-// [!shouldfail] when it is fixed.
-TEST_CASE("ContinuumClosedLoop: members_for at high frequencies", "[models][arm][continuum][!shouldfail]")
+// The field matrix's entries (1, 1/EI, ρω²) span 15 orders of magnitude at 1e7 rad/s: its
+// eigenvalues taken unbalanced were |λ| = 1205, 8222, 81164 for k = 707, 1225, 2236.
+TEST_CASE("ContinuumClosedLoop: members_for at high frequencies", "[models][arm][continuum]")
 {
   const ContinuumClosedLoop loop(continuum(scaled_arm()), nullptr, {});
-  for (double w : {1e6, 3e6}) check_members(loop, w);
+  for (double w : {1e5, 1e6, 3e6, 1e7, 1e8}) check_members(loop, w);
+}
+
+TEST_CASE("ContinuumClosedLoop: members_for follows torsion's and Timoshenko's wavenumbers",
+          "[models][arm][continuum]")
+{
+  const auto check = [](const ContinuumClosedLoop& loop, double w, double k) {
+    const int m = loop.members_for(w);
+    INFO("omega = " << w << ": " << m << " members, k l = " << k * 0.5);
+    CHECK(k * 0.5 / m <= 1.5 * (1 + 1e-9));
+    CHECK(m <= int(k * 0.5 / 1.5) + 1);
+  };
+  // Torsion's wave e^{±iω√(ρκ²/GJ) x}, far shorter than bending's at high ω.
+  ArmDescription twist = scaled_arm();
+  twist.torsion = {true, 1.0, 1e-4};
+  const ContinuumClosedLoop torsion(continuum(twist), nullptr, {});
+  for (double w : {1e4, 1e6, 1e7}) check(torsion, w, std::max(w * 1e-2, std::pow(2.0 * w * w / 8.0, 0.25)));
+  // Timoshenko: λ² = μ, (μ + aω²)(μ + bω²) = ρω²/EI with a = ρ/κGA, b = ρI/EI.
+  ArmDescription thick = scaled_arm();
+  thick.beam.theory = models::arm::BeamTheory::timoshenko;
+  thick.beam.shear_stiffness = 1e5;
+  thick.beam.rotary_inertia_per_length = 1e-3;
+  const ContinuumClosedLoop timoshenko(continuum(thick), nullptr, {});
+  const double a = 2.0 / 1e5, b = 1e-3 / 8.0;
+  for (double w : {1e2, 1e4, 1e6, 1e7}) {
+    const Complex p = (a + b) * w * w, q = a * b * w * w * w * w - 2.0 * w * w / 8.0;
+    const Complex root = std::sqrt(p * p - 4.0 * q);
+    const double k = std::sqrt(std::max(std::abs(0.5 * (-p + root)), std::abs(0.5 * (-p - root))));
+    check(timoshenko, w, k);
+  }
 }
 
 TEST_CASE("ContinuumClosedLoop: the readings it defines, and what it refuses", "[models][arm][continuum]")
