@@ -31,6 +31,8 @@ add_library(flexarm
   src/dae/mechanical_system.cpp
   src/dae/motion.cpp
   src/dae/closed_loop_dae.cpp
+  src/dae/closed_loop_jacobian.cpp
+  src/dae/consistent_state.cpp
   src/integrator/ida_integrator.cpp
   src/control/controller.cpp
   src/simulate.cpp

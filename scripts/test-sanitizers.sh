@@ -1,6 +1,5 @@
 #!/usr/bin/env bash
-# Builds everything with AddressSanitizer + UndefinedBehaviorSanitizer (and, with clang, the
-# config-loader fuzzer in the same tree: scripts/fuzz.sh runs it) and runs the tests but the
+# Builds everything with AddressSanitizer + UndefinedBehaviorSanitizer and runs the tests but the
 # minute-long ones (label `long`: the same code paths as the quick tests, on bigger models)
 # and three end-to-end numerics checks (below).
 set -euo pipefail
@@ -8,13 +7,11 @@ cd "$(dirname "$0")/.."
 # Benchmarks are left out: their code is measurement, not the library, and Google Benchmark is
 # not built with the sanitizers.
 # -O1 with line tables only: the sanitizers' advice, every report's file and line kept, and a
-# fraction of -O2 -g's build time. clang where it is installed: it builds the tree faster than
-# gcc (9.2 against 10.9 minutes on 2 cores) and gives the fuzzer, whose coverage is confined to
-# the config loader so that the tests run at plain sanitizer speed.
-compiler=()
-if command -v clang++ >/dev/null; then compiler=(-DCMAKE_CXX_COMPILER=clang++ -DFLEXARM_BUILD_FUZZER=ON); fi
+# fraction of -O2 -g's build time. Measured on 2 cores with gcc: the whole build 10.9 minutes.
+# (clang builds it in 9.2 and could build the fuzzer in the same tree, its coverage confined to
+# the config loader: FLEXARM_BUILD_FUZZER=ON with CXX=clang++, which scripts/fuzz.sh then reuses.)
 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
-  -DFLEXARM_SANITIZE=ON -DFLEXARM_BUILD_BENCHMARKS=OFF "${compiler[@]}" >/dev/null
+  -DFLEXARM_SANITIZE=ON -DFLEXARM_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-sanitize -j"$(nproc)"
 # Left out here, run by scripts/test.sh: flexsim_cli and exact_verifier (every verb end to end
 # on the shipped configs: 218 and 104 s under the sanitizers) and the reference's agreement with

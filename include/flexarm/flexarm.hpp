@@ -44,6 +44,7 @@
 #include "flexarm/analysis/modes.hpp"
 #include "flexarm/analysis/linear_closed_loop.hpp"
 #include "flexarm/analysis/reduction.hpp"
+#include "flexarm/analysis/balance.hpp"
 #include "flexarm/analysis/bisect.hpp"
 #include "flexarm/analysis/dynamic_stiffness.hpp"
 #include "flexarm/analysis/laplace_response.hpp"

@@ -113,6 +113,18 @@ class ClosedLoopDae final : public ResidualProblem {
     double by_yp;
   };
 
+  // The constructor's steps, in order (closed_loop_jacobian.cpp has the last and its parts).
+  void check_shapes() const;
+  void bind_by_name();
+  void size_layout();
+  void build_jacobian_pattern();
+  /// The pattern of the constant entries ∂F/∂y (`y`), ∂F/∂ẏ (`yp`) and the controller rows'
+  /// `reserved` ones, fixed, with the constant entries' values on it.
+  void fix_pattern(const std::vector<Eigen::Triplet<double>>& y, const std::vector<Eigen::Triplet<double>>& yp,
+                   const std::vector<Eigen::Triplet<double>>& reserved);
+  /// Where each controller row's entries lie in the value array (reading_entries_, state_slots_).
+  void index_controller_slots();
+
   /// The controller's readings at (y, ẏ) into m_.
   void measure(const ConstVector& y, const ConstVector& yp) const;
   /// Why a Newton solve (`what`) at t found no solution: what in the loop makes it fail.
