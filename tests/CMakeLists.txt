@@ -30,6 +30,7 @@ add_executable(flexarm_tests
   models/endo/discretization.test.cpp
   models/arm/arm.test.cpp
   models/arm/continuum.test.cpp
+  models/arm/cross_section.test.cpp
   models/slider_contact.test.cpp
   reference.test.cpp
   simulate.test.cpp

@@ -27,6 +27,9 @@ Json provenance(const std::string& verb, const ConfigInput& input, const flexarm
   j["verb"] = verb;
   j["config"] = {{"path", input.config}, {"text", sc.text}};
   j["sets"] = input.sets;
+  // What the config's parser derived (e.g. EI from arm.section), absent where it derived nothing.
+  for (const flexarm::models::DerivedQuantity& d : sc.spec->derived)
+    j["derived"][d.key] = {{"value", d.value}, {"unit", d.unit}, {"formula", d.formula}, {"used", d.unused.empty()}};
   return j;
 }
 

@@ -226,6 +226,23 @@ for cfg in "$root"/data/*/*.yaml; do
     pass || fail "reference on $cfg: $(cat "$work/stderr")"
 done
 
+# 8b. An arm from its section and material: validate shows what it derived (hand values:
+# rho A = 2700 x 0.02 x 0.002 = 0.108 kg/m, EI = 70e9 x 0.02 x 0.002^3/12 = 0.933333 N m^2), and the
+# run matches the same arm given by those constants.
+strip="$root/data/arm/aluminium_strip.yaml"
+"$flexsim" validate "$strip" >"$work/validate" 2>&1
+grep -q "arm.mass_per_length = 0.108 kg/m" "$work/validate" && grep -q "arm.bending_stiffness = 0.933333 N m^2" "$work/validate" &&
+  grep -q "nu = 0.346154" "$work/validate" && grep -q "arm.torsional_stiffness = 1.29927 N m^2 .*not used: torsion is off" "$work/validate" &&
+  pass || fail "validate of the section form: $(cat "$work/validate")"
+sed -e '/^  section:/,/^  shear_modulus:/d' -e 's/^  length: 0.5 .*/&\n  mass_per_length: 0.108\n  bending_stiffness: 0.93333333333333335/' \
+  "$strip" >"$work/direct.yaml"
+(cd "$work" && "$flexsim" run "$strip" -q --set solver.t_end=0.3 && "$flexsim" run direct.yaml -q --set solver.t_end=0.3 &&
+  "$flexsim" compare aluminium_strip.csv direct.csv --tolerance 1e-6 --absolute 1e-12 >/dev/null) && pass ||
+  fail "the section form differs from the same arm by its constants"
+"$flexsim" validate "$strip" --set arm.torsion=true --set arm.section.rectangle.thickness=0.004 >"$work/validate" 2>&1
+grep -q "arm.bending_stiffness = 7.46667 N m^2" "$work/validate" && ! grep -q "not used: torsion" "$work/validate" &&
+  pass || fail "validate with torsion and --set on the section: $(cat "$work/validate")"
+
 # 9. Version, help, a bad command line.
 "$flexsim" --version | grep -q "flexsim [0-9]" && pass || fail "--version"
 "$flexsim" run --help | grep -q -- "--set" && pass || fail "run --help"

@@ -113,6 +113,16 @@ struct KeyLocations {
   [[nodiscard]] bool has(const std::string& key) const { return given && given(key); }
 };
 
+/// A quantity a config parser derived rather than read (EI from arm.section and
+/// arm.youngs_modulus, …), for `flexsim validate` and a trace's sidecar to show.
+struct DerivedQuantity {
+  std::string key;      ///< the key it stands for, e.g. "arm.bending_stiffness"
+  double value = 0.0;
+  std::string unit;     ///< SI, e.g. "N m^2"
+  std::string formula;  ///< how it was derived, e.g. "E I, I = w t^3/12 = 1.33333e-11 m^4"
+  std::string unused;   ///< empty, or why the model does not use it (shown for reference), e.g. "torsion is off"
+};
+
 /// A model section of a scenario, parsed and checked: plain data that builds the model.
 class ModelSpec {
  public:
@@ -122,6 +132,8 @@ class ModelSpec {
   [[nodiscard]] virtual BuiltModel build() const = 0;
   /// The keys' locations in the config this spec was parsed from (config::load_scenario sets them).
   KeyLocations keys;
+  /// What the parser derived from the config, in the order it was derived (empty: nothing).
+  std::vector<DerivedQuantity> derived;
 };
 
 }  // namespace flexarm::models

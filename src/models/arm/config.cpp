@@ -1,10 +1,13 @@
 #include "flexarm/models/arm/config.hpp"
 
+#include <cmath>
+#include <cstdio>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "flexarm/config/arm_options.hpp"
+#include "flexarm/models/arm/cross_section.hpp"
 #include "flexarm/models/arm/model.hpp"
 #include "flexarm/models/endo/config.hpp"
 #include "flexarm/models/morita2002/config.hpp"
@@ -28,6 +31,101 @@ double stiffness(const config::Section& arm, const char* direct, const std::vect
     return arm.real(direct, std::nullopt, positive, "> 0");
   }
   return arm.product(factors, std::string(what) + " (" + arm.path(direct) + ")");
+}
+
+std::string shown(double v)
+{
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
+
+/// The beam's (and torsion's) constants from arm.section and the material keys arm.density,
+/// arm.youngs_modulus, arm.shear_modulus (docs/config.md, "An arm from geometry and material"),
+/// each recorded in `out`; a constant also given directly is refused, naming both keys.
+void from_section(const config::Section& arm, ArmDescription& a, std::vector<DerivedQuantity>& out)
+{
+  const bool timoshenko = a.beam.theory == BeamTheory::timoshenko;
+  const std::string section_at = arm.reader().location(arm.node("section"), arm.path("section"));
+  struct Direct {
+    const char* key;
+    const char* from;  // the material key besides the section
+  };
+  const bool torsion = arm.boolean("torsion", false);
+  for (const Direct& d : {Direct{"mass_per_length", "density"}, {"area", ""}, {"second_moment_of_area", ""},
+                          {"bending_stiffness", "youngs_modulus"}, {"shear_coefficient", "shear_modulus"},
+                          {"shear_stiffness", "shear_modulus"}, {"rotary_inertia_per_length", "density"},
+                          {"torsional_stiffness", "shear_modulus"}, {"torsional_inertia_per_length", "density"}})
+    if (arm.has(d.key))
+      arm.fail(d.key, std::string("is derived from the section (") + section_at +
+                          (*d.from ? std::string(", with ") + arm.path(d.from) : std::string()) +
+                          "): give the arm by its section and material or by its constants, not both");
+  for (const char* key : {"density", "youngs_modulus", "shear_modulus"})
+    if (!arm.has(key)) arm.fail(key, "required key is missing (with arm.section, the material)");
+  const double density = arm.real("density", std::nullopt, config::positive, "> 0");
+  const double E = arm.real("youngs_modulus", std::nullopt, config::positive, "> 0");
+  const double G = arm.real("shear_modulus", std::nullopt, config::positive, "> 0");
+  const double nu = poisson_ratio(E, G);
+  if (!(nu > -1.0 && nu <= 0.5))
+    arm.fail("shear_modulus", "Poisson's ratio nu = E/(2G) - 1 = " + shown(nu) + " (E from " +
+                                  arm.reader().location(arm.node("youngs_modulus"), arm.path("youngs_modulus")) +
+                                  ") lies outside (-1, 0.5]: an isotropic material has G >= E/3 (both in Pa)");
+
+  CrossSection cs;
+  const config::Section sec = arm.section("section", {"rectangle", "tube"});
+  if (sec.has("rectangle") == sec.has("tube"))
+    sec.fail(sec.has("tube") ? "tube" : "rectangle",
+             "give one shape: rectangle: {width, thickness} or tube: {outer_diameter, inner_diameter}");
+  if (sec.has("rectangle")) {
+    const config::Section r = sec.section("rectangle", {"width", "thickness"});
+    cs.width = r.real("width", std::nullopt, config::positive, "> 0");
+    cs.thickness = r.real("thickness", std::nullopt, config::positive, "> 0");
+  } else {
+    const config::Section t = sec.section("tube", {"outer_diameter", "inner_diameter"});
+    cs.shape = CrossSection::Shape::tube;
+    cs.outer_diameter = t.real("outer_diameter", std::nullopt, config::positive, "> 0");
+    cs.inner_diameter = t.real("inner_diameter", 0.0, config::non_negative, ">= 0 (0: a solid round bar)");
+    if (cs.inner_diameter >= cs.outer_diameter)
+      t.fail("inner_diameter", "must be less than " +
+                                   t.reader().location(t.node("outer_diameter"), t.path("outer_diameter")) + " = " +
+                                   shown(cs.outer_diameter) + " m");
+  }
+  const bool rectangle = cs.shape == CrossSection::Shape::rectangle;
+  const SectionConstants c = section_constants(cs, nu);
+  const std::string A = rectangle ? "A = w t" : "A = pi (D^2 - d^2)/4";
+  const std::string I = rectangle ? "I = w t^3/12" : "I = pi (D^4 - d^4)/64";
+  const std::string Ip = rectangle ? "I_p = w t (w^2 + t^2)/12" : "I_p = pi (D^4 - d^4)/32";
+  const std::string J = rectangle ? "J = beta(a/b) a b^3 (a, b: the longer and the shorter side), beta = " +
+                                        shown(c.torsion_constant / (std::fmax(cs.width, cs.thickness) *
+                                                                    std::pow(std::fmin(cs.width, cs.thickness), 3)))
+                                  : "J = I_p";
+  const std::string kappa = rectangle ? "kappa = 10(1 + nu)/(12 + 11 nu)"
+                                      : "kappa = 6(1 + nu)(1 + m^2)^2/((7 + 6 nu)(1 + m^2)^2 + (20 + 12 nu) m^2), m = d/D";
+  // Each constant is checked as if given directly (finite, a normal number) where the model uses it.
+  auto derive = [&](const char* key, double value, const char* unit, const std::string& formula, const char* unused) {
+    if (!*unused) arm.derived("section", value, arm.path(key) + " = " + formula);
+    out.push_back({arm.path(key), value, unit, formula, unused});
+    return value;
+  };
+  out.push_back({"nu", nu, "", "Poisson's ratio E/(2G) - 1", ""});
+  a.beam.mass_per_length = derive("mass_per_length", density * c.area, "kg/m",
+                                  "density A, " + A + " = " + shown(c.area) + " m^2", "");
+  a.beam.bending_stiffness = derive("bending_stiffness", E * c.second_moment, "N m^2",
+                                    "E I, " + I + " = " + shown(c.second_moment) + " m^4", "");
+  const char* euler_bernoulli = timoshenko ? "" : "the beam is Euler-Bernoulli (discretization.beam)";
+  const double shear = derive("shear_stiffness", c.shear_coefficient * G * c.area, "N",
+                              "kappa G A, " + kappa + " = " + shown(c.shear_coefficient) + " (Cowper)", euler_bernoulli);
+  const double rotary = derive("rotary_inertia_per_length", density * c.second_moment, "kg m", "density I", euler_bernoulli);
+  const char* no_torsion = torsion ? "" : "torsion is off (arm.torsion)";
+  const double GJ = derive("torsional_stiffness", G * c.torsion_constant, "N m^2",
+                           "G J, " + J + ", J = " + shown(c.torsion_constant) + " m^4", no_torsion);
+  const double rk2 = derive("torsional_inertia_per_length", density * c.polar_moment, "kg m",
+                            "density I_p, " + Ip + " = " + shown(c.polar_moment) + " m^4", no_torsion);
+  if (timoshenko) {
+    a.beam.shear_stiffness = shear;
+    a.beam.rotary_inertia_per_length = rotary;
+  }
+  a.torsion = {torsion, GJ, rk2};
 }
 
 ArmDofMap dof_map(const ArmModel& s)
@@ -63,45 +161,59 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
   const config::Section arm = top.section(
       "arm", {"length", "mass_per_length", "bending_stiffness", "youngs_modulus", "second_moment_of_area",
               "shear_stiffness", "shear_modulus", "area", "shear_coefficient", "rotary_inertia_per_length",
-              "torsional_stiffness", "torsional_inertia_per_length"});
+              "torsional_stiffness", "torsional_inertia_per_length", "section", "density", "torsion"});
   const config::Section disc =
       top.section("discretization", {"elements", "beam", "timoshenko_element", "torsion_element", "modes"});
   a.beam.length = arm.real("length", std::nullopt, positive, "> 0");
   if (a.beam.length < 1e-6 || a.beam.length > 1e6)
     arm.fail("length", "must lie in [1e-6, 1e6] m (the element matrices of a much shorter or longer arm are not "
                        "representable in floating point)");
-  a.beam.mass_per_length = arm.real("mass_per_length", std::nullopt, positive, "> 0");
-  a.beam.bending_stiffness = stiffness(arm, "bending_stiffness", {"youngs_modulus", "second_moment_of_area"}, "EI");
+  // The beam by its constants, or by its section and material (from_section).
+  const bool by_section = arm.has("section");
+  if (!by_section) {
+    for (const char* key : {"density", "torsion"})
+      if (arm.has(key)) arm.fail(key, "belongs to arm.section (an arm given by its section and material)");
+    a.beam.mass_per_length = arm.real("mass_per_length", std::nullopt, positive, "> 0");
+    a.beam.bending_stiffness = stiffness(arm, "bending_stiffness", {"youngs_modulus", "second_moment_of_area"}, "EI");
+  }
   a.beam.theory = disc.choice("beam", "euler_bernoulli", {"euler_bernoulli", "timoshenko"}) == "timoshenko"
                       ? BeamTheory::timoshenko
                       : BeamTheory::euler_bernoulli;
+  if (by_section) from_section(arm, a, spec->derived);
   if (a.beam.theory == BeamTheory::timoshenko) {
-    a.beam.shear_stiffness = stiffness(arm, "shear_stiffness", {"shear_coefficient", "shear_modulus", "area"}, "kappa G A");
-    a.beam.rotary_inertia_per_length = arm.real("rotary_inertia_per_length", 0.0, non_negative, ">= 0");
+    if (!by_section) {
+      a.beam.shear_stiffness =
+          stiffness(arm, "shear_stiffness", {"shear_coefficient", "shear_modulus", "area"}, "kappa G A");
+      a.beam.rotary_inertia_per_length = arm.real("rotary_inertia_per_length", 0.0, non_negative, ">= 0");
+    }
     spec->discretization.timoshenko = disc.choice("timoshenko_element", "exact", {"exact", "linear"}) == "linear"
                                           ? TimoshenkoVariant::linear
                                           : TimoshenkoVariant::exact;
-  } else {
+  } else if (!by_section) {  // (with a section, from_section refused these; shear_modulus is the material's)
     for (const char* key : {"shear_stiffness", "shear_modulus", "area", "shear_coefficient", "rotary_inertia_per_length"})
       if (arm.has(key)) arm.fail(key, "belongs to a Timoshenko beam: set discretization.beam: timoshenko or remove it");
-    if (disc.has("timoshenko_element"))
-      disc.fail("timoshenko_element", "belongs to a Timoshenko beam: set discretization.beam: timoshenko or remove it");
   }
-  // Torsion: on when its stiffness is given.
-  a.torsion.present = arm.has("torsional_stiffness");
-  if (a.torsion.present) {
-    a.torsion.stiffness = arm.real("torsional_stiffness", std::nullopt, positive, "> 0");
-    if (!arm.has("torsional_inertia_per_length"))
-      arm.fail("torsional_inertia_per_length", "required key is missing (with torsional_stiffness)");
-    a.torsion.inertia_per_length = arm.real("torsional_inertia_per_length", std::nullopt, positive, "> 0");
+  if (a.beam.theory != BeamTheory::timoshenko && disc.has("timoshenko_element"))
+    disc.fail("timoshenko_element", "belongs to a Timoshenko beam: set discretization.beam: timoshenko or remove it");
+  // Torsion: on when its stiffness is given (with a section: arm.torsion: true).
+  if (!by_section) {
+    a.torsion.present = arm.has("torsional_stiffness");
+    if (a.torsion.present) {
+      a.torsion.stiffness = arm.real("torsional_stiffness", std::nullopt, positive, "> 0");
+      if (!arm.has("torsional_inertia_per_length"))
+        arm.fail("torsional_inertia_per_length", "required key is missing (with torsional_stiffness)");
+      a.torsion.inertia_per_length = arm.real("torsional_inertia_per_length", std::nullopt, positive, "> 0");
+    } else if (arm.has("torsional_inertia_per_length")) {
+      arm.fail("torsional_inertia_per_length", "belongs to torsion: give arm.torsional_stiffness too, or remove it");
+    }
+  }
+  if (a.torsion.present)
     spec->discretization.torsion = disc.choice("torsion_element", "quadratic", {"quadratic", "linear"}) == "linear"
                                        ? TorsionElement::linear
                                        : TorsionElement::quadratic;
-  } else {
-    if (arm.has("torsional_inertia_per_length"))
-      arm.fail("torsional_inertia_per_length", "belongs to torsion: give arm.torsional_stiffness too, or remove it");
-    if (disc.has("torsion_element")) disc.fail("torsion_element", "belongs to torsion: give arm.torsional_stiffness");
-  }
+  else if (disc.has("torsion_element"))
+    disc.fail("torsion_element", by_section ? "belongs to torsion: set arm.torsion: true"
+                                            : "belongs to torsion: give arm.torsional_stiffness");
 
   read_hub(top, "slider", "mass", a.slider);
   read_hub(top, "motor", "inertia", a.motor);
@@ -114,7 +226,8 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
   if (!a.torsion.present)
     for (const char* key : {"inertia_x", "com_offset", "contact_offset"})
       if (tip.has(key) && tip.real(key, 0.0) != 0.0)
-        tip.fail(key, "turns the tip body about the beam's axis: needs torsion (arm.torsional_stiffness)");
+        tip.fail(key, std::string("turns the tip body about the beam's axis: needs torsion (") +
+                          (by_section ? "arm.torsion: true" : "arm.torsional_stiffness") + ")");
 
   // The controller and what it needs of the arm.
   std::vector<std::string> keys{"type", "allow_unproven_gains", "kp", "kd", "ks"};

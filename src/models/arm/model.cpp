@@ -51,10 +51,18 @@ analysis::StaticSolution statics(const dae::MechanicalSystem& S, const ArmDescri
 
 BuiltModel ArmModel::build() const
 {
-  ArmKeys names;  // a stiffness given by its factors names them
-  if (!keys.has("arm.bending_stiffness")) names.bending_stiffness = {"arm.youngs_modulus", "arm.second_moment_of_area"};
-  if (!keys.has("arm.shear_stiffness"))
-    names.shear_stiffness = {"arm.shear_coefficient", "arm.shear_modulus", "arm.area"};
+  ArmKeys names;  // a constant given by its factors, or by the section and material, names them
+  if (keys.has("arm.section")) {
+    const std::vector<std::string> mass{"arm.section", "arm.density"}, shear{"arm.section", "arm.shear_modulus"};
+    names.mass_per_length = names.rotary_inertia = names.torsional_inertia = mass;
+    names.bending_stiffness = {"arm.section", "arm.youngs_modulus"};
+    names.shear_stiffness = {"arm.section", "arm.shear_modulus", "arm.youngs_modulus"};
+    names.torsional_stiffness = shear;
+  } else {
+    if (!keys.has("arm.bending_stiffness")) names.bending_stiffness = {"arm.youngs_modulus", "arm.second_moment_of_area"};
+    if (!keys.has("arm.shear_stiffness"))
+      names.shear_stiffness = {"arm.shear_coefficient", "arm.shear_modulus", "arm.area"};
+  }
   check_numerical_range(arm, names, keys);
   check_damping_range(arm, discretization.damping, modal_ratio, names, keys);
   if (control == Control::pds) check_pd_range(arm, pds_gains.kp, pds_gains.kd, names, keys);
