@@ -6,6 +6,7 @@
 #include "flexarm/error.hpp"
 #include "flexarm/math_constants.hpp"
 
+#include "flexarm/fe/section.hpp"
 #include "flexarm/fe/element_traits.hpp"
 #include "flexarm/fe/quadrature.hpp"
 #include "flexarm/fe/hermite_beam.hpp"

@@ -13,7 +13,7 @@
 #include "flexarm/fe/hermite_beam.hpp"
 
 namespace fe = flexarm::fe;
-using Section = fe::TimoshenkoSection<double>;
+using Section = fe::BeamSection<double>;
 
 namespace {
 
@@ -102,7 +102,7 @@ TEST_CASE("Interdependent Timoshenko element: its closed-form K is the energy of
   // φ → 0: the Hermite Euler–Bernoulli element, stiffness and mass (ρI = 0).
   const Section eb{5.43, 1e16, 0.307, 0.0};
   const fe::TimoshenkoExactBeam<double> t{0.37, eb};
-  const fe::HermiteBeam<double> h{0.37, eb.EI, eb.rhoA};
+  const fe::HermiteBeam<double> h{0.37, eb};
   CHECK((t.stiffness() - h.stiffness()).norm() <= 1e-12 * h.stiffness().norm());
   CHECK((t.mass() - h.mass()).norm() <= 1e-12 * h.mass().norm());
 }

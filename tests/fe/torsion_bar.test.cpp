@@ -8,7 +8,7 @@ using flexarm::fe::TorsionBar;
 TEST_CASE("TorsionBar matrices equal the closed forms", "[fe][torsion_bar]")
 {
   const double h = 0.2, GJ = 7.61, J = 4.11e-5;
-  const TorsionBar<double> e{h, GJ, J};
+  const TorsionBar<double> e{h, {GJ, J}};
   CHECK(e.stiffness()(0, 0) == Approx(GJ / h));
   CHECK(e.stiffness()(0, 1) == Approx(-GJ / h));
   CHECK(e.mass()(0, 0) == Approx(J * h / 3));
@@ -18,14 +18,17 @@ TEST_CASE("TorsionBar matrices equal the closed forms", "[fe][torsion_bar]")
   CHECK((e.stiffness() * one).norm() == Approx(0.0).margin(1e-14));
   CHECK(one.dot(e.mass() * one) == Approx(J * h));
   CHECK(e.shape(0.05).sum() == Approx(1.0));
-  CHECK(e.shape_d1().dot(TorsionBar<double>::Vector(0.0, 0.3)) == Approx(0.3 / h));
+  for (double x : {0.0, 0.1, 0.2}) {
+    CHECK(e.twist_rate_shape(x).dot(TorsionBar<double>::Vector(0.0, 0.3)) == Approx(0.3 / h));
+    CHECK(e.torque_shape(x).dot(TorsionBar<double>::Vector(0.0, 0.3)) == Approx(GJ * 0.3 / h));
+  }
 }
 
 TEST_CASE("QuadraticTorsionBar matrices equal the hand-integrated closed forms", "[fe][torsion_bar]")
 {
   using flexarm::fe::QuadraticTorsionBar;
   const double h = 0.3, GJ = 2.0, J = 0.5;
-  const QuadraticTorsionBar<double> e{h, GJ, J};
+  const QuadraticTorsionBar<double> e{h, {GJ, J}};
   // ∫GJ N'ᵀN' and ∫ρκ² NᵀN with N = ((1−ξ)(1−2ξ), 4ξ(1−ξ), ξ(2ξ−1)), integrated by hand.
   CHECK(e.stiffness()(0, 0) == Approx(7 * GJ / (3 * h)));
   CHECK(e.stiffness()(0, 1) == Approx(-8 * GJ / (3 * h)));
@@ -38,6 +41,9 @@ TEST_CASE("QuadraticTorsionBar matrices equal the hand-integrated closed forms",
   CHECK((e.stiffness() * one).norm() == Approx(0.0).margin(1e-13));
   CHECK(one.dot(e.mass() * one) == Approx(J * h));
   CHECK(ramp.dot(e.stiffness() * ramp) == Approx(GJ * h));  // ∫GJ (φ' = 1)² dx
-  for (double x : {0.0, 0.1, 0.3}) CHECK(e.shape_d1(x).dot(ramp) == Approx(1.0));
+  for (double x : {0.0, 0.1, 0.3}) {
+    CHECK(e.twist_rate_shape(x).dot(ramp) == Approx(1.0));
+    CHECK(e.torque_shape(x).dot(ramp) == Approx(GJ));
+  }
   CHECK(e.shape(0.15).sum() == Approx(1.0));
 }

@@ -3,16 +3,24 @@
 #include <Eigen/Core>
 
 #include "flexarm/fe/quadrature.hpp"
+#include "flexarm/fe/section.hpp"
 
 namespace flexarm::fe {
 
-/// Planar Euler–Bernoulli bending element of length h, uniform EI and mass per length ρ.
+/// Planar Euler–Bernoulli bending element of length h on a BeamSection, of which it reads the
+/// bending stiffness EI and the mass per length ρ = ρA (no shear deformation, no rotary
+/// inertia: the κGA → ∞, ρI = 0 limit). A beam element (element_traits.hpp).
 ///
 /// Local dofs, in this order: (w_a, w'_a, w_b, w'_b), w the transverse displacement [m],
 /// w' = dw/dx [rad]. With ξ = x/h the shape functions are
 /// N₁ = 1 − 3ξ² + 2ξ³, N₂ = h(ξ − 2ξ² + ξ³), N₃ = 3ξ² − 2ξ³, N₄ = h(ξ³ − ξ²),
 /// and the matrices are the exact integrals K = ∫EI N''ᵀN'' dx, M = ∫ρ NᵀN dx.
 /// Static nodal values are exact for polynomial loads up to cubic deflection.
+///
+/// \code
+///   const HermiteBeam<double> e{0.1, {EI, 0.0, rho, 0.0}};  // h = 0.1 m
+///   const double root_moment = e.moment_shape(0.0).dot(a);  // EI w''(0) for element dofs a
+/// \endcode
 template <class ScalarType = double>
 struct HermiteBeam {
   using Scalar = ScalarType;
@@ -22,9 +30,8 @@ struct HermiteBeam {
   using Matrix = Eigen::Matrix<Scalar, n_dofs, n_dofs>;
   using Vector = Eigen::Matrix<Scalar, n_dofs, 1>;
 
-  Scalar length;  ///< h [m], > 0
-  Scalar EI;      ///< bending stiffness [N·m²]
-  Scalar rho;     ///< mass per unit length [kg/m]
+  Scalar length;                ///< h [m], > 0
+  BeamSection<Scalar> section;  ///< EI and ρA are read; κGA and ρI are not (see above)
 
   /// Shape function values N(x), 0 ≤ x ≤ h.
   [[nodiscard]] Vector shape(Scalar x) const
@@ -34,27 +41,34 @@ struct HermiteBeam {
                   3 * s * s - 2 * s * s * s, h * (s * s * s - s * s));
   }
 
-  /// Slopes N'(x): w'(x) = N'(x)ᵀ a.
-  [[nodiscard]] Vector shape_d1(Scalar x) const
+  /// Slopes N'(x): w'(x) = N'(x)ᵀ a, the rotation of an Euler–Bernoulli section.
+  [[nodiscard]] Vector rotation_shape(Scalar x) const
   {
     const Scalar h = length, s = x / h;
     return Vector((-6 * s + 6 * s * s) / h, 1 - 4 * s + 3 * s * s, (6 * s - 6 * s * s) / h, 3 * s * s - 2 * s);
   }
 
   /// Curvatures N''(x): w''(x) = N''(x)ᵀ a for element dofs a.
-  [[nodiscard]] Vector shape_d2(Scalar x) const
+  [[nodiscard]] Vector curvature_shape(Scalar x) const
   {
     const Scalar h = length, s = x / h;
     return Vector((-6 + 12 * s) / (h * h), (-4 + 6 * s) / h, (6 - 12 * s) / (h * h),
                   (-2 + 6 * s) / h);
   }
 
-  /// Third derivatives N'''(x) (constant on the element).
-  [[nodiscard]] Vector shape_d3() const
+  /// The bending moment EI w''(x).
+  [[nodiscard]] Vector moment_shape(Scalar x) const { return Vector(section.EI * curvature_shape(x)); }
+
+  /// The shear force −EI w''' (constant on the element): −EI N''' with
+  /// N''' = (12/h³, 6/h², −12/h³, 6/h²).
+  [[nodiscard]] Vector shear_force_shape(Scalar) const
   {
     const Scalar h = length;
-    return Vector(12 / (h * h * h), 6 / (h * h), -12 / (h * h * h), 6 / (h * h));
+    return Vector(-section.EI * Vector(12 / (h * h * h), 6 / (h * h), -12 / (h * h * h), 6 / (h * h)));
   }
+
+  /// 0: the Euler–Bernoulli mass has no rotary inertia.
+  [[nodiscard]] Scalar rotary_inertia() const { return Scalar(0); }
 
   [[nodiscard]] Matrix stiffness() const
   {
@@ -66,7 +80,7 @@ struct HermiteBeam {
         -12,    -6 * h,      12,    -6 * h,
          6 * h,  2 * h * h, -6 * h,  4 * h * h;
     // clang-format on
-    return (EI / (h * h * h)) * K;
+    return (section.EI / (h * h * h)) * K;
   }
 
   /// Consistent mass ρh/420 · [...].
@@ -80,7 +94,7 @@ struct HermiteBeam {
          54,      13 * h,     156,    -22 * h,
         -13 * h, -3 * h * h, -22 * h,  4 * h * h;
     // clang-format on
-    return (rho * h / 420) * M;
+    return (section.rhoA * h / 420) * M;
   }
 
   /// ∫ρ (r₀ + x) N(x) dx: the coupling of a rigid hub rotation (transverse velocity r·θ̇ at
@@ -89,7 +103,7 @@ struct HermiteBeam {
   [[nodiscard]] Vector first_moment(Scalar r0) const
   {
     return integrate<Vector, GaussLegendre<Scalar, 3>>(
-        length, [&](Scalar x) -> Vector { return (rho * (r0 + x)) * shape(x); });
+        length, [&](Scalar x) -> Vector { return (section.rhoA * (r0 + x)) * shape(x); });
   }
 };
 

@@ -5,25 +5,17 @@
 #include <Eigen/Core>
 
 #include "flexarm/fe/quadrature.hpp"
+#include "flexarm/fe/section.hpp"
 
 namespace flexarm::fe {
 
-/// The section constants of a planar Timoshenko beam: bending EI, shear κGA, translational
-/// and rotary inertia per length ρA, ρI. Strain energy ½∫(EI ψ'² + κGA γ²) dx with the shear
-/// strain γ = w' − ψ (w the transverse displacement, ψ the section rotation); kinetic energy
-/// ½∫(ρA ẇ² + ρI ψ̇²) dx. κGA → ∞ is the Euler–Bernoulli beam (γ = 0, ψ = w').
-template <class Scalar>
-struct TimoshenkoSection {
-  Scalar EI;    ///< bending stiffness [N·m²]
-  Scalar kGA;   ///< shear stiffness κGA [N], > 0
-  Scalar rhoA;  ///< mass per length [kg/m]
-  Scalar rhoI;  ///< rotary inertia per length [kg·m]
-};
-
 /// What both Timoshenko elements share: two nodes with dofs (w, ψ), so local dofs
-/// (w_a, ψ_a, w_b, ψ_b); the section; and the consistent mass
-/// ∫(ρA NᵀN + ρI N_ψᵀN_ψ) dx of the element's own shape functions, by a Gauss rule with
-/// `mass_points` points (exact for its polynomial degree).
+/// (w_a, ψ_a, w_b, ψ_b); the section (BeamSection: strain energy ½∫(EI ψ'² + κGA γ²) dx,
+/// γ = w' − ψ, kinetic energy ½∫(ρA ẇ² + ρI ψ̇²) dx); the fields that follow from the
+/// derived element's curvature_shape (ψ') and rotation_shape (ψ); and the consistent
+/// mass ∫(ρA NᵀN + ρI N_ψᵀN_ψ) dx of the element's own shape functions, by a Gauss rule with
+/// `mass_points` points (exact for its polynomial degree). Both are beam elements
+/// (element_traits.hpp), built as `E{h, section}`.
 template <class Derived, class ScalarType, int mass_points>
 struct TimoshenkoElement {
   using Scalar = ScalarType;
@@ -34,7 +26,15 @@ struct TimoshenkoElement {
   using Vector = Eigen::Matrix<Scalar, n_dofs, 1>;
 
   Scalar length;  ///< h [m], > 0
-  TimoshenkoSection<Scalar> section;
+  BeamSection<Scalar> section;
+
+  /// The bending moment EI ψ'(x).
+  [[nodiscard]] Vector moment_shape(Scalar x) const
+  {
+    return Vector(section.EI * static_cast<const Derived&>(*this).curvature_shape(x));
+  }
+  /// ρI: the section's rotary inertia, which the mass carries.
+  [[nodiscard]] Scalar rotary_inertia() const { return section.rhoI; }
 
   [[nodiscard]] Matrix mass() const
   {
@@ -76,6 +76,8 @@ struct TimoshenkoLinearBeam : TimoshenkoElement<TimoshenkoLinearBeam<ScalarType>
   {
     return Vector(-1 / length, 0, 1 / length, 0) - rotation_shape(x);
   }
+  /// The shear force κGA γ(h/2) at every x: the one point where the stiffness sees the shear.
+  [[nodiscard]] Vector shear_force_shape(Scalar) const { return section.kGA * shear_shape(length / 2); }
 
   [[nodiscard]] Matrix stiffness() const
   {
@@ -131,6 +133,8 @@ struct TimoshenkoExactBeam : TimoshenkoElement<TimoshenkoExactBeam<ScalarType>, 
     const Scalar h = length, p = shear_ratio(), mu = 1 / (1 + p);
     return (-p * mu / h) * Vector(1, h / 2, -1, h / 2);
   }
+  /// The shear force κGA γ (constant).
+  [[nodiscard]] Vector shear_force_shape(Scalar x) const { return section.kGA * shear_shape(x); }
 
   [[nodiscard]] Matrix stiffness() const
   {

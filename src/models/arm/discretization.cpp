@@ -27,55 +27,53 @@ namespace {
 /// The torsion element's place when the arm has no torsion.
 struct NoTorsion {};
 
-using Hermite = fe::HermiteBeam<double>;
-using TimoshenkoExact = fe::TimoshenkoExactBeam<double>;
-using TimoshenkoLinear = fe::TimoshenkoLinearBeam<double>;
+/// An element type, passed to a generic lambda.
+template <class Element>
+struct Tag {
+  using type = Element;
+};
 
-template <class Beam>
-constexpr bool is_hermite = std::is_same_v<Beam, Hermite>;
-
-template <class Beam>
-Beam bending_element(const arm::Beam& b, double h)
+/// Calls f(Tag<E>{}) with the bending element E of the beam theory and Timoshenko variant:
+/// the one place that maps the options to a beam element type.
+template <class F>
+decltype(auto) with_beam_element(BeamTheory theory, TimoshenkoVariant variant, F&& f)
 {
-  if constexpr (is_hermite<Beam>) return Beam{h, b.bending_stiffness, b.mass_per_length};
-  else return Beam{h, {b.bending_stiffness, b.shear_stiffness, b.mass_per_length, b.rotary_inertia_per_length}};
+  if (theory == BeamTheory::euler_bernoulli) return f(Tag<fe::HermiteBeam<double>>{});
+  if (variant == TimoshenkoVariant::linear) return f(Tag<fe::TimoshenkoLinearBeam<double>>{});
+  return f(Tag<fe::TimoshenkoExactBeam<double>>{});
 }
 
+/// Calls f(Tag<E>{}) with the torsion element E of `element`: the one place for torsion.
+template <class F>
+decltype(auto) with_torsion_element(TorsionElement element, F&& f)
+{
+  if (element == TorsionElement::linear) return f(Tag<fe::TorsionBar<double>>{});
+  return f(Tag<fe::QuadraticTorsionBar<double>>{});
+}
+
+fe::BeamSection<double> section_of(const arm::Beam& b)
+{
+  return {b.bending_stiffness, b.shear_stiffness, b.mass_per_length, b.rotary_inertia_per_length};
+}
+fe::TorsionSection<double> section_of(const Torsion& t) { return {t.stiffness, t.inertia_per_length}; }
+
+/// The dofs of bending element e: (w, slope) at its two nodes.
 template <class Beam>
 ElementDofs<Beam> bending_dofs(const ArmDofMap& dofs, int e)
 {
+  static_assert(fe::is_beam_element_v<Beam> && Beam::n_nodes == 2,
+                "the arm's dof map holds (w, slope) at two nodes per bending element");
   return {dofs.w(e), dofs.slope(e), dofs.w(e + 1), dofs.slope(e + 1)};
 }
 
+/// The dofs of torsion element e: the twist at its nodes (and its midpoint, on a three-node bar).
 template <class Bar>
 ElementDofs<Bar> torsion_dofs(const ArmDofMap& dofs, int e)
 {
+  static_assert(fe::is_torsion_element_v<Bar> && (Bar::n_nodes == 2 || Bar::n_nodes == 3),
+                "the arm's dof map holds the twist at the two nodes and, optionally, the midpoint");
   if constexpr (Bar::n_nodes == 2) return {dofs.twist(e), dofs.twist(e + 1)};
   else return {dofs.twist(e), dofs.twist_mid(e), dofs.twist(e + 1)};
-}
-
-/// The element's slope (w' or ψ), curvature (w'' or ψ') and shear force per unit stiffness:
-/// γ = w' − ψ at the point its stiffness sees (the linear element's midpoint; the exact
-/// element's is constant), or −w''' / (EI/κGA → the Hermite limit) scaled by EI / K.
-template <class Beam>
-typename Beam::Vector slope_shape(const Beam& beam, double x)
-{
-  if constexpr (is_hermite<Beam>) return beam.shape_d1(x);
-  else return beam.rotation_shape(x);
-}
-template <class Beam>
-typename Beam::Vector curvature_shape(const Beam& beam, double x)
-{
-  if constexpr (is_hermite<Beam>) return beam.shape_d2(x);
-  else return beam.curvature_shape(x);
-}
-/// The root shear force of the element as a functional of its dofs [N per unit dof].
-template <class Beam>
-typename Beam::Vector shear_force_shape(const Beam& beam, const arm::Beam& b)
-{
-  if constexpr (is_hermite<Beam>) return typename Beam::Vector(-b.bending_stiffness * beam.shape_d3());
-  else if constexpr (std::is_same_v<Beam, TimoshenkoLinear>) return b.shear_stiffness * beam.shear_shape(beam.length / 2);
-  else return b.shear_stiffness * beam.shear_shape(0.0);
 }
 
 template <class Element, class Dofs>
@@ -94,13 +92,13 @@ ArmDiscretization assemble(const ArmDescription& arm, const ArmDofMap& dofs, con
   const Eigen::Index n = dofs.n_dofs(), s = dofs.s(), th = dofs.theta();
   const arm::Beam& b = arm.beam;
   const double l = b.length, h = dofs.element_length(), rho = b.mass_per_length, sigma = arm.sign();
-  const double rotary = is_hermite<Beam> ? 0.0 : b.rotary_inertia_per_length;
   const TipBody& tip = arm.tip;
   constexpr bool twisting = !std::is_same_v<Bar, NoTorsion>;
 
-  const Beam beam = bending_element<Beam>(b, h);
+  const Beam beam{h, section_of(b)};
+  const double rotary = beam.rotary_inertia();
   const typename Beam::Matrix Mb = beam.mass(), Kb = beam.stiffness();
-  const fe::HubCoupling<Beam> hub(beam, rho, rotary);
+  const fe::HubCoupling<Beam> hub(beam);
   Triplets tm, tk;
   tm.reserve(std::size_t(N) * 36 + 24);
   tk.reserve(std::size_t(N) * 25);
@@ -109,7 +107,7 @@ ArmDiscretization assemble(const ArmDescription& arm, const ArmDofMap& dofs, con
     scatter_add<Beam>(tm, Mb, d);
     scatter_add<Beam>(tk, Kb, d);
     if constexpr (twisting) {
-      const Bar bar{h, arm.torsion.stiffness, arm.torsion.inertia_per_length};
+      const Bar bar{h, section_of(arm.torsion)};
       const ElementDofs<Bar> td = torsion_dofs<Bar>(dofs, e);
       scatter_add<Bar>(tm, bar.mass(), td);
       scatter_add<Bar>(tk, bar.stiffness(), td);
@@ -188,8 +186,7 @@ ArmDiscretization assemble(const ArmDescription& arm, const ArmDofMap& dofs, con
     sys.readings.push_back({name, unit, std::move(f)});
   };
   const ElementDofs<Beam> root = bending_dofs<Beam>(dofs, 0);
-  const typename Beam::Vector shear = shear_force_shape(beam, b);
-  const typename Beam::Vector moment = b.bending_stiffness * curvature_shape(beam, 0.0);
+  const typename Beam::Vector shear = beam.shear_force_shape(0.0), moment = beam.moment_shape(0.0);
   if (s >= 0) {
     reading("s", "m", dae::Functional{}.add(Part::q, s, 1.0));
     reading("s_dot", "m/s", dae::Functional{}.add(Part::v, s, 1.0));
@@ -223,11 +220,8 @@ ArmDiscretization assemble(const ArmDescription& arm, const ArmDofMap& dofs, con
     reading("root_moment_reaction", "N·m", std::move(f));
   }
   if constexpr (twisting) {
-    const Bar bar{h, arm.torsion.stiffness, arm.torsion.inertia_per_length};
-    typename Bar::Vector d1;
-    if constexpr (Bar::n_nodes == 2) d1 = bar.shape_d1();
-    else d1 = bar.shape_d1(0.0);
-    reading("torsion_moment", "N·m", on_dofs<Bar>(torsion_dofs<Bar>(dofs, 0), arm.torsion.stiffness * d1));
+    const Bar bar{h, section_of(arm.torsion)};
+    reading("torsion_moment", "N·m", on_dofs<Bar>(torsion_dofs<Bar>(dofs, 0), bar.torque_shape(0.0)));
   }
   reading("w_tip", "m", dae::Functional{}.add(Part::q, wE, 1.0));
   reading("rotation_tip", "rad", dae::Functional{}.add(Part::q, dofs.slope(N), 1.0));
@@ -244,13 +238,12 @@ dae::Functional bending_field(const ArmDiscretization& disc, double x, Field fie
 {
   const ArmDofMap& dofs = disc.dofs;
   const double h = dofs.element_length();
-  const Beam beam = bending_element<Beam>(disc.arm.beam, h);
+  const Beam beam{h, section_of(disc.arm.beam)};
   const int e = std::clamp(int(std::floor(x / h)), 0, dofs.n_elements - 1);
   const double local = x - dofs.node_position(e);
   const typename Beam::Vector shape = field == Field::displacement ? beam.shape(local)
-                                      : field == Field::rotation
-                                          ? slope_shape(beam, local)
-                                          : typename Beam::Vector(disc.arm.beam.bending_stiffness * curvature_shape(beam, local));
+                                      : field == Field::rotation   ? beam.rotation_shape(local)
+                                                                   : beam.moment_shape(local);
   return on_dofs<Beam>(bending_dofs<Beam>(dofs, e), shape);
 }
 
@@ -262,9 +255,9 @@ void check_station(const ArmDiscretization& disc, double x)
 dae::Functional bending(const ArmDiscretization& disc, double x, Field field)
 {
   check_station(disc, x);
-  if (disc.arm.beam.theory == BeamTheory::euler_bernoulli) return bending_field<Hermite>(disc, x, field);
-  if (disc.timoshenko == TimoshenkoVariant::linear) return bending_field<TimoshenkoLinear>(disc, x, field);
-  return bending_field<TimoshenkoExact>(disc, x, field);
+  return with_beam_element(disc.arm.beam.theory, disc.timoshenko, [&](auto beam) {
+    return bending_field<typename decltype(beam)::type>(disc, x, field);
+  });
 }
 
 template <class Bar>
@@ -272,7 +265,7 @@ dae::Functional twist_on(const ArmDiscretization& disc, double x)
 {
   const ArmDofMap& dofs = disc.dofs;
   const double h = dofs.element_length();
-  const Bar bar{h, disc.arm.torsion.stiffness, disc.arm.torsion.inertia_per_length};
+  const Bar bar{h, section_of(disc.arm.torsion)};
   const int e = std::clamp(int(std::floor(x / h)), 0, dofs.n_elements - 1);
   return on_dofs<Bar>(torsion_dofs<Bar>(dofs, e), bar.shape(x - dofs.node_position(e)));
 }
@@ -287,8 +280,8 @@ dae::Functional twist_at(const ArmDiscretization& disc, double x)
 {
   check_station(disc, x);
   if (!disc.dofs.torsion) throw ConfigError("arm: this arm has no torsion");
-  if (disc.dofs.torsion_element == TorsionElement::linear) return twist_on<fe::TorsionBar<double>>(disc, x);
-  return twist_on<fe::QuadraticTorsionBar<double>>(disc, x);
+  return with_torsion_element(disc.dofs.torsion_element,
+                              [&](auto bar) { return twist_on<typename decltype(bar)::type>(disc, x); });
 }
 
 std::string describe_drives(const ArmDescription& a, bool controlled)
@@ -349,17 +342,13 @@ ArmDiscretization assemble_arm(const ArmDescription& arm, const ArmDiscretizatio
     throw ConfigError("assemble_arm: a tip body with offsets or J_x needs torsion (nothing else turns it)");
   const ArmDofMap dofs{options.elements, arm.beam.length, arm.slider.present, arm.motor.present, arm.torsion.present,
                        options.torsion};
-  const bool linear_torsion = options.torsion == TorsionElement::linear;
-  const auto with = [&](auto beam, auto bar) {
-    return assemble<decltype(beam), decltype(bar)>(arm, dofs, options);
-  };
-  const auto with_beam = [&](auto beam) {
-    if (!arm.torsion.present) return with(beam, NoTorsion{});
-    return linear_torsion ? with(beam, fe::TorsionBar<double>{}) : with(beam, fe::QuadraticTorsionBar<double>{});
-  };
-  if (!timoshenko) return with_beam(Hermite{});
-  if (options.timoshenko == TimoshenkoVariant::linear) return with_beam(TimoshenkoLinear{});
-  return with_beam(TimoshenkoExact{});
+  return with_beam_element(arm.beam.theory, options.timoshenko, [&](auto beam) {
+    using BeamElement = typename decltype(beam)::type;
+    if (!arm.torsion.present) return assemble<BeamElement, NoTorsion>(arm, dofs, options);
+    return with_torsion_element(options.torsion, [&](auto bar) {
+      return assemble<BeamElement, typename decltype(bar)::type>(arm, dofs, options);
+    });
+  });
 }
 
 }  // namespace flexarm::models::arm
