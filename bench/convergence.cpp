@@ -57,7 +57,8 @@ struct Row {
 
 double column_error(const Row& a, const Row& ref, const std::string& name)
 {
-  const auto ia = std::find(a.columns.begin(), a.columns.end(), name), ir = std::find(ref.columns.begin(), ref.columns.end(), name);
+  const auto ia = std::find(a.columns.begin(), a.columns.end(), name),
+             ir = std::find(ref.columns.begin(), ref.columns.end(), name);
   if (ia == a.columns.end() || ir == ref.columns.end()) return NAN;
   const std::size_t ca = std::size_t(ia - a.columns.begin()), cr = std::size_t(ir - ref.columns.begin());
   double worst = 0.0;
@@ -68,8 +69,8 @@ double column_error(const Row& a, const Row& ref, const std::string& name)
 
 /// The continuum closed loop's exact response (flexsim reference) and poles for a case, once.
 struct Exact {
-  Row trace;                                  ///< its columns (and their `_error`) and rows
-  std::vector<std::complex<double>> poles;    ///< upper half plane, with the instrument's
+  Row trace;                                             ///< its columns (and their `_error`) and rows
+  std::vector<std::complex<double>> poles;               ///< upper half plane, with the instrument's
   std::vector<std::pair<std::string, double>> estimate;  ///< largest error estimate after 0.1 s
 };
 
@@ -82,9 +83,9 @@ Exact exact_of(const Case& c, double t_end, double frequency)
   ReferenceOptions o;
   o.frequency = frequency;
   Exact e;
-  const ReferenceTrace rt = reference(model, sc.simulation, o, [&](const ReferenceTrace&, const std::vector<double>& r) {
-    e.trace.trace.push_back(r);
-  });
+  const ReferenceTrace rt =
+      reference(model, sc.simulation, o,
+                [&](const ReferenceTrace&, const std::vector<double>& r) { e.trace.trace.push_back(r); });
   e.trace.columns = rt.header;
   e.poles = rt.poles.poles;  // the series' own, searched once
   if (model.instrument.bandwidth > 0.0) e.poles.push_back(model.instrument.pole());
@@ -180,7 +181,8 @@ void write_csv(const std::filesystem::path& path, const std::vector<Row>& rows)
     for (double e : r.omega_error) out << "," << e;
     out << "," << r.abscissa;
     for (int i = 0; i < n_closed_loop; ++i) {
-      if (std::size_t(i) < r.closed_loop.size()) out << "," << r.closed_loop[std::size_t(i)].real() << "," << r.closed_loop[std::size_t(i)].imag();
+      if (std::size_t(i) < r.closed_loop.size())
+        out << "," << r.closed_loop[std::size_t(i)].real() << "," << r.closed_loop[std::size_t(i)].imag();
       else out << ",nan,nan";
     }
     out << "," << r.theta_error << "," << r.s_error << "," << r.force_error << "," << r.filtered_error << "," << r.wall
@@ -206,20 +208,30 @@ int main(int argc, char** argv)
     else if (key == "--reference-frequency") reference_frequency = std::atof(value.c_str());
     else if (key == "--out") out = value;
     else {
-      std::fprintf(stderr, "usage: flexarm_convergence [--max-n N] [--trace-max-n N] [--t-end T] [--reference-frequency W] "
-                           "[--out DIR]\n");
+      std::fprintf(stderr,
+                   "usage: flexarm_convergence [--max-n N] [--trace-max-n N] [--t-end T] [--reference-frequency W] "
+                   "[--out DIR]\n");
       return 2;
     }
   }
   std::filesystem::create_directories(out);
   const std::vector<Case> cases = {
-      {"morita_hermite_quadratic", "morita2002/pds_step.yaml", {"discretization.modes=all"}, "Hermite EB, quadratic torsion"},
-      {"morita_hermite_linear", "morita2002/pds_step.yaml", {"discretization.modes=all", "discretization.torsion_element=linear"},
+      {"morita_hermite_quadratic",
+       "morita2002/pds_step.yaml",
+       {"discretization.modes=all"},
+       "Hermite EB, quadratic torsion"},
+      {"morita_hermite_linear",
+       "morita2002/pds_step.yaml",
+       {"discretization.modes=all", "discretization.torsion_element=linear"},
        "Hermite EB, linear torsion"},
       {"morita_modal_16", "morita2002/pds_step.yaml", {"discretization.modes=16"}, "Hermite EB, modal arm (16 modes)"},
-      {"endo_timoshenko_exact", "endo/step.yaml", {"discretization.modes=all", "discretization.timoshenko_element=exact"},
+      {"endo_timoshenko_exact",
+       "endo/step.yaml",
+       {"discretization.modes=all", "discretization.timoshenko_element=exact"},
        "Timoshenko, exact element"},
-      {"endo_timoshenko_linear", "endo/step.yaml", {"discretization.modes=all", "discretization.timoshenko_element=linear"},
+      {"endo_timoshenko_linear",
+       "endo/step.yaml",
+       {"discretization.modes=all", "discretization.timoshenko_element=linear"},
        "Timoshenko, linear element"},
       {"endo_modal_16", "endo/step.yaml", {"discretization.modes=16"}, "Timoshenko exact, modal arm (16 modes)"},
   };
@@ -236,9 +248,9 @@ int main(int argc, char** argv)
     }
     const auto rows = sweep(cases[k], max_n, trace_max_n, t_end, exact);
     write_csv(out / (cases[k].name + ".csv"), rows);
-    summary << "    {\"name\": \"" << cases[k].name << "\", \"element\": \"" << cases[k].element << "\", \"config\": \"data/"
-            << cases[k].config << "\", \"rows\": " << rows.size() << ", \"exact_poles\": " << exact.poles.size()
-            << ", \"reference_error_estimate\": {";
+    summary << "    {\"name\": \"" << cases[k].name << "\", \"element\": \"" << cases[k].element
+            << "\", \"config\": \"data/" << cases[k].config << "\", \"rows\": " << rows.size()
+            << ", \"exact_poles\": " << exact.poles.size() << ", \"reference_error_estimate\": {";
     for (std::size_t j = 0; j < exact.estimate.size(); ++j)
       summary << (j ? ", " : "") << "\"" << exact.estimate[j].first << "\": " << exact.estimate[j].second;
     summary << "}}" << (k + 1 < cases.size() ? "," : "") << "\n";

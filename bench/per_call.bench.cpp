@@ -34,7 +34,8 @@ void DaeCall(benchmark::State& state)
 {
   const auto model = spec(state).build();
   const dae::ClosedLoopDae dae(model.system, *model.controller, model.instrument);
-  const Eigen::VectorXd y = Eigen::VectorXd::Constant(dae.size(), 1e-3), yp = Eigen::VectorXd::Constant(dae.size(), -1e-3);
+  const Eigen::VectorXd y = Eigen::VectorXd::Constant(dae.size(), 1e-3),
+                        yp = Eigen::VectorXd::Constant(dae.size(), -1e-3);
   Eigen::VectorXd r(dae.size());
   std::vector<double> values(dae.jacobian_pattern().nnz());
   for (auto _ : state) {
@@ -88,7 +89,11 @@ BENCHMARK(Jacobian)->RangeMultiplier(4)->Range(16, 16384)->Complexity(benchmark:
 // Dense: the exact propagator's row (n² in n ≈ 8N states) and its exponential (n³), and the
 // modal basis (a dense eigenproblem of the arm, n³).
 BENCHMARK(ExactRow)->RangeMultiplier(2)->Range(8, 64)->Complexity(benchmark::oNSquared);
-BENCHMARK(MatrixExponential)->RangeMultiplier(2)->Range(8, 64)->Complexity(benchmark::oNCubed)->Unit(benchmark::kMillisecond);
+BENCHMARK(MatrixExponential)
+    ->RangeMultiplier(2)
+    ->Range(8, 64)
+    ->Complexity(benchmark::oNCubed)
+    ->Unit(benchmark::kMillisecond);
 // Sparse Cholesky and shift-invert Lanczos for the 16 lowest modes (dense below 200 unknowns).
 BENCHMARK(ModalBasis)->RangeMultiplier(4)->Range(64, 16384)->Complexity(benchmark::oN)->Unit(benchmark::kMillisecond);
 

@@ -113,7 +113,8 @@ std::vector<Complex> guesses(const models::BuiltModel& model, const ReferenceOpt
                       ": the pole search starts from the FE closed loop's eigenvalues on " + std::to_string(elements) +
                       " elements, which resolve the continuum's poles to about " + num(largest / 1.3) +
                       " rad/s (an element resolves about half of its modes); beyond 1.3 times that the search would "
-                      "go on without guesses, at a cost without bound: give at most " + num(largest));
+                      "go on without guesses, at a cost without bound: give at most " +
+                      num(largest));
   };
   const auto resolved_to = [&](double fraction) {
     const std::vector<double> im = oscillating(spectrum);
@@ -165,9 +166,8 @@ Rectangle rectangle(const std::vector<Complex>& g, double frequency, double beta
   if (r.re_min <= limit) r.re_min = 0.5 * (limit + lo);
   for (const Complex& e : g) r.left_out += e.imag() <= 1.2 * frequency && e.real() <= r.re_min;
   if (r.left_out > 0)
-    r.reason = limit == damping_limit
-                   ? "the Kelvin-Voigt damping's poles accumulate at -1/beta = " + num(-1.0 / beta) +
-                         " 1/s, which the rectangle may not enclose"
+    r.reason = limit == damping_limit ? "the Kelvin-Voigt damping's poles accumulate at -1/beta = " + num(-1.0 / beta) +
+                                            " 1/s, which the rectangle may not enclose"
                : limit == fastest ? "they decay by e^-50 within one output interval"
                                   : "they lie further left than 4 times the frequency, " + num(frequency) +
                                         " rad/s, where the search's cost has no bound; a higher frequency reaches them";
@@ -251,11 +251,13 @@ analysis::LaplaceInput motion_input(const models::arm::Hub& h, int channel, bool
                               "reference starts it from rest (initial.state: rest)");
   dae::Exosystem x;
   if (!motion.exosystem(x))
-    throw ConfigError(where + ": the reference needs a motion with a linear generator that starts from rest, "
-                              "a cosine_ramp; " + motion.describe() + " has no generator");
+    throw ConfigError(where +
+                      ": the reference needs a motion with a linear generator that starts from rest, "
+                      "a cosine_ramp; " +
+                      motion.describe() + " has no generator");
   if (motion.value(0.0) != 0.0 || motion.rate(0.0) != 0.0)
-    throw ConfigError(where + ": the reference starts from rest, and " + motion.describe() + " starts with g = " +
-                      num(motion.value(0.0)) + ", dg/dt = " + num(motion.rate(0.0)) +
+    throw ConfigError(where + ": the reference starts from rest, and " + motion.describe() +
+                      " starts with g = " + num(motion.value(0.0)) + ", dg/dt = " + num(motion.rate(0.0)) +
                       "; a cosine_ramp starts with both 0");
   // g(s) = c (sI − S)⁻¹ w₀ = Σ (cV)_i (V⁻¹w₀)_i / (s − ν_i).
   const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> eig(x.S.cast<Complex>());
@@ -320,15 +322,15 @@ void check_starts(analysis::ResidueSeries& series, const std::vector<Entry>& ent
     if (!worst) continue;
     if (ratio > unexplained) {
       const std::string lacking =
-          trace.left_out > 0 ? "left of re_min = " + num(trace.poles.re_min) + " 1/s (" + trace.left_out_reason + ")"
-                             : "in the rectangle re [" + num(trace.poles.re_min) + ", " + num(trace.poles.re_max) +
-                                   "] 1/s, im [0, " + num(trace.poles.im_max) + "] rad/s or above it (raise " +
-                                   options.frequency_source + ")";
+          trace.left_out > 0
+              ? "left of re_min = " + num(trace.poles.re_min) + " 1/s (" + trace.left_out_reason + ")"
+              : "in the rectangle re [" + num(trace.poles.re_min) + ", " + num(trace.poles.re_max) + "] 1/s, im [0, " +
+                    num(trace.poles.im_max) + "] rad/s or above it (raise " + options.frequency_source + ")";
       char what[300];
-      std::snprintf(what, sizeof what, "%s is %.3g %s at t = %.9g s, where it must be %s, %.3g times its error estimate",
-                    worst->name.c_str(), o.value[worst->output], worst->unit.c_str(), inputs[i].start,
-                    simulation.start_at_equilibrium || inputs[i].start > 0.0 ? "continuous" : "0 (the rest state)",
-                    ratio);
+      std::snprintf(
+          what, sizeof what, "%s is %.3g %s at t = %.9g s, where it must be %s, %.3g times its error estimate",
+          worst->name.c_str(), o.value[worst->output], worst->unit.c_str(), inputs[i].start,
+          simulation.start_at_equilibrium || inputs[i].start > 0.0 ? "continuous" : "0 (the rest state)", ratio);
       throw SolverError(inputs[i].start, "the continuum reference fails its own check: " + std::string(what) +
                                              " there: the series lacks poles that matter, " + lacking +
                                              "; nothing was written");
@@ -375,9 +377,8 @@ void check_statics(const analysis::ResidueSeries& series, const std::vector<Entr
   const Eigen::VectorXd settled = series.final_value();
   Eigen::VectorXd magnitude = Eigen::VectorXd::Zero(settled.size());
   for (std::size_t i = 0; i < inputs.size(); ++i) magnitude += series.onset(i).magnitude;
-  const auto peak = unit_peaks(entries, [&](const Entry& e) {
-    return std::max(std::abs(settled[e.output]), std::abs(fe[e.column + 1]));
-  });
+  const auto peak = unit_peaks(
+      entries, [&](const Entry& e) { return std::max(std::abs(settled[e.output]), std::abs(fe[e.column + 1])); });
   const double tolerance = statics_tolerance + fe_statics_error(model);
   for (const Entry& e : entries) {
     if (e.output < 0) continue;
@@ -423,7 +424,8 @@ ReferenceTrace reference(const models::BuiltModel& model, const SimulationOption
       if (src.kind == Kind::reading && probe.has_reading(src.name)) {
         outputs.push_back({ContinuumClosedLoop::Output::Kind::reading, src.name});
         bandwidth.push_back(0.0);
-      } else if (src.kind == Kind::filtered && model.instrument.bandwidth > 0.0 && probe.has_reading(model.instrument.reading)) {
+      } else if (src.kind == Kind::filtered && model.instrument.bandwidth > 0.0 &&
+                 probe.has_reading(model.instrument.reading)) {
         outputs.push_back({ContinuumClosedLoop::Output::Kind::reading, model.instrument.reading});
         bandwidth.push_back(model.instrument.bandwidth);
       } else if (src.kind == Kind::command) {
@@ -448,7 +450,8 @@ ReferenceTrace reference(const models::BuiltModel& model, const SimulationOption
   for (int hub = 0; hub < 2; ++hub) {
     const models::arm::Hub& h = hub == 0 ? arm.slider : arm.motor;
     if (h.present && h.drive.drive == models::arm::Drive::prescribed)
-      inputs.push_back(motion_input(h, hub == 0 ? ContinuumClosedLoop::slider_motion : ContinuumClosedLoop::motor_motion,
+      inputs.push_back(motion_input(h,
+                                    hub == 0 ? ContinuumClosedLoop::slider_motion : ContinuumClosedLoop::motor_motion,
                                     simulation.start_at_equilibrium));
   }
   if (simulation.start_at_equilibrium) initial = loop.transfer(0.0).col(ContinuumClosedLoop::setpoints).real();

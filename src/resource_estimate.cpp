@@ -45,7 +45,8 @@ std::string format_bytes(double b)
     b /= 1000.0;
     ++i;
   }
-  return format_number((b >= 100 && b < 1e6) || i == 0 ? "%.0f" : "%.3g", b) + " " + unit[i];  // 1e+12 EB, not 13 digits
+  return format_number((b >= 100 && b < 1e6) || i == 0 ? "%.0f" : "%.3g", b) + " " +
+         unit[i];  // 1e+12 EB, not 13 digits
 }
 
 std::string format_duration(double s)

@@ -71,9 +71,9 @@ class RowGuard {
       const double allowed = relative_ * std::max(largest_, energy_) + 1e-300;
       if (v - minimum_ > allowed)
         throw SolverError(t, names_[column_] + " rose by " + number("%.3g", v - minimum_) + " (from " +
-                                 number("%.6g", minimum_) + " to " + number("%.6g", v) + ") by t = " +
-                                 number("%.9g", t) + " s with no disturbance acting, more than " + explained_by_ +
-                                 " (" + number("%.1e", allowed) + "): " + remedy_);
+                                 number("%.6g", minimum_) + " to " + number("%.6g", v) +
+                                 ") by t = " + number("%.9g", t) + " s with no disturbance acting, more than " +
+                                 explained_by_ + " (" + number("%.1e", allowed) + "): " + remedy_);
       minimum_ = std::min(minimum_, v);
     }
     first_ = false;
@@ -132,7 +132,8 @@ std::vector<double> field_stations(const models::BuiltModel& model, int count, c
   }
   for (double x : given)
     if (!(x >= 0.0 && x <= l))
-      throw ConfigError(where + ": station x = " + number("%g", x) + " m is off the arm (0 <= x <= " + number("%g", l) + " m)");
+      throw ConfigError(where + ": station x = " + number("%g", x) + " m is off the arm (0 <= x <= " + number("%g", l) +
+                        " m)");
   return given;
 }
 
@@ -179,8 +180,8 @@ trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOpt
         for (std::size_t k = 0; k < n_quantities; ++k) {
           const double v = row[n_summary + i * n_quantities + k];
           if (!std::isfinite(v))
-            throw SolverError(row[0], "the solution is not finite (field " + model.field_quantities[k].name + " at x = " +
-                                          number("%g", field.stations[i]) + " m)");
+            throw SolverError(row[0], "the solution is not finite (field " + model.field_quantities[k].name +
+                                          " at x = " + number("%g", field.stations[i]) + " m)");
           field_row[2 + k] = v;
         }
         field.sink(field_row);
@@ -199,8 +200,8 @@ trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOpt
       const std::string rate = number("%.4g", abscissa);
       throw SolverError(e.time(), std::string(e.what()) +
                                       "; with these unproven gains (controller.allow_unproven_gains) the closed loop "
-                                      "is unstable: its spectral abscissa is +" + rate +
-                                      " 1/s, so the solution grows like e^(" + rate + " t)");
+                                      "is unstable: its spectral abscissa is +" +
+                                      rate + " 1/s, so the solution grows like e^(" + rate + " t)");
     }
     throw;
   }

@@ -193,8 +193,9 @@ Method resolve_method(Method requested, const control::Controller& c, const dae:
 namespace {
 
 /// The time loop for both observers: `columns` is null when `observe_state` is the observer.
-SimulationResult run(dae::ClosedLoopDae& dae, const SimulationOptions& options, const std::vector<trace::Column>* columns,
-                     const Observer& observe_state, const RowObserver& observe_row)
+SimulationResult run(dae::ClosedLoopDae& dae, const SimulationOptions& options,
+                     const std::vector<trace::Column>* columns, const Observer& observe_state,
+                     const RowObserver& observe_row)
 {
   const double t_end = options.t_end, dt = options.output_interval;
   if (!(t_end > 0.0) || !(dt > 0.0)) throw Error("simulate: t_end and output_interval must be positive");
@@ -234,11 +235,13 @@ SimulationResult run(dae::ClosedLoopDae& dae, const SimulationOptions& options, 
       stepper = std::make_unique<ExactStepper>(dae, options, columns, std::move(loop));
     } else {
       char why[400];
-      std::snprintf(why, sizeof why, "exact propagation would lose %.2g of the trace to round-off over t_end = %g s "
-                    "(eps x %.3g 1/s, the closed loop's fastest rate, x t_end; at most %.0e)", drift, t_end,
-                    drift / (std::numeric_limits<double>::epsilon() * t_end), exact_drift_limit);
+      std::snprintf(why, sizeof why,
+                    "exact propagation would lose %.2g of the trace to round-off over t_end = %g s "
+                    "(eps x %.3g 1/s, the closed loop's fastest rate, x t_end; at most %.0e)",
+                    drift, t_end, drift / (std::numeric_limits<double>::epsilon() * t_end), exact_drift_limit);
       if (options.method == Method::exact)
-        throw ConfigError(std::string("solver.method: exact: ") + why + ": shorten solver.t_end, make the fastest "
+        throw ConfigError(std::string("solver.method: exact: ") + why +
+                          ": shorten solver.t_end, make the fastest "
                           "rate slower (fewer elements, less damping, smaller gains) or use solver.method: ida");
       result.method = Method::ida;
       result.method_reason = std::string("auto: ") + why + ", so IDA";

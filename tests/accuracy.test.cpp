@@ -54,8 +54,8 @@ TEST_CASE("Shipped step configs agree with 4x the elements at every row", "[accu
               << ") vs the full arm with N = " << 4 * N << ": max |dtheta| = " << e.theta
               << " rad, max |d contact_force| = " << e.force << " N (at t = " << e.t_force
               << " s), max |d contact_force_filtered| = " << e.filtered << " N; method ida (rtol "
-              << sc.simulation.ida.rtol << ", " << ida.summary.stats.steps << " steps): " << i.theta << " rad, " << i.force
-              << " N, " << i.filtered << " N\n";
+              << sc.simulation.ida.rtol << ", " << ida.summary.stats.steps << " steps): " << i.theta << " rad, "
+              << i.force << " N, " << i.filtered << " N\n";
     INFO(name);
     CHECK(shipped.summary.method == "exact");
     // docs/validation.md §5: the raw multiplier carries every mode a step excites and

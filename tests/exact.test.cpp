@@ -39,21 +39,27 @@ TEST_CASE("Exact propagation and tight IDA agree on the shipped scenarios", "[si
   };
   for (const Case c : {Case{"pd_step.yaml", 0.5}, Case{"pds_step.yaml", 0.5}, Case{"pd_disturbance.yaml", 1.2},
                        Case{"pds_disturbance.yaml", 1.2}}) {
-    const std::vector<std::string> common{"discretization.modes=all", "discretization.modes=all", "discretization.elements=6", "solver.t_end=" + std::to_string(c.t_end),
+    const std::vector<std::string> common{"discretization.modes=all", "discretization.modes=all",
+                                          "discretization.elements=6", "solver.t_end=" + std::to_string(c.t_end),
                                           "output.interval=0.005"};
     auto with = [&](std::vector<std::string> extra) {
       extra.insert(extra.begin(), common.begin(), common.end());
       return extra;
     };
-    const Trace ida = test_support::run_morita(c.config, with({"solver.method=ida", "solver.rtol=1e-10", "solver.atol=1e-12"}));
+    const Trace ida =
+        test_support::run_morita(c.config, with({"solver.method=ida", "solver.rtol=1e-10", "solver.atol=1e-12"}));
     const Trace exact = test_support::run_morita(c.config, with({"solver.method=exact"}));
     REQUIRE(ida.columns == exact.columns);
     REQUIRE(ida.rows.size() == exact.rows.size());
     // Tolerances: IDA's own error at rtol 1e-10 (the exact side has none but round-off).
-    const std::vector<std::pair<const char*, double>> bounds{
-        {"theta", 1e-9},           {"contact_force", 1e-5},        {"contact_force_filtered", 1e-6},
-        {"root_moment_gauge", 1e-5}, {"root_moment_reaction", 1e-5}, {"tau", 1e-5},
-        {"lyapunov", 1e-8},        {"tau_disturbance", 0.0}};
+    const std::vector<std::pair<const char*, double>> bounds{{"theta", 1e-9},
+                                                             {"contact_force", 1e-5},
+                                                             {"contact_force_filtered", 1e-6},
+                                                             {"root_moment_gauge", 1e-5},
+                                                             {"root_moment_reaction", 1e-5},
+                                                             {"tau", 1e-5},
+                                                             {"lyapunov", 1e-8},
+                                                             {"tau_disturbance", 0.0}};
     for (const auto& [name, bound] : bounds) {
       const std::size_t col = ida.col(name);
       double worst = 0.0, at = 0.0;
@@ -84,7 +90,10 @@ TEST_CASE("Exact propagation needs a linear stateless controller", "[simulate][e
   struct Cubic final : control::Controller {
     std::vector<std::string> readings() const override { return {"s"}; }
     std::vector<std::string> actuators() const override { return {"slider_force"}; }
-    void command(double, const ConstVector& m, const ConstVector&, Vector u) const override { u[0] = -m[0] * m[0] * m[0]; }
+    void command(double, const ConstVector& m, const ConstVector&, Vector u) const override
+    {
+      u[0] = -m[0] * m[0] * m[0];
+    }
     std::string name() const override { return "cubic"; }
   };
   auto model = test_support::slider_contact::SliderContact().build();
@@ -121,11 +130,14 @@ TEST_CASE("Exact rows come from the propagator's state: affine and energy column
   plate.wv.resize(n, n);
   plate.q_ref = Eigen::VectorXd::Zero(n);
   model.columns.push_back(trace::energy_column("plate_energy_form", "J", plate));
-  model.columns.push_back({"w", "m",
+  model.columns.push_back({"w",
+                           "m",
                            [](const dae::ClosedLoopDae& dae, const Eigen::VectorXd& y, const Eigen::VectorXd&) {
                              return y[dae.layout().q() + 1];
                            },
-                           trace::Column::Form::affine, nullptr, {}});
+                           trace::Column::Form::affine,
+                           nullptr,
+                           {}});
   SimulationOptions options;
   options.method = Method::exact;
   options.t_end = 0.5;
@@ -143,11 +155,14 @@ TEST_CASE("Exact rows come from the propagator's state: affine and energy column
   CHECK(worst <= 1e-13 * peak);
 
   // A column that declares a form it does not have is refused before any row is written.
-  model.columns.push_back({"w_squared", "m^2",
+  model.columns.push_back({"w_squared",
+                           "m^2",
                            [](const dae::ClosedLoopDae& dae, const Eigen::VectorXd& y, const Eigen::VectorXd&) {
                              return y[dae.layout().q() + 1] * y[dae.layout().q() + 1];
                            },
-                           trace::Column::Form::affine, nullptr, {}});
+                           trace::Column::Form::affine,
+                           nullptr,
+                           {}});
   long rows = 0;
   CHECK_THROWS_WITH(run_model(model, options, [&](const std::vector<double>&) { ++rows; }),
                     Catch::Contains("w_squared is declared affine"));
@@ -188,17 +203,17 @@ TEST_CASE("The Lyapunov guard stops an unstable integration", "[simulate][guard]
   // BDF3 with loose tolerances on the undamped high modes: V grew by 20 orders of magnitude
   // (issue 8). With the consistent reaction dV/dt = −K_d θ̇² exactly, so any clear rise is
   // the integrator's.
-  const auto sc = test_support::morita_scenario("pds_step.yaml", {"solver.method=ida", "solver.max_order=3",
-                                                                  "solver.rtol=1e-4", "solver.atol=1e-6",
-                                                                  "solver.t_end=2", "output.interval=0.01"});
+  const auto sc =
+      test_support::morita_scenario("pds_step.yaml", {"solver.method=ida", "solver.max_order=3", "solver.rtol=1e-4",
+                                                      "solver.atol=1e-6", "solver.t_end=2", "output.interval=0.01"});
   const auto model = sc.spec->build();
   REQUIRE(model.non_increasing == "lyapunov");
   CHECK_THROWS_WITH(run_model(model, sc.simulation, [](const std::vector<double>&) {}),
                     Catch::Contains("lyapunov rose by") && Catch::Contains("solver.max_order=2"));
   // The same scenario at order 2 and at the defaults runs through.
-  const auto ok = test_support::morita_scenario("pds_step.yaml", {"solver.method=ida", "solver.max_order=2",
-                                                                  "solver.rtol=1e-4", "solver.atol=1e-6",
-                                                                  "solver.t_end=0.5", "output.interval=0.01"});
+  const auto ok =
+      test_support::morita_scenario("pds_step.yaml", {"solver.method=ida", "solver.max_order=2", "solver.rtol=1e-4",
+                                                      "solver.atol=1e-6", "solver.t_end=0.5", "output.interval=0.01"});
   CHECK_NOTHROW(run_model(ok.spec->build(), ok.simulation, [](const std::vector<double>&) {}));
 }
 
@@ -222,7 +237,8 @@ TEST_CASE("Exact propagation gives way to IDA where its round-off over t_end wou
   // α = 5e8 1/s (within the damping's range, 0.9e8 ω_b): ‖A‖₁ ≈ 3e10 1/s, so ε‖A‖₁ t_end =
   // 6.1e-8 · (t_end / 0.01 s); at 0.02 s that is past the limit.
   for (double t_end : {0.01, 0.02}) {
-    auto sc = test_support::morita_scenario("pds_step.yaml", {"damping.rayleigh.alpha=5e8", "solver.t_end=" + std::to_string(t_end)});
+    auto sc = test_support::morita_scenario("pds_step.yaml",
+                                            {"damping.rayleigh.alpha=5e8", "solver.t_end=" + std::to_string(t_end)});
     const auto model = sc.spec->build();
     const auto tr = test_support::run(model, sc.simulation);
     INFO("t_end = " << t_end << ": " << tr.summary.method << " (" << tr.summary.method_reason << ")");

@@ -87,7 +87,8 @@ TEST_CASE("continuum arm with its hubs locked: the poles are ±i times the Wittr
     models::arm::ArmDescription arm =
         models::morita2002::describe(models::morita2002::morita2002_arm(), models::arm::BeamTheory::euler_bernoulli);
     arm.motor.drive.drive = models::arm::Drive::locked;
-    const std::vector<double> exact = models::morita2002::exact_locked_motor_frequencies(models::morita2002::morita2002_arm(), 8);
+    const std::vector<double> exact =
+        models::morita2002::exact_locked_motor_frequencies(models::morita2002::morita2002_arm(), 8);
     const std::vector<Complex> poles = uncontrolled_poles(arm, 0.5 * (exact[7] + exact[7] * 1.05));
     REQUIRE(poles.size() >= 8);
     for (std::size_t k = 0; k < 8; ++k) {
@@ -147,7 +148,8 @@ TEST_CASE("reference: the FE step responses agree with it, and its error estimat
       INFO("t = " << t);
       CHECK(std::abs(fe.rows[k][fe.col("s")] - ref.rows[k][ref.col("s")]) <= 5e-10);
       CHECK(std::abs(fe.rows[k][fe.col("theta")] - ref.rows[k][ref.col("theta")]) <= 5e-10);
-      CHECK(std::abs(fe.rows[k][fe.col("contact_force_filtered")] - ref.rows[k][ref.col("contact_force_filtered")]) <= 2e-4);
+      CHECK(std::abs(fe.rows[k][fe.col("contact_force_filtered")] - ref.rows[k][ref.col("contact_force_filtered")]) <=
+            2e-4);
     }
   }
   SECTION("Morita PDS step: theta and w_tip to 1e-9 at N = 64 (measured 3.1e-10)")
@@ -172,7 +174,8 @@ TEST_CASE("reference: the FE step responses agree with it, and its error estimat
       const auto k = std::size_t(std::lround(t / 1e-3));
       for (std::size_t j = 1; j <= n; ++j) {
         INFO(coarse.trace.header[j] << " at t = " << t);
-        CHECK(std::abs(coarse.rows[k][j] - fine.rows[k][j]) <= coarse.rows[k][n + j] + 1e-13 * std::abs(fine.rows[k][j]));
+        CHECK(std::abs(coarse.rows[k][j] - fine.rows[k][j]) <=
+              coarse.rows[k][n + j] + 1e-13 * std::abs(fine.rows[k][j]));
       }
     }
   }
@@ -220,9 +223,9 @@ TEST_CASE("reference: an unstable loop's series has its growing poles and grows 
   for (const Case& c : {Case{"controller.ks=-3", 1.0, 1.6189735}, Case{"controller.kd=-10", 0.2, 45.500405}}) {
     INFO(c.gain);
     const auto scenario = [&](int elements) {
-      return shipped("morita2002/pds_step.yaml", {"controller.allow_unproven_gains=true", c.gain,
-                                                  "solver.t_end=" + std::to_string(c.t_end), "discretization.modes=all",
-                                                  "discretization.elements=" + std::to_string(elements)});
+      return shipped("morita2002/pds_step.yaml",
+                     {"controller.allow_unproven_gains=true", c.gain, "solver.t_end=" + std::to_string(c.t_end),
+                      "discretization.modes=all", "discretization.elements=" + std::to_string(elements)});
     };
     const config::Scenario sc = scenario(16);
     const Series ref = reference_with(sc, small_search(2000.0));
@@ -245,26 +248,28 @@ TEST_CASE("reference: an unstable loop's series has its growing poles and grows 
 
 TEST_CASE("spectrum --exact: the rectangle reaches right of every FE eigenvalue, the right half plane included")
 {
-  const config::Scenario sc = shipped("morita2002/pds_step.yaml", {"controller.allow_unproven_gains=true",
-                                                                   "controller.ks=-3"});
+  const config::Scenario sc =
+      shipped("morita2002/pds_step.yaml", {"controller.allow_unproven_gains=true", "controller.ks=-3"});
   const ContinuumSearch s = continuum_search(sc.spec->build(), small_search(2000.0));
   CHECK(s.poles.re_max > 1.62);
   CHECK(std::any_of(s.poles.poles.begin(), s.poles.poles.end(),
                     [](Complex p) { return std::abs(p - 1.6189735) < 1e-5; }));
 }
 
-TEST_CASE("reference with Kelvin-Voigt damping: the poles right of -0.8/beta are in the series, the rest in the estimate")
+TEST_CASE(
+    "reference with Kelvin-Voigt damping: the poles right of -0.8/beta are in the series, the rest in the estimate")
 {
   // beta = 1e-2 s: the FE closed loop's real pole at -60 lay left of the old edge (-31.9): the
   // series started at theta = -0.035 rad with every error estimate 0. Now the t = 0 misfit is
   // within the estimate, and the FE run (16 elements) lies within it at every row checked.
   // The real poles: the FE closed loop's on 64 elements (flexsim spectrum), -60.0129867 and
   // -49.7350360 1/s.
-  for (const auto& [beta, real_pole] : {std::pair{"damping.rayleigh.beta=1e-2", -60.0129867},
-                                        std::pair{"damping.rayleigh.beta=3e-3", -49.7350360}}) {
+  for (const auto& [beta, real_pole] :
+       {std::pair{"damping.rayleigh.beta=1e-2", -60.0129867}, std::pair{"damping.rayleigh.beta=3e-3", -49.7350360}}) {
     INFO(beta);
-    const config::Scenario sc = shipped("morita2002/pds_step.yaml", {beta, "solver.t_end=0.05", "discretization.modes=all",
-                                                                     "discretization.elements=16"});
+    const config::Scenario sc =
+        shipped("morita2002/pds_step.yaml",
+                {beta, "solver.t_end=0.05", "discretization.modes=all", "discretization.elements=16"});
     const Series ref = reference_with(sc, small_search(0.0));
     CHECK(ref.trace.left_out > 0);
     const double p = real_pole;
@@ -292,8 +297,7 @@ TEST_CASE("reference: a frequency whose last octave holds no pole, or beyond wha
     o.frequency_source = "--frequency";
     bool observed = false;
     try {
-      (void)reference(m, sc.simulation, o,
-                      [&](const ReferenceTrace&, const std::vector<double>&) { observed = true; });
+      (void)reference(m, sc.simulation, o, [&](const ReferenceTrace&, const std::vector<double>&) { observed = true; });
       FAIL("accepted");
     } catch (const ConfigError& e) {
       const std::string what = e.what();
@@ -314,8 +318,8 @@ TEST_CASE("ResidueSeries::onset: a pole left out of the series shows as its resp
   const std::vector<analysis::LaplaceInput> step{{ContinuumClosedLoop::setpoints, 0.0, {0.0}, {1.0}}};
   models::arm::ArmDiscretizationOptions o;
   o.elements = 16;
-  const auto g = analysis::closed_loop_spectrum(models::arm::assemble_arm(m.continuum->arm, o).system, *m.controller)
-                     .eigenvalues;
+  const auto g =
+      analysis::closed_loop_spectrum(models::arm::assemble_arm(m.continuum->arm, o).system, *m.controller).eigenvalues;
   analysis::PoleSet all = analysis::find_poles(laplace(bare), g, -100.0, 1.0, 2000.0);
   const analysis::ResidueSeries complete(lm, all, step, Eigen::VectorXd::Zero(1), {0.0}, 1.0);
   const auto full = complete.onset(0);
@@ -337,9 +341,9 @@ TEST_CASE("reference: a series that fails its own check is a SolverError before 
   // beta = 2e-2 s on Morita's arm: the Kelvin-Voigt creep poles near -1/beta, outside every
   // rectangle, carry the high modes' static deflections; the series starts 1.48 rad/s off the
   // rest state in theta_dot, 43 times its estimate.
-  const config::Scenario sc = shipped("morita2002/pds_step.yaml", {"damping.rayleigh.beta=2e-2", "solver.t_end=0.1",
-                                                                   "discretization.modes=all",
-                                                                   "discretization.elements=16"});
+  const config::Scenario sc = shipped(
+      "morita2002/pds_step.yaml",
+      {"damping.rayleigh.beta=2e-2", "solver.t_end=0.1", "discretization.modes=all", "discretization.elements=16"});
   bool observed = false;
   try {
     (void)reference(sc.spec->build(), sc.simulation, small_search(0.0),

@@ -33,15 +33,16 @@ double largest_rise(const Trace& tr, double from, double to)
 TEST_CASE("PD and PDS step runs: constraint exact, V non-increasing", "[simulate]")
 {
   for (const char* config : {"pd_step.yaml", "pds_step.yaml"}) {
-    const Trace tr = run_morita(config, {"solver.method=ida", "discretization.modes=all", "discretization.elements=6", "solver.t_end=0.4"});
+    const Trace tr = run_morita(
+        config, {"solver.method=ida", "discretization.modes=all", "discretization.elements=6", "solver.t_end=0.4"});
     const auto& s = tr.summary;
     const auto& rows = tr.rows;
     const std::size_t V = tr.col("lyapunov");
     REQUIRE(rows.size() == 401);
     const double V0 = rows.front()[V];
     const double rise = largest_rise(tr, 0.0, 0.4);
-    INFO(config << ": V(0) = " << V0 << ", V(end) = " << rows.back()[V] << ", largest rise " << rise
-                << ", peak |Gq|/L " << s.peak_constraint_residual);
+    INFO(config << ": V(0) = " << V0 << ", V(end) = " << rows.back()[V] << ", largest rise " << rise << ", peak |Gq|/L "
+                << s.peak_constraint_residual);
     // dV/dt = −K_d θ̇² exactly for the semi-discrete closed loop with the consistent reaction:
     // any rise is integration error, bounded by the tolerance (rtol = 1e-6) times V's scale.
     // (BDF damps: none was measured at all.)
@@ -54,11 +55,11 @@ TEST_CASE("PD and PDS step runs: constraint exact, V non-increasing", "[simulate
 
 TEST_CASE("Rows are written at t = k·Δt and disturbances are breakpoints", "[simulate]")
 {
-  const Trace tr = run_morita("pds_disturbance.yaml", {"solver.method=ida", "discretization.modes=all", "discretization.elements=4", "solver.t_end=1.2",
-                                                       "output.interval=0.01"});
+  const Trace tr =
+      run_morita("pds_disturbance.yaml", {"solver.method=ida", "discretization.modes=all", "discretization.elements=4",
+                                          "solver.t_end=1.2", "output.interval=0.01"});
   const auto& rows = tr.rows;
-  const std::size_t t = tr.col("t"), V = tr.col("lyapunov"), d = tr.col("tau_disturbance"),
-                    f = tr.col("contact_force");
+  const std::size_t t = tr.col("t"), V = tr.col("lyapunov"), d = tr.col("tau_disturbance"), f = tr.col("contact_force");
   REQUIRE(rows.size() == 121);
   for (std::size_t k = 0; k < rows.size(); ++k) CHECK(rows[k][t] == double(k) * 0.01);
   for (const auto& r : rows) {
@@ -85,7 +86,8 @@ TEST_CASE("Strain-gauge and consistent root moments converge to each other as N 
   // FE curvature at the root converges at second order (printed rate).
   std::vector<double> gap;
   for (int N : {2, 4, 8, 16}) {
-    const Trace tr = run_morita("pds_step.yaml", {"solver.method=ida", "discretization.modes=all", "discretization.elements=" + std::to_string(N), "solver.t_end=0.2",
+    const Trace tr = run_morita("pds_step.yaml", {"solver.method=ida", "discretization.modes=all",
+                                                  "discretization.elements=" + std::to_string(N), "solver.t_end=0.2",
                                                   "output.interval=0.01"});
     const std::size_t t = tr.col("t"), gauge = tr.col("root_moment_gauge"), reaction = tr.col("root_moment_reaction");
     double g = 0.0;
@@ -94,8 +96,8 @@ TEST_CASE("Strain-gauge and consistent root moments converge to each other as N 
     gap.push_back(g);
   }
   for (std::size_t i = 1; i < gap.size(); ++i)
-    WARN("N = " << (2 << i) << ": max |gauge - reaction| = " << gap[i]
-                << " N·m, observed rate " << std::log2(gap[i - 1] / gap[i]));
+    WARN("N = " << (2 << i) << ": max |gauge - reaction| = " << gap[i] << " N·m, observed rate "
+                << std::log2(gap[i - 1] / gap[i]));
   CHECK(gap.back() < gap.front() / 8);
 }
 
@@ -104,7 +106,9 @@ TEST_CASE("A PDS step settles on the desired force within a minute", "[simulate]
   // The slowest closed-loop mode decays at 0.206 /s (analysis::LinearClosedLoop), so after
   // 60 s its share is e^{-12}. The high modes are barely damped (the hub hardly moves in
   // them): the raw multiplier keeps a ripple of a few mN, the low-passed reading settles.
-  const Trace tr = run_morita("pds_step.yaml", {"solver.method=ida", "discretization.modes=all", "discretization.elements=8", "solver.t_end=60", "output.interval=0.05"});
+  const Trace tr =
+      run_morita("pds_step.yaml", {"solver.method=ida", "discretization.modes=all", "discretization.elements=8",
+                                   "solver.t_end=60", "output.interval=0.05"});
   const auto& s = tr.summary;
   const auto& last = tr.rows.back();
   const double f = last[tr.col("contact_force")], filtered = last[tr.col("contact_force_filtered")],
@@ -146,7 +150,8 @@ TEST_CASE("Property: every row is at exactly k·Δt, whatever t_end, Δt and pul
     for (int p = 0, n = int(random() % 3); p < n; ++p) {
       const long k0 = 1 + long(random() % std::size_t(k_end));
       const double start = near(double(k0) * dt, dt);
-      const double end = random() % 2 ? near(double(k0 + 1 + long(random() % 5)) * dt, dt) : start + uniform(0.2, 3.0) * dt;
+      const double end = random() % 2 ? near(double(k0 + 1 + long(random() % 5)) * dt, dt)
+                                      : start + uniform(0.2, 3.0) * dt;
       options.disturbance.pulses.push_back({"slider_force", start, end, uniform(-5.0, 5.0)});
     }
     INFO("run " << run << ": method " << method_name(options.method) << ", dt = " << dt << ", t_end = "

@@ -23,10 +23,9 @@ int main(int argc, char** argv)
                ": force control of flexible arms (beam FE + constrained DAE + SUNDIALS IDA)"};
   app.set_version_flag("--version", "flexsim " FLEXARM_VERSION_STRING);
   app.require_subcommand(1);
-  const std::vector<flexsim::Verb> verbs{flexsim::add_run(app),      flexsim::add_validate(app),
-                                         flexsim::add_equilibrium(app), flexsim::add_modes(app),
-                                         flexsim::add_spectrum(app), flexsim::add_reference(app),
-                                         flexsim::add_compare(app)};
+  const std::vector<flexsim::Verb> verbs{
+      flexsim::add_run(app),      flexsim::add_validate(app),  flexsim::add_equilibrium(app), flexsim::add_modes(app),
+      flexsim::add_spectrum(app), flexsim::add_reference(app), flexsim::add_compare(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -14,7 +14,8 @@ namespace {
 
 bool same_file(int a, int b)
 {
-  struct stat sa {}, sb {};
+  struct stat sa {
+  }, sb{};
   return ::fstat(a, &sa) == 0 && ::fstat(b, &sb) == 0 && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
 }
 
@@ -84,7 +85,8 @@ int write_guarded(const std::vector<OutputFile*>& outputs, const std::function<v
     work();
     return 0;
   } catch (const flexarm::SolverError& e) {
-    std::fprintf(stderr, "flexsim: solver failure at t = %.9g s: %s\n", e.time(), flexarm::printable(e.what(), 4000).c_str());
+    std::fprintf(stderr, "flexsim: solver failure at t = %.9g s: %s\n", e.time(),
+                 flexarm::printable(e.what(), 4000).c_str());
     which = "computed before the failure";
     where = reached();
     code = 3;

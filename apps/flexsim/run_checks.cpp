@@ -21,32 +21,39 @@ void check_method(const Scenario& sc, const BuiltModel& model)
     throw flexarm::ConfigError(sc.method_location + ": exact needs a stateless controller that declares itself " +
                                "linear; " + c.name() + " does not (use ida)");
   if (sc.simulation.start_at_equilibrium && model.system.has_motions())
-    throw flexarm::ConfigError(printable(sc.source) + ": initial.state: equilibrium: a loop driven by a prescribed "
+    throw flexarm::ConfigError(printable(sc.source) +
+                               ": initial.state: equilibrium: a loop driven by a prescribed "
                                "motion has no equilibrium; start from rest (initial.state: rest)");
   if (sc.simulation.method == flexarm::Method::exact && !flexarm::motions_propagate_exactly(model.system))
     throw flexarm::ConfigError(sc.method_location + ": exact cannot carry a spline-table motion (it has no linear "
-                               "generator); use ida or auto");
+                                                    "generator); use ida or auto");
 }
 
 void announce_setup(const flexarm::RunEstimate& e)
 {
   if (e.setup_seconds > flexarm::announced_seconds)
-    std::fprintf(stderr, "flexsim: note: exact propagation's set-up (%ld states) is expected to take %s before the "
-                 "first row\n", long(e.states), flexarm::format_duration(e.setup_seconds).c_str());
+    std::fprintf(stderr,
+                 "flexsim: note: exact propagation's set-up (%ld states) is expected to take %s before the "
+                 "first row\n",
+                 long(e.states), flexarm::format_duration(e.setup_seconds).c_str());
 }
 
 std::string check_exact_drift(const Scenario& sc, const BuiltModel& model, flexarm::RunEstimate& e)
 {
   if (e.method != flexarm::Method::exact || e.states > 1000 || !flexarm::motions_propagate_exactly(model.system))
     return "";
-  const double drift = flexarm::exact_roundoff_drift(model.system, *model.controller, model.instrument, sc.simulation.t_end);
+  const double drift =
+      flexarm::exact_roundoff_drift(model.system, *model.controller, model.instrument, sc.simulation.t_end);
   char note[200];
   std::snprintf(note, sizeof note, "; round-off over t_end about %.1e", drift);
   if (drift <= flexarm::exact_drift_limit) return note;
   if (sc.simulation.method == flexarm::Method::exact) {
-    std::snprintf(note, sizeof note, "exact propagation would lose about %.1e of the trace to round-off over t_end "
-                  "(at most %.0e)", drift, flexarm::exact_drift_limit);
-    throw flexarm::ConfigError(sc.method_location + ": " + note + ": shorten solver.t_end, make the closed loop's "
+    std::snprintf(note, sizeof note,
+                  "exact propagation would lose about %.1e of the trace to round-off over t_end "
+                  "(at most %.0e)",
+                  drift, flexarm::exact_drift_limit);
+    throw flexarm::ConfigError(sc.method_location + ": " + note +
+                               ": shorten solver.t_end, make the closed loop's "
                                "fastest rate slower (fewer elements, less damping, smaller gains) or use ida");
   }
   e.method = flexarm::Method::ida;

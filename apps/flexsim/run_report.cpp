@@ -71,8 +71,7 @@ void print_summary(const Scenario& sc, const BuiltModel& model, const std::strin
   else if (target && s.settling_time > 0.9 * s.t_end)  // a streak this short says nothing yet
     std::printf("  settling time     not settled by t = %g s (inside the 2 %% band only since %.4g s; run longer)\n",
                 s.t_end, s.settling_time);
-  else if (target)
-    std::printf("  settling time     %.4g s (2 %% band of the raw contact force)\n", s.settling_time);
+  else if (target) std::printf("  settling time     %.4g s (2 %% band of the raw contact force)\n", s.settling_time);
   if (!std::isnan(s.decay_rate))
     std::printf("  error decay       rate %.3g 1/s (fit of ln|f - f_d| from 10 %% to 0.1 %% of f_d, t = %.4g-%.4g s)\n",
                 s.decay_rate, s.decay_from, s.decay_to);
@@ -94,8 +93,9 @@ void print_summary(const Scenario& sc, const BuiltModel& model, const std::strin
       std::printf("  linear range      LEFT: past the limit of %g rad (docs/theory.md §13)\n",
                   flexarm::trace::linear_range_limit);
       for (const auto& e : exceeded) std::printf("                    %s\n", e.c_str());
-      std::printf("                    %s:\n                    the trace is the linear model's answer, not the arm's\n",
-                  neglected(s).c_str());
+      std::printf(
+          "                    %s:\n                    the trace is the linear model's answer, not the arm's\n",
+          neglected(s).c_str());
     }
   }
   std::printf("  constraint        peak |G q|/L = %.2e, peak |G v|/L = %.2e 1/s\n", s.peak_constraint_residual,
@@ -119,9 +119,8 @@ void print_summary(const Scenario& sc, const BuiltModel& model, const std::strin
   if (s.method == "exact")
     std::printf("  solver            exact propagation of the LTI closed loop (no time-stepping error)\n");
   else
-    std::printf("  solver            %ld steps, %ld residuals, %ld Jacobians, %ld error-test failures\n",
-                s.stats.steps, s.stats.residual_evaluations, s.stats.jacobian_evaluations,
-                s.stats.error_test_failures);
+    std::printf("  solver            %ld steps, %ld residuals, %ld Jacobians, %ld error-test failures\n", s.stats.steps,
+                s.stats.residual_evaluations, s.stats.jacobian_evaluations, s.stats.error_test_failures);
   std::printf("  wall time         %.3f s\n", s.wall_seconds);
   std::printf("  trace             %s (%ld rows to t = %g s)\n", trace_path.c_str(), s.rows, s.t_end);
   if (field)
@@ -130,7 +129,7 @@ void print_summary(const Scenario& sc, const BuiltModel& model, const std::strin
 }
 
 Json summary_json(const Scenario& sc, const BuiltModel& model, const std::string& trace_path,
-                        const flexarm::trace::RunSummary& s, const std::optional<FieldShown>& field)
+                  const flexarm::trace::RunSummary& s, const std::optional<FieldShown>& field)
 {
   Json overflowed = Json::array();
   auto number = [&](const std::string& key, double v) {
@@ -165,8 +164,8 @@ Json summary_json(const Scenario& sc, const BuiltModel& model, const std::string
   j["peaks"] = peaks;
   j["peak_constraint_residual"] = number("peak_constraint_residual", s.peak_constraint_residual);
   j["peak_velocity_residual"] = number("peak_velocity_residual", s.peak_velocity_residual);
-  j["peak_lyapunov_increase"] =
-      s.has_lyapunov ? number("peak_lyapunov_increase", s.peak_lyapunov_increase) : Json(nullptr);
+  j["peak_lyapunov_increase"] = s.has_lyapunov ? number("peak_lyapunov_increase", s.peak_lyapunov_increase)
+                                               : Json(nullptr);
   j["lyapunov_watched"] = s.lyapunov_watched;
   j["gains_proven"] = s.gains_proven;
   j["spectral_abscissa"] = number("spectral_abscissa", s.spectral_abscissa);
@@ -181,8 +180,7 @@ Json summary_json(const Scenario& sc, const BuiltModel& model, const std::string
                         {"exceeded_from", number(key + ".exceeded_from", m.exceeded_from)}};
   }
   j["linear_range"] = {{"limit", flexarm::trace::linear_range_limit}, {"within", within}, {"measures", measures}};
-  if (s.method == "exact")
-    j["solver"] = nullptr;
+  if (s.method == "exact") j["solver"] = nullptr;
   else
     j["solver"] = {{"steps", s.stats.steps},
                    {"residual_evaluations", s.stats.residual_evaluations},
@@ -207,7 +205,8 @@ void warn_if_out_of_range(const flexarm::trace::RunSummary& s)
   if (exceeded.empty()) return;
   std::string list;
   for (const auto& e : exceeded) list += (list.empty() ? "" : "; ") + e;
-  std::fprintf(stderr, "flexsim: warning: the run left the linear model's range (limit %g rad): %s; %s: the trace "
+  std::fprintf(stderr,
+               "flexsim: warning: the run left the linear model's range (limit %g rad): %s; %s: the trace "
                "is the linear model's answer, not the arm's (docs/theory.md §13)\n",
                flexarm::trace::linear_range_limit, list.c_str(), neglected(s).c_str());
 }

@@ -14,10 +14,9 @@ std::optional<flexarm::trace::OutputTarget> sidecar_target(const flexarm::trace:
 {
   if (output.descriptor >= 0) return std::nullopt;
   // "<file>.json", the file's stem shortened where the name would be too long for its directory.
-  const std::string name = flexarm::trace::derived_name(
-      output.target, std::filesystem::path(output.target).extension().string() + ".json");
-  return flexarm::trace::check_output(name, inputs, "the sidecar of " + flexarm::printable(output.path),
-                                      "the sidecar");
+  const std::string name =
+      flexarm::trace::derived_name(output.target, std::filesystem::path(output.target).extension().string() + ".json");
+  return flexarm::trace::check_output(name, inputs, "the sidecar of " + flexarm::printable(output.path), "the sidecar");
 }
 
 Json provenance(const std::string& verb, const ConfigInput& input, const flexarm::config::Scenario& sc)

@@ -18,10 +18,10 @@ namespace {
 // between any two instructions), fixed buffers, and write, unlink, raise.
 constexpr int slots = 4;
 char temporaries[slots][4096];
-std::atomic<int> in_use[slots];     // a slot's name is complete before it is set
-std::atomic<int> holding{0};        // outputs with rows to keep
-std::atomic<int> complete{0};       // outputs complete under their names
-std::atomic<int> stop{0};           // the signal that asked to stop at the next row
+std::atomic<int> in_use[slots];  // a slot's name is complete before it is set
+std::atomic<int> holding{0};     // outputs with rows to keep
+std::atomic<int> complete{0};    // outputs complete under their names
+std::atomic<int> stop{0};        // the signal that asked to stop at the next row
 char names[NSIG][24];
 static_assert(std::atomic<int>::is_always_lock_free, "the signal handler needs lock-free atomics");
 

@@ -38,8 +38,7 @@ struct ConfigInput {
 /// Registers `config` (positional, required) and `--set` (repeatable).
 void add_config_options(CLI::App& verb, ConfigInput& input);
 /// Registers `--format` (text | json).
-CLI::Option* add_format_option(CLI::App& verb, std::string& format,
-                               const std::string& help = "text or json");
+CLI::Option* add_format_option(CLI::App& verb, std::string& format, const std::string& help = "text or json");
 
 /// load_scenario, then the config's notes on stderr (what it asks for that a run will not do,
 /// a build expected to take long): every verb says them before its work starts.

@@ -43,10 +43,10 @@ struct ReferenceTrace {
   std::vector<std::string> units;    ///< of the columns (without t)
   std::vector<std::string> skipped;  ///< trace columns without a continuum value (residuals, energies)
   analysis::PoleSet poles;
-  int left_out = 0;             ///< FE eigenvalues left of the rectangle (ContinuumSearch)
+  int left_out = 0;  ///< FE eigenvalues left of the rectangle (ContinuumSearch)
   std::string left_out_reason;
-  double abscissa = -1e300;     ///< the series' largest real part: > 0, the response grows
-  std::size_t terms = 0;  ///< exponentials in the series
+  double abscissa = -1e300;  ///< the series' largest real part: > 0, the response grows
+  std::size_t terms = 0;     ///< exponentials in the series
 };
 /// Receives each row as it is computed, with the trace so far (its header, units, poles and
 /// terms are complete from the first row on: a writer can open its file then).

@@ -58,8 +58,7 @@ inline constexpr double exact_drift_limit = 1e-7;
 /// gets that product, never a sum), k = 0 … output_rows − 1; a row within time_tolerance of a
 /// breakpoint or of t_end reports the state there (a breakpoint's left limit) with its time kΔt. Throws SolverError (with the time reached) when IDA fails; every row
 /// before the failure has been passed to `observe`.
-SimulationResult simulate(dae::ClosedLoopDae& dae, const SimulationOptions& options,
-                          const Observer& observe);
+SimulationResult simulate(dae::ClosedLoopDae& dae, const SimulationOptions& options, const Observer& observe);
 
 /// The same, handing `observe` the trace row of `columns` at each output time instead of the
 /// state. The exact method then evaluates the columns on its own state (trace::LinearRows)

@@ -220,8 +220,7 @@ PoleSet poles_in(const LaplaceModel& model, const std::vector<Complex>& guesses,
   double left = re_min, right = re_max;
   const auto clear = [&](double& side, double out_by) {
     for (int moved = 0; moved < 8; ++moved) {
-      if (std::none_of(known.begin(), known.end(), [&](Complex p) { return std::abs(p.real() - side) < step; }))
-        return;
+      if (std::none_of(known.begin(), known.end(), [&](Complex p) { return std::abs(p.real() - side) < step; })) return;
       side += out_by;
     }
   };
@@ -253,7 +252,8 @@ PoleSet poles_in(const LaplaceModel& model, const std::vector<Complex>& guesses,
     }
   };
   const auto found_in = [&](double lo, double hi) {
-    return int(std::count_if(out.poles.begin(), out.poles.end(), [&](Complex p) { return p.imag() > lo && p.imag() <= hi; }));
+    return int(
+        std::count_if(out.poles.begin(), out.poles.end(), [&](Complex p) { return p.imag() > lo && p.imag() <= hi; }));
   };
   const auto is_known = [&](Complex p) {
     return std::any_of(known.begin(), known.end(), [&](Complex q) { return std::abs(q - p) < 1e-6 * std::abs(p); });
@@ -362,7 +362,8 @@ PoleSet find_poles(const LaplaceModel& model, const std::vector<Complex>& guesse
     return poles_in(model, guesses, re_min, re_max, im_max);
   } catch (const OnContour& e) {
     throw Error("find_poles: the counting contour meets a zero of the characteristic function that no edge could "
-                "move off, at " + str(e.at));
+                "move off, at " +
+                str(e.at));
   }
 }
 
@@ -454,7 +455,8 @@ ResidueSeries::ResidueSeries(const LaplaceModel& model, const PoleSet& poles, co
   const auto add_simple = [&](Complex c, double weight) {
     const bool fine = std::abs(c.imag()) > half;
     const double r = std::min(gap(all, c, 0.0) / 3.0, 0.3 * std::max(std::abs(c), 1.0));
-    const Eigen::MatrixXcd R = circle_integral([&](Complex s) { return Eigen::MatrixXcd(model.transfer(s)); }, c, r, 32);
+    const Eigen::MatrixXcd R =
+        circle_integral([&](Complex s) { return Eigen::MatrixXcd(model.transfer(s)); }, c, r, 32);
     for (std::size_t i = 0; i < inputs.size(); ++i) {
       const LaplaceInput& in = inputs[i];
       Eigen::VectorXcd coefficient = weight * R.col(in.channel) * input_at(in, c);
@@ -518,7 +520,8 @@ ResidueSeries::ResidueSeries(const LaplaceModel& model, const PoleSet& poles, co
     for (std::size_t i = 0; i < in.nu.size(); ++i) {
       const Complex nu = in.nu[i];
       if (gap(all, nu, -1.0) < 1e-9 * std::max(std::abs(nu), 1.0))
-        throw Error("ResidueSeries: an input's pole " + str(nu) + " coincides with a pole of the closed loop (resonance)");
+        throw Error("ResidueSeries: an input's pole " + str(nu) +
+                    " coincides with a pole of the closed loop (resonance)");
       const Eigen::MatrixXcd G = model.transfer(nu);
       Eigen::VectorXcd coefficient = G.col(in.channel) * in.beta[i];
       for (Eigen::Index o = 0; o < no; ++o) coefficient[o] *= filter_at(bandwidth[std::size_t(o)], nu);

@@ -118,7 +118,8 @@ LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const co
   const double top = std::max(modal.eigenvalues().maxCoeff(), 0.0);
   const double rigid = 100 * std::numeric_limits<double>::epsilon() * top;
   if (!(top > 0.0) || modal.eigenvalues().minCoeff() < -1e-9 * top)
-    throw NumericalError("the closed loop: the constrained stiffness is not positive semi-definite to double precision");
+    throw NumericalError(
+        "the closed loop: the constrained stiffness is not positive semi-definite to double precision");
   const Eigen::MatrixXd& Phi = modal.eigenvectors();
   const Eigen::VectorXd omega2 = modal.eigenvalues().unaryExpr([rigid](double e) { return e > rigid ? e : 0.0; });
   // ΦᵀKΦ as computed (its off-diagonal round-off matches Φ's), with the rigid modes' rows and
@@ -162,7 +163,8 @@ LinearClosedLoop::LinearClosedLoop(const dae::MechanicalSystem& system, const co
   // The exosystem states w sit between the halves, so that q and v are maps of contiguous
   // segments of z (q_map, v_map).
   Eigen::VectorXd sigma(r);
-  for (Index i = 0; i < r; ++i) sigma[i] = std::sqrt(omega2[i] > 0.0 ? omega2[i] : std::max(std::abs(Keta(i, i)), rigid));
+  for (Index i = 0; i < r; ++i)
+    sigma[i] = std::sqrt(omega2[i] > 0.0 ? omega2[i] : std::max(std::abs(Keta(i, i)), rigid));
   const Index nz = 2 * r + nw, z2 = r + nw;
   A_ = Eigen::MatrixXd::Zero(nz, nz);
   A_.block(0, z2, r, r) = sigma.asDiagonal();
@@ -364,7 +366,8 @@ LinearClosedLoop::Step LinearClosedLoop::step(double h) const
   // The finest level: both ‖N/2^s‖₁ and ‖F/2^s‖₁ at most 1/2, where the rows [X Φ_F] of the
   // whole exponential are a short series.
   int s = sN;
-  const double normN = augmented.cwiseAbs().colwise().sum().maxCoeff(), normF = (1.0 + dae::OutputFilter::two_zeta()) * wh;
+  const double normN = augmented.cwiseAbs().colwise().sum().maxCoeff(),
+               normF = (1.0 + dae::OutputFilter::two_zeta()) * wh;
   while (std::ldexp(std::max(normN, normF), -s) > 0.5) ++s;
   const double tau = std::ldexp(1.0, -s);
   Eigen::MatrixXd X = Eigen::MatrixXd::Zero(2, nm), xterm = X;
@@ -434,7 +437,8 @@ void LinearClosedLoop::decompose() const
   V_.topLeftCorner(nz_, nz_) = eig.eigenvectors();
   if (filtered_) {
     for (Index i = 0; i < nz_; ++i) {  // u = (1, λ/ω) c v / (1 + √2 λ/ω + (λ/ω)²)
-      const std::complex<double> l = lambda_[i] / omega_, cv = filter_by_z_.cast<std::complex<double>>().dot(V_.col(i).head(nz_));
+      const std::complex<double> l = lambda_[i] / omega_,
+                                 cv = filter_by_z_.cast<std::complex<double>>().dot(V_.col(i).head(nz_));
       const std::complex<double> u1 = cv / (1.0 + dae::OutputFilter::two_zeta() * l + l * l);
       V_(nz_, i) = u1;
       V_(nz_ + 1, i) = l * u1;
@@ -569,8 +573,8 @@ ClosedLoopSpectrum closed_loop_spectrum(const dae::MechanicalSystem& system, con
   // The instrument's two poles come last (LinearClosedLoop: the filter's states follow z).
   const Index instrument = filter.bandwidth > 0.0 ? lambda.size() - 2 : lambda.size();
   const Eigen::Index response = system.find_reading(filter.reading);
-  const Eigen::VectorXcd residues =
-      response >= 0 ? loop.residues(system.readings[std::size_t(response)].functional) : Eigen::VectorXcd();
+  const Eigen::VectorXcd residues = response >= 0 ? loop.residues(system.readings[std::size_t(response)].functional)
+                                                  : Eigen::VectorXcd();
   std::vector<Index> listed;
   for (Index i = 0; i < lambda.size(); ++i) {
     const auto l = lambda[i];
@@ -592,8 +596,7 @@ ClosedLoopSpectrum closed_loop_spectrum(const dae::MechanicalSystem& system, con
   }
   if (residues.size() > 0) {
     out.response = filter.reading;
-    out.response_final =
-        LinearClosedLoop::read(system.readings[std::size_t(response)].functional, loop.equilibrium());
+    out.response_final = LinearClosedLoop::read(system.readings[std::size_t(response)].functional, loop.equilibrium());
     out.response_start = out.response_final + residues.sum().real();
   }
   return out;

@@ -110,7 +110,8 @@ Sparse sparse_null_space(const Sparse& C, Eigen::Index n)
   std::vector<Eigen::Index> column(std::size_t(n), -1);
   Eigen::Index m = 0;
   std::vector<bool> pivot_coordinate(std::size_t(n), false);
-  for (Eigen::Index r = 0; r < c; ++r) pivot_coordinate[std::size_t(support[std::size_t(pivot_of_row[std::size_t(r)])])] = true;
+  for (Eigen::Index r = 0; r < c; ++r)
+    pivot_coordinate[std::size_t(support[std::size_t(pivot_of_row[std::size_t(r)])])] = true;
   for (Eigen::Index i = 0; i < n; ++i)
     if (!pivot_coordinate[std::size_t(i)]) column[std::size_t(i)] = m++;
   std::vector<Eigen::Triplet<double>> t;
@@ -119,7 +120,8 @@ Sparse sparse_null_space(const Sparse& C, Eigen::Index n)
   for (Eigen::Index r = 0; r < c; ++r) {  // x_pivot = −Σ R(r, j) x_j over the free support columns
     const Eigen::Index p = support[std::size_t(pivot_of_row[std::size_t(r)])];
     for (Eigen::Index j = 0; j < k; ++j)
-      if (!is_pivot[std::size_t(j)] && R(r, j) != 0.0) t.emplace_back(p, column[std::size_t(support[std::size_t(j)])], -R(r, j));
+      if (!is_pivot[std::size_t(j)] && R(r, j) != 0.0)
+        t.emplace_back(p, column[std::size_t(support[std::size_t(j)])], -R(r, j));
   }
   Sparse T(n, m);
   T.setFromTriplets(t.begin(), t.end());
@@ -175,14 +177,15 @@ NaturalModes lanczos_modes(const dae::MechanicalSystem& S, const Sparse& C, int 
   lanczos.init();
   lanczos.compute(Spectra::SortRule::LargestMagn, 1000, 1e-12);
   if (lanczos.info() != Spectra::CompInfo::Successful)
-    throw Error("natural_modes: shift-invert Lanczos did not converge for the " + std::to_string(nev) + " lowest modes");
+    throw Error("natural_modes: shift-invert Lanczos did not converge for the " + std::to_string(nev) +
+                " lowest modes");
   // Rayleigh–Ritz in the converged subspace: M-orthonormal shapes whose Rayleigh quotients are
   // their ω² to round-off (Lanczos's tolerance is relative to the largest ν, a rigid mode's).
   const Eigen::MatrixXd V = lanczos.eigenvectors();
   const Eigen::MatrixXd KV = Kr * V, MV = Mr * V;
   const Eigen::MatrixXd Kv = V.transpose() * KV, Mv = V.transpose() * MV;
   const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ritz(0.5 * (Kv + Kv.transpose()),
-                                                                        0.5 * (Mv + Mv.transpose()));
+                                                                       0.5 * (Mv + Mv.transpose()));
   if (ritz.info() != Eigen::Success) throw Error("natural_modes: the Rayleigh-Ritz step failed");
   const Eigen::MatrixXd X = T * (V * ritz.eigenvectors());  // ω² ascending
   NaturalModes out;
@@ -200,7 +203,8 @@ NaturalModes lanczos_modes(const dae::MechanicalSystem& S, const Sparse& C, int 
 
 }  // namespace
 
-std::vector<Eigen::Index> held_by_constraints(const dae::MechanicalSystem& S, const std::vector<Eigen::Index>& candidates)
+std::vector<Eigen::Index> held_by_constraints(const dae::MechanicalSystem& S,
+                                              const std::vector<Eigen::Index>& candidates)
 {
   std::vector<Eigen::Index> entries(std::size_t(S.G.rows()), 0);
   for (Eigen::Index c = 0; c < S.G.outerSize(); ++c)
@@ -209,7 +213,8 @@ std::vector<Eigen::Index> held_by_constraints(const dae::MechanicalSystem& S, co
   std::vector<Eigen::Index> held;
   for (const Eigen::Index i : candidates) {
     bool alone = false;
-    for (Sparse::InnerIterator it(S.G, i); it && !alone; ++it) alone = it.value() != 0.0 && entries[std::size_t(it.row())] == 1;
+    for (Sparse::InnerIterator it(S.G, i); it && !alone; ++it)
+      alone = it.value() != 0.0 && entries[std::size_t(it.row())] == 1;
     if (alone) held.push_back(i);
   }
   return held;
@@ -223,7 +228,7 @@ ModesPlan plan_natural_modes(const dae::MechanicalSystem& S, const std::vector<E
   const double n = double(S.n_dofs());
   p.coordinates = S.n_dofs() - constraint_rows(S, locked).rows();
   const Eigen::Index m = p.coordinates;
-  p.method = method != EigenMethod::automatic ? method
+  p.method = method != EigenMethod::automatic                 ? method
              : m <= 1500 || 3 * Eigen::Index(count) + 40 >= m ? EigenMethod::dense
                                                               : EigenMethod::lanczos;
   // Measured on Morita's and Endo's arms, the slowest of them on a loaded 2-core machine

@@ -21,8 +21,8 @@ namespace {
 using Sparse = Eigen::SparseMatrix<double>;
 
 /// A(rows, cols) of a sparse matrix, `position[i]` the new index of old index i (−1: dropped).
-Sparse select(const Sparse& A, const std::vector<Index>& row_position, Index rows, const std::vector<Index>& col_position,
-              Index cols)
+Sparse select(const Sparse& A, const std::vector<Index>& row_position, Index rows,
+              const std::vector<Index>& col_position, Index cols)
 {
   std::vector<Eigen::Triplet<double>> t;
   for (Index j = 0; j < A.outerSize(); ++j)
@@ -61,7 +61,7 @@ std::optional<Eigen::MatrixXd> lanczos_lowest_modes(const Sparse& K, const Spars
     if (lanczos.info() != Spectra::CompInfo::Successful) return std::nullopt;
     const Eigen::MatrixXd X = lanczos.eigenvectors();
     const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ritz(X.transpose() * (K * X),
-                                                                          X.transpose() * (M * X));
+                                                                         X.transpose() * (M * X));
     if (ritz.info() != Eigen::Success) return std::nullopt;
     Eigen::MatrixXd modes = X * ritz.eigenvectors();
     if (!modes.allFinite()) return std::nullopt;
@@ -101,7 +101,8 @@ Eigen::MatrixXd craig_bampton_basis(const dae::MechanicalSystem& S, const std::v
       interior.push_back(i);
     }
   const Index ni = Index(interior.size()), nb = Index(boundary.size());
-  if (modes < 0 || modes > ni) throw ConfigError("craig_bampton_basis: the interior has " + std::to_string(ni) + " modes");
+  if (modes < 0 || modes > ni)
+    throw ConfigError("craig_bampton_basis: the interior has " + std::to_string(ni) + " modes");
   if (loads.rows() != n) throw Error("craig_bampton_basis: loads must have one row per coordinate");
   const Sparse Mii = select(S.M, interior_position, ni, interior_position, ni);
   const Sparse Kii = select(S.K, interior_position, ni, interior_position, ni);
@@ -155,7 +156,8 @@ dae::Functional project(const dae::Functional& f, const Eigen::MatrixXd& V)
       case dae::Part::multiplier: out.terms.push_back(t); break;
     }
   }
-  for (const auto& [part, c] : {std::pair{dae::Part::q, &cq}, std::pair{dae::Part::v, &cv}, std::pair{dae::Part::a, &ca}}) {
+  for (const auto& [part, c] :
+       {std::pair{dae::Part::q, &cq}, std::pair{dae::Part::v, &cv}, std::pair{dae::Part::a, &ca}}) {
     if (c->cwiseAbs().maxCoeff() == 0.0) continue;
     const Eigen::VectorXd r = V.transpose() * *c;
     for (Index j = 0; j < m; ++j)

@@ -36,11 +36,13 @@ StaticSolution static_solve(const dae::MechanicalSystem& S, const Eigen::VectorX
   for (Eigen::Index j = 0; j < S.G.outerSize(); ++j)
     for (Sparse::InnerIterator it(S.G, j); it; ++it) t.emplace_back(n + it.row(), it.col(), it.value());
   for (Eigen::Index k = 0; k < nh; ++k) {
-    if (held[std::size_t(k)].index < 0 || held[std::size_t(k)].index >= n) throw Error("static_solve: held coordinate out of range");
+    if (held[std::size_t(k)].index < 0 || held[std::size_t(k)].index >= n)
+      throw Error("static_solve: held coordinate out of range");
     t.emplace_back(n + nc + k, held[std::size_t(k)].index, 1.0);
   }
   const Eigen::Index size = n + nc + nh;
-  if (n + nf != size) throw Error("static_solve: as many free actuators as constraints and held coordinates are needed");
+  if (n + nf != size)
+    throw Error("static_solve: as many free actuators as constraints and held coordinates are needed");
   Sparse A(size, size);
   A.setFromTriplets(t.begin(), t.end());
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(size);
@@ -77,8 +79,10 @@ StaticSolution static_solve(const dae::MechanicalSystem& S, const Eigen::VectorX
   }
   if (!x.allFinite() || backward_error(r) > 1e-12) {
     char what[200];
-    std::snprintf(what, sizeof what, "the static state: its equations hold only to %.2g of their own size (its loads "
-                  "and held values lie too many orders of magnitude apart)", backward_error(r));
+    std::snprintf(what, sizeof what,
+                  "the static state: its equations hold only to %.2g of their own size (its loads "
+                  "and held values lie too many orders of magnitude apart)",
+                  backward_error(r));
     throw NumericalError(what);
   }
 

@@ -68,9 +68,10 @@ ArmReduction read_arm_reduction(const Section& top, const Section& disc, int ele
   // long before.
   constexpr int modal_limit = 20000;
   if (r.modes > 0 && elements > modal_limit)
-    disc.fail("elements", "a modal arm (discretization.modes) takes at most " + std::to_string(modal_limit) +
-                              " elements: the interior stiffness it factorises has a condition number growing like "
-                              "N^4 (its lowest modes are converged to round-off at N ~ 10^3); use fewer elements or modes: all");
+    disc.fail("elements",
+              "a modal arm (discretization.modes) takes at most " + std::to_string(modal_limit) +
+                  " elements: the interior stiffness it factorises has a condition number growing like "
+                  "N^4 (its lowest modes are converged to round-off at N ~ 10^3); use fewer elements or modes: all");
   const Section damping = top.section("damping", {"rayleigh", "modal_ratio"});
   r.modal_ratio = damping.real("modal_ratio", 0.0, non_negative, ">= 0");
   if (r.modal_ratio > 0.0 && r.modes == 0)
@@ -86,12 +87,15 @@ models::arm::HubDrive read_hub_drive(const Section& hub)
 {
   models::arm::HubDrive d;
   const std::string drive = hub.choice("drive", "actuated", {"actuated", "locked", "prescribed"});
-  d.drive = drive == "locked" ? models::arm::Drive::locked : drive == "prescribed" ? models::arm::Drive::prescribed : models::arm::Drive::actuated;
+  d.drive = drive == "locked"       ? models::arm::Drive::locked
+            : drive == "prescribed" ? models::arm::Drive::prescribed
+                                    : models::arm::Drive::actuated;
   if (d.drive != models::arm::Drive::prescribed) {
     if (hub.has("motion")) hub.fail("motion", "only a hub with drive: prescribed follows a motion");
     return d;
   }
-  if (!hub.has("motion")) hub.fail("motion", "required for drive: prescribed ({type: cosine_ramp, amplitude, omega}, ...)");
+  if (!hub.has("motion"))
+    hub.fail("motion", "required for drive: prescribed ({type: cosine_ramp, amplitude, omega}, ...)");
   d.location = hub.reader().location(hub.node("motion"), hub.path("motion"));
   const Section m = hub.section("motion", {"type", "amplitude", "omega", "rate", "times", "values"});
   const std::string type = m.choice("type", "", {"cosine_ramp", "sine", "ramp", "table", "step"});
@@ -152,8 +156,8 @@ models::arm::HubDrive read_hub_drive(const Section& hub)
     for (const double v : columns[1]) raise(peak[0], v);
     check_peaks(m, peak, {"values", "values", "values"}, {"", "", ""});
     for (std::size_t i = 0; i < columns[0].size(); ++i)
-      for (const double t : {columns[0][i], i + 1 < columns[0].size() ? 0.5 * (columns[0][i] + columns[0][i + 1])
-                                                                       : columns[0][i]}) {
+      for (const double t :
+           {columns[0][i], i + 1 < columns[0].size() ? 0.5 * (columns[0][i] + columns[0][i + 1]) : columns[0][i]}) {
         raise(peak[0], d.motion->value(t));
         raise(peak[1], d.motion->rate(t));
         raise(peak[2], d.motion->acceleration(t));

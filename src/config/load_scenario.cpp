@@ -41,7 +41,8 @@ constexpr double min_rtol = 1e-14;
 /// the size of the text.
 long separators(const std::string& text)
 {
-  return long(std::count_if(text.begin(), text.end(), [](char c) { return c == ',' || c == '\n' || c == '[' || c == '{'; }));
+  return long(
+      std::count_if(text.begin(), text.end(), [](char c) { return c == ',' || c == '\n' || c == '[' || c == '{'; }));
 }
 
 [[noreturn]] void too_many_values(const std::string& file)
@@ -89,7 +90,9 @@ void check_tree(const YAML::Node& node, const std::string& file, const std::stri
       if (!kv.first.IsScalar())
         throw ConfigError(at(file, kv.first.Mark()) + ": " + printable(path.empty() ? "(top level)" : path) +
                           ": a key must be a plain name, not " +
-                          (kv.first.IsNull() ? "empty" : kv.first.IsMap() ? "a mapping" : "a list"));
+                          (kv.first.IsNull()  ? "empty"
+                           : kv.first.IsMap() ? "a mapping"
+                                              : "a list"));
       const std::string key = kv.first.Scalar();
       for (const auto& [k, mark] : seen)
         if (k == key)
@@ -227,7 +230,8 @@ Override apply_override(YAML::Node& root, const std::string& assignment)
       const auto [name, index] = split(parts[i]);
       const YAML::Node& map = path.back();
       path.push_back(map[name]);  // const: a missing key gives an undefined node
-      if (index >= 0 && path.back().IsDefined() && path.back().IsSequence() && std::size_t(index) < path.back().size()) {
+      if (index >= 0 && path.back().IsDefined() && path.back().IsSequence() &&
+          std::size_t(index) < path.back().size()) {
         aliased = shared(root, path.back());
         const YAML::Node& list = path.back();
         path.push_back(list[std::size_t(index)]);
@@ -259,7 +263,7 @@ Override apply_override(YAML::Node& root, const std::string& assignment)
   // Copy-on-write: rebuild the maps and lists on the path (keys and untouched values are the
   // same nodes, with their marks), so the places the aliases share keep their values.
   std::function<YAML::Node(const YAML::Node&, std::size_t)> edit = [&](const YAML::Node& node,
-                                                                        std::size_t i) -> YAML::Node {
+                                                                       std::size_t i) -> YAML::Node {
     if (i == parts.size()) return parsed;
     // Plain variables, not a structured binding: lambdas may capture those only from C++20
     // (clang 14, which builds the fuzzer, refuses it).
@@ -299,7 +303,8 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
 
 /// "file:line:column: section.key" for the value at section.key of `root` (const lookups:
 /// nothing is inserted), or the section's place if the key is absent, for messages.
-std::string location_at(const Reader& reader, const YAML::Node& root, const std::string& section, const std::string& key)
+std::string location_at(const Reader& reader, const YAML::Node& root, const std::string& section,
+                        const std::string& key)
 {
   const YAML::Node none(YAML::NodeType::Undefined);
   const YAML::Node outer = root.IsMap() ? static_cast<const YAML::Node&>(root)[section] : none;
@@ -447,27 +452,30 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
     const YAML::Node elements = node_at("discretization.elements");
     s.elements_location = elements.IsDefined() ? reader.location(elements, "discretization.elements")
                                                : "discretization.elements (the default)";
-    if (elements.IsDefined() && elements.IsScalar()) s.elements = elements.as<long>(0);  // checked by the model's parser
+    if (elements.IsDefined() && elements.IsScalar())
+      s.elements = elements.as<long>(0);  // checked by the model's parser
   }
 
-  const Section solver =
-      top.section("solver", {"t_end", "method", "rtol", "atol", "algebraic_atol", "max_order", "max_steps", "max_step"});
+  const Section solver = top.section(
+      "solver", {"t_end", "method", "rtol", "atol", "algebraic_atol", "max_order", "max_steps", "max_step"});
   auto& sim = s.simulation;
   const std::string method = solver.choice("method", "auto", {"auto", "ida", "exact"});
   sim.method = method == "exact" ? Method::exact : method == "ida" ? Method::ida : Method::automatic;
   s.method_location = solver.has("method") ? reader.location(solver.node("method"), solver.path("method"))
-                                            : solver.path("method");
+                                           : solver.path("method");
   sim.t_end = solver.real("t_end", 5.0, positive, "> 0");
   // IDA takes any rtol >= 0, but a relative error below about 100 units of round-off
   // (2.2e-16) is below the rounding of the state itself: its error weights 1/(rtol|y| + atol)
   // would then rest on atol alone, and the tolerance asked for would silently not be kept.
-  sim.ida.rtol = solver.real("rtol", 1e-6, [](double v) { return v >= min_rtol && v < 1; },
-                             "in [1e-14, 1) (a smaller relative error is below the round-off of the state, "
-                             "which IDA cannot keep)");
+  sim.ida.rtol = solver.real(
+      "rtol", 1e-6, [](double v) { return v >= min_rtol && v < 1; },
+      "in [1e-14, 1) (a smaller relative error is below the round-off of the state, "
+      "which IDA cannot keep)");
   // The error weights are 1/atol where a component is 0: atol must be a normal number.
-  sim.ida.atol = solver.real("atol", 1e-8, [](double v) { return v >= DBL_MIN; }, ">= 2.2e-308 (IDA weighs by 1/atol)");
-  sim.ida.algebraic_atol = solver.real("algebraic_atol", 1e-6, [](double v) { return v >= DBL_MIN; },
-                                       ">= 2.2e-308 (IDA weighs by 1/atol)");
+  sim.ida.atol = solver.real(
+      "atol", 1e-8, [](double v) { return v >= DBL_MIN; }, ">= 2.2e-308 (IDA weighs by 1/atol)");
+  sim.ida.algebraic_atol = solver.real(
+      "algebraic_atol", 1e-6, [](double v) { return v >= DBL_MIN; }, ">= 2.2e-308 (IDA weighs by 1/atol)");
   sim.ida.max_order = int(solver.integer("max_order", 5, 1, 5));
   sim.ida.max_steps = solver.integer("max_steps", 100000, 1, 1000000000);
   sim.ida.max_step = solver.real("max_step", 0.0, non_negative, ">= 0 (0: no limit)");
@@ -479,8 +487,9 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
   const long rows = output_rows(sim.t_end, sim.output_interval);
   if (rows > s.max_rows) {
     char what[200];
-    std::snprintf(what, sizeof what, "gives %ld rows to t_end = %g s (about %.3g GB of CSV), more than output.max_rows = %ld",
-                  rows, sim.t_end, double(rows) * 400e-9, s.max_rows);
+    std::snprintf(what, sizeof what,
+                  "gives %ld rows to t_end = %g s (about %.3g GB of CSV), more than output.max_rows = %ld", rows,
+                  sim.t_end, double(rows) * 400e-9, s.max_rows);
     output.fail("interval", std::string(what) + "; raise output.interval, or output.max_rows if the disk holds it");
   }
   s.output_file = output.text("file", std::filesystem::path(path).stem().string() + ".csv");
@@ -515,8 +524,9 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
         // given twice would be written twice.
         const auto [same, fresh] = seen.emplace(x, i);
         if (!fresh)
-          reader.fail(stations[i], where, "x = " + printable(stations[i].Scalar()) + " m is given twice (also as item " +
-                                              std::to_string(same->second) + "); give each station once");
+          reader.fail(stations[i], where,
+                      "x = " + printable(stations[i].Scalar()) + " m is given twice (also as item " +
+                          std::to_string(same->second) + "); give each station once");
         f.stations.push_back(x);
       }
     } else {
@@ -526,10 +536,10 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
     if (interval > sim.t_end) field.fail("interval", "must not exceed solver.t_end");
     const double ratio = interval / sim.output_interval;
     f.stride = long(std::llround(ratio));
-    if (f.stride < 1 || std::abs(ratio - double(f.stride)) > 1e-9 * ratio)
-    {
+    if (f.stride < 1 || std::abs(ratio - double(f.stride)) > 1e-9 * ratio) {
       char what[160];
-      std::snprintf(what, sizeof what, "must be a whole multiple of output.interval (%g s): field rows fall on trace rows",
+      std::snprintf(what, sizeof what,
+                    "must be a whole multiple of output.interval (%g s): field rows fall on trace rows",
                     sim.output_interval);
       field.fail("interval", what);
     }
@@ -576,8 +586,9 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
       if (!(pulse.end > pulse.start)) p.fail("end", "must be greater than start");
       if (pulse.start >= sim.t_end - time_tolerance(sim.t_end, sim.output_interval)) {
         char note[300];
-        std::snprintf(note, sizeof note, "starts at t = %g s, at or after solver.t_end = %g s: it does not act in this run",
-                      pulse.start, sim.t_end);
+        std::snprintf(note, sizeof note,
+                      "starts at t = %g s, at or after solver.t_end = %g s: it does not act in this run", pulse.start,
+                      sim.t_end);
         s.notes.push_back(reader.location(p.node("start"), p.path("start")) + ": " + note);
       }
       sim.disturbance.pulses.push_back(pulse);
@@ -625,22 +636,24 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
     // On a motor its drive holds, a pulse would move nothing but the drive's reaction.
     if (!sim.disturbance.pulses.empty() &&
         std::find(s.size->held.begin(), s.size->held.end(), "hub_torque") != s.size->held.end())
-      throw ConfigError(s.pulses_location + ": torque pulses act on the motor (hub_torque), and this arm's motor is "
+      throw ConfigError(s.pulses_location +
+                        ": torque pulses act on the motor (hub_torque), and this arm's motor is "
                         "held by its drive (locked or prescribed): they would change only its reaction "
                         "(hub_torque_reaction), not the arm's motion; make the motor actuated or remove the pulses");
     models::ModelSize fe_only = *s.size;
     fe_only.modes = 0;
     // Blame the key that makes the build large: the modes where the basis dominates.
-    const std::string where = location_at(
-        reader, root, "discretization",
-        s.size->modes > 0 && estimate_build(*s.size).memory_bytes > 2.0 * estimate_build(fe_only).memory_bytes ? "modes"
-                                                                                                               : "elements");
+    const std::string where = location_at(reader, root, "discretization",
+                                          s.size->modes > 0 && estimate_build(*s.size).memory_bytes >
+                                                                   2.0 * estimate_build(fe_only).memory_bytes
+                                              ? "modes"
+                                              : "elements");
     s.build = check_build(*s.size, where);
     if (s.build.seconds > announced_seconds)
-      s.notes.push_back(where + ": building the model (" +
-                        std::to_string(s.size->fe_coordinates) + " FE coordinates" +
-                        (s.size->modes > 0 ? ", the " + std::to_string(s.size->modes) + " lowest modes of its interior" : "") +
-                        ") is expected to take " + format_duration(s.build.seconds));
+      s.notes.push_back(
+          where + ": building the model (" + std::to_string(s.size->fe_coordinates) + " FE coordinates" +
+          (s.size->modes > 0 ? ", the " + std::to_string(s.size->modes) + " lowest modes of its interior" : "") +
+          ") is expected to take " + format_duration(s.build.seconds));
   }
   return s;
 }

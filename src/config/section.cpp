@@ -25,7 +25,8 @@ std::size_t edit_distance(const std::string& a, const std::string& b)
   for (std::size_t i = 1; i <= a.size(); ++i)
     for (std::size_t j = 1; j <= b.size(); ++j) {
       d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
     }
   return d[a.size()][b.size()];
 }
@@ -148,21 +149,23 @@ long Section::integer(const std::string& key, long fallback, long min, long max)
   // Decimal digits only: yaml-cpp (like YAML 1.1) would read 020 as octal 16 and 0x10 as 16.
   const std::string text = n.Scalar();
   const std::size_t sign = !text.empty() && (text[0] == '+' || text[0] == '-') ? 1 : 0;
-  const bool digits = text.size() > sign && std::all_of(text.begin() + long(sign), text.end(), [](char c) {
-                        return c >= '0' && c <= '9';
-                      });
+  const bool digits = text.size() > sign &&
+                      std::all_of(text.begin() + long(sign), text.end(), [](char c) { return c >= '0' && c <= '9'; });
   if (!digits) reader_.fail(n, path(key), "expected an integer, got '" + printable(text) + "'");
   const std::size_t first = text.find_first_not_of('0', sign);
   if (text.size() - sign > 1 && text[sign] == '0') {
     const std::string plain = text.substr(0, sign) + (first == std::string::npos ? "0" : text.substr(first));
-    reader_.fail(n, path(key), "'" + text + "': integers are decimal and a leading zero is not allowed (YAML 1.1 "
-                               "reads it as octal): write " + plain);
+    reader_.fail(n, path(key),
+                 "'" + text +
+                     "': integers are decimal and a leading zero is not allowed (YAML 1.1 "
+                     "reads it as octal): write " +
+                     plain);
   }
   errno = 0;
   const long v = std::strtol(text.c_str(), nullptr, 10);
   if (errno == ERANGE || v < min || v > max)
-    reader_.fail(n, path(key), "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " +
-                                   printable(text));
+    reader_.fail(n, path(key),
+                 "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " + printable(text));
   return v;
 }
 

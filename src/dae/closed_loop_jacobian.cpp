@@ -192,11 +192,9 @@ void ClosedLoopDae::jacobian_values(double t, double cj, const ConstVector& y, c
     const Index row = is_input ? command_of_actuator_[std::size_t(r)] : r - L.n_inputs;
     if (row < 0) continue;  // an actuator no command drives: u = 0, constant row
     for (std::size_t k = 0; k < readings_.size(); ++k) {
-      const double s = is_input ? lin.command_by_reading(row, Index(k))
-                                : lin.rate_by_reading(row, Index(k));
+      const double s = is_input ? lin.command_by_reading(row, Index(k)) : lin.rate_by_reading(row, Index(k));
       if (s == 0.0) continue;
-      for (const Entry& e : reading_entries_[std::size_t(r)][k])
-        values[e.slot] -= s * (e.by_y + cj * e.by_yp);
+      for (const Entry& e : reading_entries_[std::size_t(r)][k]) values[e.slot] -= s * (e.by_y + cj * e.by_yp);
     }
     for (Index s = 0; s < L.n_states; ++s) {
       const double d = is_input ? lin.command_by_state(row, s) : lin.rate_by_state(row, s);
@@ -205,8 +203,8 @@ void ClosedLoopDae::jacobian_values(double t, double cj, const ConstVector& y, c
   }
 }
 
-void ClosedLoopDae::jacobian_parts(double t, const ConstVector& y, const ConstVector& yp,
-                                   Sparse& dF_dy, Sparse& dF_dyp) const
+void ClosedLoopDae::jacobian_parts(double t, const ConstVector& y, const ConstVector& yp, Sparse& dF_dy,
+                                   Sparse& dF_dyp) const
 {
   dF_dy = structure_;
   dF_dyp = structure_;

@@ -75,7 +75,7 @@ void ClosedLoopDae::make_consistent(double t, Vector y, Vector yp) const
   // Unknowns z = (v̇, ẋ, ṡ, u, λ); equations: v, x, s and u rows, and G v̇ = 0.
   const Index nz = n + ns + nu + nc;
   auto unknown_of_column = [&](Index col, bool in_yp) -> Index {
-    if (in_yp && col >= L.v() && col < L.u()) return col - L.v();  // v̇, ẋ, ṡ
+    if (in_yp && col >= L.v() && col < L.u()) return col - L.v();             // v̇, ẋ, ṡ
     if (!in_yp && col >= L.u() && col < L.mu()) return col - L.u() + n + ns;  // u, λ
     return -1;
   };

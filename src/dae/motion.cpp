@@ -123,13 +123,15 @@ struct Table final : Motion {
       return A * g[k] + B * g[k + 1] + ((A * A * A - A) * m[k] + (B * B * B - B) * m[k + 1]) * h * h / 6;
     else if constexpr (derivative == 1)
       return (g[k + 1] - g[k]) / h - (3 * A * A - 1) / 6 * h * m[k] + (3 * B * B - 1) / 6 * h * m[k + 1];
-    else
-      return A * m[k] + B * m[k + 1];
+    else return A * m[k] + B * m[k + 1];
   }
   double value(double tau) const override { return eval<0>(tau); }
   double rate(double tau) const override { return eval<1>(tau); }
   double acceleration(double tau) const override { return eval<2>(tau); }
-  std::string describe() const override { return "table of " + std::to_string(t.size()) + " points (clamped cubic spline)"; }
+  std::string describe() const override
+  {
+    return "table of " + std::to_string(t.size()) + " points (clamped cubic spline)";
+  }
 };
 
 }  // namespace

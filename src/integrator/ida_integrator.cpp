@@ -97,8 +97,8 @@ struct IdaIntegrator::Impl {
     }
   }
 
-  static int jacobian_cb(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_Vector /*r*/,
-                         SUNMatrix J, void* user, N_Vector, N_Vector, N_Vector) noexcept
+  static int jacobian_cb(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_Vector /*r*/, SUNMatrix J,
+                         void* user, N_Vector, N_Vector, N_Vector) noexcept
   {
     auto& self = *static_cast<Impl*>(user);
     try {
@@ -113,8 +113,7 @@ struct IdaIntegrator::Impl {
     }
   }
 
-  static void error_cb(int /*code*/, const char* /*module*/, const char* function, char* msg,
-                       void* user) noexcept
+  static void error_cb(int /*code*/, const char* /*module*/, const char* function, char* msg, void* user) noexcept
   {
     auto& self = *static_cast<Impl*>(user);
     self.last_message = std::string(function) + ": " + msg;
@@ -143,7 +142,7 @@ struct IdaIntegrator::Impl {
     }
     if (!std::isinf(sum)) return;
     throw SolverError(t, "IDA cannot take a first step: the rates it starts from are too large "
-                             "for double precision (|dy/dt| / (rtol |y| + atol) overflows; the largest is that of " +
+                         "for double precision (|dy/dt| / (rtol |y| + atol) overflows; the largest is that of " +
                              problem->component_name(at) + ", |dy/dt| = " + readable(std::abs(yp_out[at]), 3) +
                              "): an input is far out of the range the model can be integrated in");
   }
@@ -158,8 +157,8 @@ struct IdaIntegrator::Impl {
   }
 };
 
-IdaIntegrator::IdaIntegrator(const dae::ResidualProblem& problem, const IdaOptions& options,
-                             double t0, const Eigen::VectorXd& y0, const Eigen::VectorXd& yp0)
+IdaIntegrator::IdaIntegrator(const dae::ResidualProblem& problem, const IdaOptions& options, double t0,
+                             const Eigen::VectorXd& y0, const Eigen::VectorXd& yp0)
     : impl_(std::make_unique<Impl>())
 {
   Impl& s = *impl_;
@@ -243,9 +242,9 @@ double IdaIntegrator::advance_to(double t_out)
   while (tn < t_out) {
     if (++steps > s.max_steps) {
       s.t = tn;
-      throw SolverError(tn, "IDASolve stopped at t = " + readable(tn) + " s: more than solver.max_steps = " +
-                                std::to_string(s.max_steps) + " steps without reaching the next output time " +
-                                readable(t_out) + " s");
+      throw SolverError(tn, "IDASolve stopped at t = " + readable(tn) +
+                                " s: more than solver.max_steps = " + std::to_string(s.max_steps) +
+                                " steps without reaching the next output time " + readable(t_out) + " s");
     }
     // IDA clips the step that would pass the stop time, but a step that lands just short
     // leaves a sliver, and a sliver step (c_j ~ 1/h huge) makes the index-2 Newton matrix

@@ -15,13 +15,15 @@ Eigen::SparseMatrix<double> rayleigh_damping(Eigen::Index n, const assembly::Tri
   if (damping.alpha != 0.0 || damping.beta != 0.0) {
     c.reserve(mass.size() + stiffness.size());
     for (const auto& e : mass)
-      if (e.row() >= first_elastic && e.col() >= first_elastic) c.emplace_back(e.row(), e.col(), damping.alpha * e.value());
+      if (e.row() >= first_elastic && e.col() >= first_elastic)
+        c.emplace_back(e.row(), e.col(), damping.alpha * e.value());
     for (const auto& e : stiffness) c.emplace_back(e.row(), e.col(), damping.beta * e.value());
   }
   return assembly::from_triplets(n, n, c);
 }
 
-ModalArm modal_arm(const dae::MechanicalSystem& full, const std::vector<Eigen::Index>& hub, int modes, double modal_ratio)
+ModalArm modal_arm(const dae::MechanicalSystem& full, const std::vector<Eigen::Index>& hub, int modes,
+                   double modal_ratio)
 {
   ModalArm out;
   out.basis = analysis::craig_bampton_basis(full, hub, modes, Eigen::MatrixXd(full.G).transpose());

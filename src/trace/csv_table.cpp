@@ -78,7 +78,8 @@ CsvTable read_csv(const std::string& path)
       for (const auto f : fields) {
         const std::string name(trimmed(f));
         if (name.empty()) throw ConfigError(at + "the header has an empty column name");
-        if (table.index_of(name) >= 0) throw ConfigError(at + "the header names column '" + printable(name) + "' twice");
+        if (table.index_of(name) >= 0)
+          throw ConfigError(at + "the header names column '" + printable(name) + "' twice");
         table.columns.push_back(name);
       }
       continue;
@@ -89,8 +90,8 @@ CsvTable read_csv(const std::string& path)
     std::vector<double> row(fields.size());
     for (std::size_t j = 0; j < fields.size(); ++j)
       if (!parse_number(fields[j], row[j]))
-        throw ConfigError(at + "column '" + printable(table.columns[j]) + "': '" + printable(std::string(fields[j]), 40) +
-                          "' is not a number");
+        throw ConfigError(at + "column '" + printable(table.columns[j]) + "': '" +
+                          printable(std::string(fields[j]), 40) + "' is not a number");
     table.rows.push_back(std::move(row));
   }
   if (in.bad()) throw ConfigError(file + ": reading it failed: " + std::strerror(errno));

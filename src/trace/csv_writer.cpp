@@ -165,12 +165,15 @@ int descriptor_of(const std::string& entry, const std::string& path, const std::
   if (n < 0 || ::lstat(entry.c_str(), &link) != 0 || !S_ISLNK(link.st_mode)) {
     if (n >= 0 && ::fcntl(n, F_GETFD) < 0)
       throw ConfigError(origin + ": " + shown + " names descriptor " + std::to_string(n) + ", which is not open");
-    throw ConfigError(origin + ": " + shown + " is in /proc; an output is a regular file or one of flexsim's own "
+    throw ConfigError(origin + ": " + shown +
+                      " is in /proc; an output is a regular file or one of flexsim's own "
                       "open descriptors (/dev/stdout, /dev/stderr, /dev/fd/N)");
   }
-  struct stat open {}, mine {};
+  struct stat open {
+  }, mine{};
   if (::stat(entry.c_str(), &open) != 0 || ::fstat(n, &mine) != 0 || !same_file(open, mine))
-    throw ConfigError(origin + ": " + shown + " is a descriptor of another process; flexsim writes to its own "
+    throw ConfigError(origin + ": " + shown +
+                      " is a descriptor of another process; flexsim writes to its own "
                       "(/dev/stdout, /dev/stderr, /dev/fd/N) or to a file");
   return n;
 }
@@ -211,13 +214,12 @@ std::string destroys(const std::string& shown, const std::string& input, const s
 }
 
 /// Throws unless descriptor `n` (named by `path`) is open for writing and none of the inputs.
-void check_descriptor(int n, const std::string& path, const std::vector<std::string>& inputs,
-                      const std::string& origin, const std::string& what)
+void check_descriptor(int n, const std::string& path, const std::vector<std::string>& inputs, const std::string& origin,
+                      const std::string& what)
 {
   const int flags = ::fcntl(n, F_GETFL);
   if (flags < 0 || (flags & O_ACCMODE) == O_RDONLY)
-    throw ConfigError(origin + ": " + quoted(path) + ": descriptor " + std::to_string(n) +
-                      " is not open for writing");
+    throw ConfigError(origin + ": " + quoted(path) + ": descriptor " + std::to_string(n) + " is not open for writing");
   struct stat st {};
   if (::fstat(n, &st) == 0)
     if (const std::string* input = input_among(st, inputs))
@@ -249,7 +251,8 @@ OutputTarget check_output(const std::string& path, const std::vector<std::string
                           const std::string& what)
 {
   if (path.empty()) throw ConfigError(origin + ": the path of " + what + " is empty");
-  if (path.back() == '/') throw ConfigError(origin + ": " + quoted(path) + " ends with '/': name a file, not a directory");
+  if (path.back() == '/')
+    throw ConfigError(origin + ": " + quoted(path) + " ends with '/': name a file, not a directory");
   OutputTarget out;
   out.path = path;
   out.origin = origin;
@@ -268,7 +271,8 @@ OutputTarget check_output(const std::string& path, const std::vector<std::string
   if (::stat(dir.c_str(), &dst) != 0)
     throw ConfigError(origin + ": " + quoted(path) + ": cannot use the directory " + quoted(dir) + ": " +
                       reason(errno));
-  if (!S_ISDIR(dst.st_mode)) throw ConfigError(origin + ": " + quoted(path) + ": " + quoted(dir) + " is not a directory");
+  if (!S_ISDIR(dst.st_mode))
+    throw ConfigError(origin + ": " + quoted(path) + ": " + quoted(dir) + " is not a directory");
   if (::access(dir.c_str(), W_OK | X_OK) != 0)
     throw ConfigError(origin + ": " + quoted(path) + ": cannot write in " + quoted(dir) + ": " + reason(errno));
   check_file(out.target, path, inputs, origin, what);
@@ -322,8 +326,9 @@ CsvWriter::~CsvWriter()
 
 void CsvWriter::write(const std::vector<double>& row)
 {
-  if (row.size() != columns_.size()) throw Error("CsvWriter: a row has " + std::to_string(row.size()) + " values for " +
-                                                 std::to_string(columns_.size()) + " columns");
+  if (row.size() != columns_.size())
+    throw Error("CsvWriter: a row has " + std::to_string(row.size()) + " values for " +
+                std::to_string(columns_.size()) + " columns");
   if (failed_ || fd_ < 0) throw Error("CsvWriter::write: the trace is closed");
   // The shortest text that reads back as the same double (std::to_chars): exact, and several
   // times faster than printf's %.17g, which dominated long runs.

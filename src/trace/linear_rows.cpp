@@ -37,7 +37,8 @@ LinearRows::LinearRows(const analysis::LinearClosedLoop& loop, const dae::Closed
   affine_by_z_.resize(Eigen::Index(affine_.size()), n);
   affine_constant_.resize(Eigen::Index(affine_.size()));
   form_dae_state(Eigen::VectorXd::Zero(n));
-  for (std::size_t k = 0; k < affine_.size(); ++k) affine_constant_[Eigen::Index(k)] = columns[affine_[k]].value(dae, y_, yp_);
+  for (std::size_t k = 0; k < affine_.size(); ++k)
+    affine_constant_[Eigen::Index(k)] = columns[affine_[k]].value(dae, y_, yp_);
   Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
   for (Eigen::Index i = 0; i < n; ++i) {
     e[i] = 1.0;
@@ -62,7 +63,8 @@ void LinearRows::update_disturbance()
 {
   const Eigen::Index n = loop_.size();
   form_dae_state(Eigen::VectorXd::Zero(n));
-  for (std::size_t k = 0; k < affine_.size(); ++k) affine_constant_[Eigen::Index(k)] = columns_[affine_[k]].value(dae_, y_, yp_);
+  for (std::size_t k = 0; k < affine_.size(); ++k)
+    affine_constant_[Eigen::Index(k)] = columns_[affine_[k]].value(dae_, y_, yp_);
 
   // Every column that claims a form, against its value from (y, ẏ) at a state away from zero.
   const Eigen::VectorXd z = probe_state(n);
@@ -74,9 +76,8 @@ void LinearRows::update_disturbance()
     const double direct = columns_[j].value(dae_, y_, yp_), mapped = row[j + 1];
     if (!(std::abs(direct - mapped) <= 1e-8 * (std::abs(direct) + std::abs(mapped)) + 1e-12))
       throw Error("trace column " + columns_[j].name + " is declared " +
-                  (columns_[j].form == Column::Form::affine ? "affine" : "an energy") +
-                  " but its value is not (" + std::to_string(direct) + " from the state, " + std::to_string(mapped) +
-                  " from the form)");
+                  (columns_[j].form == Column::Form::affine ? "affine" : "an energy") + " but its value is not (" +
+                  std::to_string(direct) + " from the state, " + std::to_string(mapped) + " from the form)");
   }
 }
 

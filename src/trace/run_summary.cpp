@@ -31,10 +31,9 @@ SummaryAccumulator::SummaryAccumulator(const std::vector<std::string>& columns, 
     s_.peaks.emplace_back(name, 0.0);
   }
   if (arm_length > 0.0)
-    for (const auto& [name, column, divisor] : {std::tuple{"hub_rotation", "theta", 1.0},
-                                                std::tuple{"tip_deflection", "w_tip", arm_length},
-                                                std::tuple{"tip_slope", "rotation_tip", 1.0},
-                                                std::tuple{"tip_twist", "phi_tip", 1.0}}) {
+    for (const auto& [name, column, divisor] :
+         {std::tuple{"hub_rotation", "theta", 1.0}, std::tuple{"tip_deflection", "w_tip", arm_length},
+          std::tuple{"tip_slope", "rotation_tip", 1.0}, std::tuple{"tip_twist", "phi_tip", 1.0}}) {
       const std::size_t i = find(column);
       if (i == none) continue;
       range_.emplace_back(i, divisor);
@@ -95,7 +94,8 @@ RunSummary SummaryAccumulator::finish(const integrator::IdaStats& stats, double 
   const double fd = s.desired_force;
   // Beyond f_d in the direction it lies from 0 (a pull, f_d < 0, overshoots below it).
   const double beyond = fd > 0.0 ? max_force_ - fd : fd - s.min_force;
-  s.overshoot = force_ != none && fd != 0.0 && !std::isnan(fd) && s.rows > 0 ? std::max(0.0, beyond / std::abs(fd)) : 0.0;
+  s.overshoot = force_ != none && fd != 0.0 && !std::isnan(fd) && s.rows > 0 ? std::max(0.0, beyond / std::abs(fd))
+                                                                             : 0.0;
   if (force_ != none && s.rows > 0) s.max_force = max_force_;
   s.settling_time = settled_since_;
   const Fit& f = fit_;

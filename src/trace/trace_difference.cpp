@@ -27,10 +27,9 @@ bool is_estimate(const CsvTable& t, const std::string& column)
 void check_times(const CsvTable& table, long t)
 {
   for (std::size_t i = 1; i < table.rows.size(); ++i)
-    if (table.rows[i][std::size_t(t)] < table.rows[i - 1][std::size_t(t)] ||
-        std::isnan(table.rows[i][std::size_t(t)]))
-      throw ConfigError(printable(table.path) + ": data row " + std::to_string(i + 1) +
-                        ": t does not increase (" + readable(table.rows[i - 1][std::size_t(t)]) + " then " +
+    if (table.rows[i][std::size_t(t)] < table.rows[i - 1][std::size_t(t)] || std::isnan(table.rows[i][std::size_t(t)]))
+      throw ConfigError(printable(table.path) + ": data row " + std::to_string(i + 1) + ": t does not increase (" +
+                        readable(table.rows[i - 1][std::size_t(t)]) + " then " +
                         readable(table.rows[i][std::size_t(t)]) + "): rows cannot be paired by time");
 }
 
@@ -78,8 +77,7 @@ Pairing pair_rows(const CsvTable& a, const CsvTable& b, long ta, long tb, TraceD
     if (t < b.rows.front()[tb_] || t > b.rows.back()[tb_]) continue;
     while (b.rows[k][tb_] < t) ++k;
     double w = 0.0;
-    if (k > 0 && b.rows[k][tb_] > t)
-      w = (b.rows[k][tb_] - t) / (b.rows[k][tb_] - b.rows[k - 1][tb_]);
+    if (k > 0 && b.rows[k][tb_] > t) w = (b.rows[k][tb_] - t) / (b.rows[k][tb_] - b.rows[k - 1][tb_]);
     p.a_rows.push_back(i);
     p.b_rows.push_back(k);
     p.weight.push_back(w);
@@ -112,8 +110,8 @@ TraceDifference compare_traces(const CsvTable& a, const CsvTable& b)
 {
   const long ta = a.index_of("t"), tb = b.index_of("t");
   if ((ta < 0) != (tb < 0))
-    throw ConfigError(printable(ta < 0 ? a.path : b.path) + " has no t column, " +
-                      printable(ta < 0 ? b.path : a.path) + " has one: rows cannot be paired");
+    throw ConfigError(printable(ta < 0 ? a.path : b.path) + " has no t column, " + printable(ta < 0 ? b.path : a.path) +
+                      " has one: rows cannot be paired");
   TraceDifference d;
   const Pairing p = pair_rows(a, b, ta, tb, d);
   d.compared_rows = long(p.a_rows.size());
@@ -153,7 +151,8 @@ TraceDifference compare_traces(const CsvTable& a, const CsvTable& b)
     d.columns.push_back(c);
   }
   if (d.columns.empty())
-    throw ConfigError(printable(a.path) + " and " + printable(b.path) + " share no column besides t: nothing to compare");
+    throw ConfigError(printable(a.path) + " and " + printable(b.path) +
+                      " share no column besides t: nothing to compare");
   return d;
 }
 

@@ -20,8 +20,9 @@ TEST_CASE("IDA runs agree with the exact solution of the semi-discrete closed lo
 {
   // The integrator's own error, separated from the discretisation's: same N, exact in time.
   for (const char* sensor : {"consistent_reaction", "strain_gauge"}) {
-    const auto sc = morita_scenario("pds_step.yaml", {"solver.method=ida", "discretization.modes=all", "discretization.elements=6", "solver.t_end=0.5",
-                                                      std::string("sensors.root_moment=") + sensor});
+    const auto sc =
+        morita_scenario("pds_step.yaml", {"solver.method=ida", "discretization.modes=all", "discretization.elements=6",
+                                          "solver.t_end=0.5", std::string("sensors.root_moment=") + sensor});
     const auto model = sc.spec->build();
     const analysis::LinearClosedLoop exact(model.system, *model.controller, model.instrument);
     const auto tr = test_support::run(model, sc.simulation);
@@ -34,8 +35,8 @@ TEST_CASE("IDA runs agree with the exact solution of the semi-discrete closed lo
       dforce = std::max(dforce, std::abs(r[force] - exact.read("contact_force", e)));
       dfiltered = std::max(dfiltered, std::abs(r[filtered] - e.filtered));
     }
-    INFO(sensor << ": max |theta - exact| = " << dtheta << " rad, max |f - exact| = " << dforce
-                << " N, filtered " << dfiltered << " N");
+    INFO(sensor << ": max |theta - exact| = " << dtheta << " rad, max |f - exact| = " << dforce << " N, filtered "
+                << dfiltered << " N");
     CHECK(dtheta < 1e-7);  // the config's rtol = 1e-6 on θ ~ 0.1 rad: a local tolerance of 1e-7
     CHECK(dforce < 1e-3);
     CHECK(dfiltered < 1e-4);
@@ -45,7 +46,9 @@ TEST_CASE("IDA runs agree with the exact solution of the semi-discrete closed lo
 TEST_CASE("Closed-loop spectrum: stable, and the equilibrium is the desired state", "[analysis]")
 {
   for (double ks : {0.0, 5.0}) {
-    const auto sc = morita_scenario("pds_step.yaml", {"discretization.modes=all", "discretization.modes=all", "discretization.elements=8", "controller.ks=" + std::to_string(ks)});
+    const auto sc =
+        morita_scenario("pds_step.yaml", {"discretization.modes=all", "discretization.modes=all",
+                                          "discretization.elements=8", "controller.ks=" + std::to_string(ks)});
     const auto model = sc.spec->build();
     const analysis::LinearClosedLoop lti(model.system, *model.controller);
     double slowest = -1e300, radius = 0;
@@ -196,8 +199,8 @@ TEST_CASE("A reading's modal residues rebuild its response from rest, and the en
     CHECK(std::abs(sum.imag()) < 1e-10);
     CHECK(final + sum.real() == Approx(loop.read(force, loop.from_rest(t))).margin(1e-9));
   }
-  const analysis::ClosedLoopSpectrum spectrum = analysis::closed_loop_spectrum(model.system, *model.controller,
-                                                                               model.instrument);
+  const analysis::ClosedLoopSpectrum spectrum =
+      analysis::closed_loop_spectrum(model.system, *model.controller, model.instrument);
   REQUIRE(spectrum.amplitudes.size() == spectrum.eigenvalues.size());
   CHECK(spectrum.response == "contact_force");
   CHECK(spectrum.response_final == Approx(final).epsilon(1e-12));
@@ -206,8 +209,8 @@ TEST_CASE("A reading's modal residues rebuild its response from rest, and the en
   for (std::size_t i = 0; i < spectrum.sources.size(); ++i)
     if (spectrum.sources[i] == "instrument") {
       ++instrument;
-      CHECK(std::abs(spectrum.eigenvalues[i] - model.instrument.bandwidth * std::complex<double>(-1, 1) / std::sqrt(2.0)) <
-            1e-9);
+      CHECK(std::abs(spectrum.eigenvalues[i] -
+                     model.instrument.bandwidth * std::complex<double>(-1, 1) / std::sqrt(2.0)) < 1e-9);
       CHECK(spectrum.amplitudes[i] == 0.0);
     }
   CHECK(instrument == 1);

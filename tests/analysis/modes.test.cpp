@@ -16,7 +16,8 @@ using namespace flexarm;
 namespace {
 
 /// ΦᵀMΦ = I, G Φ = 0 and Φ = 0 on `locked`, K φ = ω² M φ up to the projection on the constraints.
-void check_modes(const dae::MechanicalSystem& S, const analysis::NaturalModes& m, const std::vector<Eigen::Index>& locked)
+void check_modes(const dae::MechanicalSystem& S, const analysis::NaturalModes& m,
+                 const std::vector<Eigen::Index>& locked)
 {
   const Eigen::MatrixXd M(S.M), K(S.K), G(S.G);
   const Eigen::MatrixXd& X = m.shapes;
@@ -83,7 +84,8 @@ TEST_CASE("natural_modes refuses a request for no modes", "[analysis][modes]")
   CHECK_THROWS_AS(analysis::natural_modes(disc.system, {0}, 0), ConfigError);
 }
 
-TEST_CASE("held_by_constraints: a locked or prescribed drive holds its hub, an actuated one does not", "[analysis][modes]")
+TEST_CASE("held_by_constraints: a locked or prescribed drive holds its hub, an actuated one does not",
+          "[analysis][modes]")
 {
   models::endo::EndoDiscretizationOptions o;
   o.elements = 8;

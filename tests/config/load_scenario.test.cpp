@@ -55,7 +55,8 @@ TEST_CASE("The shipped Morita configs load with the paper's parameters", "[confi
 
 TEST_CASE("Dotted-path overrides (flexsim run --set) replace any value", "[config]")
 {
-  const auto s = load_scenario(pds, {"discretization.modes=all", "discretization.modes=all", "discretization.elements=40", "solver.t_end=0.5", "solver.rtol=1e-6",
+  const auto s = load_scenario(pds, {"discretization.modes=all", "discretization.modes=all",
+                                     "discretization.elements=40", "solver.t_end=0.5", "solver.rtol=1e-6",
                                      "solver.atol=1e-9", "output.interval=0.01", "initial.state=equilibrium"});
   CHECK(s.model_as<Morita2002>().discretization.elements == 40);
   CHECK(s.simulation.t_end == 0.5);
@@ -68,7 +69,8 @@ TEST_CASE("Dotted-path overrides (flexsim run --set) replace any value", "[confi
   CHECK_THROWS_WITH(load_scenario(pds, {"nokey"}), Catch::Contains("expected key.path=value"));
   // List items are addressed by index; they can be edited, not added.
   const std::string pulse = std::string(FLEXARM_DATA_DIR) + "/morita2002/pds_disturbance.yaml";
-  CHECK(load_scenario(pulse, {"disturbance.torque_pulses[0].torque=3.5"}).simulation.disturbance.pulses[0].value == 3.5);
+  CHECK(load_scenario(pulse, {"disturbance.torque_pulses[0].torque=3.5"}).simulation.disturbance.pulses[0].value ==
+        3.5);
   CHECK_THROWS_WITH(load_scenario(pulse, {"disturbance.torque_pulses[1].torque=1"}), Catch::Contains("has no item 1"));
   CHECK_THROWS_WITH(load_scenario(pulse, {"disturbance.torque_pulses[x].torque=1"}), Catch::Contains("name[index]"));
 }
@@ -99,7 +101,8 @@ TEST_CASE("Overrides through YAML aliases change the key they name only (copy-on
   CHECK(t.model_as<Morita2002>().gains.kd == 15.0);
   CHECK_THROWS_WITH(load_scenario(alias, {"solver.t_end=1", "motor.inertia=0"}),
                     Catch::Contains("--set motor.inertia: must be > 0"));
-  CHECK_THROWS_WITH(load_scenario(alias, {"controller.kp=30", "tip_body.mass=-1"}), Catch::Contains("--set tip_body.mass"));
+  CHECK_THROWS_WITH(load_scenario(alias, {"controller.kp=30", "tip_body.mass=-1"}),
+                    Catch::Contains("--set tip_body.mass"));
 }
 
 TEST_CASE("Messages escape control characters and cut long values", "[config]")
@@ -110,9 +113,17 @@ TEST_CASE("Messages escape control characters and cut long values", "[config]")
   CHECK(cut == std::string(200, 'x') + "… (1000 bytes)");
   // Bytes that are not UTF-8 (a Latin-1 name, a stray continuation, an overlong form, a
   // surrogate) and the C1 controls (U+009B is a terminal's CSI) are escaped byte by byte.
-  CHECK(flexarm::printable("gr\xf6\xdf" "e") == "gr\\xf6\\xdf" "e");
-  CHECK(flexarm::printable("a\x80" "b\xc0\xaf" "c\xed\xa0\x80") == "a\\x80" "b\\xc0\\xaf" "c\\xed\\xa0\\x80");
-  CHECK(flexarm::printable("\xc2\x9b" "31m") == "\\xc2\\x9b" "31m");
+  CHECK(flexarm::printable("gr\xf6\xdf"
+                           "e") == "gr\\xf6\\xdf"
+                                   "e");
+  CHECK(flexarm::printable("a\x80"
+                           "b\xc0\xaf"
+                           "c\xed\xa0\x80") == "a\\x80"
+                                               "b\\xc0\\xaf"
+                                               "c\\xed\\xa0\\x80");
+  CHECK(flexarm::printable("\xc2\x9b"
+                           "31m") == "\\xc2\\x9b"
+                                     "31m");
   CHECK(flexarm::printable("\xf0\x9f\x98\x80 \xe2\x82\xac") == "\xf0\x9f\x98\x80 \xe2\x82\xac");
   // A cut falls before a character that would cross it, never inside one.
   CHECK(flexarm::printable(std::string(199, 'x') + "\xc3\xa4yz") == std::string(199, 'x') + "… (203 bytes)");
@@ -175,9 +186,10 @@ TEST_CASE("An empty or null value in a file is an error naming its line and key,
   };
   for (const auto& c : cases) {
     INFO(c.key);
-    CHECK_THROWS_WITH(parse_scenario(c.text, "nul.yaml"),
-                      Catch::Matches("nul\\.yaml:[0-9]+:[0-9]+: " + std::regex_replace(c.key, std::regex("[.\\[\\]]"), "\\$&") +
-                                     ": no value \\(an empty or null value would silently mean the default.*"));
+    CHECK_THROWS_WITH(
+        parse_scenario(c.text, "nul.yaml"),
+        Catch::Matches("nul\\.yaml:[0-9]+:[0-9]+: " + std::regex_replace(c.key, std::regex("[.\\[\\]]"), "\\$&") +
+                       ": no value \\(an empty or null value would silently mean the default.*"));
   }
   // The line is the key's own.
   const std::string nul = replace_line(arm, "  elements: 64", "  elements:");
@@ -246,12 +258,14 @@ TEST_CASE("Prescribed motions beyond the representable range are refused at the 
 {
   const std::string cfg = std::string(FLEXARM_DATA_DIR) + "/arm/morita_prescribed_rotation.yaml";
   // Accepted by validate, then "the state is not finite" or "declared affine" at t = 0.
-  CHECK_THROWS_WITH(load_scenario(cfg, {"motor.motion.amplitude=1e200"}),
-                    Catch::Contains("--set motor.motion.amplitude: the motion's peak value |g| = 1e+200 exceeds 1e+12"));
+  CHECK_THROWS_WITH(
+      load_scenario(cfg, {"motor.motion.amplitude=1e200"}),
+      Catch::Contains("--set motor.motion.amplitude: the motion's peak value |g| = 1e+200 exceeds 1e+12"));
   CHECK_THROWS_WITH(load_scenario(cfg, {"motor.motion.omega=1e300"}),
                     Catch::Contains("--set motor.motion.omega: the motion's peak rate |dg/dt|, a w/2 = 5e+297"));
-  CHECK_THROWS_WITH(load_scenario(cfg, {"motor.motion.omega=1e8"}),
-                    Catch::Contains("--set motor.motion.omega: the motion's peak acceleration |d2g/dt2|, a w^2/2 = 5e+13"));
+  CHECK_THROWS_WITH(
+      load_scenario(cfg, {"motor.motion.omega=1e8"}),
+      Catch::Contains("--set motor.motion.omega: the motion's peak acceleration |d2g/dt2|, a w^2/2 = 5e+13"));
   CHECK_THROWS_WITH(load_scenario(cfg, {"motor.motion={type: ramp, rate: 1e300}"}),
                     Catch::Contains("--set motor.motion: motor.motion.rate: the motion's peak rate"));
   CHECK_THROWS_WITH(load_scenario(cfg, {"motor.motion={type: table, times: [0, 1e-300], values: [0, 0.01]}"}),
@@ -282,9 +296,9 @@ TEST_CASE("A spline table of the documented 100000 points at full precision load
       std::snprintf(number, sizeof number, "%s%.17g", i ? ", " : "", 1e-3 * std::sin(t) * std::sin(t));
       values += number;
     }
-    const std::string text = replace_line(data_file("arm/morita_prescribed_rotation.yaml"), "  motion:",
-                                          "  motion:\n    type: table\n    times: [" + times + "]\n    values: [" +
-                                              values + "]");
+    const std::string text = replace_line(
+        data_file("arm/morita_prescribed_rotation.yaml"),
+        "  motion:", "  motion:\n    type: table\n    times: [" + times + "]\n    values: [" + values + "]");
     INFO(n << " points, " << text.size() << " bytes");
     CHECK(text.size() > (std::size_t(4) << 20));
     CHECK_NOTHROW(parse_scenario(text, "table.yaml"));
@@ -293,9 +307,11 @@ TEST_CASE("A spline table of the documented 100000 points at full precision load
 
 TEST_CASE("solver.rtol below what IDA can keep, and duplicate field stations, are refused", "[config]")
 {
-  CHECK_THROWS_WITH(load_scenario(pds, {"solver.rtol=1e-300"}), Catch::Contains("--set solver.rtol: must be in [1e-14, 1)"));
+  CHECK_THROWS_WITH(load_scenario(pds, {"solver.rtol=1e-300"}),
+                    Catch::Contains("--set solver.rtol: must be in [1e-14, 1)"));
   CHECK(load_scenario(pds, {"solver.rtol=1e-14"}).simulation.ida.rtol == 1e-14);
-  CHECK_THROWS_WITH(load_scenario(pds, {"solver.atol=1e-320"}), Catch::Contains("--set solver.atol: must be >= 2.2e-308"));
+  CHECK_THROWS_WITH(load_scenario(pds, {"solver.atol=1e-320"}),
+                    Catch::Contains("--set solver.atol: must be >= 2.2e-308"));
   const std::string endo = std::string(FLEXARM_DATA_DIR) + "/endo/step.yaml";
   CHECK_THROWS_WITH(load_scenario(endo, {"output.field.stations=[0.5, 0.5, 0.2]"}),
                     Catch::Contains("output.field.stations[1]: x = 0.5 m is given twice (also as item 0)"));
@@ -309,10 +325,12 @@ TEST_CASE("The field output counts against output.max_rows", "[config]")
   const std::string endo = std::string(FLEXARM_DATA_DIR) + "/endo/step.yaml";
   CHECK(load_scenario(endo).field_rows == 21 * 501);  // 21 stations every 0.01 s to 5 s
   // Validated as "about 2.52e+03 MB of CSV"; the run would have written about 3.7 TB.
-  CHECK_THROWS_WITH(load_scenario(endo, {"output.field.stations=10000", "output.field.interval=0.001", "solver.t_end=5000"}),
-                    Catch::Contains("--set output.field.interval: the field output gives 50000010000 rows"));
+  CHECK_THROWS_WITH(
+      load_scenario(endo, {"output.field.stations=10000", "output.field.interval=0.001", "solver.t_end=5000"}),
+      Catch::Contains("--set output.field.interval: the field output gives 50000010000 rows"));
   CHECK_THROWS_WITH(load_scenario(endo, {"output.max_rows=15000"}),
-                    Catch::Contains("the field output gives 10521 rows") && Catch::Contains("beside the trace's 5001 rows"));
+                    Catch::Contains("the field output gives 10521 rows") &&
+                        Catch::Contains("beside the trace's 5001 rows"));
   CHECK_NOTHROW(load_scenario(endo, {"output.max_rows=15522"}));
 }
 
@@ -326,17 +344,18 @@ TEST_CASE("Torque pulses: on an arm without a motor refused at their key, after 
   for (const char* line : {"contact:", "  desired_force:", "  desired_slider_position:", "sensors:", "  cancellation:"})
     slider_only = replace_line(slider_only, line, "");
   CHECK_NOTHROW(parse_scenario(slider_only, "slider.yaml"));
-  CHECK_THROWS_WITH(parse_scenario(slider_only + "disturbance:\n  torque_pulses: [{start: 0, end: 1, torque: 1}]\n",
-                                   "slider.yaml"),
-                    Catch::Matches("slider\\.yaml:[0-9]+:[0-9]+: disturbance\\.torque_pulses: torque pulses act on the "
-                                   "motor \\(hub_torque\\), and this arm has no motor \\(its actuators: slider_force\\).*"));
+  CHECK_THROWS_WITH(
+      parse_scenario(slider_only + "disturbance:\n  torque_pulses: [{start: 0, end: 1, torque: 1}]\n", "slider.yaml"),
+      Catch::Matches("slider\\.yaml:[0-9]+:[0-9]+: disturbance\\.torque_pulses: torque pulses act on the "
+                     "motor \\(hub_torque\\), and this arm has no motor \\(its actuators: slider_force\\).*"));
   const std::string pulse = std::string(FLEXARM_DATA_DIR) + "/morita2002/pds_disturbance.yaml";
   CHECK(load_scenario(pulse, {"solver.t_end=1.2"}).notes.empty());
   const auto early = load_scenario(pulse, {"solver.t_end=0.5"});
   REQUIRE(early.notes.size() == 1);
-  CHECK_THAT(early.notes[0], Catch::Matches(".*pds_disturbance\\.yaml:[0-9]+:[0-9]+: disturbance\\.torque_pulses\\[0\\]\\.start: "
-                                            "starts at t = 1 s, at or after solver\\.t_end = 0\\.5 s: it does not act in "
-                                            "this run"));
+  CHECK_THAT(early.notes[0],
+             Catch::Matches(".*pds_disturbance\\.yaml:[0-9]+:[0-9]+: disturbance\\.torque_pulses\\[0\\]\\.start: "
+                            "starts at t = 1 s, at or after solver\\.t_end = 0\\.5 s: it does not act in "
+                            "this run"));
 }
 
 TEST_CASE("Every shipped model's size is known from its config, as its build makes it", "[config]")
@@ -354,7 +373,8 @@ TEST_CASE("Every shipped model's size is known from its config, as its build mak
     CHECK(sc.size->filter_states == built.filter_states);
     CHECK(sc.size->controller_states == built.controller_states);
     CHECK(sc.size->exact_applies == built.exact_applies);
-    const auto before = flexarm::estimate_run(*sc.size, sc.simulation), after = flexarm::estimate_run(model, sc.simulation);
+    const auto before = flexarm::estimate_run(*sc.size, sc.simulation),
+               after = flexarm::estimate_run(model, sc.simulation);
     CHECK(before.method == after.method);
     CHECK(before.states == after.states);
     CHECK(before.memory_bytes == after.memory_bytes);

@@ -121,9 +121,8 @@ TEST_CASE("Section::real: finite numbers in range, else an error naming the key 
 
 TEST_CASE("Section::integer: decimal digits only, no leading zero, within [min, max]", "[config][section]")
 {
-  const Config c(
-      "n:\n  a: 12\n  b: +7\n  c: -3\n  d: 020\n  e: 0x10\n  f: 11\n  g: 99999999999999999999\n"
-      "  h: 1.5\n  i: -007\n  j: [1]\n  k: 0\n");
+  const Config c("n:\n  a: 12\n  b: +7\n  c: -3\n  d: 020\n  e: 0x10\n  f: 11\n  g: 99999999999999999999\n"
+                 "  h: 1.5\n  i: -007\n  j: [1]\n  k: 0\n");
   const Section n(c.reader, c.root["n"], "n", {"a", "b", "c", "d", "e", "f", "g", "h", "i", "j", "k"});
   CHECK(n.integer("a", 0, 1, 100) == 12);
   CHECK(n.integer("b", 0, 1, 100) == 7);
@@ -147,9 +146,8 @@ TEST_CASE("Section::integer: decimal digits only, no leading zero, within [min, 
 
 TEST_CASE("Section::boolean, choice and text: the type and the allowed values", "[config][section]")
 {
-  const Config c(
-      "o:\n  on: true\n  off: false\n  bad: maybe\n  list: [true]\n  kind: timoshenko\n"
-      "  other: beam\n  name: arm one\n  map: {a: 1}\n");
+  const Config c("o:\n  on: true\n  off: false\n  bad: maybe\n  list: [true]\n  kind: timoshenko\n"
+                 "  other: beam\n  name: arm one\n  map: {a: 1}\n");
   const Section o(c.reader, c.root["o"], "o", {"on", "off", "bad", "list", "kind", "other", "name", "map"});
   CHECK(o.boolean("on", false));
   CHECK_FALSE(o.boolean("off", true));

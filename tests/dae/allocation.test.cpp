@@ -22,7 +22,10 @@ struct IntegralHub final : control::Controller {
   {
     u[0] = -20 * (m[0] - 0.09) - 10 * m[1] - 2 * x[0] - 0.5 * (m[2] - 1.7) + 1.7;
   }
-  void state_rates(double, const ConstVector& m, const ConstVector&, Vector x_dot) const override { x_dot[0] = m[0] - 0.09; }
+  void state_rates(double, const ConstVector& m, const ConstVector&, Vector x_dot) const override
+  {
+    x_dot[0] = m[0] - 0.09;
+  }
   std::string name() const override { return "integral"; }
 };
 
@@ -37,7 +40,10 @@ void check_no_allocation(const dae::ClosedLoopDae& dae, const std::string& what)
   const long in_residual = test_support::allocations_in([&] { dae.residual(0.1, y, yp, r); });
   const long in_jacobian = test_support::allocations_in([&] { dae.jacobian_values(0.1, 1e3, y, yp, values.data()); });
   // The counter works: a vector of n doubles is one allocation.
-  const long in_vector = test_support::allocations_in([&] { Eigen::VectorXd v(n); v.setZero(); });
+  const long in_vector = test_support::allocations_in([&] {
+    Eigen::VectorXd v(n);
+    v.setZero();
+  });
   INFO(what << ": " << in_residual << " allocations in residual(), " << in_jacobian << " in jacobian_values()");
   CHECK(in_vector == 1);
   CHECK(in_residual == 0);

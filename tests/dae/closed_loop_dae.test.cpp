@@ -138,8 +138,8 @@ TEST_CASE("Consistent initial state satisfies every residual row", "[dae][closed
   const PdsController pds({20, 10, 5}, d.theta_d, d.root_moment_d);
   const SaturatedPid pid;
   const auto disc = assemble_morita(arm, 8);
-  for (const control::Controller* c : {static_cast<const control::Controller*>(&pds),
-                                       static_cast<const control::Controller*>(&pid)}) {
+  for (const control::Controller* c :
+       {static_cast<const control::Controller*>(&pds), static_cast<const control::Controller*>(&pid)}) {
     dae::ClosedLoopDae dae(disc.system, *c);
     dae.set_disturbance(Eigen::VectorXd::Constant(1, 2.0));
     Eigen::VectorXd y(dae.size()), yp(dae.size()), r(dae.size());

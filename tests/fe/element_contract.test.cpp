@@ -51,9 +51,9 @@ Vector generic_state()
 
 }  // namespace
 
-TEMPLATE_TEST_CASE("Element satisfies the element contract", "[fe][element_contract]",
-                   fe::HermiteBeam<double>, fe::TorsionBar<double>, fe::QuadraticTorsionBar<double>,
-                   fe::TimoshenkoLinearBeam<double>, fe::TimoshenkoExactBeam<double>)
+TEMPLATE_TEST_CASE("Element satisfies the element contract", "[fe][element_contract]", fe::HermiteBeam<double>,
+                   fe::TorsionBar<double>, fe::QuadraticTorsionBar<double>, fe::TimoshenkoLinearBeam<double>,
+                   fe::TimoshenkoExactBeam<double>)
 {
   using E = TestType;
   using C = test_support::ElementContract<E>;
@@ -127,8 +127,7 @@ TEMPLATE_TEST_CASE("Element satisfies the element contract", "[fe][element_contr
     const Vector r = C::rigid_modes(h).col(0);
     // ∫ρ (N r)² dx with N r = 1: ρh (ρκ²h for the bars).
     const double exact = C::density * h, computed = r.dot(M * r);
-    INFO("r^T M r = " << computed << ", rho h = " << exact
-                      << ", relative error " << (computed - exact) / exact);
+    INFO("r^T M r = " << computed << ", rho h = " << exact << ", relative error " << (computed - exact) / exact);
     CHECK(std::abs(computed - exact) <= tol * exact);
   }
 
@@ -136,8 +135,8 @@ TEMPLATE_TEST_CASE("Element satisfies the element contract", "[fe][element_contr
   {
     const Vector a = C::uniform_strain_state(h);
     const double exact = C::uniform_strain_energy(h), computed = 0.5 * a.dot(K * a);
-    INFO("a = " << a.transpose() << "\n1/2 a^T K a = " << computed << ", exact " << exact
-                << ", relative error " << (computed - exact) / exact);
+    INFO("a = " << a.transpose() << "\n1/2 a^T K a = " << computed << ", exact " << exact << ", relative error "
+                << (computed - exact) / exact);
     CHECK(std::abs(computed - exact) <= tol * exact);
   }
 

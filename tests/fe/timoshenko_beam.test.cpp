@@ -80,15 +80,17 @@ Section section_with(double kGA) { return {2.1e4, kGA, 7.85, 7.85 * 1e-4}; }
 
 }  // namespace
 
-TEST_CASE("Interdependent Timoshenko element: its closed-form K is the energy of its own shape functions", "[fe][timoshenko]")
+TEST_CASE("Interdependent Timoshenko element: its closed-form K is the energy of its own shape functions",
+          "[fe][timoshenko]")
 {
   for (double kGA : {1e3, 1e5, 1e8}) {
     const fe::TimoshenkoExactBeam<double> e{0.37, section_with(kGA)};
     // ψ' is linear (3-point Gauss exact), γ constant.
-    const Eigen::Matrix4d K = fe::integrate<Eigen::Matrix4d, fe::GaussLegendre<double, 3>>(e.length, [&](double x) -> Eigen::Matrix4d {
-      const Eigen::Vector4d c = e.curvature_shape(x), g = e.shear_shape(x);
-      return e.section.EI * c * c.transpose() + e.section.kGA * g * g.transpose();
-    });
+    const Eigen::Matrix4d K =
+        fe::integrate<Eigen::Matrix4d, fe::GaussLegendre<double, 3>>(e.length, [&](double x) -> Eigen::Matrix4d {
+          const Eigen::Vector4d c = e.curvature_shape(x), g = e.shear_shape(x);
+          return e.section.EI * c * c.transpose() + e.section.kGA * g * g.transpose();
+        });
     INFO("kGA = " << kGA << ", phi = " << e.shear_ratio());
     CHECK((K - e.stiffness()).norm() <= 1e-13 * K.norm());
     // The shear strain is constant along the element and the rotation is the slope less it.
@@ -144,18 +146,18 @@ TEST_CASE("Slenderness sweep: both elements tend to Euler-Bernoulli as kGA grows
     const double exact = exact_tip_deflection(L, s, P);
     const double linear = tip_deflection(assemble<fe::TimoshenkoLinearBeam<double>>(N, L, s).first, P);
     const double inter = tip_deflection(assemble<fe::TimoshenkoExactBeam<double>>(N, L, s).first, P);
-    const double full = tip_deflection(
-        assemble<fe::TimoshenkoLinearBeam<double>>(N, L, s,
-                                                   [](const fe::TimoshenkoLinearBeam<double>& e) {
-                                                     return fe::integrate<Eigen::Matrix4d, fe::GaussLegendre<double, 3>>(
-                                                         e.length, [&](double x) -> Eigen::Matrix4d {
-                                                           const Eigen::Vector4d c = e.curvature_shape(x), g = e.shear_shape(x);
-                                                           return e.section.EI * c * c.transpose() +
-                                                                  e.section.kGA * g * g.transpose();
-                                                         });
-                                                   })
-            .first,
-        P);
+    const double full = tip_deflection(assemble<fe::TimoshenkoLinearBeam<double>>(
+                                           N, L, s,
+                                           [](const fe::TimoshenkoLinearBeam<double>& e) {
+                                             return fe::integrate<Eigen::Matrix4d, fe::GaussLegendre<double, 3>>(
+                                                 e.length, [&](double x) -> Eigen::Matrix4d {
+                                                   const Eigen::Vector4d c = e.curvature_shape(x), g = e.shear_shape(x);
+                                                   return e.section.EI * c * c.transpose() +
+                                                          e.section.kGA * g * g.transpose();
+                                                 });
+                                           })
+                                           .first,
+                                       P);
     std::printf("%10.0e    %12.3e    %19.3e    %14.3e    %18.3e\n", ratio, exact / euler_bernoulli - 1,
                 linear / exact - 1, inter / exact - 1, full / exact - 1);
     INFO("kGA L^2/EI = " << ratio);
@@ -194,8 +196,9 @@ TEST_CASE("Simply supported Timoshenko beam: frequencies converge to the closed 
                           inter32 = errors(fe::TimoshenkoExactBeam<double>{}, 32);
     for (int n = 0; n < modes; ++n) {
       const double p_linear = std::log2(linear16[n] / linear32[n]), p_inter = std::log2(inter16[n] / inter32[n]);
-      std::printf("kGA L^2/EI = %g, mode %d: linear %.3e -> %.3e (order %.2f), interdependent %.3e -> %.3e (order %.2f)\n",
-                  ratio, n + 1, linear16[n], linear32[n], p_linear, inter16[n], inter32[n], p_inter);
+      std::printf(
+          "kGA L^2/EI = %g, mode %d: linear %.3e -> %.3e (order %.2f), interdependent %.3e -> %.3e (order %.2f)\n",
+          ratio, n + 1, linear16[n], linear32[n], p_linear, inter16[n], inter32[n], p_inter);
       INFO("kGA L^2/EI = " << ratio << ", mode " << n + 1);
       CHECK(p_linear == Approx(2.0).margin(0.1));
       CHECK(inter32[n] < linear32[n]);

@@ -59,23 +59,19 @@ struct ConstrainedOscillator final : flexarm::dae::ResidualProblem {
 
   const flexarm::dae::JacobianPattern& jacobian_pattern() const override { return pattern; }
 
-  void jacobian_values(double, double cj, const ConstVector&, const ConstVector&,
-                       double* v) const override
+  void jacobian_values(double, double cj, const ConstVector&, const ConstVector&, double* v) const override
   {
     // ∂F_i/∂y_j + cj ∂F_i/∂ẏ_j at the pattern's (row i, column j), column by column.
-    const double values[16] = {cj, k1, 1,        // x1: rows 0, 2, 4
-                               cj, k2, -1,       // x2: rows 1, 3, 4
+    const double values[16] = {cj, k1,      1,   // x1: rows 0, 2, 4
+                               cj, k2,      -1,  // x2: rows 1, 3, 4
                                -1, cj * m1, 1,   // v1: rows 0, 2, 5
                                -1, cj * m2, -1,  // v2: rows 1, 3, 5
                                -1, 1,            // λ: rows 2, 3
-                               1, -1};           // μ: rows 0, 1
+                               1,  -1};          // μ: rows 0, 1
     std::copy(values, values + 16, v);
   }
 
-  Eigen::VectorXd differential_ids() const override
-  {
-    return (Eigen::VectorXd(6) << 1, 1, 1, 1, 0, 0).finished();
-  }
+  Eigen::VectorXd differential_ids() const override { return (Eigen::VectorXd(6) << 1, 1, 1, 1, 0, 0).finished(); }
 
   /// The exact (y, ẏ) at time t.
   void exact(double t, Eigen::VectorXd& y, Eigen::VectorXd& yp) const
@@ -131,8 +127,8 @@ constexpr double constraint_bound = 1e-12, mu_bound = 1e-10;
 
 void check_errors(const Errors& e)
 {
-  INFO("max relative errors: q " << e.q << ", v " << e.v << ", lambda " << e.lambda << ", mu "
-                                 << e.mu << ", G q " << e.Gq << ", G v " << e.Gv);
+  INFO("max relative errors: q " << e.q << ", v " << e.v << ", lambda " << e.lambda << ", mu " << e.mu << ", G q "
+                                 << e.Gq << ", G v " << e.Gv);
   CHECK(e.q < q_bound);
   CHECK(e.v < v_bound);
   CHECK(e.lambda < lambda_bound);
@@ -143,8 +139,7 @@ void check_errors(const Errors& e)
 
 }  // namespace
 
-TEST_CASE("ConstrainedOscillator: the test problem's Jacobian matches its residual",
-          "[integrator][ida]")
+TEST_CASE("ConstrainedOscillator: the test problem's Jacobian matches its residual", "[integrator][ida]")
 {
   // The residual is linear, so a unit difference quotient along (e_j, c_j e_j) is exact up
   // to round-off of O(1) numbers: 1e-12 absolute.
@@ -164,14 +159,12 @@ TEST_CASE("ConstrainedOscillator: the test problem's Jacobian matches its residu
     y1[j] += 1.0;
     yp1[j] += cj;
     p.residual(0.0, y1, yp1, r1);
-    INFO("column " << j << ": difference " << (r1 - r0).transpose() << ", Jacobian "
-                   << J.col(j).transpose());
+    INFO("column " << j << ": difference " << (r1 - r0).transpose() << ", Jacobian " << J.col(j).transpose());
     CHECK((r1 - r0 - J.col(j)).norm() < 1e-12 * cj);
   }
 }
 
-TEST_CASE("IdaIntegrator follows the exact solution of a constrained oscillator",
-          "[integrator][ida]")
+TEST_CASE("IdaIntegrator follows the exact solution of a constrained oscillator", "[integrator][ida]")
 {
   const ConstrainedOscillator p;
   Eigen::VectorXd y0, yp0;
@@ -189,8 +182,7 @@ TEST_CASE("IdaIntegrator follows the exact solution of a constrained oscillator"
   check_errors(e);
 }
 
-TEST_CASE("IdaIntegrator stops at a stop time and restarts from a new state there",
-          "[integrator][ida]")
+TEST_CASE("IdaIntegrator stops at a stop time and restarts from a new state there", "[integrator][ida]")
 {
   // The first leg runs at half the amplitude (by linearity also an exact solution); the
   // restart then switches to the full one, so a restart that kept IDA's own history would
@@ -223,8 +215,7 @@ TEST_CASE("IdaIntegrator stops at a stop time and restarts from a new state ther
   check_errors(e);
 }
 
-TEST_CASE("IdaIntegrator throws SolverError when max_steps run out before the output time",
-          "[integrator][ida]")
+TEST_CASE("IdaIntegrator throws SolverError when max_steps run out before the output time", "[integrator][ida]")
 {
   const ConstrainedOscillator p;
   Eigen::VectorXd y0, yp0;

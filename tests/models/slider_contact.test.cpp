@@ -60,10 +60,10 @@ TEST_CASE("The second model's signals, trace columns and statics", "[models][sli
 {
   const SliderContact spec;
   const auto m = spec.build();
-  CHECK(trace::header(m.columns) ==
-        std::vector<std::string>{"t", "s", "s_dot", "contact_force", "plate_force", "slider_force",
-                                 "slider_force_disturbance", "contact_force_filtered", "constraint_residual",
-                                 "velocity_residual", "plate_energy"});
+  CHECK(trace::header(m.columns) == std::vector<std::string>{"t", "s", "s_dot", "contact_force", "plate_force",
+                                                             "slider_force", "slider_force_disturbance",
+                                                             "contact_force_filtered", "constraint_residual",
+                                                             "velocity_residual", "plate_energy"});
   // Static state: the plate deflects by f_d/k_w and the slider pushes with f_d.
   for (const auto& row : m.equilibrium) {
     INFO(row.key);
@@ -121,10 +121,10 @@ TEST_CASE("Disturbances drive the actuator they name", "[models][slider_contact]
     CHECK(r[d] == (r[t] > 0.1 + 1e-12 && r[t] <= 0.2 + 1e-12 ? 5.0 : 0.0));
   }
   CHECK(tr.rows.front()[f] == Approx(spec.desired_force).epsilon(1e-12));  // at equilibrium
-  CHECK(std::abs(tr.rows[15][f] - spec.desired_force) > 0.1);            // pushed by the pulse
+  CHECK(std::abs(tr.rows[15][f] - spec.desired_force) > 0.1);              // pushed by the pulse
   options.disturbance.pulses[0].actuator = "hub_torque";
-  CHECK_THROWS_WITH(test_support::run(m, options), Catch::Contains("no actuator 'hub_torque'") &&
-                                                       Catch::Contains("slider_force"));
+  CHECK_THROWS_WITH(test_support::run(m, options),
+                    Catch::Contains("no actuator 'hub_torque'") && Catch::Contains("slider_force"));
 }
 
 TEST_CASE("Generic analyses on the second model: spectrum and exact response", "[models][slider_contact]")

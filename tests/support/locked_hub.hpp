@@ -11,7 +11,8 @@ namespace test_support {
 inline Eigen::VectorXcd locked_hub_eigenvalues(const flexarm::dae::MechanicalSystem& S)
 {
   const Eigen::Index n = S.n_dofs() - 1;
-  const Eigen::MatrixXd M = Eigen::MatrixXd(S.M).bottomRightCorner(n, n), K = Eigen::MatrixXd(S.K).bottomRightCorner(n, n),
+  const Eigen::MatrixXd M = Eigen::MatrixXd(S.M).bottomRightCorner(n, n),
+                        K = Eigen::MatrixXd(S.K).bottomRightCorner(n, n),
                         C = Eigen::MatrixXd(S.C).bottomRightCorner(n, n), G = Eigen::MatrixXd(S.G).rightCols(n);
   const Eigen::HouseholderQR<Eigen::MatrixXd> qr(G.transpose());
   const Eigen::MatrixXd T = Eigen::MatrixXd(qr.householderQ()).rightCols(n - G.rows());

@@ -94,10 +94,15 @@ struct SliderContact final : flexarm::models::ModelSpec {
     m.desired_force = desired_force;
     m.columns = flexarm::trace::default_columns(m.system, m.instrument);
     const double k_w = parameters.plate_stiffness;  // an extra column: the plate spring's energy
-    m.columns.push_back({"plate_energy", "J",
-                         [k_w](const flexarm::dae::ClosedLoopDae& dae, const Eigen::VectorXd& y,
-                               const Eigen::VectorXd&) { return 0.5 * k_w * y[dae.layout().q() + 1] * y[dae.layout().q() + 1]; },
-                         flexarm::trace::Column::Form::general, nullptr, {}});  // left general: LinearRows' fallback
+    m.columns.push_back(
+        {"plate_energy",
+         "J",
+         [k_w](const flexarm::dae::ClosedLoopDae& dae, const Eigen::VectorXd& y, const Eigen::VectorXd&) {
+           return 0.5 * k_w * y[dae.layout().q() + 1] * y[dae.layout().q() + 1];
+         },
+         flexarm::trace::Column::Form::general,
+         nullptr,
+         {}});  // left general: LinearRows' fallback
     m.summary_peaks = {"plate_force"};
     m.equilibrium_heading = "static state for f_d = " + std::to_string(desired_force) + " N";
     m.closed_form_label = "s_d = f_d/k_w";
@@ -129,10 +134,7 @@ struct ClosedForm {
     const double x = omega_d * t;
     return std::abs(x) < 1e-4 ? t * (1 - x * x / 6) : std::sin(x) / omega_d;
   }
-  double s(double t) const
-  {
-    return s_d * (1 - std::exp(-sigma * t) * (std::cos(omega_d * t) + sigma * sinc(t)));
-  }
+  double s(double t) const { return s_d * (1 - std::exp(-sigma * t) * (std::cos(omega_d * t) + sigma * sinc(t))); }
   double s_ddot(double t) const
   {
     return s_d * omega_n * omega_n * std::exp(-sigma * t) * (std::cos(omega_d * t) - sigma * sinc(t));

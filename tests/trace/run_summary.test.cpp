@@ -46,11 +46,8 @@ TEST_CASE("Overshoot, final force and peaks come from the named columns", "[trac
 TEST_CASE("Settling time is the start of the last streak inside the 2 % band", "[trace][summary]")
 {
   // In the band (|f − 2| ≤ 0.04) at 0.1, out at 0.2, in again from 0.3 on.
-  const auto s = summarise({{0.0, 0.0, 0, 0, 0},
-                            {0.1, 2.03, 0, 0, 0},
-                            {0.2, 2.05, 0, 0, 0},
-                            {0.3, 1.97, 0, 0, 0},
-                            {0.4, 2.0, 0, 0, 0}});
+  const auto s = summarise(
+      {{0.0, 0.0, 0, 0, 0}, {0.1, 2.03, 0, 0, 0}, {0.2, 2.05, 0, 0, 0}, {0.3, 1.97, 0, 0, 0}, {0.4, 2.0, 0, 0, 0}});
   CHECK(s.settling_time == 0.3);
   // Leaving the band at the last row: not settled.
   CHECK(std::isnan(summarise({{0.0, 2.0, 0, 0, 0}, {0.1, 2.1, 0, 0, 0}}).settling_time));

@@ -76,8 +76,7 @@ int compare(const CompareRequest& r)
   }
   std::printf("compare %s (%zu rows) with %s (%zu rows)\n", printable(r.a).c_str(), a.rows.size(),
               printable(r.b).c_str(), b.rows.size());
-  if (by_row)
-    std::printf("  rows              paired row by row (no t column), %ld rows\n", d.compared_rows);
+  if (by_row) std::printf("  rows              paired row by row (no t column), %ld rows\n", d.compared_rows);
   else if (d.alignment == TraceDifference::Alignment::same_times)
     std::printf("  rows              the same times in every row, %ld rows, t = %g to %g s\n", d.compared_rows, d.from,
                 d.to);
@@ -110,8 +109,7 @@ int compare(const CompareRequest& r)
   list("the second", d.only_in_b);
   if (r.tolerance)
     std::printf("  tolerance         %s: max |a - b| %s %g + %g x max |value| in every column\n",
-                all_within ? "met" : "NOT met", all_within ? "at most" : "should be at most", r.absolute,
-                *r.tolerance);
+                all_within ? "met" : "NOT met", all_within ? "at most" : "should be at most", r.absolute, *r.tolerance);
   return code;
 }
 
@@ -121,7 +119,8 @@ Verb add_compare(CLI::App& app)
 {
   auto r = std::make_shared<CompareRequest>();
   auto tolerance = std::make_shared<double>(0.0);
-  CLI::App* cmd = app.add_subcommand("compare", "two traces column by column: each shared column's largest "
+  CLI::App* cmd = app.add_subcommand("compare",
+                                     "two traces column by column: each shared column's largest "
                                      "difference, where it lies, and whether it is within the error estimates");
   cmd->add_option("a", r->a, "the first trace (CSV)")->required();
   cmd->add_option("b", r->b, "the second trace (CSV), interpolated at the first's times where they differ")->required();

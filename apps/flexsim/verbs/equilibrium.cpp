@@ -28,7 +28,7 @@ std::vector<flexarm::models::EquilibriumRow> fe_static_state(const Scenario& sc,
 {
   if (model.system.has_motions())
     throw flexarm::ConfigError(printable(sc.source) + ": a loop driven by a prescribed motion has no static state "
-                               "(the motion moves it); flexsim run shows where it goes");
+                                                      "(the motion moves it); flexsim run shows where it goes");
   flexarm::SimulationOptions undisturbed = sc.simulation;
   undisturbed.disturbance.pulses.clear();
   const std::vector<double> row = flexarm::static_row(model, undisturbed, 0.0);
@@ -53,7 +53,8 @@ int equilibrium(const ConfigInput& input, const std::string& format)
   const Scenario sc = load_config(input);
   const BuiltModel model = sc.spec->build();
   const bool closed_forms = !model.equilibrium.empty();
-  const std::vector<flexarm::models::EquilibriumRow> rows = closed_forms ? model.equilibrium : fe_static_state(sc, model);
+  const std::vector<flexarm::models::EquilibriumRow> rows = closed_forms ? model.equilibrium
+                                                                         : fe_static_state(sc, model);
   // JSON has no NaN or infinity, and a non-finite static state answers nothing: the
   // closed forms and the FE solve are functions of the input, so it is out of range.
   for (const auto& r : rows)
@@ -98,7 +99,7 @@ Verb add_equilibrium(CLI::App& app)
   auto input = std::make_shared<ConfigInput>();
   auto format = std::make_shared<std::string>("text");
   CLI::App* cmd = app.add_subcommand("equilibrium", "desired static state: the model's closed forms vs the FE static "
-                                     "solve (without closed forms: the FE static state)");
+                                                    "solve (without closed forms: the FE static state)");
   add_config_options(*cmd, *input);
   add_format_option(*cmd, *format);
   return {cmd, [input, format] { return equilibrium(*input, *format); }};

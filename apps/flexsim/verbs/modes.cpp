@@ -35,7 +35,7 @@ struct ModesRequest {
   std::string hub = "locked";  ///< locked | free
   int count = 10;
   bool exact = false;
-  std::string format = "text";  ///< text | json
+  std::string format = "text";        ///< text | json
   std::optional<std::string> shapes;  ///< CSV path of the mode shapes
   int stations = 21;
   std::string method = "auto";  ///< auto | dense | lanczos
@@ -91,9 +91,10 @@ void check_solve(const flexarm::analysis::ModesPlan& plan, const ModesRequest& r
   const bool dense = plan.method == EigenMethod::dense;
   const bool memory = plan.memory_bytes > 0.9 * memory_limit;
   if (!memory && plan.seconds <= max_solve_seconds) return;
-  const std::string cost = "about " + number("%.3g", plan.seconds) + " s and " + number("%.3g", plan.memory_bytes * 1e-6) +
-                           " MB" + (memory ? " (this machine allows " + number("%.3g", memory_limit * 1e-6) +
-                                                 " MB, less a tenth)" : " (at most " + number("%.0f", max_solve_seconds) + " s)");
+  const std::string cost =
+      "about " + number("%.3g", plan.seconds) + " s and " + number("%.3g", plan.memory_bytes * 1e-6) + " MB" +
+      (memory ? " (this machine allows " + number("%.3g", memory_limit * 1e-6) + " MB, less a tenth)"
+              : " (at most " + number("%.0f", max_solve_seconds) + " s)");
   const std::string size = std::to_string(plan.coordinates) + " free coordinates (" + elements + ")";
   if (dense && r.method == "dense")
     throw ConfigError("--method dense: the arm has " + size + "; the dense solver would need " + cost +
@@ -143,8 +144,7 @@ std::optional<RoundoffAnchor> anchor_of(const flexarm::analysis::NaturalModes& f
   const Eigen::Index end = std::min<Eigen::Index>({fe.omega.size(), Eigen::Index(asked), fe.rigid + 5});
   if (!mesh || mesh->elements < 1 || fe.rigid >= end) return std::nullopt;
   RoundoffAnchor a{mesh->elements, 0.0, mesh->growth};
-  for (Eigen::Index j = fe.rigid; j < end; ++j)
-    a.worst = std::max(a.worst, relative[std::size_t(j)]);
+  for (Eigen::Index j = fe.rigid; j < end; ++j) a.worst = std::max(a.worst, relative[std::size_t(j)]);
   if (!(a.worst > 0.0) || !std::isfinite(a.worst)) return std::nullopt;
   return a;
 }
@@ -185,8 +185,8 @@ std::optional<RoundoffAnchor> reference_anchor(const ModesRequest& r, bool locke
                     " with K's condition), so the frequencies would be meaningless; " +
                     (anchor ? "use at most N = " + std::to_string(anchor->largest(roundoff_limit)) +
                                   " elements (bound below " + number("%g", roundoff_limit) + "; below " +
-                                  number("%g", roundoff_warning) + " up to N = " +
-                                  std::to_string(anchor->largest(roundoff_warning)) + ")"
+                                  number("%g", roundoff_warning) +
+                                  " up to N = " + std::to_string(anchor->largest(roundoff_warning)) + ")"
                             : std::string("use fewer elements")) +
                     "; docs/validation.md section 11");
 }
@@ -215,7 +215,8 @@ void check_roundoff(const std::vector<double>& relative, Eigen::Index rigid, con
   std::fprintf(stderr, "flexsim: warning: the round-off of %s may exceed %g (up to %.1e relative)%s\n", modes.c_str(),
                roundoff_warning, worst,
                anchor ? ("; at most N = " + std::to_string(anchor->largest(roundoff_warning)) +
-                         " elements keep it below (docs/validation.md section 11)").c_str()
+                         " elements keep it below (docs/validation.md section 11)")
+                            .c_str()
                       : "");
 }
 
@@ -247,7 +248,8 @@ int modes(const ModesRequest& r)
   const flexarm::models::BuiltModel model = sc.spec->build();
   if (r.exact && !model.exact_frequencies)
     throw ConfigError("--exact: the exact natural frequencies are those of models morita2002 (Euler-Bernoulli) and "
-                      "endo; for model " + model.name + " (" + model.discretization +
+                      "endo; for model " +
+                      model.name + " (" + model.discretization +
                       ") the continuum's exact closed-loop poles are in spectrum --exact and its exact response "
                       "in reference");
   // --hub free frees what the analysis would hold, not a hub the config's drive holds (locked,
@@ -265,18 +267,19 @@ int modes(const ModesRequest& r)
     const double rows = double(plan.modes) * double(xs.size());
     if (rows > double(sc.max_rows))
       throw ConfigError("--count " + std::to_string(r.count) + " --stations " + std::to_string(r.stations) +
-                        ": the shapes file would have " + number("%.0f", rows) + " rows (" + std::to_string(plan.modes) +
-                        " modes x " + std::to_string(xs.size()) + " stations, about " +
+                        ": the shapes file would have " + number("%.0f", rows) + " rows (" +
+                        std::to_string(plan.modes) + " modes x " + std::to_string(xs.size()) + " stations, about " +
                         number("%.3g", rows * double(3 + model.field_quantities.size()) * 24e-6) +
                         " MB of CSV), more than output.max_rows = " + std::to_string(sc.max_rows) +
                         ": ask fewer modes (--count) or stations (--stations), or raise output.max_rows");
   }
   if (r.exact && plan.modes > max_exact_modes)
-    throw ConfigError("--count " + std::to_string(r.count) + " --exact: the exact roots' cost grows like the count^4 "
+    throw ConfigError("--count " + std::to_string(r.count) +
+                      " --exact: the exact roots' cost grows like the count^4 "
                       "(200 roots: 1-10 s, 400: 1-2 min on the machine of docs/validation.md section 11); at most " +
                       std::to_string(max_exact_modes) + " with --exact");
-  const std::string elements =
-      model.discretization_brief.empty() ? model.discretization : model.discretization_brief + " elements";
+  const std::string elements = model.discretization_brief.empty() ? model.discretization
+                                                                  : model.discretization_brief + " elements";
   check_solve(plan, r, elements, flexarm::estimate_run(model, sc.simulation).memory_limit);
   const flexarm::analysis::FeMesh* mesh = model.fe_mesh.get();
   const flexarm::analysis::NaturalModes fe = flexarm::analysis::natural_modes(model.system, held, r.count, plan.method);
@@ -321,21 +324,19 @@ int modes(const ModesRequest& r)
     std::printf("  %zu modes, not the %d asked for by --count: %s\n", omega.size(), r.count,
                 plan.method == flexarm::analysis::EigenMethod::lanczos
                     ? "shift-invert Lanczos gives at most one fewer than the free coordinates"
-                    : model.fe_mesh && model.fe_mesh->basis.size() > 0
-                        ? "the modal arm has no more (discretization.modes; all: the full FE arm's)"
-                        : "the arm has no more (one per free coordinate)");
+                : model.fe_mesh && model.fe_mesh->basis.size() > 0
+                    ? "the modal arm has no more (discretization.modes; all: the full FE arm's)"
+                    : "the arm has no more (one per free coordinate)");
   if (r.exact)
     std::printf("  %4s %22s %14s %22s %10s %10s\n", "mode", "exact omega [rad/s]", "f [Hz]", "FE omega [rad/s]",
                 "rel. err", "round-off");
-  else
-    std::printf("  %4s %22s %14s %10s\n", "mode", "omega [rad/s]", "f [Hz]", "round-off");
+  else std::printf("  %4s %22s %14s %10s\n", "mode", "omega [rad/s]", "f [Hz]", "round-off");
   for (std::size_t j = 0; j < omega.size(); ++j) {
     const std::string off = Eigen::Index(j) < fe.rigid ? "rigid" : number("%.1e", relative[j]);
     if (r.exact)
-      std::printf("  %4zu %22.15g %14.8g %22.15g %10.2e %10s\n", j + 1, exact[j], exact[j] / (2.0 * flexarm::pi), omega[j],
-                  exact[j] > 0.0 ? (omega[j] - exact[j]) / exact[j] : omega[j] - exact[j], off.c_str());
-    else
-      std::printf("  %4zu %22.15g %14.8g %10s\n", j + 1, omega[j], omega[j] / (2.0 * flexarm::pi), off.c_str());
+      std::printf("  %4zu %22.15g %14.8g %22.15g %10.2e %10s\n", j + 1, exact[j], exact[j] / (2.0 * flexarm::pi),
+                  omega[j], exact[j] > 0.0 ? (omega[j] - exact[j]) / exact[j] : omega[j] - exact[j], off.c_str());
+    else std::printf("  %4zu %22.15g %14.8g %10s\n", j + 1, omega[j], omega[j] / (2.0 * flexarm::pi), off.c_str());
   }
   if (shapes) std::printf("  shapes            %s (%zu stations)\n", printable(shapes->path).c_str(), xs.size());
   return 0;
@@ -353,7 +354,9 @@ Verb add_modes(CLI::App& app)
                   "locked (hub coordinates held) or free (held only where the config's drive is locked or prescribed)")
       ->check(CLI::IsMember({"locked", "free"}))
       ->capture_default_str();
-  cmd->add_option("--count", r->count, "how many of the lowest modes")->check(CLI::Range(1, 100000))->capture_default_str();
+  cmd->add_option("--count", r->count, "how many of the lowest modes")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
   cmd->add_flag("--exact", r->exact,
                 "also the continuum arm's exact frequencies (counted by Wittrick-Williams), hubs held as the FE's");
   add_format_option(*cmd, r->format);
@@ -361,7 +364,8 @@ Verb add_modes(CLI::App& app)
                   "eigensolver: auto (dense up to 1500 free coordinates), dense, or lanczos (sparse shift-invert)")
       ->check(CLI::IsMember({"auto", "dense", "lanczos"}))
       ->capture_default_str();
-  CLI::Option* shapes = cmd->add_option("--shapes", r->shapes, "write the mode shapes to this CSV (mode,omega,x,<field>)");
+  CLI::Option* shapes =
+      cmd->add_option("--shapes", r->shapes, "write the mode shapes to this CSV (mode,omega,x,<field>)");
   cmd->add_option("--stations", r->stations, "stations of --shapes along the arm (with --shapes only)")
       ->check(CLI::Range(2, 100000))
       ->needs(shapes)

@@ -120,7 +120,8 @@ int reference(const ReferenceRequest& r)
     write_sidecar(*sidecar, target.path, j);
   }
   if (r.quiet) return 0;
-  std::printf("continuum reference of %s (%s control)\n", printable(sc.source).c_str(), model.controller->name().c_str());
+  std::printf("continuum reference of %s (%s control)\n", printable(sc.source).c_str(),
+              model.controller->name().c_str());
   std::printf("  poles             %d in re [%.6g, %.6g] 1/s, im [0, %.6g] rad/s (argument principle), %zu terms\n",
               trace.poles.counted, trace.poles.re_min, trace.poles.re_max, trace.poles.im_max, trace.terms);
   if (trace.left_out > 0)
@@ -150,7 +151,8 @@ Verb add_reference(CLI::App& app)
   CLI::App* cmd = app.add_subcommand(
       "reference", "exact response of the continuum closed loop (residue series over its poles), with error estimates");
   add_config_options(*cmd, r->input);
-  CLI::Option* output_option = cmd->add_option("-o,--output", *output, "CSV path (default: <trace stem>_reference.csv)");
+  CLI::Option* output_option =
+      cmd->add_option("-o,--output", *output, "CSV path (default: <trace stem>_reference.csv)");
   cmd->add_option("--frequency", r->frequency,
                   "poles up to this |im| [rad/s] enter the series; those above half of it estimate its error")
       ->check(frequency_value);

@@ -71,7 +71,8 @@ class Progress {
 /// The trace's sidecar (and the field file's, which names the trace it goes with).
 void write_sidecars(const RunRequest& r, const Scenario& sc, const BuiltModel& model,
                     const flexarm::trace::RunSummary& summary, const Json& summary_object,
-                    const flexarm::trace::OutputTarget& trace, const std::optional<flexarm::trace::OutputTarget>& trace_sidecar,
+                    const flexarm::trace::OutputTarget& trace,
+                    const std::optional<flexarm::trace::OutputTarget>& trace_sidecar,
                     const std::optional<flexarm::trace::OutputTarget>& field,
                     const std::optional<flexarm::trace::OutputTarget>& field_sidecar)
 {
@@ -119,7 +120,8 @@ int run(const RunRequest& r)
   (void)check_exact_drift(sc, model, estimate);
   flexarm::FieldSink field;
   if (field_out) {
-    field.stations = flexarm::field_stations(model, sc.field.station_count, sc.field.stations, sc.field.stations_location);
+    field.stations =
+        flexarm::field_stations(model, sc.field.station_count, sc.field.stations, sc.field.stations_location);
     field.stride = sc.field.stride;
   }
   OutputFile trace(target, flexarm::trace::header(model.columns));
@@ -172,7 +174,8 @@ int run(const RunRequest& r)
   }
   const int stdout_code = finish_stdout(0);
   if (stdout_code != 0)
-    std::fprintf(stderr, "flexsim: the trace %s is complete; only the summary is lost\n", printable(target.path).c_str());
+    std::fprintf(stderr, "flexsim: the trace %s is complete; only the summary is lost\n",
+                 printable(target.path).c_str());
   return stdout_code;
 }
 

@@ -138,11 +138,9 @@ int exact_spectrum(const flexarm::config::Scenario& sc, const flexarm::models::B
   }
   const flexarm::analysis::PoleSet& set = search.poles;
   std::vector<std::complex<double>> eig = set.poles;
-  if (model.instrument.bandwidth > 0.0)
-    eig.push_back(model.instrument.pole());
-  std::sort(eig.begin(), eig.end(), [](auto a, auto b) {
-    return a.imag() != b.imag() ? a.imag() < b.imag() : a.real() > b.real();
-  });
+  if (model.instrument.bandwidth > 0.0) eig.push_back(model.instrument.pole());
+  std::sort(eig.begin(), eig.end(),
+            [](auto a, auto b) { return a.imag() != b.imag() ? a.imag() < b.imag() : a.real() > b.real(); });
   double abscissa = -std::numeric_limits<double>::infinity();
   for (const auto& e : eig) abscissa = std::max(abscissa, e.real());
   if (r.count && std::size_t(*r.count) < eig.size()) eig.resize(std::size_t(*r.count));
@@ -167,7 +165,8 @@ int exact_spectrum(const flexarm::config::Scenario& sc, const flexarm::models::B
   std::printf("  every FE closed-loop eigenvalue with |im| up to 1.2 x %.6g rad/s lies in it", set.im_max);
   if (search.left_out > 0) std::printf(", but %d left of it (%s)", search.left_out, search.reason.c_str());
   std::printf("\n");
-  std::printf("  spectral abscissa %.9g 1/s of the poles listed (the slowest decay rate there is its negative)\n", abscissa);
+  std::printf("  spectral abscissa %.9g 1/s of the poles listed (the slowest decay rate there is its negative)\n",
+              abscissa);
   std::printf("  %4s %22s %22s %12s\n", "", "re [1/s]", "im [rad/s]", "zeta");
   for (std::size_t i = 0; i < eig.size(); ++i)
     std::printf("  %4zu %22.15g %22.15g %12.4e\n", i + 1, eig[i].real(), eig[i].imag(), damping_ratio(eig[i]));
@@ -184,8 +183,8 @@ int spectrum(const SpectrumRequest& r)
     const double n = double(states), seconds = dense_spectrum_seconds_per_n3 * n * n * n;
     if (states > 6000 || seconds > max_solve_seconds)
       throw ConfigError(printable(sc.source) + ": the closed loop has about " + std::to_string(states) +
-                        " states; spectrum solves it densely, which would take " +
-                        flexarm::format_duration(seconds) + " (at most " + number("%.0f", max_solve_seconds) +
+                        " states; spectrum solves it densely, which would take " + flexarm::format_duration(seconds) +
+                        " (at most " + number("%.0f", max_solve_seconds) +
                         " s, and 6000 states): use fewer elements or a modal arm (discretization.modes)");
     if (announce && seconds > flexarm::announced_seconds)
       std::fprintf(stderr, "flexsim: note: the dense eigen-decomposition of the closed loop's %ld states takes %s\n",
@@ -237,17 +236,17 @@ int spectrum(const SpectrumRequest& r)
     j["sources"] = std::vector<std::string>(sources.begin(), sources.begin() + long(eig.size()));
     j["truncation_frequency"] = truncation > 0.0 ? Json(truncation) : Json(nullptr);
     if (amplitudes) {
-      j["response"] = {{"reading", spectrum.response},
-                       {"unit", unit},
-                       {"start", finite_or_null(spectrum.response_start)},
-                       {"final", finite_or_null(spectrum.response_final)},
-                       {"amplitudes", finite_list({spectrum.amplitudes.begin(),
-                                                   spectrum.amplitudes.begin() + long(eig.size())})}};
+      j["response"] = {
+          {"reading", spectrum.response},
+          {"unit", unit},
+          {"start", finite_or_null(spectrum.response_start)},
+          {"final", finite_or_null(spectrum.response_final)},
+          {"amplitudes", finite_list({spectrum.amplitudes.begin(), spectrum.amplitudes.begin() + long(eig.size())})}};
       Json dominant = Json::array();
       for (std::size_t k = 0; k < settling.dominant.size(); ++k)
         dominant.push_back({{"index", settling.dominant[k] + 1}, {"share", settling.shares[k]}});
-      j["settling_estimate"] = {{"band", settling_band}, {"time", finite_or_null(settling.time)},
-                                {"dominant", dominant}};
+      j["settling_estimate"] = {
+          {"band", settling_band}, {"time", finite_or_null(settling.time)}, {"dominant", dominant}};
     } else {
       j["response"] = nullptr;
       j["settling_estimate"] = nullptr;
@@ -260,13 +259,15 @@ int spectrum(const SpectrumRequest& r)
               model.discretization.c_str(), model.controller->name().c_str(), long(spectrum.states));
   if (amplitudes) print_settling(spectrum, settling, sources, unit);
   if (truncation > 0.0)
-    std::printf("  truncation        from %.6g rad/s on, the modal arm lacks modes the full FE arm has: poles there\n"
-                "                    are the basis' (source truncation; --set discretization.modes=all for the arm's)\n",
-                truncation);
+    std::printf(
+        "  truncation        from %.6g rad/s on, the modal arm lacks modes the full FE arm has: poles there\n"
+        "                    are the basis' (source truncation; --set discretization.modes=all for the arm's)\n",
+        truncation);
   std::printf("  spectral abscissa %.9g 1/s +- %.2g (the slowest decay rate is its negative)\n", abscissa, margin);
   if (spectrum.abscissa_low <= 0.0 && spectrum.abscissa_high >= 0.0)
     std::printf("                    0 is within round-off of it (eps max|lambda| = %.2g 1/s): no decay margin is "
-                "resolved\n", roundoff);
+                "resolved\n",
+                roundoff);
   const std::string amplitude_heading = amplitudes ? "in " + spectrum.response + " [" + unit + "]" : "";
   std::printf("  %4s %22s %22s %12s %10s  %-10s %s\n", "", "re [1/s]", "im [rad/s]", "zeta", "+- [1/s]", "source",
               amplitude_heading.c_str());
@@ -291,9 +292,8 @@ Verb add_spectrum(CLI::App& app)
   CLI::Option* count_option =
       cmd->add_option("--count", *count, "keep the n eigenvalues of smallest |im|")->check(CLI::Range(1, 1000000));
   add_format_option(*cmd, r->format);
-  CLI::Option* exact =
-      cmd->add_flag("--exact", r->exact,
-                    "the continuum closed loop's poles (roots of its exact characteristic function, counted)");
+  CLI::Option* exact = cmd->add_flag(
+      "--exact", r->exact, "the continuum closed loop's poles (roots of its exact characteristic function, counted)");
   cmd->add_option("--frequency", r->frequency,
                   "with --exact: poles up to this |im| [rad/s] (default: just above the FE closed loop's "
                   "48th oscillating pole)")

@@ -42,8 +42,8 @@ int validate(const ConfigInput& input)
               e.memory_bytes * 1e-6, e.memory_limit * 1e-6);
   if (!sc.spec->derived.empty()) std::printf("  derived from the config:\n");
   for (const flexarm::models::DerivedQuantity& d : sc.spec->derived)
-    std::printf("    %s = %g%s%s (%s)%s%s\n", d.key.c_str(), d.value, d.unit.empty() ? "" : " ", d.unit.c_str(), d.formula.c_str(),
-                d.unused.empty() ? "" : "; not used: ", d.unused.c_str());
+    std::printf("    %s = %g%s%s (%s)%s%s\n", d.key.c_str(), d.value, d.unit.empty() ? "" : " ", d.unit.c_str(),
+                d.formula.c_str(), d.unused.empty() ? "" : "; not used: ", d.unused.c_str());
   if (sc.field.enabled)
     std::printf("  field: %ld rows (about %.3g MB of CSV), counted against output.max_rows with the trace's\n",
                 sc.field_rows, double(sc.field_rows) * double(2 + model.field_quantities.size()) * 24e-6);

@@ -16,17 +16,17 @@ using Complex = std::complex<double>;
 /// A linear system from rest: Y(s) = G(s) w(s), G analytic but at the zeros of an entire
 /// characteristic function.
 struct LaplaceModel {
-  std::function<Eigen::MatrixXcd(Complex)> transfer;         ///< outputs × channels
-  std::function<Complex(Complex, int)> characteristic;       ///< (s, discretisation level)
-  std::function<int(double)> level_for;                      ///< a level good up to |s|
+  std::function<Eigen::MatrixXcd(Complex)> transfer;    ///< outputs × channels
+  std::function<Complex(Complex, int)> characteristic;  ///< (s, discretisation level)
+  std::function<int(double)> level_for;                 ///< a level good up to |s|
 };
 
 /// The poles in a rectangle of the upper half plane (real axis included), each once per
 /// multiplicity, and what the argument principle counted there.
 struct PoleSet {
-  std::vector<Complex> poles;  ///< by increasing |im|, then decreasing re
+  std::vector<Complex> poles;                       ///< by increasing |im|, then decreasing re
   double re_min = 0.0, re_max = 0.0, im_max = 0.0;  ///< the rectangle [re_min, re_max] × [−δ, im_max]
-  int counted = 0;             ///< zeros of the characteristic function in it
+  int counted = 0;                                  ///< zeros of the characteristic function in it
 };
 
 /// Newton on the characteristic function from each guess (conjugates and guesses outside the

@@ -132,17 +132,17 @@ class LinearClosedLoop {
   [[nodiscard]] double filter_input(const Eigen::VectorXd& z, const Eigen::VectorXd& d) const;
 
   const dae::MechanicalSystem& system_;
-  Eigen::MatrixXd T_;                 ///< null(G) basis
+  Eigen::MatrixXd T_;                  ///< null(G) basis
   Eigen::LDLT<Eigen::MatrixXd> gram_;  ///< of G Gᵀ, to recover λ
-  Eigen::Index r_ = 0;                ///< reduced coordinates ξ (= η)
-  Eigen::Index nw_ = 0;               ///< exosystem states w of the prescribed motions
-  Eigen::VectorXd w0_;                ///< w(0)
+  Eigen::Index r_ = 0;                 ///< reduced coordinates ξ (= η)
+  Eigen::Index nw_ = 0;                ///< exosystem states w of the prescribed motions
+  Eigen::VectorXd w0_;                 ///< w(0)
   /// z = (σ η, γw, η̇): q = Q (σ η, γw), v = V (γw, η̇), v̇ = V_η η̈ + A_w γw.
   Eigen::MatrixXd q_by_z_, v_by_z_, a_by_w_;
-  Eigen::Index nz_ = 0;               ///< mechanical states, 2r + nw
-  Eigen::MatrixXd A_;                 ///< the mechanics' first-order system matrix (nz × nz)
-  Eigen::VectorXd b_;                 ///< constant forcing (the law's affine part)
-  Eigen::MatrixXd E_;                 ///< disturbance input, one column per actuator
+  Eigen::Index nz_ = 0;              ///< mechanical states, 2r + nw
+  Eigen::MatrixXd A_;                ///< the mechanics' first-order system matrix (nz × nz)
+  Eigen::VectorXd b_;                ///< constant forcing (the law's affine part)
+  Eigen::MatrixXd E_;                ///< disturbance input, one column per actuator
   Eigen::MatrixXd u_by_z_, u_by_d_;  ///< u = u0 + U_z z + U_d d
   Eigen::VectorXd u0_;
   bool filtered_ = false;
@@ -155,7 +155,7 @@ class LinearClosedLoop {
   mutable Eigen::MatrixXcd V_;
   mutable Eigen::VectorXcd coefficients_;  ///< V⁻¹(z(0) − z_∞) for the start at rest
   mutable Eigen::VectorXd z_inf_;
-  mutable double rcond_ = 0.0;  ///< reciprocal condition estimate of V
+  mutable double rcond_ = 0.0;      ///< reciprocal condition estimate of V
   mutable Eigen::VectorXd errors_;  ///< eigenvalue_errors()
 };
 

@@ -86,7 +86,7 @@ struct FeMesh {
 /// them uncoupled: with T a basis of the constraints' null space on the free coordinates and
 /// Φ the modes there (ΦᵀTᵀMTΦ = I, ΦᵀTᵀKTΦ = Ω²), C_free = M T Φ (2ζΩ) Φᵀ Tᵀ M, so that
 /// Φᵀ(TᵀCT)Φ = 2ζΩ. Dense (n ≲ 2000): meant for reduced (modal) models. ζ ≥ 0.
-[[nodiscard]] Eigen::MatrixXd modal_damping(const dae::MechanicalSystem& system, const std::vector<Eigen::Index>& locked,
-                                            double zeta);
+[[nodiscard]] Eigen::MatrixXd modal_damping(const dae::MechanicalSystem& system,
+                                            const std::vector<Eigen::Index>& locked, double zeta);
 
 }  // namespace flexarm::analysis

@@ -16,8 +16,8 @@ using ElementDofs = std::array<Eigen::Index, fe::ElementTraits<Element>::n_dofs>
 
 /// Adds scale · local into `out` at `dofs`.
 template <class Element>
-void scatter_add(Triplets& out, const typename Element::Matrix& local,
-                 const ElementDofs<Element>& dofs, double scale = 1.0)
+void scatter_add(Triplets& out, const typename Element::Matrix& local, const ElementDofs<Element>& dofs,
+                 double scale = 1.0)
 {
   static_assert(fe::is_element_v<Element>, "see flexarm/fe/element_traits.hpp");
   constexpr int n = fe::ElementTraits<Element>::n_dofs;

@@ -17,12 +17,12 @@ namespace flexarm::config {
 /// second CSV in long format, one row per (t, x) (docs/trace.md).
 struct FieldOutput {
   bool enabled = false;
-  int station_count = 0;         ///< `stations: n`: n ≥ 2 stations x = 0, l/(n − 1), …, l
-  std::vector<double> stations;  ///< `stations: [x, …]`: given positions [m] (checked against l after the build)
-  long stride = 1;               ///< a field row every stride-th trace row (output.field.interval / output.interval)
-  std::string file;              ///< empty: "<trace stem>_field.csv" beside the trace
-  std::string file_location;     ///< "file:line:column: output.field.file", for messages
-  std::string stations_location; ///< "file:line:column: output.field.stations", for messages
+  int station_count = 0;          ///< `stations: n`: n ≥ 2 stations x = 0, l/(n − 1), …, l
+  std::vector<double> stations;   ///< `stations: [x, …]`: given positions [m] (checked against l after the build)
+  long stride = 1;                ///< a field row every stride-th trace row (output.field.interval / output.interval)
+  std::string file;               ///< empty: "<trace stem>_field.csv" beside the trace
+  std::string file_location;      ///< "file:line:column: output.field.file", for messages
+  std::string stations_location;  ///< "file:line:column: output.field.stations", for messages
 };
 
 /// The common part of a config (solver, output, initial state, disturbances) plus one model
@@ -38,11 +38,11 @@ struct Scenario {
   /// output.file", or "the default trace name (<config stem>.csv)".
   std::string output_location;
   bool output_file_given = false;  ///< output.file is in the config (or a --set), not the default
-  long max_rows = 10000000;  ///< output.max_rows: the most rows a run may write (trace and field together)
-  FieldOutput field;         ///< output.field
-  long field_rows = 0;       ///< rows of the field file (stations × field times), 0 without one
-  std::string method_location;  ///< "file:line:column: solver.method" (or "--set solver.method"), for messages
-  std::string pulses_location;  ///< "file:line:column: disturbance.torque_pulses", for messages
+  long max_rows = 10000000;        ///< output.max_rows: the most rows a run may write (trace and field together)
+  FieldOutput field;               ///< output.field
+  long field_rows = 0;             ///< rows of the field file (stations × field times), 0 without one
+  std::string method_location;     ///< "file:line:column: solver.method" (or "--set solver.method"), for messages
+  std::string pulses_location;     ///< "file:line:column: disturbance.torque_pulses", for messages
   /// The model's size from the config alone (its parser's ModelParser::size), and what its
   /// build will take; absent for a parser without one (then only the built model is measured).
   std::optional<models::ModelSize> size;

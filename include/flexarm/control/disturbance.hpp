@@ -10,9 +10,9 @@ namespace flexarm::control {
 /// a hub-torque pulse).
 struct Pulse {
   std::string actuator = "hub_torque";  ///< a name the model declares
-  double start = 0.0;  ///< [s]
-  double end = 0.0;    ///< [s], > start
-  double value = 0.0;  ///< in the actuator's unit
+  double start = 0.0;                   ///< [s]
+  double end = 0.0;                     ///< [s], > start
+  double value = 0.0;                   ///< in the actuator's unit
   std::string location = {};  ///< "file:line:column: disturbance.torque_pulses[i]" (or "--set …"), for messages
 };
 

@@ -52,14 +52,10 @@ class ClosedLoopDae final : public ResidualProblem {
   /// Binds the controller's readings and actuators (and the filter's reading) to the
   /// system's by name; a name the system does not declare throws ConfigError. Both
   /// references must outlive the DAE.
-  ClosedLoopDae(const MechanicalSystem& system, const control::Controller& controller,
-                const OutputFilter& filter = {});
+  ClosedLoopDae(const MechanicalSystem& system, const control::Controller& controller, const OutputFilter& filter = {});
 
   /// The filtered channel at y (0 without a filter).
-  [[nodiscard]] double filtered(const ConstVector& y) const
-  {
-    return layout_.n_filter > 0 ? y[layout_.s()] : 0.0;
-  }
+  [[nodiscard]] double filtered(const ConstVector& y) const { return layout_.n_filter > 0 ? y[layout_.s()] : 0.0; }
 
   [[nodiscard]] const StateLayout& layout() const { return layout_; }
   [[nodiscard]] const MechanicalSystem& system() const { return system_; }
@@ -74,8 +70,7 @@ class ClosedLoopDae final : public ResidualProblem {
   [[nodiscard]] Eigen::Index size() const override { return layout_.size(); }
   void residual(double t, const ConstVector& y, const ConstVector& yp, Vector r) const override;
   [[nodiscard]] const JacobianPattern& jacobian_pattern() const override { return pattern_; }
-  void jacobian_values(double t, double cj, const ConstVector& y, const ConstVector& yp,
-                       double* values) const override;
+  void jacobian_values(double t, double cj, const ConstVector& y, const ConstVector& yp, double* values) const override;
   [[nodiscard]] Eigen::VectorXd differential_ids() const override;
   [[nodiscard]] std::string component_name(Eigen::Index i) const override;
 
@@ -103,8 +98,8 @@ class ClosedLoopDae final : public ResidualProblem {
   [[nodiscard]] Eigen::VectorXd steady_state(double t) const;
 
   /// ∂F/∂y and ∂F/∂ẏ at (t, y, ẏ), on the pattern of jacobian_pattern().
-  void jacobian_parts(double t, const ConstVector& y, const ConstVector& yp,
-                      Eigen::SparseMatrix<double>& dF_dy, Eigen::SparseMatrix<double>& dF_dyp) const;
+  void jacobian_parts(double t, const ConstVector& y, const ConstVector& yp, Eigen::SparseMatrix<double>& dF_dy,
+                      Eigen::SparseMatrix<double>& dF_dyp) const;
 
  private:
   struct Entry {  ///< a slot in the value array and how a channel reading moves it
@@ -135,8 +130,8 @@ class ClosedLoopDae final : public ResidualProblem {
   OutputFilter filter_;
   const Functional* filter_input_ = nullptr;
   StateLayout layout_;
-  std::vector<Eigen::Index> readings_;  ///< bound: controller reading j is system reading readings_[j]
-  std::vector<Eigen::Index> commands_;  ///< bound: controller command j drives actuator commands_[j]
+  std::vector<Eigen::Index> readings_;             ///< bound: controller reading j is system reading readings_[j]
+  std::vector<Eigen::Index> commands_;             ///< bound: controller command j drives actuator commands_[j]
   std::vector<Eigen::Index> command_of_actuator_;  ///< inverse of commands_, −1: not commanded
   Eigen::VectorXd disturbance_;
   // Scratch for the residual and Jacobian calls, sized once: they allocate nothing.
@@ -144,8 +139,8 @@ class ClosedLoopDae final : public ResidualProblem {
   mutable control::Linearization lin_;
   JacobianPattern pattern_;
   Eigen::SparseMatrix<double> structure_;  ///< pattern_ as a matrix, values unused
-  std::vector<double> values_y_;    ///< constant part of ∂F/∂y
-  std::vector<double> values_yp_;   ///< constant part of ∂F/∂ẏ
+  std::vector<double> values_y_;           ///< constant part of ∂F/∂y
+  std::vector<double> values_yp_;          ///< constant part of ∂F/∂ẏ
   /// Controller rows (u rows, then x rows): per bound reading and per state, the slots they touch.
   std::vector<std::vector<std::vector<Entry>>> reading_entries_;
   std::vector<std::vector<std::int64_t>> state_slots_;

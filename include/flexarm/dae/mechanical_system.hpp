@@ -18,11 +18,11 @@ namespace flexarm::dae {
 /// Controllers, disturbances, traces and analyses refer to readings and actuators by name.
 struct MechanicalSystem {
   using Sparse = Eigen::SparseMatrix<double>;
-  Sparse M;           ///< mass, symmetric positive definite
-  Sparse C;           ///< damping (may be empty: no structural damping)
-  Sparse K;           ///< stiffness, symmetric positive semi-definite
-  Eigen::MatrixXd B;  ///< n × n_actuators input map
-  Sparse G;           ///< n_constraints × n
+  Sparse M;                             ///< mass, symmetric positive definite
+  Sparse C;                             ///< damping (may be empty: no structural damping)
+  Sparse K;                             ///< stiffness, symmetric positive semi-definite
+  Eigen::MatrixXd B;                    ///< n × n_actuators input map
+  Sparse G;                             ///< n_constraints × n
   std::vector<ActuatorInfo> actuators;  ///< one per column of B
   std::vector<Signal> readings;         ///< what sensors (and traces) can read
   /// Empty, or one per constraint row: g_k(t) of that row (nullptr: g_k = 0).

@@ -23,16 +23,16 @@ struct ElementTraits {
 /// An element provides n_nodes, n_dofs_per_node, n_dofs, Matrix, Vector, shape(x),
 /// mass() and stiffness().
 template <class E, class = void>
-struct is_element : std::false_type {};
+struct is_element : std::false_type {
+};
 
 template <class E>
-struct is_element<E, std::void_t<decltype(E::n_nodes), decltype(E::n_dofs_per_node),
-                                 decltype(std::declval<const E&>().shape(0.0)),
-                                 decltype(std::declval<const E&>().stiffness()),
-                                 decltype(std::declval<const E&>().mass())>>
-    : std::bool_constant<
-          std::is_same_v<decltype(std::declval<const E&>().stiffness()), typename E::Matrix> &&
-          std::is_same_v<decltype(std::declval<const E&>().mass()), typename E::Matrix>> {};
+struct is_element<
+    E, std::void_t<decltype(E::n_nodes), decltype(E::n_dofs_per_node), decltype(std::declval<const E&>().shape(0.0)),
+                   decltype(std::declval<const E&>().stiffness()), decltype(std::declval<const E&>().mass())>>
+    : std::bool_constant<std::is_same_v<decltype(std::declval<const E&>().stiffness()), typename E::Matrix> &&
+                         std::is_same_v<decltype(std::declval<const E&>().mass()), typename E::Matrix>> {
+};
 
 template <class E>
 inline constexpr bool is_element_v = is_element<E>::value;
@@ -40,12 +40,14 @@ inline constexpr bool is_element_v = is_element<E>::value;
 namespace detail {
 /// Whether E is built as `E{h, section}` and keeps them as the members `length` and `section`.
 template <class E, class Section, class = void>
-struct built_from : std::false_type {};
+struct built_from : std::false_type {
+};
 template <class E, class Section>
 struct built_from<E, Section,
                   std::void_t<decltype(E{std::declval<typename E::Scalar>(), std::declval<Section>()}),
                               decltype(std::declval<const E&>().length)>>
-    : std::is_same<decltype(std::declval<const E&>().section), Section> {};
+    : std::is_same<decltype(std::declval<const E&>().section), Section> {
+};
 
 /// Whether `F` is E::Vector: every field below is a row of coefficients on the local dofs.
 template <class E, class F>
@@ -66,7 +68,8 @@ inline constexpr bool is_field_v = std::is_same_v<F, typename E::Vector>;
 /// and rotary_inertia(), the ρI [kg·m] its mass carries (0 where the theory neglects it). A
 /// beam element with these is assembled, read and contract-tested by the generic code.
 template <class E, class = void>
-struct is_beam_element : std::false_type {};
+struct is_beam_element : std::false_type {
+};
 
 template <class E>
 struct is_beam_element<E, std::void_t<decltype(std::declval<const E&>().rotation_shape(0.0)),
@@ -80,7 +83,8 @@ struct is_beam_element<E, std::void_t<decltype(std::declval<const E&>().rotation
                          detail::is_field_v<E, decltype(std::declval<const E&>().rotation_shape(0.0))> &&
                          detail::is_field_v<E, decltype(std::declval<const E&>().curvature_shape(0.0))> &&
                          detail::is_field_v<E, decltype(std::declval<const E&>().moment_shape(0.0))> &&
-                         detail::is_field_v<E, decltype(std::declval<const E&>().shear_force_shape(0.0))>> {};
+                         detail::is_field_v<E, decltype(std::declval<const E&>().shear_force_shape(0.0))>> {
+};
 
 template <class E>
 inline constexpr bool is_beam_element_v = is_beam_element<E>::value;
@@ -92,7 +96,8 @@ inline constexpr bool is_beam_element_v = is_beam_element<E>::value;
 ///   twist_rate_shape(x)  φ' [rad/m]
 ///   torque_shape(x)      the twisting moment T = GJ φ' [N·m]
 template <class E, class = void>
-struct is_torsion_element : std::false_type {};
+struct is_torsion_element : std::false_type {
+};
 
 template <class E>
 struct is_torsion_element<E, std::void_t<decltype(std::declval<const E&>().twist_rate_shape(0.0)),
@@ -101,7 +106,8 @@ struct is_torsion_element<E, std::void_t<decltype(std::declval<const E&>().twist
                          detail::built_from<E, TorsionSection<typename E::Scalar>>::value &&
                          detail::is_field_v<E, decltype(std::declval<const E&>().shape(0.0))> &&
                          detail::is_field_v<E, decltype(std::declval<const E&>().twist_rate_shape(0.0))> &&
-                         detail::is_field_v<E, decltype(std::declval<const E&>().torque_shape(0.0))>> {};
+                         detail::is_field_v<E, decltype(std::declval<const E&>().torque_shape(0.0))>> {
+};
 
 template <class E>
 inline constexpr bool is_torsion_element_v = is_torsion_element<E>::value;

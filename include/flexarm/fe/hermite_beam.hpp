@@ -37,8 +37,8 @@ struct HermiteBeam {
   [[nodiscard]] Vector shape(Scalar x) const
   {
     const Scalar h = length, s = x / h;
-    return Vector(1 - 3 * s * s + 2 * s * s * s, h * (s - 2 * s * s + s * s * s),
-                  3 * s * s - 2 * s * s * s, h * (s * s * s - s * s));
+    return Vector(1 - 3 * s * s + 2 * s * s * s, h * (s - 2 * s * s + s * s * s), 3 * s * s - 2 * s * s * s,
+                  h * (s * s * s - s * s));
   }
 
   /// Slopes N'(x): w'(x) = N'(x)ᵀ a, the rotation of an Euler–Bernoulli section.
@@ -52,8 +52,7 @@ struct HermiteBeam {
   [[nodiscard]] Vector curvature_shape(Scalar x) const
   {
     const Scalar h = length, s = x / h;
-    return Vector((-6 + 12 * s) / (h * h), (-4 + 6 * s) / h, (6 - 12 * s) / (h * h),
-                  (-2 + 6 * s) / h);
+    return Vector((-6 + 12 * s) / (h * h), (-4 + 6 * s) / h, (6 - 12 * s) / (h * h), (-2 + 6 * s) / h);
   }
 
   /// The bending moment EI w''(x).

@@ -27,7 +27,8 @@ struct HubCoupling {
     first_moment = integrate<Vector, Rule>(h, [&](double x) -> Vector { return mass_per_length * x * beam.shape(x); });
     section_turn = Vector::Zero();
     if (rotary_inertia != 0.0)
-      section_turn = integrate<Vector, Rule>(h, [&](double x) -> Vector { return rotary_inertia * beam.rotation_shape(x); });
+      section_turn =
+          integrate<Vector, Rule>(h, [&](double x) -> Vector { return rotary_inertia * beam.rotation_shape(x); });
   }
 
   /// ∂T/∂(θ̇ ∂q̇_e) of an element starting at radius x₀.

@@ -18,8 +18,7 @@ struct GaussLegendre<Scalar, 1> {
 template <class Scalar>
 struct GaussLegendre<Scalar, 3> {
   static constexpr int n_points = 3;
-  static constexpr std::array<Scalar, 3> points{Scalar(0.1127016653792583114820734600217600),
-                                                Scalar(0.5),
+  static constexpr std::array<Scalar, 3> points{Scalar(0.1127016653792583114820734600217600), Scalar(0.5),
                                                 Scalar(0.8872983346207416885179265399782400)};
   static constexpr std::array<Scalar, 3> weights{Scalar(5) / 18, Scalar(8) / 18, Scalar(5) / 18};
 };

@@ -72,10 +72,7 @@ struct TimoshenkoLinearBeam : TimoshenkoElement<TimoshenkoLinearBeam<ScalarType>
   /// ψ'(x) (constant): the curvature.
   [[nodiscard]] Vector curvature_shape(Scalar) const { return Vector(0, -1 / length, 0, 1 / length); }
   /// γ(x) = w' − ψ.
-  [[nodiscard]] Vector shear_shape(Scalar x) const
-  {
-    return Vector(-1 / length, 0, 1 / length, 0) - rotation_shape(x);
-  }
+  [[nodiscard]] Vector shear_shape(Scalar x) const { return Vector(-1 / length, 0, 1 / length, 0) - rotation_shape(x); }
   /// The shear force κGA γ(h/2) at every x: the one point where the stiffness sees the shear.
   [[nodiscard]] Vector shear_force_shape(Scalar) const { return section.kGA * shear_shape(length / 2); }
 
@@ -112,14 +109,15 @@ struct TimoshenkoExactBeam : TimoshenkoElement<TimoshenkoExactBeam<ScalarType>, 
   [[nodiscard]] Vector shape(Scalar x) const
   {
     const Scalar h = length, s = x / h, p = shear_ratio(), mu = 1 / (1 + p);
-    return mu * Vector(2 * s * s * s - 3 * s * s - p * s + 1 + p, h * (s * s * s - (2 + p / 2) * s * s + (1 + p / 2) * s),
-                       -(2 * s * s * s - 3 * s * s - p * s), h * (s * s * s - (1 - p / 2) * s * s - (p / 2) * s));
+    return mu * Vector(2 * s * s * s - 3 * s * s - p * s + 1 + p,
+                       h * (s * s * s - (2 + p / 2) * s * s + (1 + p / 2) * s), -(2 * s * s * s - 3 * s * s - p * s),
+                       h * (s * s * s - (1 - p / 2) * s * s - (p / 2) * s));
   }
   [[nodiscard]] Vector rotation_shape(Scalar x) const
   {
     const Scalar h = length, s = x / h, p = shear_ratio(), mu = 1 / (1 + p);
-    return mu * Vector(6 * (s * s - s) / h, 3 * s * s - (4 + p) * s + 1 + p, -6 * (s * s - s) / h,
-                       3 * s * s - (2 - p) * s);
+    return mu *
+           Vector(6 * (s * s - s) / h, 3 * s * s - (4 + p) * s + 1 + p, -6 * (s * s - s) / h, 3 * s * s - (2 - p) * s);
   }
   /// ψ'(x), linear.
   [[nodiscard]] Vector curvature_shape(Scalar x) const

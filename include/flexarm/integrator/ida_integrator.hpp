@@ -9,8 +9,8 @@
 namespace flexarm::integrator {
 
 struct IdaOptions {
-  double rtol = 1e-6;       ///< relative tolerance
-  double atol = 1e-8;       ///< absolute tolerance, every differential component
+  double rtol = 1e-6;  ///< relative tolerance
+  double atol = 1e-8;  ///< absolute tolerance, every differential component
   /// Absolute tolerance of the algebraic components (u, λ, μ) in the Newton test only
   /// (they are not in the error test); see the comment in ida_integrator.cpp.
   double algebraic_atol = 1e-6;
@@ -36,8 +36,8 @@ struct IdaStats {
 /// integrator. Errors throw flexarm::SolverError with the time and IDA's reason.
 class IdaIntegrator {
  public:
-  IdaIntegrator(const dae::ResidualProblem& problem, const IdaOptions& options, double t0,
-                const Eigen::VectorXd& y0, const Eigen::VectorXd& yp0);
+  IdaIntegrator(const dae::ResidualProblem& problem, const IdaOptions& options, double t0, const Eigen::VectorXd& y0,
+                const Eigen::VectorXd& yp0);
   ~IdaIntegrator();
   IdaIntegrator(IdaIntegrator&&) noexcept;
   IdaIntegrator& operator=(IdaIntegrator&&) noexcept;

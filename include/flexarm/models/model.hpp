@@ -46,18 +46,18 @@ struct FieldQuantity {
 /// Everything a scenario's model section builds. Movable; the DAE and traces are made from
 /// it by reference (dae::ClosedLoopDae(model.system, *model.controller, model.instrument)).
 struct BuiltModel {
-  std::string name;                ///< the config's `model`, e.g. "morita2002"
-  std::string discretization;      ///< for messages, e.g. "N = 16 elements"
-  std::string discretization_brief;  ///< e.g. "N = 16"
-  std::string notes;               ///< one line for the run summary, e.g. the sensor in use
-  dae::MechanicalSystem system;    ///< declares readings and actuators
+  std::string name;                                 ///< the config's `model`, e.g. "morita2002"
+  std::string discretization;                       ///< for messages, e.g. "N = 16 elements"
+  std::string discretization_brief;                 ///< e.g. "N = 16"
+  std::string notes;                                ///< one line for the run summary, e.g. the sensor in use
+  dae::MechanicalSystem system;                     ///< declares readings and actuators
   std::unique_ptr<control::Controller> controller;  ///< bound to them by name in the DAE
-  dae::OutputFilter instrument;    ///< the low-pass instrument integrated with the model
-  Eigen::VectorXd q_static;        ///< desired equilibrium: coordinates
-  Eigen::VectorXd u_static;        ///< and actuator inputs
-  double desired_force = 0.0;      ///< the contact force the controller aims at [N]
-  std::vector<trace::Column> columns;     ///< trace layout after `t`
-  std::vector<std::string> summary_peaks;  ///< columns whose peak |value| the summary reports
+  dae::OutputFilter instrument;                     ///< the low-pass instrument integrated with the model
+  Eigen::VectorXd q_static;                         ///< desired equilibrium: coordinates
+  Eigen::VectorXd u_static;                         ///< and actuator inputs
+  double desired_force = 0.0;                       ///< the contact force the controller aims at [N]
+  std::vector<trace::Column> columns;               ///< trace layout after `t`
+  std::vector<std::string> summary_peaks;           ///< columns whose peak |value| the summary reports
   /// A column that cannot rise while no disturbance acts (a Lyapunov function of the
   /// semi-discrete closed loop: Morita's `lyapunov`); empty: none. run_model stops a run in
   /// which it rises beyond what the tolerances explain (a numerically unstable integration).
@@ -116,7 +116,7 @@ struct KeyLocations {
 /// A quantity a config parser derived rather than read (EI from arm.section and
 /// arm.youngs_modulus, …), for `flexsim validate` and a trace's sidecar to show.
 struct DerivedQuantity {
-  std::string key;      ///< the key it stands for, e.g. "arm.bending_stiffness"
+  std::string key;  ///< the key it stands for, e.g. "arm.bending_stiffness"
   double value = 0.0;
   std::string unit;     ///< SI, e.g. "N m^2"
   std::string formula;  ///< how it was derived, e.g. "E I, I = w t^3/12 = 1.33333e-11 m^4"

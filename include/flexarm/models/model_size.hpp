@@ -13,8 +13,8 @@ struct ModelSize {
   /// besides the hubs', whose lowest modes the basis computes).
   long modes = 0;
   long interior = 0;
-  long coordinates = 0;  ///< the built system's: fe_coordinates, or hubs + static shapes + modes
-  long constraints = 0;  ///< the contact row and one per locked or prescribed hub
+  long coordinates = 0;                ///< the built system's: fe_coordinates, or hubs + static shapes + modes
+  long constraints = 0;                ///< the contact row and one per locked or prescribed hub
   std::vector<std::string> actuators;  ///< e.g. slider_force, hub_torque
   std::vector<std::string> held;       ///< those whose hub a locked or prescribed drive holds
   long filter_states = 2;              ///< the force instrument's

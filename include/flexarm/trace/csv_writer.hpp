@@ -7,12 +7,12 @@ namespace flexarm::trace {
 
 /// Where an output named `path` goes, checked before any work (check_output).
 struct OutputTarget {
-  std::string path;     ///< as the user gave it
-  std::string target;   ///< the file written: `path`, or the file a symlink at `path` points to
+  std::string path;    ///< as the user gave it
+  std::string target;  ///< the file written: `path`, or the file a symlink at `path` points to
   /// "<stem>.partial.csv" beside `target`: the first name tried for the rows of a failed or
   /// interrupted run (an existing file is never replaced: then "<stem>.partial.1.csv", …)
   std::string partial;
-  std::string origin;   ///< where `path` came from, for messages ("-o", "file:line:column: output.file")
+  std::string origin;  ///< where `path` came from, for messages ("-o", "file:line:column: output.file")
   /// A descriptor of this process that `path` names (/dev/stdout, /dev/fd/N, /proc/self/fd/N):
   /// the rows are streamed to it as it is (its offset and append mode kept; no temporary file,
   /// no rename, no partial); -1 for a file.
@@ -95,10 +95,10 @@ class CsvWriter {
   OutputTarget out_;
   std::string temporary_;
   std::vector<std::string> columns_;
-  std::string buffer_;         // complete rows not yet written
+  std::string buffer_;  // complete rows not yet written
   long buffered_rows_ = 0;
-  long rows_on_disk_ = 0;      // complete rows in the file (not counting the header)
-  long long complete_ = 0;     // bytes of the file up to its last complete row
+  long rows_on_disk_ = 0;   // complete rows in the file (not counting the header)
+  long long complete_ = 0;  // bytes of the file up to its last complete row
   int fd_ = -1;
   bool failed_ = false;
 };

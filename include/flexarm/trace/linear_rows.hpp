@@ -24,8 +24,7 @@ class LinearRows {
  public:
   /// `loop` and `dae` (the same closed loop, whose disturbance is the current one) and
   /// `columns` must outlive this.
-  LinearRows(const analysis::LinearClosedLoop& loop, const dae::ClosedLoopDae& dae,
-             const std::vector<Column>& columns);
+  LinearRows(const analysis::LinearClosedLoop& loop, const dae::ClosedLoopDae& dae, const std::vector<Column>& columns);
 
   /// The DAE's disturbance changed (a new interval): the affine columns' constants follow.
   void update_disturbance();

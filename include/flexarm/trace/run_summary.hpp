@@ -40,20 +40,20 @@ struct RunSummary {
   /// after it first fell below 10 %. NaN unless the last row's error is below 0.1 % (an error
   /// that settles at an offset has no decay rate) and at least 5 rows were fitted [1/s].
   double decay_rate = nan;
-  double decay_from = nan, decay_to = nan;  ///< the fitted rows' first and last t [s]
-  double peak_constraint_residual = 0.0;  ///< max |constraint_residual|
-  double peak_velocity_residual = 0.0;    ///< max |velocity_residual|
+  double decay_from = nan, decay_to = nan;            ///< the fitted rows' first and last t [s]
+  double peak_constraint_residual = 0.0;              ///< max |constraint_residual|
+  double peak_velocity_residual = 0.0;                ///< max |velocity_residual|
   std::vector<std::pair<std::string, double>> peaks;  ///< max |column| of the model's summary columns
-  double min_force = 0.0;                 ///< min f [N]; < 0: the bilateral contact pulled
-  double max_force = 0.0;                 ///< max f [N]
-  double first_pull_time = nan;           ///< first row with f < 0 [s]
-  bool has_lyapunov = false;              ///< the trace has a `lyapunov` column
-  double peak_lyapunov_increase = 0.0;    ///< max over rows of V(t_k) − min_{j<k} V(t_j) [J]
-  bool lyapunov_watched = false;          ///< the run stops where V rises (the model guarantees it cannot)
+  double min_force = 0.0;                             ///< min f [N]; < 0: the bilateral contact pulled
+  double max_force = 0.0;                             ///< max f [N]
+  double first_pull_time = nan;                       ///< first row with f < 0 [s]
+  bool has_lyapunov = false;                          ///< the trace has a `lyapunov` column
+  double peak_lyapunov_increase = 0.0;                ///< max over rows of V(t_k) − min_{j<k} V(t_j) [J]
+  bool lyapunov_watched = false;                      ///< the run stops where V rises (the model guarantees it cannot)
   /// The measures of the model's linear range it has the columns for (theta, w_tip with the
   /// arm's length, rotation_tip, phi_tip), in that order.
   std::vector<RangeMeasure> range;
-  bool gains_proven = true;               ///< BuiltModel::gains_proven
+  bool gains_proven = true;  ///< BuiltModel::gains_proven
   /// The closed loop's spectral abscissa (max re λ) where the gains are unproven and the loop
   /// is linear with at most 600 states (a dense eigen-decomposition); else NaN [1/s].
   double spectral_abscissa = nan;

@@ -25,9 +25,9 @@ struct TraceDifference {
   /// a outside b's span left out); row by row (neither trace has a `t` column).
   enum class Alignment { same_times, interpolated, by_row } alignment = Alignment::same_times;
   long compared_rows = 0;
-  double from = 0.0, to = 0.0;  ///< the t (or row) span compared
-  std::vector<ColumnDifference> columns;           ///< the columns both have, in a's order
-  std::vector<std::string> only_in_a, only_in_b;   ///< not compared (error estimates are not listed)
+  double from = 0.0, to = 0.0;                    ///< the t (or row) span compared
+  std::vector<ColumnDifference> columns;          ///< the columns both have, in a's order
+  std::vector<std::string> only_in_a, only_in_b;  ///< not compared (error estimates are not listed)
 };
 
 [[nodiscard]] const char* alignment_name(TraceDifference::Alignment a);

@@ -20,7 +20,8 @@ using config::non_negative;
 using config::positive;
 
 /// A stiffness given directly (`direct`) or as the product of its factors, not both.
-double stiffness(const config::Section& arm, const char* direct, const std::vector<std::string>& factors, const char* what)
+double stiffness(const config::Section& arm, const char* direct, const std::vector<std::string>& factors,
+                 const char* what)
 {
   bool any_factor = false;
   for (const auto& f : factors) any_factor = any_factor || arm.has(f);
@@ -52,10 +53,15 @@ void from_section(const config::Section& arm, ArmDescription& a, std::vector<Der
     const char* from;  // the material key besides the section
   };
   const bool torsion = arm.boolean("torsion", false);
-  for (const Direct& d : {Direct{"mass_per_length", "density"}, {"area", ""}, {"second_moment_of_area", ""},
-                          {"bending_stiffness", "youngs_modulus"}, {"shear_coefficient", "shear_modulus"},
-                          {"shear_stiffness", "shear_modulus"}, {"rotary_inertia_per_length", "density"},
-                          {"torsional_stiffness", "shear_modulus"}, {"torsional_inertia_per_length", "density"}})
+  for (const Direct& d : {Direct{"mass_per_length", "density"},
+                          {"area", ""},
+                          {"second_moment_of_area", ""},
+                          {"bending_stiffness", "youngs_modulus"},
+                          {"shear_coefficient", "shear_modulus"},
+                          {"shear_stiffness", "shear_modulus"},
+                          {"rotary_inertia_per_length", "density"},
+                          {"torsional_stiffness", "shear_modulus"},
+                          {"torsional_inertia_per_length", "density"}})
     if (arm.has(d.key))
       arm.fail(d.key, std::string("is derived from the section (") + section_at +
                           (*d.from ? std::string(", with ") + arm.path(d.from) : std::string()) +
@@ -99,8 +105,9 @@ void from_section(const config::Section& arm, ArmDescription& a, std::vector<Der
                                         shown(c.torsion_constant / (std::fmax(cs.width, cs.thickness) *
                                                                     std::pow(std::fmin(cs.width, cs.thickness), 3)))
                                   : "J = I_p";
-  const std::string kappa = rectangle ? "kappa = 10(1 + nu)/(12 + 11 nu)"
-                                      : "kappa = 6(1 + nu)(1 + m^2)^2/((7 + 6 nu)(1 + m^2)^2 + (20 + 12 nu) m^2), m = d/D";
+  const std::string kappa = rectangle
+                                ? "kappa = 10(1 + nu)/(12 + 11 nu)"
+                                : "kappa = 6(1 + nu)(1 + m^2)^2/((7 + 6 nu)(1 + m^2)^2 + (20 + 12 nu) m^2), m = d/D";
   // Each constant is checked as if given directly (finite, a normal number) where the model uses it.
   auto derive = [&](const char* key, double value, const char* unit, const std::string& formula, const char* unused) {
     if (!*unused) arm.derived("section", value, arm.path(key) + " = " + formula);
@@ -108,14 +115,16 @@ void from_section(const config::Section& arm, ArmDescription& a, std::vector<Der
     return value;
   };
   out.push_back({"nu", nu, "", "Poisson's ratio E/(2G) - 1", ""});
-  a.beam.mass_per_length = derive("mass_per_length", density * c.area, "kg/m",
-                                  "density A, " + A + " = " + shown(c.area) + " m^2", "");
+  a.beam.mass_per_length =
+      derive("mass_per_length", density * c.area, "kg/m", "density A, " + A + " = " + shown(c.area) + " m^2", "");
   a.beam.bending_stiffness = derive("bending_stiffness", E * c.second_moment, "N m^2",
                                     "E I, " + I + " = " + shown(c.second_moment) + " m^4", "");
   const char* euler_bernoulli = timoshenko ? "" : "the beam is Euler-Bernoulli (discretization.beam)";
   const double shear = derive("shear_stiffness", c.shear_coefficient * G * c.area, "N",
-                              "kappa G A, " + kappa + " = " + shown(c.shear_coefficient) + " (Cowper)", euler_bernoulli);
-  const double rotary = derive("rotary_inertia_per_length", density * c.second_moment, "kg m", "density I", euler_bernoulli);
+                              "kappa G A, " + kappa + " = " + shown(c.shear_coefficient) + " (Cowper)",
+                              euler_bernoulli);
+  const double rotary =
+      derive("rotary_inertia_per_length", density * c.second_moment, "kg m", "density I", euler_bernoulli);
   const char* no_torsion = torsion ? "" : "torsion is off (arm.torsion)";
   const double GJ = derive("torsional_stiffness", G * c.torsion_constant, "N m^2",
                            "G J, " + J + ", J = " + shown(c.torsion_constant) + " m^4", no_torsion);
@@ -131,7 +140,8 @@ void from_section(const config::Section& arm, ArmDescription& a, std::vector<Der
 ArmDofMap dof_map(const ArmModel& s)
 {
   const ArmDescription& a = s.arm;
-  return {s.discretization.elements, 1.0, a.slider.present, a.motor.present, a.torsion.present, s.discretization.torsion};
+  return {s.discretization.elements, 1.0, a.slider.present, a.motor.present, a.torsion.present,
+          s.discretization.torsion};
 }
 
 ModelSize size(const ModelSpec& spec)
@@ -158,10 +168,10 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
   a.deflection = Deflection::along_rotation;
 
   if (!top.has("arm")) top.fail("arm", "required section is missing");
-  const config::Section arm = top.section(
-      "arm", {"length", "mass_per_length", "bending_stiffness", "youngs_modulus", "second_moment_of_area",
-              "shear_stiffness", "shear_modulus", "area", "shear_coefficient", "rotary_inertia_per_length",
-              "torsional_stiffness", "torsional_inertia_per_length", "section", "density", "torsion"});
+  const config::Section arm =
+      top.section("arm", {"length", "mass_per_length", "bending_stiffness", "youngs_modulus", "second_moment_of_area",
+                          "shear_stiffness", "shear_modulus", "area", "shear_coefficient", "rotary_inertia_per_length",
+                          "torsional_stiffness", "torsional_inertia_per_length", "section", "density", "torsion"});
   const config::Section disc =
       top.section("discretization", {"elements", "beam", "timoshenko_element", "torsion_element", "modes"});
   a.beam.length = arm.real("length", std::nullopt, positive, "> 0");
@@ -190,7 +200,8 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
                                           ? TimoshenkoVariant::linear
                                           : TimoshenkoVariant::exact;
   } else if (!by_section) {  // (with a section, from_section refused these; shear_modulus is the material's)
-    for (const char* key : {"shear_stiffness", "shear_modulus", "area", "shear_coefficient", "rotary_inertia_per_length"})
+    for (const char* key :
+         {"shear_stiffness", "shear_modulus", "area", "shear_coefficient", "rotary_inertia_per_length"})
       if (arm.has(key)) arm.fail(key, "belongs to a Timoshenko beam: set discretization.beam: timoshenko or remove it");
   }
   if (a.beam.theory != BeamTheory::timoshenko && disc.has("timoshenko_element"))
@@ -245,7 +256,8 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
         ctl.fail(key, "does not belong to controller type " + type);
   };
   auto hub_must_be_actuated = [&](const char* section, const Hub& hub, const char* actuator) {
-    if (!hub.present) top.fail(section, "required section is missing (controller " + type + " commands " + actuator + ")");
+    if (!hub.present)
+      top.fail(section, "required section is missing (controller " + type + " commands " + actuator + ")");
     if (hub.drive.drive != Drive::actuated)
       top.section(section, {"inertia", "mass", "drive", "motion"})
           .fail("drive", std::string("this hub is ") + (hub.drive.drive == Drive::locked ? "locked" : "prescribed") +
@@ -261,7 +273,8 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
     for (const char* key : {"desired_force", "desired_slider_position"})
       if (contact.has(key)) contact.fail(key, "belongs to a controller (controller.type is none)");
   } else {
-    if (!top.has("contact")) top.fail("contact", "required section is missing (contact.desired_force, the force to hold)");
+    if (!top.has("contact"))
+      top.fail("contact", "required section is missing (contact.desired_force, the force to hold)");
     if (!contact.has("desired_force")) contact.fail("desired_force", "required key is missing (the force to hold) [N]");
     spec->desired_force = contact.real("desired_force", std::nullopt, config::drive, config::drive_range);
   }
@@ -271,15 +284,16 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
     hub_must_be_actuated("motor", a.motor, "hub_torque");
     if (a.slider.present && a.slider.drive.drive != Drive::locked)
       top.section("slider", {"mass", "drive", "motion"})
-          .fail("drive", "controller " + type + " commands the motor only: the slider must be locked (drive: locked) "
-                         "or left out");
+          .fail("drive", "controller " + type +
+                             " commands the motor only: the slider must be locked (drive: locked) "
+                             "or left out");
     if (contact.has("desired_slider_position"))
       contact.fail("desired_slider_position", "belongs to controller type boundary");
     spec->pds_gains = morita2002::read_pds_gains(ctl, type == "pd");
-    spec->moment_sensor = sensors.choice("root_moment", "consistent_reaction", {"consistent_reaction", "strain_gauge"}) ==
-                                  "strain_gauge"
-                              ? MomentSensor::strain_gauge
-                              : MomentSensor::consistent_reaction;
+    spec->moment_sensor =
+        sensors.choice("root_moment", "consistent_reaction", {"consistent_reaction", "strain_gauge"}) == "strain_gauge"
+            ? MomentSensor::strain_gauge
+            : MomentSensor::consistent_reaction;
   } else if (sensors.has("root_moment")) {
     sensors.fail("root_moment", "belongs to controller type pd or pds");
   }
@@ -289,14 +303,15 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
     hub_must_be_actuated("slider", a.slider, "slider_force");
     hub_must_be_actuated("motor", a.motor, "hub_torque");
     if (!contact.has("desired_slider_position"))
-      contact.fail("desired_slider_position", "required key is missing (s_d, where the slider should come to rest) [m]");
+      contact.fail("desired_slider_position",
+                   "required key is missing (s_d, where the slider should come to rest) [m]");
     spec->desired_slider_position =
         contact.real("desired_slider_position", std::nullopt, config::drive, config::drive_range);
     spec->boundary_gains = endo::read_boundary_gains(ctl, a.slider.inertia, a.motor.inertia);
-    spec->cancellation = sensors.choice("cancellation", "consistent_reaction", {"consistent_reaction", "strain_gauge"}) ==
-                                 "strain_gauge"
-                             ? endo::Cancellation::strain_gauge
-                             : endo::Cancellation::consistent_reaction;
+    spec->cancellation =
+        sensors.choice("cancellation", "consistent_reaction", {"consistent_reaction", "strain_gauge"}) == "strain_gauge"
+            ? endo::Cancellation::strain_gauge
+            : endo::Cancellation::consistent_reaction;
   } else if (sensors.has("cancellation")) {
     sensors.fail("cancellation", "belongs to controller type boundary");
   }
@@ -323,7 +338,8 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
 
 config::ModelParser config_parser()
 {
-  return {{"arm", "slider", "motor", "tip_body", "contact", "controller", "sensors", "discretization", "damping"}, parse,
+  return {{"arm", "slider", "motor", "tip_body", "contact", "controller", "sensors", "discretization", "damping"},
+          parse,
           size};
 }
 

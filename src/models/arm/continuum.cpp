@@ -21,8 +21,9 @@ ContinuumOf continuum_of(const ArmDiscretization& disc, double modal_ratio)
 {
   ContinuumOf out;
   if (disc.options.damping.alpha != 0.0) {
-    out.unavailable = "mass-proportional damping (damping.rayleigh.alpha) acts on the FE arm's relative coordinates and "
-                      "has no continuum counterpart here";
+    out.unavailable =
+        "mass-proportional damping (damping.rayleigh.alpha) acts on the FE arm's relative coordinates and "
+        "has no continuum counterpart here";
     return out;
   }
   if (modal_ratio != 0.0) {
@@ -174,8 +175,8 @@ ContinuumClosedLoop::ContinuumClosedLoop(std::shared_ptr<const ContinuumArm> arm
   for (const auto& o : outputs_) {
     if (o.kind == Output::Kind::reading && !has_reading(o.name))
       throw ConfigError("the continuum arm does not define the reading " + o.name);
-    if (o.kind == Output::Kind::command && !((o.name == "slider_force" && a.slider.present) ||
-                                             (o.name == "hub_torque" && a.motor.present)))
+    if (o.kind == Output::Kind::command &&
+        !((o.name == "slider_force" && a.slider.present) || (o.name == "hub_torque" && a.motor.present)))
       throw ConfigError("the continuum arm has no actuator " + o.name);
   }
 }
@@ -329,7 +330,9 @@ ContinuumClosedLoop::System ContinuumClosedLoop::assemble(Complex s, int members
     if (r == "root_shear_reaction" || r == "root_moment_reaction") {
       const int hub = r == "root_shear_reaction" ? 0 : 1;
       const double inertia = hub == 0 ? a.slider.inertia : a.motor.inertia;
-      f.add(hub == 0 ? L.S() : L.theta(), sigma * inertia * s2).add(L.command(hub), -sigma).add(L.multiplier(hub), -sigma);
+      f.add(hub == 0 ? L.S() : L.theta(), sigma * inertia * s2)
+          .add(L.command(hub), -sigma)
+          .add(L.multiplier(hub), -sigma);
       f.d[hub] = -sigma;
       return f;
     }
@@ -348,7 +351,11 @@ ContinuumClosedLoop::System ContinuumClosedLoop::assemble(Complex s, int members
       put(Lin{}.add(L.command(hub), 1.0));
       continue;
     }
-    put(Lin{}.add(q, h.inertia * s2).add(L.y(0, hub == 0 ? SHEAR : MOMENT), -1.0).add(L.command(hub), -1.0).add(L.multiplier(hub), -1.0),
+    put(Lin{}
+            .add(q, h.inertia * s2)
+            .add(L.y(0, hub == 0 ? SHEAR : MOMENT), -1.0)
+            .add(L.command(hub), -1.0)
+            .add(L.multiplier(hub), -1.0),
         {{disturbance, 1.0}});
     if (h.drive.drive == Drive::actuated) put(Lin{}.add(L.multiplier(hub), 1.0));
     else put(Lin{}.add(q, 1.0), {{motion, 1.0}});
@@ -371,7 +378,8 @@ ContinuumClosedLoop::System ContinuumClosedLoop::assemble(Complex s, int members
     }
     put(law, {{setpoints, c0_[i]}});
   }
-  if (row != N) throw Error("ContinuumClosedLoop: " + std::to_string(row) + " equations for " + std::to_string(N) + " unknowns");
+  if (row != N)
+    throw Error("ContinuumClosedLoop: " + std::to_string(row) + " equations for " + std::to_string(N) + " unknowns");
   sys.A.resize(N, N);
   sys.A.setFromTriplets(t.begin(), t.end());
 

@@ -249,15 +249,15 @@ dae::Functional bending_field(const ArmDiscretization& disc, double x, Field fie
 
 void check_station(const ArmDiscretization& disc, double x)
 {
-  if (!(x >= 0.0 && x <= disc.arm.beam.length)) throw ConfigError("arm: a field station must lie on the arm, 0 <= x <= l");
+  if (!(x >= 0.0 && x <= disc.arm.beam.length))
+    throw ConfigError("arm: a field station must lie on the arm, 0 <= x <= l");
 }
 
 dae::Functional bending(const ArmDiscretization& disc, double x, Field field)
 {
   check_station(disc, x);
-  return with_beam_element(disc.arm.beam.theory, disc.timoshenko, [&](auto beam) {
-    return bending_field<typename decltype(beam)::type>(disc, x, field);
-  });
+  return with_beam_element(disc.arm.beam.theory, disc.timoshenko,
+                           [&](auto beam) { return bending_field<typename decltype(beam)::type>(disc, x, field); });
 }
 
 template <class Bar>
@@ -272,7 +272,10 @@ dae::Functional twist_on(const ArmDiscretization& disc, double x)
 
 }  // namespace
 
-dae::Functional displacement_at(const ArmDiscretization& disc, double x) { return bending(disc, x, Field::displacement); }
+dae::Functional displacement_at(const ArmDiscretization& disc, double x)
+{
+  return bending(disc, x, Field::displacement);
+}
 dae::Functional rotation_at(const ArmDiscretization& disc, double x) { return bending(disc, x, Field::rotation); }
 dae::Functional bending_moment_at(const ArmDiscretization& disc, double x) { return bending(disc, x, Field::moment); }
 
@@ -337,11 +340,10 @@ ArmDiscretization assemble_arm(const ArmDescription& arm, const ArmDiscretizatio
   for (const Hub* hub : {&arm.slider, &arm.motor})
     if (hub->present && hub->drive.drive == Drive::prescribed && !hub->drive.motion)
       throw ConfigError("assemble_arm: a prescribed hub needs its motion");
-  if (!arm.torsion.present &&
-      (arm.tip.inertia_x != 0.0 || arm.tip.com_offset != 0.0 || arm.tip.contact_offset != 0.0))
+  if (!arm.torsion.present && (arm.tip.inertia_x != 0.0 || arm.tip.com_offset != 0.0 || arm.tip.contact_offset != 0.0))
     throw ConfigError("assemble_arm: a tip body with offsets or J_x needs torsion (nothing else turns it)");
-  const ArmDofMap dofs{options.elements, arm.beam.length, arm.slider.present, arm.motor.present, arm.torsion.present,
-                       options.torsion};
+  const ArmDofMap dofs{options.elements,  arm.beam.length,     arm.slider.present,
+                       arm.motor.present, arm.torsion.present, options.torsion};
   return with_beam_element(arm.beam.theory, options.timoshenko, [&](auto beam) {
     using BeamElement = typename decltype(beam)::type;
     if (!arm.torsion.present) return assemble<BeamElement, NoTorsion>(arm, dofs, options);

@@ -59,7 +59,8 @@ BuiltModel ArmModel::build() const
     names.shear_stiffness = {"arm.section", "arm.shear_modulus", "arm.youngs_modulus"};
     names.torsional_stiffness = shear;
   } else {
-    if (!keys.has("arm.bending_stiffness")) names.bending_stiffness = {"arm.youngs_modulus", "arm.second_moment_of_area"};
+    if (!keys.has("arm.bending_stiffness"))
+      names.bending_stiffness = {"arm.youngs_modulus", "arm.second_moment_of_area"};
     if (!keys.has("arm.shear_stiffness"))
       names.shear_stiffness = {"arm.shear_coefficient", "arm.shear_modulus", "arm.area"};
   }
@@ -104,7 +105,8 @@ BuiltModel ArmModel::build() const
         naming_keys(keys, {"contact.desired_force"}, [&] { return statics(S, arm, dofs, lambda_d, {hub}, {}); });
     const char* reading = moment_sensor == MomentSensor::strain_gauge ? "root_moment_gauge" : "root_moment_reaction";
     // The law's M_root is the load torque τ − Jθ̈ = −σ · root_moment_reaction; at rest τ_d.
-    m.controller = std::make_unique<morita2002::PdsController>(pds_gains, fe.q[dofs.theta()], fe.u[hub], reading, -sigma);
+    m.controller =
+        std::make_unique<morita2002::PdsController>(pds_gains, fe.q[dofs.theta()], fe.u[hub], reading, -sigma);
     m.gains_proven = morita2002::satisfies_lyapunov_conditions(pds_gains);
     m.q_static = fe.q;
     m.u_static = fe.u;
@@ -113,9 +115,10 @@ BuiltModel ArmModel::build() const
                (moment_sensor == MomentSensor::strain_gauge ? "strain_gauge" : "consistent_reaction");
   } else if (control == Control::boundary) {
     const Eigen::Index slider = S.actuator("slider_force"), motor = S.actuator("hub_torque");
-    const analysis::StaticSolution fe = naming_keys(keys, {"contact.desired_force", "contact.desired_slider_position"}, [&] {
-      return statics(S, arm, dofs, lambda_d, {slider, motor}, {{dofs.s(), desired_slider_position}});
-    });
+    const analysis::StaticSolution fe =
+        naming_keys(keys, {"contact.desired_force", "contact.desired_slider_position"}, [&] {
+          return statics(S, arm, dofs, lambda_d, {slider, motor}, {{dofs.s(), desired_slider_position}});
+        });
     endo::BoundaryGains tilde = boundary_gains;
     for (int i = 0; i < 4; ++i) tilde[std::size_t(i)] *= arm.slider.inertia;
     for (int i = 4; i < 8; ++i) tilde[std::size_t(i)] *= arm.motor.inertia;
@@ -151,9 +154,9 @@ BuiltModel ArmModel::build() const
     if (S.find_actuator(actuator) >= 0) m.columns.push_back(trace::disturbance_column(S, actuator, column));
   add("contact_force");
   m.columns.push_back(trace::filtered_column("contact_force_filtered", "N"));
-  for (const char* reading : {"root_shear", "root_shear_rate", "root_moment", "root_moment_rate", "root_moment_gauge",
-                              "root_shear_reaction", "root_moment_reaction", "torsion_moment", "w_tip",
-                              "rotation_tip", "phi_tip"})
+  for (const char* reading :
+       {"root_shear", "root_shear_rate", "root_moment", "root_moment_rate", "root_moment_gauge", "root_shear_reaction",
+        "root_moment_reaction", "torsion_moment", "w_tip", "rotation_tip", "phi_tip"})
     add(reading);
   m.columns.push_back(trace::position_residual_column(0, arm.beam.length, "constraint_residual", "-"));
   m.columns.push_back(trace::velocity_residual_column(0, arm.beam.length, "velocity_residual", "1/s"));

@@ -8,10 +8,7 @@ double DesiredState::w(double x) const
   return lambda_d * x * (1 / K + l * x / (2 * EI) - x * x / (6 * EI));
 }
 
-double DesiredState::phi(double x) const
-{
-  return lambda_d * x * (arm.length - x / 2) / arm.bending_stiffness();
-}
+double DesiredState::phi(double x) const { return lambda_d * x * (arm.length - x / 2) / arm.bending_stiffness(); }
 
 DesiredState desired_state(const EndoArm& arm, double lambda_d, double s_d)
 {

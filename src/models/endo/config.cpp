@@ -32,9 +32,9 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
   auto s = std::make_shared<Endo>();
   EndoArm& a = s->arm;
 
-  const config::Section arm =
-      required(top, "arm", {"length", "mass_per_length", "rotary_inertia_per_length", "youngs_modulus", "shear_modulus",
-                            "area", "second_moment_of_area", "shear_coefficient"});
+  const config::Section arm = required(top, "arm",
+                                       {"length", "mass_per_length", "rotary_inertia_per_length", "youngs_modulus",
+                                        "shear_modulus", "area", "second_moment_of_area", "shear_coefficient"});
   a.length = arm.real("length", std::nullopt, positive, "> 0");
   if (a.length < 1e-6 || a.length > 1e6)
     arm.fail("length", "must lie in [1e-6, 1e6] m (the element matrices of a much shorter or longer arm are not "
@@ -76,7 +76,8 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
       if (key != "type" && ctl.has(key)) ctl.fail(key, "controller type none takes no other keys");
   } else {
     // The boundary controller commands both hubs: neither may be locked or prescribed.
-    for (const auto& [section, drive] : {std::pair{&slider, &s->discretization.slider}, std::pair{&motor, &s->discretization.motor}})
+    for (const auto& [section, drive] :
+         {std::pair{&slider, &s->discretization.slider}, std::pair{&motor, &s->discretization.motor}})
       if (drive->drive != Drive::actuated)
         section->fail("drive", "this hub is " + std::string(drive->drive == Drive::locked ? "locked" : "prescribed") +
                                    ", but the boundary controller commands it (slider_force and hub_torque): use "
@@ -126,7 +127,9 @@ BoundaryGains read_boundary_gains(const config::Section& ctl, double slider_mass
     plain = plain || ctl.has("k" + std::to_string(i));
     tilde = tilde || ctl.has("k" + std::to_string(i) + "_tilde");
   }
-  if (plain && tilde) ctl.fail("k1_tilde", "give the gains either as k1..k8 (per unit hub mass and inertia) or as k1_tilde..k8_tilde, not both");
+  if (plain && tilde)
+    ctl.fail("k1_tilde",
+             "give the gains either as k1..k8 (per unit hub mass and inertia) or as k1_tilde..k8_tilde, not both");
   if (!plain && !tilde) ctl.fail("k1", "required gains are missing: k1..k8 (the paper's k_i) or k1_tilde..k8_tilde");
   suffix = tilde ? "_tilde" : "";
   for (int i = 1; i <= 8; ++i) {
@@ -136,14 +139,17 @@ BoundaryGains read_boundary_gains(const config::Section& ctl, double slider_mass
     k[std::size_t(i - 1)] = tilde ? value / (i <= 4 ? slider_mass : motor_inertia) : value;
     if (tilde && value != 0.0)
       ctl.derived(key, k[std::size_t(i - 1)],
-                  "k" + std::to_string(i) + " = " + ctl.path(key) + " / " + (i <= 4 ? "the slider's mass" : "the motor's inertia"));
+                  "k" + std::to_string(i) + " = " + ctl.path(key) + " / " +
+                      (i <= 4 ? "the slider's mass" : "the motor's inertia"));
   }
   if (!ctl.boolean("allow_unproven_gains", false) && !satisfies_condition_16(k)) {
     const std::string escape = " (Endo et al., Lemma 1: all k_i > 0, k1 k4 > k2 k3, k5 k8 > k6 k7; set "
                                "allow_unproven_gains: true to run anyway)";
     for (int i = 0; i < 8; ++i)
-      if (!(k[std::size_t(i)] > 0.0)) ctl.fail("k" + std::to_string(i + 1) + suffix, "must be > 0 for condition (16)" + escape);
-    if (!(k[0] * k[3] > k[1] * k[2])) ctl.fail("k4" + suffix, "violates condition (16): k1 k4 > k2 k3 does not hold" + escape);
+      if (!(k[std::size_t(i)] > 0.0))
+        ctl.fail("k" + std::to_string(i + 1) + suffix, "must be > 0 for condition (16)" + escape);
+    if (!(k[0] * k[3] > k[1] * k[2]))
+      ctl.fail("k4" + suffix, "violates condition (16): k1 k4 > k2 k3 does not hold" + escape);
     ctl.fail("k8" + suffix, "violates condition (16): k5 k8 > k6 k7 does not hold" + escape);
   }
   return k;
@@ -151,7 +157,8 @@ BoundaryGains read_boundary_gains(const config::Section& ctl, double slider_mass
 
 config::ModelParser config_parser()
 {
-  return {{"arm", "slider", "motor", "tip_body", "contact", "controller", "sensors", "discretization", "damping"}, parse,
+  return {{"arm", "slider", "motor", "tip_body", "contact", "controller", "sensors", "discretization", "damping"},
+          parse,
           size};
 }
 

@@ -83,7 +83,8 @@ int members_for(const EndoArm& arm, double omega)
 {
   const double EI = arm.bending_stiffness(), K = arm.shear_stiffness(), rho = arm.mass_per_length;
   const double Irho = arm.rotary_inertia_per_length, w2 = omega * omega;
-  const double P = 1.1 * std::max(2 * rho * w2 / K, (w2 * Irho + std::sqrt(w2 * w2 * Irho * Irho + 8 * EI * rho * w2)) / (2 * EI));
+  const double P =
+      1.1 * std::max(2 * rho * w2 / K, (w2 * Irho + std::sqrt(w2 * w2 * Irho * Irho + 8 * EI * rho * w2)) / (2 * EI));
   return std::max(1, int(std::ceil(arm.length * std::sqrt(P) / pi)));
 }
 
@@ -106,10 +107,10 @@ Eigen::MatrixXd dynamic_stiffness_at(const EndoArm& arm, double omega, int m, He
   beam.displacement(0, 0) = beam.displacement(1, 1) = 1.0;
   beam.force(0, 1) = -K;  // conjugate to w: the shear force K(w' − φ)
   beam.force(0, 2) = K;
-  beam.force(1, 3) = EI;  // to φ: the moment EIφ'
+  beam.force(1, 3) = EI;                                                                    // to φ: the moment EIφ'
   Eigen::MatrixXd D = analysis::chain(analysis::dynamic_stiffness(beam, l / m), m, false);  // nodes 0..m
-  D(0, 0) -= w2 * arm.slider_mass;    // s = u(0)
-  D(1, 1) -= w2 * arm.motor_inertia;  // θ = ψ(0)
+  D(0, 0) -= w2 * arm.slider_mass;                                                          // s = u(0)
+  D(1, 1) -= w2 * arm.motor_inertia;                                                        // θ = ψ(0)
   const Eigen::Index n = D.rows(), tip = n - 2;
   std::vector<Eigen::Index> keep;
   for (Eigen::Index i = 0; i < n; ++i)

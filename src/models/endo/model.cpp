@@ -72,8 +72,8 @@ BuiltModel Endo::build() const
   m.notes = std::string("hub loads cancelled with ") +
             (cancellation == Cancellation::consistent_reaction ? "consistent_reaction" : "strain_gauge");
   if (believed.youngs_modulus != arm.youngs_modulus || believed.shear_modulus != arm.shear_modulus)
-    m.notes += "; controller E = " + format_number("%g", believed.youngs_modulus) + " Pa, G = " +
-               format_number("%g", believed.shear_modulus) + " Pa";
+    m.notes += "; controller E = " + format_number("%g", believed.youngs_modulus) +
+               " Pa, G = " + format_number("%g", believed.shear_modulus) + " Pa";
 
   BoundaryGains tilde = gains;
   for (int i = 0; i < 4; ++i) tilde[std::size_t(i)] *= arm.slider_mass;
@@ -127,7 +127,8 @@ BuiltModel Endo::build() const
   m.hub_coordinates = hub;
   m.hub_names = arm::hub_names(disc.dofs);
   m.fe_mesh = mesh_of_modes;
-  m.exact_frequencies = [a = arm, s = disc.dofs.s(), t = disc.dofs.theta()](const std::vector<Eigen::Index>& held, int n) {
+  m.exact_frequencies = [a = arm, s = disc.dofs.s(), t = disc.dofs.theta()](const std::vector<Eigen::Index>& held,
+                                                                            int n) {
     auto is_held = [&](Eigen::Index i) { return std::find(held.begin(), held.end(), i) != held.end(); };
     return exact_hub_frequencies(a, {is_held(s), is_held(t)}, n);
   };
@@ -138,8 +139,8 @@ BuiltModel Endo::build() const
   }
 
   auto read = [&](const std::string& name) { return fe.read(S.reading(name).functional, lambda); };
-  m.equilibrium_heading = "desired static state for f_d = " + format_number("%g", desired_force) + " N, s_d = " +
-                          format_number("%g", desired_slider_position) + " m";
+  m.equilibrium_heading = "desired static state for f_d = " + format_number("%g", desired_force) +
+                          " N, s_d = " + format_number("%g", desired_slider_position) + " m";
   m.closed_form_label = "closed form (3)";
   m.equilibrium = {{"theta_d", "rad", d.theta_d, read("theta")},
                    {"s_d", "m", d.s_d, read("s")},

@@ -33,8 +33,8 @@ DesiredState desired_state(const MoritaArm& arm, double f_d)
   d.contact_force_d = f_d;
   const double h0 = GJ * L * L + 3 * EI * lz * lz;
   d.theta_d = h0 / (3 * EI * GJ) * f_d + shear_flexibility(arm) * f_d;  // + f_d L/κGA of shear at the tip, over L
-  d.root_moment_d = L * f_d;     // EI w_d''(0) = EI · 6L f_d / (6EI)
-  d.torsion_moment_d = lz * f_d; // GJ φ_d'(0)
+  d.root_moment_d = L * f_d;                                            // EI w_d''(0) = EI · 6L f_d / (6EI)
+  d.torsion_moment_d = lz * f_d;                                        // GJ φ_d'(0)
   d.w_tip_d = d.w(L);
   d.phi_tip_d = d.phi(L);
   return d;

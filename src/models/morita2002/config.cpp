@@ -25,9 +25,9 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
   using config::positive;
   auto s = std::make_shared<Morita2002>();
 
-  const config::Section arm = top.section("arm", {"length", "mass_per_length", "torsional_inertia_per_length",
-                                                  "bending_stiffness", "torsional_stiffness", "shear_stiffness",
-                                                  "rotary_inertia_per_length"});
+  const config::Section arm =
+      top.section("arm", {"length", "mass_per_length", "torsional_inertia_per_length", "bending_stiffness",
+                          "torsional_stiffness", "shear_stiffness", "rotary_inertia_per_length"});
   if (!top.has("arm")) top.fail("arm", "required section is missing");
   s->arm.length = arm.real("length", std::nullopt, positive, "> 0");
   // Element matrices scale like powers of L/N up to the fourth: outside this range they
@@ -76,7 +76,8 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
                                ? BeamTheory::timoshenko
                                : BeamTheory::euler_bernoulli;
   if (s->discretization.beam == BeamTheory::timoshenko) {
-    if (!arm.has("shear_stiffness")) arm.fail("shear_stiffness", "required key is missing (kappa G A, for beam: timoshenko)");
+    if (!arm.has("shear_stiffness"))
+      arm.fail("shear_stiffness", "required key is missing (kappa G A, for beam: timoshenko)");
     s->arm.shear_stiffness = arm.real("shear_stiffness", std::nullopt, positive, "> 0");
     s->arm.rotary_inertia_per_length = arm.real("rotary_inertia_per_length", 0.0, non_negative, ">= 0");
     s->discretization.timoshenko = disc.choice("timoshenko_element", "exact", {"exact", "linear"}) == "linear"

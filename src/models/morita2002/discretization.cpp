@@ -30,7 +30,8 @@ arm::ArmDiscretization assemble_morita(const MoritaArm& arm, const MoritaDiscret
   if (!(sensors.gauge_position >= 0.0 && sensors.gauge_position <= arm.length))
     throw ConfigError("assemble_morita: the strain gauge must lie on the arm, 0 <= r_g <= L");
   if (options.beam == BeamTheory::timoshenko && !(arm.shear_stiffness > 0.0 && arm.rotary_inertia_per_length >= 0.0))
-    throw ConfigError("assemble_morita: a Timoshenko beam needs shear_stiffness > 0 and rotary_inertia_per_length >= 0");
+    throw ConfigError(
+        "assemble_morita: a Timoshenko beam needs shear_stiffness > 0 and rotary_inertia_per_length >= 0");
   arm::ArmDiscretizationOptions o;
   o.elements = options.elements;
   o.timoshenko = options.timoshenko;

@@ -72,7 +72,7 @@ Eigen::MatrixXd dynamic_stiffness_at(const MoritaArm& arm, double omega, int m, 
   twist.displacement(0, 0) = 1.0;
   twist.force(0, 1) = GJ;
   const Eigen::MatrixXd Db = analysis::chain(analysis::dynamic_stiffness(bend, a), m, false);  // nodes 0..m
-  const Eigen::MatrixXd Dt = analysis::chain(analysis::dynamic_stiffness(twist, a), m);       // nodes 1..m
+  const Eigen::MatrixXd Dt = analysis::chain(analysis::dynamic_stiffness(twist, a), m);        // nodes 1..m
   // Full dofs: (u_i, u'_i) for i = 0..m, then φ_i for i = 1..m.
   const Eigen::Index nb = 2 * (m + 1), n = nb + m, uE = nb - 2, pE = n - 1;
   Eigen::MatrixXd D = Eigen::MatrixXd::Zero(n, n);
@@ -135,8 +135,8 @@ std::vector<double> exact_free_motor_frequencies(const MoritaArm& arm, int count
     return analysis::sign_change_in(
         [&](double w) { return double(analysis::determinant_sign(dynamic_stiffness_at(arm, w, m, true))); }, lo, hi);
   };
-  return analysis::roots_by_count([&](double w) { return free_motor_count_below(arm, w); }, count,
-                                  frequency_scale(arm), refine);
+  return analysis::roots_by_count([&](double w) { return free_motor_count_below(arm, w); }, count, frequency_scale(arm),
+                                  refine);
 }
 
 }  // namespace flexarm::models::morita2002

@@ -25,7 +25,11 @@ ArmDescription full_arm(bool slider, bool motor, BeamTheory theory, bool torsion
   ArmDescription a;
   a.slider = {slider, 5.0, {}};
   a.motor = {motor, 0.137, {}};
-  a.beam = {theory, 0.85, 0.307, 5.43, theory == BeamTheory::timoshenko ? 2.0e4 : 0.0,
+  a.beam = {theory,
+            0.85,
+            0.307,
+            5.43,
+            theory == BeamTheory::timoshenko ? 2.0e4 : 0.0,
             theory == BeamTheory::timoshenko ? 1.0e-3 : 0.0};
   a.torsion = {torsion, 7.61, 4.11e-5};
   a.tip = {1.34, torsion ? 4.5e-3 : 0.0, torsion ? -0.05 : 0.0, torsion ? 0.13 : 0.0};
@@ -41,7 +45,9 @@ struct Case {
   [[nodiscard]] std::string name() const
   {
     return std::string(slider ? "slider " : "") + (motor ? "motor " : "") +
-           (theory == BeamTheory::euler_bernoulli ? "EB" : variant == models::TimoshenkoVariant::exact ? "T-exact" : "T-linear") +
+           (theory == BeamTheory::euler_bernoulli         ? "EB"
+            : variant == models::TimoshenkoVariant::exact ? "T-exact"
+                                                          : "T-linear") +
            (torsion ? " torsion" : "") + (deflection == Deflection::along_rotation ? " sigma=+1" : " sigma=-1");
   }
 };
@@ -110,14 +116,16 @@ TEST_CASE("arm: the mass matrix is the kinetic energy of the hubs, beam and tip 
       CHECK(M.row(q.s()).dot(bend) == Approx(sigma * (rho * f_int + m * fl)).epsilon(tol));
     }
     if (c.motor) {
-      CHECK(M(q.theta(), q.theta()) == Approx(a.motor.inertia + rho * l * l * l / 3 + rhoI * l + m * l * l).epsilon(tol));
+      CHECK(M(q.theta(), q.theta()) ==
+            Approx(a.motor.inertia + rho * l * l * l / 3 + rhoI * l + m * l * l).epsilon(tol));
       CHECK(M.row(q.theta()).dot(bend) == Approx(sigma * (rho * xf_int + rhoI * psi_int + m * l * fl)).epsilon(tol));
     }
     if (c.slider && c.motor) CHECK(M(q.s(), q.theta()) == Approx(rho * l * l / 2 + m * l).epsilon(tol));
     if (c.torsion) {
       const double ez = a.tip.com_offset;
-      CHECK(twist.dot(M * twist) ==
-            Approx(a.torsion.inertia_per_length * l * l * l / 3 + (m * ez * ez + a.tip.inertia_x) * l * l).epsilon(tol));
+      CHECK(
+          twist.dot(M * twist) ==
+          Approx(a.torsion.inertia_per_length * l * l * l / 3 + (m * ez * ez + a.tip.inertia_x) * l * l).epsilon(tol));
       CHECK(bend.dot(M * twist) == Approx(m * fl * ez * l).epsilon(tol));
       if (c.slider) CHECK(M.row(q.s()).dot(twist) == Approx(sigma * m * ez * l).epsilon(tol));
       if (c.motor) CHECK(M.row(q.theta()).dot(twist) == Approx(sigma * m * l * ez * l).epsilon(tol));
@@ -154,10 +162,9 @@ TEST_CASE("arm: a tip load's statics give root shear σλ and root moment σλl 
     if (c.motor) {
       // The linear Timoshenko element's curvature is constant: its root reading is the moment
       // at the first element's midpoint, λ(l − h/2) (O(h)); the others read λl exactly.
-      const double arm_of_moment =
-          c.variant == models::TimoshenkoVariant::linear && c.theory == BeamTheory::timoshenko
-              ? length - d.dofs.element_length() / 2
-              : length;
+      const double arm_of_moment = c.variant == models::TimoshenkoVariant::linear && c.theory == BeamTheory::timoshenko
+                                       ? length - d.dofs.element_length() / 2
+                                       : length;
       CHECK(read("root_moment") == Approx(sigma * lambda * arm_of_moment).epsilon(1e-9));
       CHECK(read("root_moment_reaction") == Approx(sigma * lambda * length).epsilon(1e-9));
     }
@@ -166,8 +173,7 @@ TEST_CASE("arm: a tip load's statics give root shear σλ and root moment σλl 
   }
 }
 
-TEST_CASE("arm: Morita's and Endo's configs as model: arm reproduce model: morita2002 and model: endo",
-          "[models][arm]")
+TEST_CASE("arm: Morita's and Endo's configs as model: arm reproduce model: morita2002 and model: endo", "[models][arm]")
 {
   // Same builder, so the same matrices up to the sign of w (Morita counts it against θ: every
   // beam coordinate flips), and the same traces: θ, s, the contact force and the commands to
@@ -180,10 +186,10 @@ TEST_CASE("arm: Morita's and Endo's configs as model: arm reproduce model: morit
     const auto a = test_support::run(preset.spec->build(), preset.simulation);
     const auto b = test_support::run(general.spec->build(), general.simulation);
     REQUIRE(a.rows.size() == b.rows.size());
-    for (const auto& [p, g, sign] : {std::tuple{"theta", "theta", 1.0}, std::tuple{"contact_force", "contact_force", 1.0},
-                                     std::tuple{"tau", "tau_m", 1.0}, std::tuple{"w_tip", "w_tip", -1.0},
-                                     std::tuple{"phi_tip", "phi_tip", -1.0},
-                                     std::tuple{"root_moment_reaction", "root_moment_reaction", -1.0}}) {
+    for (const auto& [p, g, sign] :
+         {std::tuple{"theta", "theta", 1.0}, std::tuple{"contact_force", "contact_force", 1.0},
+          std::tuple{"tau", "tau_m", 1.0}, std::tuple{"w_tip", "w_tip", -1.0}, std::tuple{"phi_tip", "phi_tip", -1.0},
+          std::tuple{"root_moment_reaction", "root_moment_reaction", -1.0}}) {
       INFO(p);
       double worst = 0.0, scale = 0.0;
       for (std::size_t k = 0; k < a.rows.size(); ++k) {

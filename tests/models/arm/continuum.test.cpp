@@ -57,10 +57,8 @@ double bisect(const std::function<double(double)>& f, double a, double b)
   REQUIRE(fa * f(b) < 0.0);
   while (b - a > 1e-14 * b) {
     const double m = 0.5 * (a + b), fm = f(m);
-    if ((fm < 0.0) == (fa < 0.0))
-      a = m, fa = fm;
-    else
-      b = m;
+    if ((fm < 0.0) == (fa < 0.0)) a = m, fa = fm;
+    else b = m;
   }
   return 0.5 * (a + b);
 }
@@ -316,8 +314,7 @@ TEST_CASE("ContinuumClosedLoop: members_for at high frequencies", "[models][arm]
   for (double w : {1e5, 1e6, 3e6, 1e7, 1e8}) check_members(loop, w);
 }
 
-TEST_CASE("ContinuumClosedLoop: members_for follows torsion's and Timoshenko's wavenumbers",
-          "[models][arm][continuum]")
+TEST_CASE("ContinuumClosedLoop: members_for follows torsion's and Timoshenko's wavenumbers", "[models][arm][continuum]")
 {
   const auto check = [](const ContinuumClosedLoop& loop, double w, double k) {
     const int m = loop.members_for(w);

@@ -63,7 +63,7 @@ TEST_CASE("Section constants of a rectangle and of a tube, by hand", "[cross_sec
   s.width = 0.02;
   s.thickness = 0.002;
   const SectionConstants r = section_constants(s, 0.3);
-  CHECK(r.area == Approx(4e-5).epsilon(1e-15));                     // w t
+  CHECK(r.area == Approx(4e-5).epsilon(1e-15));                      // w t
   CHECK(r.second_moment == Approx(1.3333333333e-11).epsilon(1e-9));  // w t³/12 = 0.02 · 8e-9 / 12
   CHECK(r.polar_moment == Approx(1.3466666667e-9).epsilon(1e-9));    // w t (w² + t²)/12 = 4e-5 · 4.04e-4 / 12
   // J = β(10) a b³ = 0.3123250 · 0.02 · 8e-9 (β(10) = 1/3 − 0.21008296/10 to 1e-13)
@@ -85,9 +85,9 @@ TEST_CASE("Section constants of a rectangle and of a tube, by hand", "[cross_sec
   const double nu = poisson_ratio(210e9, 80e9);
   CHECK(nu == Approx(0.3125).epsilon(1e-15));
   const SectionConstants c = section_constants(t, nu);
-  CHECK(c.area == Approx(pi / 4 * 1.44e-4).epsilon(1e-14));                    // π(D² − d²)/4
-  CHECK(c.second_moment == Approx(pi / 64 * 9.4464e-8).epsilon(1e-14));        // π(D⁴ − d⁴)/64
-  CHECK(c.torsion_constant == Approx(pi / 32 * 9.4464e-8).epsilon(1e-14));     // = I_p
+  CHECK(c.area == Approx(pi / 4 * 1.44e-4).epsilon(1e-14));                 // π(D² − d²)/4
+  CHECK(c.second_moment == Approx(pi / 64 * 9.4464e-8).epsilon(1e-14));     // π(D⁴ − d⁴)/64
+  CHECK(c.torsion_constant == Approx(pi / 32 * 9.4464e-8).epsilon(1e-14));  // = I_p
   CHECK(c.polar_moment == Approx(c.torsion_constant).epsilon(1e-15));
   // Cowper, m = 0.8: 6 · 1.3125 · 2.6896 / (8.875 · 2.6896 + 23.75 · 0.64) = 21.18060 / 39.07020
   CHECK(c.shear_coefficient == Approx(21.18060 / 39.07020).epsilon(1e-6));
@@ -105,8 +105,8 @@ TEST_CASE("arm.section: the aluminium strip's constants, derived by hand", "[cro
   // E = 70 GPa, G = 26 GPa, so ν = 70/52 − 1 = 0.346154.
   auto d = derived(strip);
   CHECK(d.at("nu") == Approx(70.0 / 52.0 - 1.0).epsilon(1e-15));
-  CHECK(d.at("arm.mass_per_length") == Approx(0.108).epsilon(1e-14));       // 2700 · 4e-5
-  CHECK(d.at("arm.bending_stiffness") == Approx(0.9333333333).epsilon(1e-9));  // 70e9 · 1.33333e-11
+  CHECK(d.at("arm.mass_per_length") == Approx(0.108).epsilon(1e-14));                          // 2700 · 4e-5
+  CHECK(d.at("arm.bending_stiffness") == Approx(0.9333333333).epsilon(1e-9));                  // 70e9 · 1.33333e-11
   CHECK(d.at("arm.torsional_stiffness") == Approx(26e9 * 0.3123250 * 1.6e-10).epsilon(1e-6));  // G β(10) a b³ = 1.29927
   CHECK(d.at("arm.torsional_inertia_per_length") == Approx(2700 * 1.3466666667e-9).epsilon(1e-9));  // 3.636e-6
   // κ = 10 · 1.346154/(12 + 11 · 0.346154) = 0.851582; κGA = 0.851582 · 26e9 · 4e-5 = 885 645 N
@@ -128,7 +128,8 @@ TEST_CASE("arm.section refuses a constant given twice, a degenerate section and 
   CHECK_THROWS_WITH(load_scenario(strip, {"arm.bending_stiffness=1"}),
                     Contains("--set arm.bending_stiffness: is derived from the section") && Contains("arm.section") &&
                         Contains("arm.youngs_modulus"));
-  CHECK_THROWS_WITH(load_scenario(strip, {"arm.mass_per_length=0.1"}), Contains("arm.section") && Contains("arm.density"));
+  CHECK_THROWS_WITH(load_scenario(strip, {"arm.mass_per_length=0.1"}),
+                    Contains("arm.section") && Contains("arm.density"));
   CHECK_THROWS_WITH(load_scenario(strip, {"arm.torsional_stiffness=1"}), Contains("not both"));
   // ν = 70/(2 · 10) − 1 = 2.5 (G in the wrong unit, or a typo).
   CHECK_THROWS_WITH(load_scenario(strip, {"arm.shear_modulus=10e9"}),

@@ -51,8 +51,10 @@ TEST_CASE("endo: the mass matrix is the kinetic energy of Section II.A", "[model
         for (int g = 0; g < 5; ++g) {
           const double x = (e + 0.5 * (1 + gauss[g])) * h, wgt = 0.5 * h * weight[g];
           const Eigen::VectorXd none = Eigen::VectorXd::Zero(n), no_input = Eigen::VectorXd::Zero(2);
-          const double w = dae::evaluate(models::arm::displacement_at(d, x), beam, none, none, no_input, Eigen::VectorXd::Zero(1));
-          const double phi = dae::evaluate(models::arm::rotation_at(d, x), beam, none, none, no_input, Eigen::VectorXd::Zero(1));
+          const double w =
+              dae::evaluate(models::arm::displacement_at(d, x), beam, none, none, no_input, Eigen::VectorXd::Zero(1));
+          const double phi =
+              dae::evaluate(models::arm::rotation_at(d, x), beam, none, none, no_input, Eigen::VectorXd::Zero(1));
           by_s += wgt * rho * w;
           by_theta += wgt * (rho * x * w + Ir * phi);
         }

@@ -92,7 +92,8 @@ TEST_CASE("endo: the exact-stiffness element's statics equal eq. (3) at every no
   }
 }
 
-TEST_CASE("endo: the linear element's static rotations are exact at the nodes, its deflections O(h^2)", "[models][endo]")
+TEST_CASE("endo: the linear element's static rotations are exact at the nodes, its deflections O(h^2)",
+          "[models][endo]")
 {
   // One-point shear integration: no locking. Under end loads the element's nodal rotations
   // come out exact (its curvature is the element mean of the linear exact one), while the
@@ -140,7 +141,8 @@ TEST_CASE("endo: the step's closed loop settles at eq. (3) and is exponentially 
   const analysis::LinearClosedLoop loop(m.system, *m.controller, m.instrument);
   const analysis::LinearClosedLoop::State eq = loop.equilibrium();
   const DesiredState d = desired_state(endo_arm(), -100.0, 0.1);
-  CHECK(analysis::LinearClosedLoop::read(m.system.reading("contact_force").functional, eq) == Approx(100.0).epsilon(1e-8));
+  CHECK(analysis::LinearClosedLoop::read(m.system.reading("contact_force").functional, eq) ==
+        Approx(100.0).epsilon(1e-8));
   CHECK(analysis::LinearClosedLoop::read(m.system.reading("s").functional, eq) == Approx(0.1).epsilon(1e-10));
   CHECK(analysis::LinearClosedLoop::read(m.system.reading("theta").functional, eq) == Approx(d.theta_d).epsilon(1e-10));
   double abscissa = -1e300;
@@ -154,8 +156,8 @@ TEST_CASE("endo: the step's closed loop settles at eq. (3) and is exponentially 
   CHECK(last[tr.col("s")] == Approx(0.1).epsilon(1e-6));
   CHECK(last[tr.col("theta")] == Approx(d.theta_d).epsilon(1e-6));
   CHECK(std::abs(last[tr.col("contact_force_filtered")] - 100.0) < 1e-3);
-  std::cout << "endo step: force error decay rate " << tr.summary.decay_rate << " 1/s (fit over t = "
-            << tr.summary.decay_from << "-" << tr.summary.decay_to << " s)\n";
+  std::cout << "endo step: force error decay rate " << tr.summary.decay_rate
+            << " 1/s (fit over t = " << tr.summary.decay_from << "-" << tr.summary.decay_to << " s)\n";
   // The hub loops' poles: −4 (double, k₃ = 16, k₄ = 8) and −4.28 ± 0.70i.
   CHECK(tr.summary.decay_rate > 3.0);
   CHECK(tr.summary.decay_rate < 5.0);
@@ -201,10 +203,11 @@ tip_body: {mass: 0.5}
     const auto sc = config::parse_scenario(base + controller, "endo.yaml");
     return dynamic_cast<const Endo&>(*sc.spec).gains;
   };
-  const BoundaryGains plain = gains_of("controller: {type: boundary, k1: 1, k2: 0.2, k3: 16, k4: 8, k5: 1, k6: 0.2, k7: 16, k8: 8}");
-  const BoundaryGains tilde = gains_of(
-      "controller: {type: boundary, k1_tilde: 2, k2_tilde: 0.4, k3_tilde: 32, k4_tilde: 16, k5_tilde: 0.25, "
-      "k6_tilde: 0.05, k7_tilde: 4, k8_tilde: 2}");
+  const BoundaryGains plain =
+      gains_of("controller: {type: boundary, k1: 1, k2: 0.2, k3: 16, k4: 8, k5: 1, k6: 0.2, k7: 16, k8: 8}");
+  const BoundaryGains tilde =
+      gains_of("controller: {type: boundary, k1_tilde: 2, k2_tilde: 0.4, k3_tilde: 32, k4_tilde: 16, k5_tilde: 0.25, "
+               "k6_tilde: 0.05, k7_tilde: 4, k8_tilde: 2}");
   for (std::size_t i = 0; i < 8; ++i) CHECK(tilde[i] == Approx(plain[i]));
 
   // k₁k₄ = 0.5 < k₂k₃ = 16: refused, then allowed on request.

@@ -21,8 +21,7 @@ TEST_CASE("Closed forms (16)-(18) with the paper's Section 5 parameters", "[mode
   CHECK(d.root_moment_d == Approx(1.7));      // EI w_d''(0) = L f_d
   CHECK(d.torsion_moment_d == Approx(0.26));  // GJ φ_d'(0) = l_z f_d
   // The constraint (4) holds at the desired state.
-  CHECK(arm.length * d.theta_d - d.w_tip_d - arm.tip.contact_offset * d.phi_tip_d ==
-        Approx(0.0).margin(1e-15));
+  CHECK(arm.length * d.theta_d - d.w_tip_d - arm.tip.contact_offset * d.phi_tip_d == Approx(0.0).margin(1e-15));
   // The paper prints θ_d = 0.0693 rad, EIw_d''(0) = 1.76 N·m, GJφ_d'(0) = −0.260 N·m; its
   // formulas give the values above (docs/validation.md discusses the difference).
 }
@@ -57,7 +56,8 @@ TEST_CASE("FE static solution equals (16)-(18) at every node for any N", "[model
   }
 }
 
-TEST_CASE("equilibrium compares the root moment at the root, wherever the gauge is", "[models][morita2002][closed_forms]")
+TEST_CASE("equilibrium compares the root moment at the root, wherever the gauge is",
+          "[models][morita2002][closed_forms]")
 {
   // EI w_d'' is linear, so a gauge at r_g reads L − r_g times f_d; the closed form (16)–(18)
   // gives the root value L f_d, and so must the FE column beside it.

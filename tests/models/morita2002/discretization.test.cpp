@@ -42,28 +42,27 @@ TEST_CASE("Assembled M reproduces the kinetic energy (5) of an exactly represent
   const double a = 0.7, b = -0.4, c = 0.9, L = arm.length;
   const double rho = arm.mass_per_length, ez = arm.tip.com_offset;
   const double integral = L * L * L / 3 + a * a * std::pow(L, 5) / 5 + b * b * std::pow(L, 7) / 7 -
-                          2 * a * std::pow(L, 4) / 4 - 2 * b * std::pow(L, 5) / 5 +
-                          2 * a * b * std::pow(L, 6) / 6;
+                          2 * a * std::pow(L, 4) / 4 - 2 * b * std::pow(L, 5) / 5 + 2 * a * b * std::pow(L, 6) / 6;
   const double wE = a * L * L + b * L * L * L;
   const double T = 0.5 * arm.motor_inertia + 0.5 * rho * integral +
                    0.5 * arm.torsional_inertia_per_length * c * c * L * L * L / 3 +
-                   0.5 * arm.tip.mass * std::pow(L - wE - ez * c * L, 2) +
-                   0.5 * arm.tip.inertia_x * c * c * L * L;
-  for (auto torsion : {flexarm::models::morita2002::TorsionElement::linear, flexarm::models::morita2002::TorsionElement::quadratic})
-  for (int N : {1, 3, 8}) {
-    const auto d = assemble_morita(arm, {N, torsion});
-    Eigen::VectorXd v = Eigen::VectorXd::Zero(d.dofs.n_dofs());
-    v[d.dofs.theta()] = 1.0;
-    for (int i = 1; i <= N; ++i) {
-      const double r = d.dofs.node_position(i);
-      v[d.dofs.w(i)] = a * r * r + b * r * r * r;
-      v[d.dofs.slope(i)] = 2 * a * r + 3 * b * r * r;
-      v[d.dofs.twist(i)] = c * r;
-      if (d.dofs.twist_mid(i - 1) >= 0) v[d.dofs.twist_mid(i - 1)] = c * (r - 0.5 * d.dofs.element_length());
+                   0.5 * arm.tip.mass * std::pow(L - wE - ez * c * L, 2) + 0.5 * arm.tip.inertia_x * c * c * L * L;
+  for (auto torsion :
+       {flexarm::models::morita2002::TorsionElement::linear, flexarm::models::morita2002::TorsionElement::quadratic})
+    for (int N : {1, 3, 8}) {
+      const auto d = assemble_morita(arm, {N, torsion});
+      Eigen::VectorXd v = Eigen::VectorXd::Zero(d.dofs.n_dofs());
+      v[d.dofs.theta()] = 1.0;
+      for (int i = 1; i <= N; ++i) {
+        const double r = d.dofs.node_position(i);
+        v[d.dofs.w(i)] = a * r * r + b * r * r * r;
+        v[d.dofs.slope(i)] = 2 * a * r + 3 * b * r * r;
+        v[d.dofs.twist(i)] = c * r;
+        if (d.dofs.twist_mid(i - 1) >= 0) v[d.dofs.twist_mid(i - 1)] = c * (r - 0.5 * d.dofs.element_length());
+      }
+      INFO("N = " << N);
+      CHECK(0.5 * v.dot(d.system.M * v) == Approx(T).epsilon(1e-13));
     }
-    INFO("N = " << N);
-    CHECK(0.5 * v.dot(d.system.M * v) == Approx(T).epsilon(1e-13));
-  }
 }
 
 TEST_CASE("Contact row and sensors follow the paper's conventions", "[models][morita2002][discretization]")
@@ -116,7 +115,8 @@ TEST_CASE("Assembly storage grows linearly with the element count", "[models][mo
   CHECK(large.system.K.nonZeros() < 30 * 10000);
 }
 
-TEST_CASE("Rayleigh damping: locked-hub modes have zeta = alpha/(2 omega) + beta omega/2", "[models][morita2002][discretization]")
+TEST_CASE("Rayleigh damping: locked-hub modes have zeta = alpha/(2 omega) + beta omega/2",
+          "[models][morita2002][discretization]")
 {
   const auto arm = test_support::morita_arm();
   flexarm::models::morita2002::MoritaDiscretizationOptions options{4};

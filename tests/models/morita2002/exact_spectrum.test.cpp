@@ -16,7 +16,7 @@ namespace {
 /// FE frequencies with the motor locked (θ = 0) and the tip on the surface.
 std::vector<double> locked_motor_fe(const MoritaArm& arm, int N, TorsionElement torsion, int count)
 {
-  return analysis::constrained_modes(assemble_morita(arm, {N, torsion}).system, {0}  /* θ */, count);
+  return analysis::constrained_modes(assemble_morita(arm, {N, torsion}).system, {0} /* θ */, count);
 }
 
 }  // namespace
@@ -99,7 +99,8 @@ double order(const std::vector<std::vector<double>>& table, std::size_t row, std
 
 }  // namespace
 
-TEST_CASE("FE frequencies with the motor locked converge to the exact roots like h^4", "[models][morita2002][exact_spectrum]")
+TEST_CASE("FE frequencies with the motor locked converge to the exact roots like h^4",
+          "[models][morita2002][exact_spectrum]")
 {
   // Hermite bending and the default quadratic torsion elements are both fourth order in ω².
   // Rows: N = 2, 4, …, 64; the asymptotic range starts near N = 8 (mode 4 at N = 4 is not
@@ -114,13 +115,15 @@ TEST_CASE("FE frequencies with the motor locked converge to the exact roots like
   for (std::size_t i = 0; i < 4; ++i) CHECK(table.back()[i] < 1e-5);
 }
 
-TEST_CASE("With linear torsion elements the torsion-bar mode converges like h^2", "[models][morita2002][exact_spectrum]")
+TEST_CASE("With linear torsion elements the torsion-bar mode converges like h^2",
+          "[models][morita2002][exact_spectrum]")
 {
   // Mode 7 is the torsion-bar mode (docs/validation.md): second order with two-node bars,
   // while the bending-dominated modes stay fourth order.
   const auto table = convergence(TorsionElement::linear, 7);
   for (std::size_t row = 3; row <= 4; ++row) {  // N = 16, 32
-    INFO("N = " << (2 << row) << ": mode 7 order " << order(table, row, 6) << ", mode 1 order " << order(table, row, 0));
+    INFO("N = " << (2 << row) << ": mode 7 order " << order(table, row, 6) << ", mode 1 order "
+                << order(table, row, 0));
     CHECK(order(table, row, 6) > 1.8);
     CHECK(order(table, row, 6) < 2.2);
     CHECK(order(table, row, 0) > 3.8);
@@ -133,7 +136,7 @@ TEST_CASE("Exact locked-motor roots: counted by Wittrick-Williams, equal to a 50
   // tests/reference/morita_locked_roots.py: the characteristic determinant in 50-digit
   // arithmetic (mpmath), independent of the C++.
   const double reference[12] = {13.854125803766724586, 90.260293757628852556, 291.37663844098540461,
-                                607.35253051487124651, 1038.2305449779750741,  1583.999605699287862,
+                                607.35253051487124651, 1038.2305449779750741, 1583.999605699287862,
                                 1590.512100516578115,  2244.6884805323520987, 3020.2680593491228739,
                                 3180.8294796847538445, 3910.7487071499196051, 4771.1949891795492589};
   const auto arm = test_support::morita_arm();

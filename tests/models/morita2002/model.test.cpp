@@ -65,7 +65,8 @@ TEST_CASE("A modal arm converges to the full FE model as modes are added", "[mod
   // multiplier carries every mode, so it converges slowest; θ and the low-passed force fast.
   Morita2002 full;
   const Trace reference = run_exact(full, 1.0);
-  std::cout << "\nmodal arm vs full FE (N = 16, PDS step, 1 s, exact in time)\n  k   theta [rad]   f raw [N]   f low-passed [N]\n";
+  std::cout << "\nmodal arm vs full FE (N = 16, PDS step, 1 s, exact in time)\n  k   theta [rad]   f raw [N]   f "
+               "low-passed [N]\n";
   std::vector<double> theta, raw, filtered;
   for (int k = 1; k <= 12; ++k) {
     Morita2002 modal;
@@ -90,8 +91,10 @@ TEST_CASE("discretization.modes is checked against the arm", "[models][morita200
   const std::string sixteen = "discretization.elements=16";
   CHECK_THROWS_WITH(config::load_scenario(pds, {sixteen, "discretization.modes=0"}),
                     Catch::Contains("--set discretization.modes: must be in [1, 64]"));
-  CHECK_THROWS_WITH(config::load_scenario(pds, {sixteen, "discretization.modes=65"}), Catch::Contains("must be in [1, 64]"));
-  CHECK(config::load_scenario(pds, {sixteen, "discretization.modes=64"}).model_as<Morita2002>().discretization.modes == 64);
+  CHECK_THROWS_WITH(config::load_scenario(pds, {sixteen, "discretization.modes=65"}),
+                    Catch::Contains("must be in [1, 64]"));
+  CHECK(config::load_scenario(pds, {sixteen, "discretization.modes=64"}).model_as<Morita2002>().discretization.modes ==
+        64);
   CHECK(config::load_scenario(pds, {"discretization.modes=all"}).model_as<Morita2002>().discretization.modes == 0);
   CHECK_THROWS_WITH(config::load_scenario(pds, {"discretization.modes=some"}), Catch::Contains("expected an integer"));
   const auto four = test_support::morita_scenario("pds_step_4modes.yaml");
@@ -121,7 +124,8 @@ TEST_CASE("damping.modal_ratio: every locked-hub mode of the modal arm has that 
   }
   CHECK(checked == S.n_dofs() - 2);  // θ locked, one constraint
   // Undamped otherwise: without the key, C is zero.
-  const auto plain = test_support::morita_scenario("pds_step.yaml", {"discretization.elements=8", "discretization.modes=6"});
+  const auto plain =
+      test_support::morita_scenario("pds_step.yaml", {"discretization.elements=8", "discretization.modes=6"});
   CHECK(plain.spec->build().system.C.nonZeros() == 0);
 }
 
@@ -142,7 +146,8 @@ TEST_CASE("A Timoshenko arm of huge shear stiffness reproduces Morita's Euler-Be
   for (const char* column : {"theta", "contact_force", "root_moment_gauge", "root_moment_reaction", "torsion_moment",
                              "w_tip", "phi_tip", "lyapunov"}) {
     const double scale = std::max(1e-3, std::abs(a.rows.back()[a.col(column)]));
-    INFO(column << ": max |Euler-Bernoulli - Timoshenko| = " << max_difference(a, b, column) << " (scale " << scale << ")");
+    INFO(column << ": max |Euler-Bernoulli - Timoshenko| = " << max_difference(a, b, column) << " (scale " << scale
+                << ")");
     CHECK(max_difference(a, b, column) <= 1e-6 * scale);
   }
   // A real shear stiffness changes the answer (the check above is not vacuous): κGA = 100 EI/L².

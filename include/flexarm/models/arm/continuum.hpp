@@ -23,7 +23,7 @@ struct ArmDiscretization;
 /// at r_g reads EI w''(r_g).
 struct ContinuumArm {
   ArmDescription arm;
-  double stiffness_damping = 0.0;       ///< β [s]
+  double stiffness_damping = 0.0;        ///< β [s]
   std::optional<double> gauge_position;  ///< r_g [m]
 };
 
@@ -100,7 +100,7 @@ class ContinuumClosedLoop {
   std::shared_ptr<const ContinuumArm> arm_;
   std::vector<Output> outputs_;
   // The law, bound: u[actuator_of[i]] = c0[i] + Σ_r gain(i, r) · reading[r].
-  std::vector<int> commanded_;               ///< actuator (0 slider, 1 motor) of each command
+  std::vector<int> commanded_;  ///< actuator (0 slider, 1 motor) of each command
   std::vector<std::string> law_readings_;
   Eigen::MatrixXd gain_;
   Eigen::VectorXd c0_;

@@ -20,7 +20,7 @@ enum class Drive { actuated, locked, prescribed };
 
 struct HubDrive {
   Drive drive = Drive::actuated;
-  dae::MotionPtr motion;  ///< for Drive::prescribed
+  dae::MotionPtr motion;      ///< for Drive::prescribed
   std::string location = {};  ///< "file:line:column: motor.motion" (or "--set …"), for messages
 };
 

@@ -51,10 +51,10 @@ struct ArmDofMap {
 };
 
 struct ArmDiscretizationOptions {
-  int elements = 16;  ///< N ≥ 1
+  int elements = 16;                                        ///< N ≥ 1
   TimoshenkoVariant timoshenko = TimoshenkoVariant::exact;  ///< with BeamTheory::timoshenko
-  TorsionElement torsion = TorsionElement::quadratic;        ///< with torsion
-  RayleighDamping damping;  ///< on the beam's coordinates (not the hubs')
+  TorsionElement torsion = TorsionElement::quadratic;       ///< with torsion
+  RayleighDamping damping;                                  ///< on the beam's coordinates (not the hubs')
   /// Where a strain gauge reads the bending moment (reading root_moment_gauge), 0 ≤ r_g ≤ l;
   /// none: no gauge.
   std::optional<double> gauge_position;

@@ -32,9 +32,9 @@ struct ArmModel final : ModelSpec {
   MomentSensor moment_sensor = MomentSensor::consistent_reaction;
   endo::BoundaryGains boundary_gains{};  ///< the paper's k_i (per unit M and J)
   endo::Cancellation cancellation = endo::Cancellation::consistent_reaction;
-  double desired_force = 0.0;            ///< f_d [N], positive pushes
-  double desired_slider_position = 0.0;  ///< s_d [m], boundary control
-  double force_filter_bandwidth = 200.0; ///< ω_c of contact_force_filtered [rad/s]
+  double desired_force = 0.0;             ///< f_d [N], positive pushes
+  double desired_slider_position = 0.0;   ///< s_d [m], boundary control
+  double force_filter_bandwidth = 200.0;  ///< ω_c of contact_force_filtered [rad/s]
 
   /// The FE model (assemble_arm), the desired statics from the FE static solve (contact force
   /// f_d; the controlled actuators free; locked hubs at 0, the slider at s_d under boundary

@@ -24,12 +24,12 @@ using BoundaryGains = std::array<double, 8>;
 /// may differ from the plant's, Fig. 2(f)), the desired contact multiplier λ_d and slider
 /// position s_d, and θ_d from eq. (3) with its own constants.
 struct BoundaryTarget {
-  double lambda_d = 0.0;     ///< [N]
-  double s_d = 0.0;          ///< [m]
-  double theta_d = 0.0;      ///< [rad], eq. (3) with the controller's K and EI
-  double length = 0.0;       ///< l [m]
-  double shear_scale = 1.0;  ///< K_controller / K_plant: its shear-force estimate per strain-gauge reading
-  double moment_scale = 1.0; ///< EI_controller / EI_plant
+  double lambda_d = 0.0;      ///< [N]
+  double s_d = 0.0;           ///< [m]
+  double theta_d = 0.0;       ///< [rad], eq. (3) with the controller's K and EI
+  double length = 0.0;        ///< l [m]
+  double shear_scale = 1.0;   ///< K_controller / K_plant: its shear-force estimate per strain-gauge reading
+  double moment_scale = 1.0;  ///< EI_controller / EI_plant
 };
 
 /// Which reading the commands F_s = F − Kw'(0), τ_m = τ − EIφ'(0) subtract.

@@ -12,13 +12,13 @@ namespace flexarm::models::endo {
 /// K w_d'(0) = λ_d), root moment EI φ_d'(0) = λ_d l, and at rest the hubs hold F_s = −λ_d,
 /// τ_m = −λ_d l.
 struct DesiredState {
-  double lambda_d = 0.0;         ///< λ_d [N]
-  double s_d = 0.0;              ///< [m]
-  double theta_d = 0.0;          ///< [rad]
-  double root_shear_d = 0.0;     ///< K w_d'(0) [N]
-  double root_moment_d = 0.0;    ///< EI φ_d'(0) [N·m]
-  double w_tip_d = 0.0;          ///< w_d(l) [m]
-  double rotation_tip_d = 0.0;   ///< φ_d(l) [rad]
+  double lambda_d = 0.0;        ///< λ_d [N]
+  double s_d = 0.0;             ///< [m]
+  double theta_d = 0.0;         ///< [rad]
+  double root_shear_d = 0.0;    ///< K w_d'(0) [N]
+  double root_moment_d = 0.0;   ///< EI φ_d'(0) [N·m]
+  double w_tip_d = 0.0;         ///< w_d(l) [m]
+  double rotation_tip_d = 0.0;  ///< φ_d(l) [rad]
 
   EndoArm arm;
   [[nodiscard]] double w(double x) const;    ///< w_d(x) [m]

@@ -17,10 +17,10 @@ struct ControllerConstants {
 /// The model section of a `model: endo` config (docs/config.md), as plain data.
 struct Endo final : ModelSpec {
   EndoArm arm = endo_arm();
-  double desired_force = 100.0;         ///< f_d = −λ_d [N], positive pushes
-  double desired_slider_position = 0.1; ///< s_d [m]
+  double desired_force = 100.0;          ///< f_d = −λ_d [N], positive pushes
+  double desired_slider_position = 0.1;  ///< s_d [m]
   EndoDiscretizationOptions discretization;
-  BoundaryGains gains{};                ///< the paper's k_i (k̃_i = M k_i, J k_i)
+  BoundaryGains gains{};  ///< the paper's k_i (k̃_i = M k_i, J k_i)
   ControllerConstants controller_constants;
   Cancellation cancellation = Cancellation::consistent_reaction;
   /// false: `controller: {type: none}`, no control law (every hub locked, prescribed or free).

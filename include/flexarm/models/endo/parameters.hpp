@@ -10,19 +10,19 @@ namespace flexarm::models::endo {
 /// point mass is held on the surface: lθ + w(l) + s = 0. The section enters only through
 /// EI = E·I and K = κ·G·A.
 struct EndoArm {
-  double length = 0.0;           ///< l [m], > 0
-  double mass_per_length = 0.0;  ///< ρ [kg/m], > 0
+  double length = 0.0;                     ///< l [m], > 0
+  double mass_per_length = 0.0;            ///< ρ [kg/m], > 0
   double rotary_inertia_per_length = 0.0;  ///< I_ρ [kg·m], > 0
-  double youngs_modulus = 0.0;   ///< E [Pa], > 0
-  double shear_modulus = 0.0;    ///< G [Pa], > 0
-  double area = 0.0;             ///< A [m²], > 0
-  double second_moment = 0.0;    ///< I [m⁴], > 0
-  double shear_coefficient = 0.0;  ///< κ [-], > 0
-  double slider_mass = 0.0;      ///< M [kg], > 0
-  double motor_inertia = 0.0;    ///< J [kg·m²], > 0
-  double tip_mass = 0.0;         ///< m [kg], ≥ 0
+  double youngs_modulus = 0.0;             ///< E [Pa], > 0
+  double shear_modulus = 0.0;              ///< G [Pa], > 0
+  double area = 0.0;                       ///< A [m²], > 0
+  double second_moment = 0.0;              ///< I [m⁴], > 0
+  double shear_coefficient = 0.0;          ///< κ [-], > 0
+  double slider_mass = 0.0;                ///< M [kg], > 0
+  double motor_inertia = 0.0;              ///< J [kg·m²], > 0
+  double tip_mass = 0.0;                   ///< m [kg], ≥ 0
 
-  [[nodiscard]] double bending_stiffness() const { return youngs_modulus * second_moment; }  ///< EI [N·m²]
+  [[nodiscard]] double bending_stiffness() const { return youngs_modulus * second_moment; }          ///< EI [N·m²]
   [[nodiscard]] double shear_stiffness() const { return shear_coefficient * shear_modulus * area; }  ///< K = κGA [N]
 };
 

@@ -11,12 +11,12 @@ using TipBody = arm::TipBody;
 /// One-link arm clamped on a motor shaft, bending (Euler–Bernoulli) and torsion, rigid tip
 /// body, tip point R held on the surface Y = 0 (Morita eq. (4): Lθ − w_E − l_z φ_E = 0).
 struct MoritaArm {
-  double length = 0.0;           ///< L [m], > 0
-  double mass_per_length = 0.0;  ///< ρ [kg/m], > 0
+  double length = 0.0;                        ///< L [m], > 0
+  double mass_per_length = 0.0;               ///< ρ [kg/m], > 0
   double torsional_inertia_per_length = 0.0;  ///< ρκ² [kg·m], > 0
-  double bending_stiffness = 0.0;    ///< EI [N·m²], > 0
-  double torsional_stiffness = 0.0;  ///< GJ [N·m²], > 0
-  double motor_inertia = 0.0;        ///< J_m [kg·m²], > 0
+  double bending_stiffness = 0.0;             ///< EI [N·m²], > 0
+  double torsional_stiffness = 0.0;           ///< GJ [N·m²], > 0
+  double motor_inertia = 0.0;                 ///< J_m [kg·m²], > 0
   TipBody tip;
   /// For a Timoshenko bending beam only (discretization.beam: timoshenko): κGA [N], > 0, and
   /// the sections' rotary inertia ρI [kg·m], ≥ 0 (Morita's Euler–Bernoulli arm has neither).

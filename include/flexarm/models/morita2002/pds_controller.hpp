@@ -48,7 +48,8 @@ class PdsController final : public control::Controller {
 
   void command(double /*t*/, const ConstVector& m, const ConstVector& /*x*/, Vector u) const override
   {
-    u[0] = -gains_.kp * (m[0] - theta_d_) - gains_.kd * m[1] - gains_.ks * (load_sign_ * m[2] - root_moment_d_) + root_moment_d_;
+    u[0] = -gains_.kp * (m[0] - theta_d_) - gains_.kd * m[1] - gains_.ks * (load_sign_ * m[2] - root_moment_d_) +
+           root_moment_d_;
   }
 
   void linearize(double /*t*/, const ConstVector& /*m*/, const ConstVector& /*x*/,
