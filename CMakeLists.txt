@@ -49,7 +49,8 @@ add_library(flexarm
   src/analysis/laplace_response.cpp
   src/analysis/linear_closed_loop.cpp
   src/analysis/reduction.cpp
-  src/models/arm_options.cpp
+  src/models/structural_damping.cpp
+  src/models/modal_arm.cpp
   src/models/arm/continuum.cpp
   src/models/arm/discretization.cpp
   src/models/arm/model.cpp
@@ -84,7 +85,7 @@ find_package(yaml-cpp REQUIRED)
 add_library(flexarm_config
   src/config/section.cpp
   src/config/load_scenario.cpp
-  src/config/arm_options.cpp
+  src/config/arm_keys.cpp
   src/models/morita2002/config.cpp
   src/models/endo/config.cpp
   src/models/arm/config.cpp)

@@ -10,7 +10,6 @@
 #include <unistd.h>
 
 #include "flexarm/error.hpp"
-#include "flexarm/models/arm_options.hpp"
 #include "flexarm/simulate.hpp"
 #include "flexarm/trace/columns.hpp"
 
@@ -18,7 +17,6 @@ namespace flexarm {
 
 namespace {
 
-using models::format_number;
 
 }  // namespace
 
@@ -45,17 +43,16 @@ std::string format_bytes(double b)
     b /= 1000.0;
     ++i;
   }
-  return format_number((b >= 100 && b < 1e6) || i == 0 ? "%.0f" : "%.3g", b) + " " +
-         unit[i];  // 1e+12 EB, not 13 digits
+  return formatted((b >= 100 && b < 1e6) || i == 0 ? "%.0f" : "%.3g", b) + " " + unit[i];  // 1e+12 EB, not 13 digits
 }
 
 std::string format_duration(double s)
 {
   if (s < 1.0) return "under a second";
-  if (s < 90.0) return format_number("about %.0f s", s);
-  if (s < 5400.0) return format_number("about %.0f min", s / 60.0);
-  if (s < 2.0 * 86400.0) return format_number("about %.0f h", s / 3600.0);
-  return format_number("about %.3g days", s / 86400.0);
+  if (s < 90.0) return formatted("about %.0f s", s);
+  if (s < 5400.0) return formatted("about %.0f min", s / 60.0);
+  if (s < 2.0 * 86400.0) return formatted("about %.0f h", s / 3600.0);
+  return formatted("about %.3g days", s / 86400.0);
 }
 
 namespace {

@@ -17,12 +17,7 @@ namespace flexarm {
 
 namespace {
 
-std::string number(const char* format, double value)
-{
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, format, value);
-  return buffer;
-}
+std::string number(const char* format, double value) { return formatted(format, value); }
 
 /// Watches the rows for values that cannot be right: non-finite ones, and a rise of a column
 /// the model declares non-increasing while no disturbance acts.

@@ -109,4 +109,12 @@ class WriteError : public Error {
   return buffer;
 }
 
+/// One number printed with a printf `format` ("%.3g", "%.0f"), for messages.
+[[nodiscard]] inline std::string formatted(const char* format, double value)
+{
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, format, value);
+  return buffer;
+}
+
 }  // namespace flexarm

@@ -52,7 +52,9 @@
 
 #include "flexarm/models/model.hpp"
 #include "flexarm/models/model_size.hpp"
-#include "flexarm/models/arm_options.hpp"
+#include "flexarm/models/beam_theory.hpp"
+#include "flexarm/models/modal_arm.hpp"
+#include "flexarm/models/structural_damping.hpp"
 #include "flexarm/models/arm/description.hpp"
 #include "flexarm/models/arm/discretization.hpp"
 #include "flexarm/models/arm/numerical_range.hpp"

@@ -19,7 +19,6 @@
 #include "flexarm/config/load_scenario.hpp"
 #include "flexarm/error.hpp"
 #include "flexarm/math_constants.hpp"
-#include "flexarm/models/arm_options.hpp"
 #include "flexarm/scenario_runner.hpp"
 #include "flexarm/trace/csv_writer.hpp"
 
@@ -41,7 +40,7 @@ struct ModesRequest {
   std::string method = "auto";  ///< auto | dense | lanczos
 };
 
-std::string number(const char* format, double value) { return flexarm::models::format_number(format, value); }
+std::string number(const char* format, double value) { return flexarm::formatted(format, value); }
 
 /// The mode shapes as a long CSV: mode, omega, x, then the model's field quantities; returns
 /// the exit code (write_guarded).

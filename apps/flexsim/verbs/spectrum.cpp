@@ -16,7 +16,6 @@
 #include "flexarm/analysis/modes.hpp"
 #include "flexarm/config/load_scenario.hpp"
 #include "flexarm/error.hpp"
-#include "flexarm/models/arm_options.hpp"
 #include "flexarm/reference.hpp"
 #include "flexarm/resource_estimate.hpp"
 
@@ -35,7 +34,7 @@ struct SpectrumRequest {
   double frequency = 0.0;  ///< with exact: up to this |im| [rad/s] (0: the default)
 };
 
-std::string number(const char* format, double value) { return flexarm::models::format_number(format, value); }
+std::string number(const char* format, double value) { return flexarm::formatted(format, value); }
 
 /// spectrum's dense eigen-decomposition with both eigenvector sets (for each eigenvalue's error
 /// bound): CPU seconds per n³ states, measured on Morita's full arm on a 2-core machine

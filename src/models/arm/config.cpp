@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "flexarm/config/arm_options.hpp"
+#include "flexarm/config/arm_keys.hpp"
 #include "flexarm/models/arm/cross_section.hpp"
 #include "flexarm/models/arm/model.hpp"
 #include "flexarm/models/endo/config.hpp"

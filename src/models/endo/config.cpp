@@ -3,7 +3,7 @@
 #include <cmath>
 #include <utility>
 
-#include "flexarm/config/arm_options.hpp"
+#include "flexarm/config/arm_keys.hpp"
 #include "flexarm/models/endo/model.hpp"
 
 namespace flexarm::models::endo {

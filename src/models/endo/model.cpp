@@ -72,8 +72,8 @@ BuiltModel Endo::build() const
   m.notes = std::string("hub loads cancelled with ") +
             (cancellation == Cancellation::consistent_reaction ? "consistent_reaction" : "strain_gauge");
   if (believed.youngs_modulus != arm.youngs_modulus || believed.shear_modulus != arm.shear_modulus)
-    m.notes += "; controller E = " + format_number("%g", believed.youngs_modulus) +
-               " Pa, G = " + format_number("%g", believed.shear_modulus) + " Pa";
+    m.notes += "; controller E = " + formatted("%g", believed.youngs_modulus) +
+               " Pa, G = " + formatted("%g", believed.shear_modulus) + " Pa";
 
   BoundaryGains tilde = gains;
   for (int i = 0; i < 4; ++i) tilde[std::size_t(i)] *= arm.slider_mass;
@@ -139,8 +139,8 @@ BuiltModel Endo::build() const
   }
 
   auto read = [&](const std::string& name) { return fe.read(S.reading(name).functional, lambda); };
-  m.equilibrium_heading = "desired static state for f_d = " + format_number("%g", desired_force) +
-                          " N, s_d = " + format_number("%g", desired_slider_position) + " m";
+  m.equilibrium_heading = "desired static state for f_d = " + formatted("%g", desired_force) +
+                          " N, s_d = " + formatted("%g", desired_slider_position) + " m";
   m.closed_form_label = "closed form (3)";
   m.equilibrium = {{"theta_d", "rad", d.theta_d, read("theta")},
                    {"s_d", "m", d.s_d, read("s")},

@@ -1,6 +1,6 @@
 #include "flexarm/models/morita2002/config.hpp"
 
-#include "flexarm/config/arm_options.hpp"
+#include "flexarm/config/arm_keys.hpp"
 #include "flexarm/models/morita2002/model.hpp"
 
 namespace flexarm::models::morita2002 {

@@ -91,7 +91,7 @@ BuiltModel Morita2002::build() const
   if (root_moment == RootMomentSensor::consistent_reaction && m.gains_proven) m.non_increasing = "lyapunov";
 
   auto read = [&](const dae::Functional& f) { return fe.read(f, lambda_d); };
-  m.equilibrium_heading = "desired static state for f_d = " + format_number("%g", desired_force) + " N";
+  m.equilibrium_heading = "desired static state for f_d = " + formatted("%g", desired_force) + " N";
   m.closed_form_label = "closed form (16)-(18)";
   m.equilibrium = {{"theta_d", "rad", d.theta_d, read(S.reading("theta").functional)},
                    {"root_moment_d", "N·m", d.root_moment_d, read(root_moment_fe)},

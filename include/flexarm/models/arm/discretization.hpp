@@ -7,7 +7,9 @@
 #include "flexarm/analysis/modes.hpp"
 #include "flexarm/dae/mechanical_system.hpp"
 #include "flexarm/models/arm/description.hpp"
-#include "flexarm/models/arm_options.hpp"
+#include "flexarm/models/beam_theory.hpp"
+#include "flexarm/models/modal_arm.hpp"
+#include "flexarm/models/structural_damping.hpp"
 
 namespace flexarm::models::arm {
 

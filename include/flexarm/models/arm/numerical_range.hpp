@@ -7,7 +7,7 @@
 
 #include "flexarm/error.hpp"
 #include "flexarm/models/arm/description.hpp"
-#include "flexarm/models/arm_options.hpp"
+#include "flexarm/models/structural_damping.hpp"
 #include "flexarm/models/model.hpp"
 
 namespace flexarm::models::arm {

@@ -4,7 +4,7 @@
 #include "flexarm/config/section.hpp"
 #include "flexarm/models/arm/description.hpp"
 #include "flexarm/models/arm/discretization.hpp"
-#include "flexarm/models/arm_options.hpp"
+#include "flexarm/models/structural_damping.hpp"
 #include "flexarm/models/model_size.hpp"
 
 namespace flexarm::config {

@@ -1,4 +1,4 @@
-#include "flexarm/config/arm_options.hpp"
+#include "flexarm/config/arm_keys.hpp"
 
 #include <algorithm>
 #include <cmath>
