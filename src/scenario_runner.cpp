@@ -17,8 +17,6 @@ namespace flexarm {
 
 namespace {
 
-std::string number(const char* format, double value) { return formatted(format, value); }
-
 /// Watches the rows for values that cannot be right: non-finite ones, and a rise of a column
 /// the model declares non-increasing while no disturbance acts.
 class RowGuard {
@@ -53,8 +51,8 @@ class RowGuard {
     const double t = row[0];
     for (std::size_t i = 0; i < row.size(); ++i)
       if (!std::isfinite(row[i]))
-        throw SolverError(t, "the solution is not finite (" + names_[i] + " = " + number("%g", row[i]) +
-                                 " at t = " + number("%.9g", t) + " s)");
+        throw SolverError(t, "the solution is not finite (" + names_[i] + " = " + formatted("%g", row[i]) +
+                                 " at t = " + formatted("%.9g", t) + " s)");
     if (column_ == none) return;
     const double v = row[column_];
     bool driven = disturbance.size() > 0 && disturbance.cwiseAbs().maxCoeff() > 0.0;
@@ -65,10 +63,10 @@ class RowGuard {
     } else {
       const double allowed = relative_ * std::max(largest_, energy_) + 1e-300;
       if (v - minimum_ > allowed)
-        throw SolverError(t, names_[column_] + " rose by " + number("%.3g", v - minimum_) + " (from " +
-                                 number("%.6g", minimum_) + " to " + number("%.6g", v) +
-                                 ") by t = " + number("%.9g", t) + " s with no disturbance acting, more than " +
-                                 explained_by_ + " (" + number("%.1e", allowed) + "): " + remedy_);
+        throw SolverError(t, names_[column_] + " rose by " + formatted("%.3g", v - minimum_) + " (from " +
+                                 formatted("%.6g", minimum_) + " to " + formatted("%.6g", v) +
+                                 ") by t = " + formatted("%.9g", t) + " s with no disturbance acting, more than " +
+                                 explained_by_ + " (" + formatted("%.1e", allowed) + "): " + remedy_);
       minimum_ = std::min(minimum_, v);
     }
     first_ = false;
@@ -127,8 +125,8 @@ std::vector<double> field_stations(const models::BuiltModel& model, int count, c
   }
   for (double x : given)
     if (!(x >= 0.0 && x <= l))
-      throw ConfigError(where + ": station x = " + number("%g", x) + " m is off the arm (0 <= x <= " + number("%g", l) +
-                        " m)");
+      throw ConfigError(where + ": station x = " + formatted("%g", x) +
+                        " m is off the arm (0 <= x <= " + formatted("%g", l) + " m)");
   return given;
 }
 
@@ -176,7 +174,7 @@ trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOpt
           const double v = row[n_summary + i * n_quantities + k];
           if (!std::isfinite(v))
             throw SolverError(row[0], "the solution is not finite (field " + model.field_quantities[k].name +
-                                          " at x = " + number("%g", field.stations[i]) + " m)");
+                                          " at x = " + formatted("%g", field.stations[i]) + " m)");
           field_row[2 + k] = v;
         }
         field.sink(field_row);
@@ -192,7 +190,7 @@ trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOpt
     // own instability, not a failure of the numerics: say so.
     const double abscissa = model.gains_proven ? 0.0 : spectral_abscissa(model);
     if (abscissa > 0.0) {
-      const std::string rate = number("%.4g", abscissa);
+      const std::string rate = formatted("%.4g", abscissa);
       throw SolverError(e.time(), std::string(e.what()) +
                                       "; with these unproven gains (controller.allow_unproven_gains) the closed loop "
                                       "is unstable: its spectral abscissa is +" +

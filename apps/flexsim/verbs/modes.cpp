@@ -40,8 +40,6 @@ struct ModesRequest {
   std::string method = "auto";  ///< auto | dense | lanczos
 };
 
-std::string number(const char* format, double value) { return flexarm::formatted(format, value); }
-
 /// The mode shapes as a long CSV: mode, omega, x, then the model's field quantities; returns
 /// the exit code (write_guarded).
 int write_shapes(const flexarm::trace::OutputTarget& target, const flexarm::models::BuiltModel& model,
@@ -91,9 +89,10 @@ void check_solve(const flexarm::analysis::ModesPlan& plan, const ModesRequest& r
   const bool memory = plan.memory_bytes > 0.9 * memory_limit;
   if (!memory && plan.seconds <= max_solve_seconds) return;
   const std::string cost =
-      "about " + number("%.3g", plan.seconds) + " s and " + number("%.3g", plan.memory_bytes * 1e-6) + " MB" +
-      (memory ? " (this machine allows " + number("%.3g", memory_limit * 1e-6) + " MB, less a tenth)"
-              : " (at most " + number("%.0f", max_solve_seconds) + " s)");
+      "about " + flexarm::formatted("%.3g", plan.seconds) + " s and " +
+      flexarm::formatted("%.3g", plan.memory_bytes * 1e-6) + " MB" +
+      (memory ? " (this machine allows " + flexarm::formatted("%.3g", memory_limit * 1e-6) + " MB, less a tenth)"
+              : " (at most " + flexarm::formatted("%.0f", max_solve_seconds) + " s)");
   const std::string size = std::to_string(plan.coordinates) + " free coordinates (" + elements + ")";
   if (dense && r.method == "dense")
     throw ConfigError("--method dense: the arm has " + size + "; the dense solver would need " + cost +
@@ -179,15 +178,15 @@ std::optional<RoundoffAnchor> reference_anchor(const ModesRequest& r, bool locke
 [[noreturn]] void refuse_roundoff(const std::string& elements_location, const std::string& modes, double worst,
                                   const std::optional<RoundoffAnchor>& anchor)
 {
-  throw ConfigError(elements_location + ": the round-off bound of " + modes + " is " + number("%.1e", worst) +
-                    " relative (it grows like N^" + (anchor ? std::to_string(anchor->growth) : "p") +
-                    " with K's condition), so the frequencies would be meaningless; " +
-                    (anchor ? "use at most N = " + std::to_string(anchor->largest(roundoff_limit)) +
-                                  " elements (bound below " + number("%g", roundoff_limit) + "; below " +
-                                  number("%g", roundoff_warning) +
-                                  " up to N = " + std::to_string(anchor->largest(roundoff_warning)) + ")"
-                            : std::string("use fewer elements")) +
-                    "; docs/validation.md section 11");
+  throw ConfigError(
+      elements_location + ": the round-off bound of " + modes + " is " + flexarm::formatted("%.1e", worst) +
+      " relative (it grows like N^" + (anchor ? std::to_string(anchor->growth) : "p") +
+      " with K's condition), so the frequencies would be meaningless; " +
+      (anchor ? "use at most N = " + std::to_string(anchor->largest(roundoff_limit)) + " elements (bound below " +
+                    flexarm::formatted("%g", roundoff_limit) + "; below " + flexarm::formatted("%g", roundoff_warning) +
+                    " up to N = " + std::to_string(anchor->largest(roundoff_warning)) + ")"
+              : std::string("use fewer elements")) +
+      "; docs/validation.md section 11");
 }
 
 /// The computed figures' check: a refusal when one's bound exceeds roundoff_limit, a warning on
@@ -266,9 +265,9 @@ int modes(const ModesRequest& r)
     const double rows = double(plan.modes) * double(xs.size());
     if (rows > double(sc.max_rows))
       throw ConfigError("--count " + std::to_string(r.count) + " --stations " + std::to_string(r.stations) +
-                        ": the shapes file would have " + number("%.0f", rows) + " rows (" +
+                        ": the shapes file would have " + flexarm::formatted("%.0f", rows) + " rows (" +
                         std::to_string(plan.modes) + " modes x " + std::to_string(xs.size()) + " stations, about " +
-                        number("%.3g", rows * double(3 + model.field_quantities.size()) * 24e-6) +
+                        flexarm::formatted("%.3g", rows * double(3 + model.field_quantities.size()) * 24e-6) +
                         " MB of CSV), more than output.max_rows = " + std::to_string(sc.max_rows) +
                         ": ask fewer modes (--count) or stations (--stations), or raise output.max_rows");
   }
@@ -331,7 +330,7 @@ int modes(const ModesRequest& r)
                 "rel. err", "round-off");
   else std::printf("  %4s %22s %14s %10s\n", "mode", "omega [rad/s]", "f [Hz]", "round-off");
   for (std::size_t j = 0; j < omega.size(); ++j) {
-    const std::string off = Eigen::Index(j) < fe.rigid ? "rigid" : number("%.1e", relative[j]);
+    const std::string off = Eigen::Index(j) < fe.rigid ? "rigid" : flexarm::formatted("%.1e", relative[j]);
     if (r.exact)
       std::printf("  %4zu %22.15g %14.8g %22.15g %10.2e %10s\n", j + 1, exact[j], exact[j] / (2.0 * flexarm::pi),
                   omega[j], exact[j] > 0.0 ? (omega[j] - exact[j]) / exact[j] : omega[j] - exact[j], off.c_str());

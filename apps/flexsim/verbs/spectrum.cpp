@@ -34,8 +34,6 @@ struct SpectrumRequest {
   double frequency = 0.0;  ///< with exact: up to this |im| [rad/s] (0: the default)
 };
 
-std::string number(const char* format, double value) { return flexarm::formatted(format, value); }
-
 /// spectrum's dense eigen-decomposition with both eigenvector sets (for each eigenvalue's error
 /// bound): CPU seconds per n³ states, measured on Morita's full arm on a 2-core machine
 /// (20 s at n = 1026, 160 s at n = 2050).
@@ -183,7 +181,7 @@ int spectrum(const SpectrumRequest& r)
     if (states > 6000 || seconds > max_solve_seconds)
       throw ConfigError(printable(sc.source) + ": the closed loop has about " + std::to_string(states) +
                         " states; spectrum solves it densely, which would take " + flexarm::format_duration(seconds) +
-                        " (at most " + number("%.0f", max_solve_seconds) +
+                        " (at most " + flexarm::formatted("%.0f", max_solve_seconds) +
                         " s, and 6000 states): use fewer elements or a modal arm (discretization.modes)");
     if (announce && seconds > flexarm::announced_seconds)
       std::fprintf(stderr, "flexsim: note: the dense eigen-decomposition of the closed loop's %ld states takes %s\n",
@@ -271,7 +269,7 @@ int spectrum(const SpectrumRequest& r)
   std::printf("  %4s %22s %22s %12s %10s  %-10s %s\n", "", "re [1/s]", "im [rad/s]", "zeta", "+- [1/s]", "source",
               amplitude_heading.c_str());
   for (std::size_t i = 0; i < eig.size(); ++i) {
-    const std::string amplitude = amplitudes ? number("%.3g", spectrum.amplitudes[i]) : "";
+    const std::string amplitude = amplitudes ? flexarm::formatted("%.3g", spectrum.amplitudes[i]) : "";
     std::printf("  %4zu %22.15g %22.15g %12.4e %10.2g  %-10s %s\n", i + 1, eig[i].real(), eig[i].imag(),
                 damping_ratio(eig[i]), errors[i], sources[i].c_str(), amplitude.c_str());
   }

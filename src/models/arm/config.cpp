@@ -1,7 +1,6 @@
 #include "flexarm/models/arm/config.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <string>
 #include <utility>
 #include <vector>
@@ -32,13 +31,6 @@ double stiffness(const config::Section& arm, const char* direct, const std::vect
     return arm.real(direct, std::nullopt, positive, "> 0");
   }
   return arm.product(factors, std::string(what) + " (" + arm.path(direct) + ")");
-}
-
-std::string shown(double v)
-{
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", v);
-  return text;
 }
 
 /// The beam's (and torsion's) constants from arm.section and the material keys arm.density,
@@ -73,7 +65,7 @@ void from_section(const config::Section& arm, ArmDescription& a, std::vector<Der
   const double G = arm.real("shear_modulus", std::nullopt, config::positive, "> 0");
   const double nu = poisson_ratio(E, G);
   if (!(nu > -1.0 && nu <= 0.5))
-    arm.fail("shear_modulus", "Poisson's ratio nu = E/(2G) - 1 = " + shown(nu) + " (E from " +
+    arm.fail("shear_modulus", "Poisson's ratio nu = E/(2G) - 1 = " + formatted("%g", nu) + " (E from " +
                                   arm.reader().location(arm.node("youngs_modulus"), arm.path("youngs_modulus")) +
                                   ") lies outside (-1, 0.5]: an isotropic material has G >= E/3 (both in Pa)");
 
@@ -94,17 +86,18 @@ void from_section(const config::Section& arm, ArmDescription& a, std::vector<Der
     if (cs.inner_diameter >= cs.outer_diameter)
       t.fail("inner_diameter", "must be less than " +
                                    t.reader().location(t.node("outer_diameter"), t.path("outer_diameter")) + " = " +
-                                   shown(cs.outer_diameter) + " m");
+                                   formatted("%g", cs.outer_diameter) + " m");
   }
   const bool rectangle = cs.shape == CrossSection::Shape::rectangle;
   const SectionConstants c = section_constants(cs, nu);
   const std::string A = rectangle ? "A = w t" : "A = pi (D^2 - d^2)/4";
   const std::string I = rectangle ? "I = w t^3/12" : "I = pi (D^4 - d^4)/64";
   const std::string Ip = rectangle ? "I_p = w t (w^2 + t^2)/12" : "I_p = pi (D^4 - d^4)/32";
-  const std::string J = rectangle ? "J = beta(a/b) a b^3 (a, b: the longer and the shorter side), beta = " +
-                                        shown(c.torsion_constant / (std::fmax(cs.width, cs.thickness) *
-                                                                    std::pow(std::fmin(cs.width, cs.thickness), 3)))
-                                  : "J = I_p";
+  const std::string J = rectangle
+                            ? "J = beta(a/b) a b^3 (a, b: the longer and the shorter side), beta = " +
+                                  formatted("%g", c.torsion_constant / (std::fmax(cs.width, cs.thickness) *
+                                                                        std::pow(std::fmin(cs.width, cs.thickness), 3)))
+                            : "J = I_p";
   const std::string kappa = rectangle
                                 ? "kappa = 10(1 + nu)/(12 + 11 nu)"
                                 : "kappa = 6(1 + nu)(1 + m^2)^2/((7 + 6 nu)(1 + m^2)^2 + (20 + 12 nu) m^2), m = d/D";
@@ -115,21 +108,21 @@ void from_section(const config::Section& arm, ArmDescription& a, std::vector<Der
     return value;
   };
   out.push_back({"nu", nu, "", "Poisson's ratio E/(2G) - 1", ""});
-  a.beam.mass_per_length =
-      derive("mass_per_length", density * c.area, "kg/m", "density A, " + A + " = " + shown(c.area) + " m^2", "");
+  a.beam.mass_per_length = derive("mass_per_length", density * c.area, "kg/m",
+                                  "density A, " + A + " = " + formatted("%g", c.area) + " m^2", "");
   a.beam.bending_stiffness = derive("bending_stiffness", E * c.second_moment, "N m^2",
-                                    "E I, " + I + " = " + shown(c.second_moment) + " m^4", "");
+                                    "E I, " + I + " = " + formatted("%g", c.second_moment) + " m^4", "");
   const char* euler_bernoulli = timoshenko ? "" : "the beam is Euler-Bernoulli (discretization.beam)";
   const double shear = derive("shear_stiffness", c.shear_coefficient * G * c.area, "N",
-                              "kappa G A, " + kappa + " = " + shown(c.shear_coefficient) + " (Cowper)",
+                              "kappa G A, " + kappa + " = " + formatted("%g", c.shear_coefficient) + " (Cowper)",
                               euler_bernoulli);
   const double rotary =
       derive("rotary_inertia_per_length", density * c.second_moment, "kg m", "density I", euler_bernoulli);
   const char* no_torsion = torsion ? "" : "torsion is off (arm.torsion)";
   const double GJ = derive("torsional_stiffness", G * c.torsion_constant, "N m^2",
-                           "G J, " + J + ", J = " + shown(c.torsion_constant) + " m^4", no_torsion);
+                           "G J, " + J + ", J = " + formatted("%g", c.torsion_constant) + " m^4", no_torsion);
   const double rk2 = derive("torsional_inertia_per_length", density * c.polar_moment, "kg m",
-                            "density I_p, " + Ip + " = " + shown(c.polar_moment) + " m^4", no_torsion);
+                            "density I_p, " + Ip + " = " + formatted("%g", c.polar_moment) + " m^4", no_torsion);
   if (timoshenko) {
     a.beam.shear_stiffness = shear;
     a.beam.rotary_inertia_per_length = rotary;
