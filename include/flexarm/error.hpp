@@ -1,6 +1,7 @@
 #pragma once
 /// @file Exception types thrown at flexarm's boundaries (config, solver), and how their
 /// messages show text and numbers.
+#include <cstdarg>
 #include <cstddef>
 #include <cstdio>
 #include <stdexcept>
@@ -109,12 +110,19 @@ class WriteError : public Error {
   return buffer;
 }
 
-/// One number printed with a printf `format` ("%.3g", "%.0f"), for messages.
-[[nodiscard]] inline std::string formatted(const char* format, double value)
+/// printf into a string, for messages: formatted("%.3g s", t). Checked by the compiler like
+/// printf (the format attribute), and never truncated.
+[[nodiscard, gnu::format(printf, 1, 2)]] inline std::string formatted(const char* format, ...)
 {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, format, value);
-  return buffer;
+  va_list args, again;
+  va_start(args, format);
+  va_copy(again, args);
+  const int size = std::vsnprintf(nullptr, 0, format, args);
+  va_end(args);
+  std::string out(size > 0 ? std::size_t(size) : 0, '\0');
+  if (size > 0) std::vsnprintf(out.data(), out.size() + 1, format, again);
+  va_end(again);
+  return out;
 }
 
 }  // namespace flexarm

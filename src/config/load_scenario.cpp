@@ -364,11 +364,10 @@ Scenario parse_scenario(const std::string& content, const std::string& path, con
 
 namespace {
 
-Scenario parse(const std::string& content, const std::string& path, const std::vector<std::string>& overrides,
-               const ModelTable& models)
+/// The text's own checks, before YAML reads it: a text file, of config size, with line breaks
+/// yaml-cpp takes, and not more values than the tree walk allows.
+void check_text(const std::string& file, const std::string& content)
 {
-  const std::string file = printable(path);
-  if (models.empty()) throw ConfigError(file + ": no model parsers are registered");
   if (content.find('\0') != std::string::npos) throw ConfigError(file + ": not a text file (contains NUL bytes)");
   if (content.size() > max_config_bytes)
     throw ConfigError(file + ": larger than " + std::to_string(max_config_bytes >> 20) + " MiB; a config is a few kB");
@@ -379,8 +378,13 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
       throw ConfigError(file + ":" + std::to_string(std::count(content.begin(), content.begin() + long(i), '\n') + 1) +
                         ": a line ends with a bare CR (classic Mac line endings); convert the file to LF (or CRLF) "
                         "line endings");
-
   if (separators(content) > max_nodes) too_many_values(file);
+}
+
+/// The config's tree, checked node by node: a mapping of sections (empty where only --set
+/// overrides give settings).
+YAML::Node read_tree(const std::string& file, const std::string& content, bool overridden)
+{
   YAML::Node root;
   try {
     root = load_one_document(content, file);
@@ -393,75 +397,72 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
   long visited = 0;
   check_tree(root, file, "", 0, visited);
   if (!root.IsDefined() || root.IsNull()) {
-    if (overrides.empty()) {
+    if (!overridden) {
       const bool blank = content.find_first_not_of(" \t\r\n") == std::string::npos;
       throw ConfigError(file + (blank ? ": the config is empty" : ": the config has no settings (only comments)"));
     }
     root = YAML::Node(YAML::NodeType::Map);
   }
   if (!root.IsMap()) throw ConfigError(file + ":1:1: (top level): expected a mapping of sections");
+  return root;
+}
 
-  std::map<std::string, std::string> overridden;  // path → the --set that supplied it
+/// Applies the --set overrides in order; gives each edited path (and each section an
+/// override created) → the --set that supplied it.
+std::map<std::string, std::string> apply_overrides(YAML::Node& root, const std::vector<std::string>& overrides)
+{
+  std::map<std::string, std::string> overridden;
   for (const auto& o : overrides) {
     const Override applied = apply_override(root, o);
     overridden[applied.key] = applied.key;
     if (!applied.created.empty()) overridden.emplace(applied.created, applied.key);
   }
+  return overridden;
+}
 
-  const Reader reader(file, overridden);
-  // The model decides which other top-level sections exist: peek at it before the key check
-  // (an unknown or malformed name is reported by the choice() below, after that check).
-  // The model decides which other top-level sections exist, so it is read first.
-  const std::string default_model = models.count("morita2002") ? "morita2002" : models.begin()->first;
-  std::vector<std::string> names, present;
-  for (const auto& entry : models) names.push_back(entry.first);
-  for (const auto& kv : root) present.push_back(kv.first.as<std::string>());
-  Scenario s;
-  s.source = path;
-  s.text = content;
-  s.model = Section(reader, root, "", present).choice("model", default_model, names);
-  const ModelParser& parser = models.at(s.model);
-  std::vector<std::string> keys{"model"};
-  keys.insert(keys.end(), parser.sections.begin(), parser.sections.end());
-  for (const char* common : {"disturbance", "initial", "solver", "output"}) keys.push_back(common);
-  const Section top(reader, root, "", keys);
-  {
-    // The spec is the parser's own (made non-const): it learns where its keys came from, for
-    // the checks its build makes on combinations of them.
-    const auto spec = std::const_pointer_cast<models::ModelSpec>(parser.parse(top));
-    // A dotted key's node by const lookups (which never insert; reset(), not =, which would
-    // rebind the tree's own nodes).
-    const auto node_at = [root](const std::string& key) {
-      YAML::Node node;
-      node.reset(root);
-      for (std::size_t at = 0; at <= key.size();) {
-        const std::size_t dot = std::min(key.find('.', at), key.size());
-        const YAML::Node& parent = node;
-        if (!parent.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
-        const YAML::Node child = parent[key.substr(at, dot - at)];
-        if (!child.IsDefined()) return child;
-        node.reset(child);
-        at = dot + 1;
-      }
-      return node;
-    };
-    spec->keys.where = [reader, node_at](const std::string& key) { return reader.location(node_at(key), key); };
-    spec->keys.given = [node_at](const std::string& key) { return node_at(key).IsDefined(); };
-    s.spec = spec;
-    // Where the mesh size came from, for messages about it (e.g. flexsim modes' round-off).
-    const YAML::Node elements = node_at("discretization.elements");
-    s.elements_location = elements.IsDefined() ? reader.location(elements, "discretization.elements")
-                                               : "discretization.elements (the default)";
-    if (elements.IsDefined() && elements.IsScalar())
-      s.elements = elements.as<long>(0);  // checked by the model's parser
+/// A dotted key's node by const lookups (which never insert; reset(), not =, which would
+/// rebind the tree's own nodes); undefined where a section on the way is absent.
+YAML::Node node_at(const YAML::Node& root, const std::string& key)
+{
+  YAML::Node node;
+  node.reset(root);
+  for (std::size_t at = 0; at <= key.size();) {
+    const std::size_t dot = std::min(key.find('.', at), key.size());
+    const YAML::Node& parent = node;
+    if (!parent.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+    const YAML::Node child = parent[key.substr(at, dot - at)];
+    if (!child.IsDefined()) return child;
+    node.reset(child);
+    at = dot + 1;
   }
+  return node;
+}
 
+/// The model's own sections, by its parser; the spec learns where its keys came from, for the
+/// checks its build makes on combinations of them.
+void read_model(const ModelParser& parser, const Section& top, const YAML::Node& root, Scenario& s)
+{
+  const Reader& reader = top.reader();
+  // The spec is the parser's own (made non-const) until it is stored.
+  const auto spec = std::const_pointer_cast<models::ModelSpec>(parser.parse(top));
+  spec->keys.where = [reader, root](const std::string& key) { return reader.location(node_at(root, key), key); };
+  spec->keys.given = [root](const std::string& key) { return node_at(root, key).IsDefined(); };
+  s.spec = spec;
+  // Where the mesh size came from, for messages about it (e.g. flexsim modes' round-off).
+  const YAML::Node elements = node_at(root, "discretization.elements");
+  s.elements_location = elements.IsDefined() ? reader.location(elements, "discretization.elements")
+                                             : "discretization.elements (the default)";
+  if (elements.IsDefined() && elements.IsScalar()) s.elements = elements.as<long>(0);  // checked by the model's parser
+}
+
+void read_solver(const Section& top, Scenario& s)
+{
   const Section solver = top.section(
       "solver", {"t_end", "method", "rtol", "atol", "algebraic_atol", "max_order", "max_steps", "max_step"});
   auto& sim = s.simulation;
   const std::string method = solver.choice("method", "auto", {"auto", "ida", "exact"});
   sim.method = method == "exact" ? Method::exact : method == "ida" ? Method::ida : Method::automatic;
-  s.method_location = solver.has("method") ? reader.location(solver.node("method"), solver.path("method"))
+  s.method_location = solver.has("method") ? top.reader().location(solver.node("method"), solver.path("method"))
                                            : solver.path("method");
   sim.t_end = solver.real("t_end", 5.0, positive, "> 0");
   // IDA takes any rtol >= 0, but a relative error below about 100 units of round-off
@@ -479,182 +480,228 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
   sim.ida.max_order = int(solver.integer("max_order", 5, 1, 5));
   sim.ida.max_steps = solver.integer("max_steps", 100000, 1, 1000000000);
   sim.ida.max_step = solver.real("max_step", 0.0, non_negative, ">= 0 (0: no limit)");
+}
 
+/// output.field.stations given as a list of positions x [m]: each finite, each once.
+std::vector<double> read_stations(const Section& field)
+{
+  const Reader& reader = field.reader();
+  const YAML::Node stations = field.node("stations");
+  if (stations.size() == 0 || stations.size() > 10000) field.fail("stations", "give 1 to 10000 positions x [m]");
+  std::vector<double> xs;
+  std::map<double, std::size_t> seen;  // x → its item
+  for (std::size_t i = 0; i < stations.size(); ++i) {
+    const std::string where = field.path("stations") + "[" + std::to_string(i) + "]";
+    double x = 0.0;
+    if (!stations[i].IsScalar()) reader.fail(stations[i], where, "expected a number (a position x in m)");
+    try {
+      x = stations[i].as<double>();
+    } catch (const YAML::Exception&) {
+      reader.fail(stations[i], where, "expected a number, got '" + printable(stations[i].Scalar()) + "'");
+    }
+    if (!std::isfinite(x)) reader.fail(stations[i], where, "must be finite");
+    // The field's rows are written station by station in the order given: a station
+    // given twice would be written twice.
+    const auto [same, fresh] = seen.emplace(x, i);
+    if (!fresh)
+      reader.fail(stations[i], where,
+                  "x = " + printable(stations[i].Scalar()) + " m is given twice (also as item " +
+                      std::to_string(same->second) + "); give each station once");
+    xs.push_back(x);
+  }
+  return xs;
+}
+
+/// output.field: the stations, a stride of trace rows, and the file; its rows count against
+/// output.max_rows with the trace's `rows`.
+void read_field(const Section& output, long rows, Scenario& s)
+{
+  const auto& sim = s.simulation;
+  const Section field = output.section("field", {"stations", "interval", "file"});
+  FieldOutput& f = s.field;
+  f.enabled = true;
+  if (!field.has("stations")) field.fail("stations", "required key is missing (a count n >= 2, or a list of x in m)");
+  f.stations_location = field.reader().location(field.node("stations"), field.path("stations"));
+  if (field.node("stations").IsSequence()) f.stations = read_stations(field);
+  else f.station_count = int(field.integer("stations", 0, 2, 10000));
+  const double interval = field.real("interval", sim.output_interval, positive, "> 0");
+  if (interval > sim.t_end) field.fail("interval", "must not exceed solver.t_end");
+  const double ratio = interval / sim.output_interval;
+  f.stride = long(std::llround(ratio));
+  if (f.stride < 1 || std::abs(ratio - double(f.stride)) > 1e-9 * ratio)
+    field.fail("interval",
+               formatted("must be a whole multiple of output.interval (%g s): field rows fall on trace rows",
+                         sim.output_interval));
+  const long stations_count = f.stations.empty() ? f.station_count : long(f.stations.size());
+  s.field_rows = ((rows - 1) / f.stride + 1) * stations_count;
+  if (s.field_rows > s.max_rows - rows)
+    field.fail(field.has("interval") ? "interval" : "stations",
+               formatted("the field output gives %ld rows (%ld stations at %ld times to t_end = %g s; about %.3g GB of "
+                         "CSV), more than output.max_rows = %ld leaves beside the trace's %ld rows; raise "
+                         "output.field.interval, use fewer stations, or raise output.max_rows if the disk holds it",
+                         s.field_rows, stations_count, (rows - 1) / f.stride + 1, sim.t_end,
+                         double(s.field_rows) * 120e-9, s.max_rows, rows));
+  if (field.has("file")) {
+    f.file = field.text("file", "");
+    if (f.file.empty()) field.fail("file", "is empty; name the field file");
+    f.file_location = field.reader().location(field.node("file"), field.path("file"));
+  } else {
+    f.file_location = "the default field name (<trace stem>_field.csv)";
+  }
+}
+
+/// output: the row interval and cap, the trace file (default: the config's stem), the field.
+void read_output(const Section& top, const std::string& path, Scenario& s)
+{
+  auto& sim = s.simulation;
   const Section output = top.section("output", {"interval", "file", "max_rows", "field"});
   sim.output_interval = output.real("interval", 1e-3, positive, "> 0");
   if (sim.output_interval > sim.t_end) output.fail("interval", "must not exceed solver.t_end");
   s.max_rows = output.integer("max_rows", s.max_rows, 1, 1000000000000L);
   const long rows = output_rows(sim.t_end, sim.output_interval);
-  if (rows > s.max_rows) {
-    char what[200];
-    std::snprintf(what, sizeof what,
-                  "gives %ld rows to t_end = %g s (about %.3g GB of CSV), more than output.max_rows = %ld", rows,
-                  sim.t_end, double(rows) * 400e-9, s.max_rows);
-    output.fail("interval", std::string(what) + "; raise output.interval, or output.max_rows if the disk holds it");
-  }
+  if (rows > s.max_rows)
+    output.fail("interval",
+                formatted("gives %ld rows to t_end = %g s (about %.3g GB of CSV), more than output.max_rows = %ld",
+                          rows, sim.t_end, double(rows) * 400e-9, s.max_rows) +
+                    "; raise output.interval, or output.max_rows if the disk holds it");
   s.output_file = output.text("file", std::filesystem::path(path).stem().string() + ".csv");
   s.output_file_given = output.has("file");
   if (s.output_file_given) {
     if (s.output_file.empty()) output.fail("file", "is empty; name the trace file");
-    s.output_location = reader.location(output.node("file"), output.path("file"));
+    s.output_location = top.reader().location(output.node("file"), output.path("file"));
   } else {
     s.output_location = "the default trace name (<config stem>.csv)";
   }
-  if (output.has("field")) {
-    const Section field = output.section("field", {"stations", "interval", "file"});
-    FieldOutput& f = s.field;
-    f.enabled = true;
-    if (!field.has("stations")) field.fail("stations", "required key is missing (a count n >= 2, or a list of x in m)");
-    const YAML::Node stations = field.node("stations");
-    f.stations_location = reader.location(stations, field.path("stations"));
-    if (stations.IsSequence()) {
-      if (stations.size() == 0 || stations.size() > 10000) field.fail("stations", "give 1 to 10000 positions x [m]");
-      std::map<double, std::size_t> seen;  // x → its item
-      for (std::size_t i = 0; i < stations.size(); ++i) {
-        const std::string where = field.path("stations") + "[" + std::to_string(i) + "]";
-        double x = 0.0;
-        if (!stations[i].IsScalar()) reader.fail(stations[i], where, "expected a number (a position x in m)");
-        try {
-          x = stations[i].as<double>();
-        } catch (const YAML::Exception&) {
-          reader.fail(stations[i], where, "expected a number, got '" + printable(stations[i].Scalar()) + "'");
-        }
-        if (!std::isfinite(x)) reader.fail(stations[i], where, "must be finite");
-        // The field's rows are written station by station in the order given: a station
-        // given twice would be written twice.
-        const auto [same, fresh] = seen.emplace(x, i);
-        if (!fresh)
-          reader.fail(stations[i], where,
-                      "x = " + printable(stations[i].Scalar()) + " m is given twice (also as item " +
-                          std::to_string(same->second) + "); give each station once");
-        f.stations.push_back(x);
-      }
-    } else {
-      f.station_count = int(field.integer("stations", 0, 2, 10000));
-    }
-    const double interval = field.real("interval", sim.output_interval, positive, "> 0");
-    if (interval > sim.t_end) field.fail("interval", "must not exceed solver.t_end");
-    const double ratio = interval / sim.output_interval;
-    f.stride = long(std::llround(ratio));
-    if (f.stride < 1 || std::abs(ratio - double(f.stride)) > 1e-9 * ratio) {
-      char what[160];
-      std::snprintf(what, sizeof what,
-                    "must be a whole multiple of output.interval (%g s): field rows fall on trace rows",
-                    sim.output_interval);
-      field.fail("interval", what);
-    }
-    // The field's rows count against output.max_rows with the trace's.
-    const long stations_count = f.stations.empty() ? f.station_count : long(f.stations.size());
-    s.field_rows = ((rows - 1) / f.stride + 1) * stations_count;
-    if (s.field_rows > s.max_rows - rows) {
-      char what[400];
-      std::snprintf(what, sizeof what,
-                    "the field output gives %ld rows (%ld stations at %ld times to t_end = %g s; about %.3g GB of "
-                    "CSV), more than output.max_rows = %ld leaves beside the trace's %ld rows; raise "
-                    "output.field.interval, use fewer stations, or raise output.max_rows if the disk holds it",
-                    s.field_rows, stations_count, (rows - 1) / f.stride + 1, sim.t_end, double(s.field_rows) * 120e-9,
-                    s.max_rows, rows);
-      field.fail(field.has("interval") ? "interval" : "stations", what);
-    }
-    if (field.has("file")) {
-      f.file = field.text("file", "");
-      if (f.file.empty()) field.fail("file", "is empty; name the field file");
-      f.file_location = reader.location(field.node("file"), field.path("file"));
-    } else {
-      f.file_location = "the default field name (<trace stem>_field.csv)";
-    }
-  }
+  if (output.has("field")) read_field(output, rows, s);
+}
 
+/// Every jump of the input is a restart of the integrator; IDA cannot take steps much shorter
+/// than 1e-10 of t (measured: an interval of 1e-11 s at t = 0.5 s fails). Jumps within
+/// rounding of each other (time_tolerance) are one; others must lie resolvably far apart.
+void check_jumps_resolvable(const Section& dist, const YAML::Node& list, const SimulationOptions& sim)
+{
+  const double dt = sim.output_interval;
+  const auto resolvable = [dt](double t) { return std::max(1e-6 * dt, 1e-8 * std::abs(t)); };
+  std::vector<double> jumps{0.0};
+  for (double b : sim.disturbance.breakpoints())
+    if (b < sim.t_end) jumps.push_back(b);
+  jumps.push_back(sim.t_end);
+  for (std::size_t j = 1; j < jumps.size(); ++j) {
+    const double a = jumps[j - 1], b = jumps[j], gap = b - a;
+    if (gap <= time_tolerance(b, dt) || gap >= resolvable(b)) continue;
+    std::size_t which = 0;  // a pulse with this jump, for the message's line
+    for (std::size_t i = 0; i < sim.disturbance.pulses.size(); ++i)
+      if (sim.disturbance.pulses[i].start == b || sim.disturbance.pulses[i].end == b) which = i;
+    const Section p(dist.reader(), list[which], dist.path("torque_pulses") + "[" + std::to_string(which) + "]",
+                    {"start", "end", "torque"});
+    p.fail(sim.disturbance.pulses[which].end == b ? "end" : "start",
+           formatted("the input jumps at t = %.17g s and %.17g s, only %.3g s apart: the integrator cannot resolve "
+                     "intervals shorter than %.3g s (1e-6 of output.interval, or 1e-8 of t) between jumps, "
+                     "solver.t_end and 0; make the times equal or move them apart",
+                     a, b, gap, resolvable(b)));
+  }
+}
+
+/// disturbance.torque_pulses: pulses on hub_torque, each {start, end, torque}.
+void read_disturbance(const Section& top, Scenario& s)
+{
+  auto& sim = s.simulation;
+  const Reader& reader = top.reader();
+  const Section dist = top.section("disturbance", {"torque_pulses"});
+  if (!dist.has("torque_pulses")) return;
+  const YAML::Node list = dist.node("torque_pulses");
+  s.pulses_location = reader.location(list, dist.path("torque_pulses"));
+  if (!list.IsSequence()) dist.fail("torque_pulses", "expected a list of {start, end, torque}");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string item = dist.path("torque_pulses") + "[" + std::to_string(i) + "]";
+    const Section p(reader, list[i], item, {"start", "end", "torque"});
+    if (!list[i].IsMap()) p.fail("", "expected {start, end, torque}");
+    control::Pulse pulse;
+    pulse.actuator = "hub_torque";
+    pulse.location = reader.location(list[i], item);
+    pulse.start = p.real("start", std::nullopt, non_negative, ">= 0");
+    pulse.end = p.real("end", std::nullopt);
+    pulse.value = p.real("torque", std::nullopt, drive, drive_range);
+    if (!(pulse.end > pulse.start)) p.fail("end", "must be greater than start");
+    if (pulse.start >= sim.t_end - time_tolerance(sim.t_end, sim.output_interval))
+      s.notes.push_back(reader.location(p.node("start"), p.path("start")) + ": " +
+                        formatted("starts at t = %g s, at or after solver.t_end = %g s: it does not act in this run",
+                                  pulse.start, sim.t_end));
+    sim.disturbance.pulses.push_back(pulse);
+  }
+  check_jumps_resolvable(dist, list, sim);
+}
+
+/// What the model will build, before anything is assembled: a disturbance needs its actuator,
+/// and the build must fit in memory (a run's own size is checked by the verbs that run it);
+/// a long one is announced.
+void check_model_size(const ModelParser& parser, const Reader& reader, const YAML::Node& root, Scenario& s)
+{
+  if (!parser.size) return;
+  s.size = parser.size(*s.spec);
+  const auto& pulses = s.simulation.disturbance.pulses;
+  const auto has = [](const std::vector<std::string>& names, const char* name) {
+    return std::find(names.begin(), names.end(), name) != names.end();
+  };
+  if (!pulses.empty() && !has(s.size->actuators, "hub_torque")) {
+    std::string declared;
+    for (const auto& a : s.size->actuators) declared += (declared.empty() ? "" : ", ") + a;
+    throw ConfigError(s.pulses_location + ": torque pulses act on the motor (hub_torque), and this arm has no motor" +
+                      (declared.empty() ? std::string() : " (its actuators: " + declared + ")") +
+                      ": add a motor section or remove the pulses");
+  }
+  // On a motor its drive holds, a pulse would move nothing but the drive's reaction.
+  if (!pulses.empty() && has(s.size->held, "hub_torque"))
+    throw ConfigError(s.pulses_location +
+                      ": torque pulses act on the motor (hub_torque), and this arm's motor is "
+                      "held by its drive (locked or prescribed): they would change only its reaction "
+                      "(hub_torque_reaction), not the arm's motion; make the motor actuated or remove the pulses");
+  models::ModelSize fe_only = *s.size;
+  fe_only.modes = 0;
+  // Blame the key that makes the build large: the modes where the basis dominates.
+  const bool basis_dominates = s.size->modes > 0 &&
+                               estimate_build(*s.size).memory_bytes > 2.0 * estimate_build(fe_only).memory_bytes;
+  const std::string where = location_at(reader, root, "discretization", basis_dominates ? "modes" : "elements");
+  s.build = check_build(*s.size, where);
+  if (s.build.seconds > announced_seconds)
+    s.notes.push_back(
+        where + ": building the model (" + std::to_string(s.size->fe_coordinates) + " FE coordinates" +
+        (s.size->modes > 0 ? ", the " + std::to_string(s.size->modes) + " lowest modes of its interior" : "") +
+        ") is expected to take " + format_duration(s.build.seconds));
+}
+
+Scenario parse(const std::string& content, const std::string& path, const std::vector<std::string>& overrides,
+               const ModelTable& models)
+{
+  const std::string file = printable(path);
+  if (models.empty()) throw ConfigError(file + ": no model parsers are registered");
+  check_text(file, content);
+  YAML::Node root = read_tree(file, content, !overrides.empty());
+  const Reader reader(file, apply_overrides(root, overrides));
+
+  // The model decides which other top-level sections exist, so it is read first (an unknown
+  // or malformed name is reported by choice(), before the key check of `top`).
+  const std::string default_model = models.count("morita2002") ? "morita2002" : models.begin()->first;
+  std::vector<std::string> names, present;
+  for (const auto& entry : models) names.push_back(entry.first);
+  for (const auto& kv : root) present.push_back(kv.first.as<std::string>());
+  Scenario s;
+  s.source = path;
+  s.text = content;
+  s.model = Section(reader, root, "", present).choice("model", default_model, names);
+  const ModelParser& parser = models.at(s.model);
+  std::vector<std::string> keys{"model"};
+  keys.insert(keys.end(), parser.sections.begin(), parser.sections.end());
+  for (const char* common : {"disturbance", "initial", "solver", "output"}) keys.push_back(common);
+  const Section top(reader, root, "", keys);
+
+  read_model(parser, top, root, s);
+  read_solver(top, s);
+  read_output(top, path, s);
   const Section initial = top.section("initial", {"state"});
-  sim.start_at_equilibrium = initial.choice("state", "rest", {"rest", "equilibrium"}) == "equilibrium";
-
-  const Section dist = top.section("disturbance", {"torque_pulses"});  // pulses on hub_torque
-  if (dist.has("torque_pulses")) {
-    const YAML::Node list = dist.node("torque_pulses");
-    s.pulses_location = reader.location(list, dist.path("torque_pulses"));
-    if (!list.IsSequence()) dist.fail("torque_pulses", "expected a list of {start, end, torque}");
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      const Section p(reader, list[i], dist.path("torque_pulses") + "[" + std::to_string(i) + "]",
-                      {"start", "end", "torque"});
-      if (!list[i].IsMap()) p.fail("", "expected {start, end, torque}");
-      control::Pulse pulse;
-      pulse.actuator = "hub_torque";
-      pulse.location = reader.location(list[i], dist.path("torque_pulses") + "[" + std::to_string(i) + "]");
-      pulse.start = p.real("start", std::nullopt, non_negative, ">= 0");
-      pulse.end = p.real("end", std::nullopt);
-      pulse.value = p.real("torque", std::nullopt, drive, drive_range);
-      if (!(pulse.end > pulse.start)) p.fail("end", "must be greater than start");
-      if (pulse.start >= sim.t_end - time_tolerance(sim.t_end, sim.output_interval)) {
-        char note[300];
-        std::snprintf(note, sizeof note,
-                      "starts at t = %g s, at or after solver.t_end = %g s: it does not act in this run", pulse.start,
-                      sim.t_end);
-        s.notes.push_back(reader.location(p.node("start"), p.path("start")) + ": " + note);
-      }
-      sim.disturbance.pulses.push_back(pulse);
-    }
-    // Every jump is a restart of the integrator; IDA cannot take steps much shorter than
-    // 1e-10 of t (measured: an interval of 1e-11 s at t = 0.5 s fails). Jumps within rounding
-    // of each other (time_tolerance) are one; others must lie resolvably far apart.
-    const double dt = sim.output_interval;
-    const auto resolvable = [dt](double t) { return std::max(1e-6 * dt, 1e-8 * std::abs(t)); };
-    std::vector<double> jumps{0.0};
-    for (double b : sim.disturbance.breakpoints())
-      if (b < sim.t_end) jumps.push_back(b);
-    jumps.push_back(sim.t_end);
-    for (std::size_t j = 1; j < jumps.size(); ++j) {
-      const double a = jumps[j - 1], b = jumps[j], gap = b - a;
-      if (gap <= time_tolerance(b, dt) || gap >= resolvable(b)) continue;
-      std::size_t which = 0;  // a pulse with this jump, for the message's line
-      for (std::size_t i = 0; i < sim.disturbance.pulses.size(); ++i)
-        if (sim.disturbance.pulses[i].start == b || sim.disturbance.pulses[i].end == b) which = i;
-      char what[400];
-      std::snprintf(what, sizeof what,
-                    "the input jumps at t = %.17g s and %.17g s, only %.3g s apart: the integrator cannot resolve "
-                    "intervals shorter than %.3g s (1e-6 of output.interval, or 1e-8 of t) between jumps, "
-                    "solver.t_end and 0; make the times equal or move them apart",
-                    a, b, gap, resolvable(b));
-      const Section p(reader, list[which], dist.path("torque_pulses") + "[" + std::to_string(which) + "]",
-                      {"start", "end", "torque"});
-      p.fail(sim.disturbance.pulses[which].end == b ? "end" : "start", what);
-    }
-  }
-
-  // What the model will build, before anything is assembled: a disturbance needs its
-  // actuator, and the build must fit in memory (a run's own size is checked by the verbs
-  // that run it); a long one is announced.
-  if (parser.size) {
-    s.size = parser.size(*s.spec);
-    if (!sim.disturbance.pulses.empty() &&
-        std::find(s.size->actuators.begin(), s.size->actuators.end(), "hub_torque") == s.size->actuators.end()) {
-      std::string declared;
-      for (const auto& a : s.size->actuators) declared += (declared.empty() ? "" : ", ") + a;
-      throw ConfigError(s.pulses_location + ": torque pulses act on the motor (hub_torque), and this arm has no motor" +
-                        (declared.empty() ? std::string() : " (its actuators: " + declared + ")") +
-                        ": add a motor section or remove the pulses");
-    }
-    // On a motor its drive holds, a pulse would move nothing but the drive's reaction.
-    if (!sim.disturbance.pulses.empty() &&
-        std::find(s.size->held.begin(), s.size->held.end(), "hub_torque") != s.size->held.end())
-      throw ConfigError(s.pulses_location +
-                        ": torque pulses act on the motor (hub_torque), and this arm's motor is "
-                        "held by its drive (locked or prescribed): they would change only its reaction "
-                        "(hub_torque_reaction), not the arm's motion; make the motor actuated or remove the pulses");
-    models::ModelSize fe_only = *s.size;
-    fe_only.modes = 0;
-    // Blame the key that makes the build large: the modes where the basis dominates.
-    const std::string where = location_at(reader, root, "discretization",
-                                          s.size->modes > 0 && estimate_build(*s.size).memory_bytes >
-                                                                   2.0 * estimate_build(fe_only).memory_bytes
-                                              ? "modes"
-                                              : "elements");
-    s.build = check_build(*s.size, where);
-    if (s.build.seconds > announced_seconds)
-      s.notes.push_back(
-          where + ": building the model (" + std::to_string(s.size->fe_coordinates) + " FE coordinates" +
-          (s.size->modes > 0 ? ", the " + std::to_string(s.size->modes) + " lowest modes of its interior" : "") +
-          ") is expected to take " + format_duration(s.build.seconds));
-  }
+  s.simulation.start_at_equilibrium = initial.choice("state", "rest", {"rest", "equilibrium"}) == "equilibrium";
+  read_disturbance(top, s);
+  check_model_size(parser, reader, root, s);
   return s;
 }
 

@@ -12,6 +12,7 @@
 
 #include "flexarm/analysis/balance.hpp"
 #include "flexarm/analysis/bisect.hpp"
+#include "flexarm/math_constants.hpp"
 
 using namespace flexarm;
 
@@ -37,7 +38,7 @@ TEST_CASE("roots_by_count: each root isolated by the count, then refined; the co
 {
   SquareCount count;
   // The characteristic function of the simple roots: sin(π√ω) changes sign at each k².
-  const auto characteristic = [](double w) { return std::sin(3.14159265358979323846 * std::sqrt(w)); };
+  const auto characteristic = [](double w) { return std::sin(flexarm::pi * std::sqrt(w)); };
   const auto refine = [&](double lo, double hi) { return analysis::sign_change_in(characteristic, lo, hi); };
   const int roots = 40;
   const std::vector<double> r = analysis::roots_by_count([&](double w) { return count(w); }, roots, 1.0, refine);
@@ -233,8 +234,8 @@ TEST_CASE("chain: free-free members count the rigid motion, returned as 0", "[an
   const std::vector<double> w = analysis::roots_by_count(below, 3, 1.0);
   REQUIRE(w.size() == 3);
   CHECK(w[0] == 0.0);
-  CHECK(w[1] == Approx(3.14159265358979323846).epsilon(1e-10));
-  CHECK(w[2] == Approx(2 * 3.14159265358979323846).epsilon(1e-10));
+  CHECK(w[1] == Approx(flexarm::pi).epsilon(1e-10));
+  CHECK(w[2] == Approx(2 * flexarm::pi).epsilon(1e-10));
 }
 
 TEST_CASE("chain: the members' corners summed node by node", "[analysis][dynamic_stiffness]")

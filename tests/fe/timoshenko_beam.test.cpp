@@ -11,13 +11,14 @@
 #include <catch2/catch.hpp>
 
 #include "flexarm/fe/hermite_beam.hpp"
+#include "flexarm/math_constants.hpp"
 
 namespace fe = flexarm::fe;
 using Section = fe::BeamSection<double>;
 
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
+using flexarm::pi;
 
 /// K and M of N equal elements on [0, L], dofs (w_i, ψ_i) node by node.
 template <class Element, class Stiffness>

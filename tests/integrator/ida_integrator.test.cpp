@@ -10,13 +10,14 @@
 #include <catch2/catch.hpp>
 
 #include "flexarm/error.hpp"
+#include "flexarm/math_constants.hpp"
 
 using flexarm::integrator::IdaIntegrator;
 using flexarm::integrator::IdaOptions;
 
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
+using flexarm::pi;
 
 /// Masses m1, m2 on springs k1, k2 to ground, tied by G q = x1 − x2 = 0. Unknowns
 /// y = (x1, x2, v1, v2, λ, μ); residual

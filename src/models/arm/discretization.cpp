@@ -85,21 +85,25 @@ dae::Functional on_dofs(const Dofs& d, const typename Element::Vector& shape, Pa
   return f;
 }
 
-template <class Beam, class Bar>
-ArmDiscretization assemble(const ArmDescription& arm, const ArmDofMap& dofs, const ArmDiscretizationOptions& options)
-{
-  const int N = dofs.n_elements;
-  const Eigen::Index n = dofs.n_dofs(), s = dofs.s(), th = dofs.theta();
-  const arm::Beam& b = arm.beam;
-  const double l = b.length, h = dofs.element_length(), rho = b.mass_per_length, sigma = arm.sign();
-  const TipBody& tip = arm.tip;
-  constexpr bool twisting = !std::is_same_v<Bar, NoTorsion>;
+/// The hubs' places in the DAE: their actuators' columns of B and their drives' rows of G
+/// (-1: none).
+struct HubSlots {
+  Eigen::Index slider_input = -1, motor_input = -1;
+  Eigen::Index slider_row = -1, motor_row = -1;
+};
 
-  const Beam beam{h, section_of(b)};
-  const double rotary = beam.rotary_inertia();
+/// The elements' mass and stiffness, with the hubs' coupling to every bending dof:
+/// ∫ρ(xθ̇ + ṡ + σẇ)² and ∫ρI(θ̇ + σψ̇)².
+template <class Beam, class Bar>
+void element_triplets(const ArmDescription& arm, const ArmDofMap& dofs, Triplets& tm, Triplets& tk)
+{
+  constexpr bool twisting = !std::is_same_v<Bar, NoTorsion>;
+  const int N = dofs.n_elements;
+  const Eigen::Index s = dofs.s(), th = dofs.theta();
+  const double h = dofs.element_length(), sigma = arm.sign();
+  const Beam beam{h, section_of(arm.beam)};
   const typename Beam::Matrix Mb = beam.mass(), Kb = beam.stiffness();
   const fe::HubCoupling<Beam> hub(beam);
-  Triplets tm, tk;
   tm.reserve(std::size_t(N) * 36 + 24);
   tk.reserve(std::size_t(N) * 25);
   for (int e = 0; e < N; ++e) {
@@ -112,7 +116,6 @@ ArmDiscretization assemble(const ArmDescription& arm, const ArmDofMap& dofs, con
       scatter_add<Bar>(tm, bar.mass(), td);
       scatter_add<Bar>(tk, bar.stiffness(), td);
     }
-    // ∫ρ(xθ̇ + ṡ + σẇ)² and ∫ρI(θ̇ + σψ̇)²: the hubs' motion couples with every bending dof.
     const typename Beam::Vector by_theta = hub.by_rotation(dofs.node_position(e));
     for (int i = 0; i < Beam::n_dofs; ++i) {
       const Eigen::Index k = d[std::size_t(i)];
@@ -121,13 +124,18 @@ ArmDiscretization assemble(const ArmDescription& arm, const ArmDofMap& dofs, con
       if (th >= 0 && by_theta(i) != 0.0) add_symmetric(tm, th, k, sigma * by_theta(i));
     }
   }
-  // Rigid motion of hubs, beam and tip: Mṡ², Jθ̇², ρ∫(xθ̇ + ṡ)², ρI l θ̇², and the tip's
-  // m(lθ̇ + ṡ + σ(ẇ_E + e_zφ̇_E))² + J_xφ̇_E².
-  const Eigen::Index wE = dofs.w(N), pE = dofs.twist(N);
-  const double m = tip.mass, ez = tip.com_offset;
+}
+
+/// Rigid motion of hubs, beam and tip: Mṡ², Jθ̇², ρ∫(xθ̇ + ṡ)², ρI l θ̇², and the tip's
+/// m(lθ̇ + ṡ + σ(ẇ_E + e_zφ̇_E))² + J_xφ̇_E².
+void rigid_mass_triplets(const ArmDescription& arm, const ArmDofMap& dofs, double rotary_inertia, Triplets& tm)
+{
+  const Eigen::Index s = dofs.s(), th = dofs.theta(), wE = dofs.w(dofs.n_elements), pE = dofs.twist(dofs.n_elements);
+  const double l = arm.beam.length, rho = arm.beam.mass_per_length, sigma = arm.sign();
+  const double m = arm.tip.mass, ez = arm.tip.com_offset;
   if (s >= 0) add_symmetric(tm, s, s, arm.slider.inertia + rho * l + m);
   if (s >= 0 && th >= 0) add_symmetric(tm, s, th, rho * l * l / 2 + m * l);
-  if (th >= 0) add_symmetric(tm, th, th, arm.motor.inertia + rho * l * l * l / 3 + rotary * l + m * l * l);
+  if (th >= 0) add_symmetric(tm, th, th, arm.motor.inertia + rho * l * l * l / 3 + rotary_inertia * l + m * l * l);
   for (const auto& [hub_dof, arm_length] : {std::pair{s, 1.0}, std::pair{th, l}}) {
     if (hub_dof < 0) continue;
     add_symmetric(tm, hub_dof, wE, sigma * m * arm_length);
@@ -136,55 +144,65 @@ ArmDiscretization assemble(const ArmDescription& arm, const ArmDofMap& dofs, con
   add_symmetric(tm, wE, wE, m);
   if (pE >= 0) {
     add_symmetric(tm, wE, pE, m * ez);
-    add_symmetric(tm, pE, pE, m * ez * ez + tip.inertia_x);
+    add_symmetric(tm, pE, pE, m * ez * ez + arm.tip.inertia_x);
   }
+}
 
-  ArmDiscretization out;
-  out.arm = arm;
-  out.dofs = dofs;
-  out.timoshenko = options.timoshenko;
-  out.options = options;
-  auto& sys = out.system;
-  sys.M = from_triplets(n, n, tm);
-  sys.K = from_triplets(n, n, tk);
-  sys.C = rayleigh_damping(n, tm, tk, dofs.n_hub(), options.damping);  // hubs: not damped
-  // Every hub has its actuator, slider first; on a locked or prescribed hub its force goes into
-  // the drive's reaction (a controller may still command it).
-  sys.B = Eigen::MatrixXd::Zero(n, Eigen::Index(s >= 0) + Eigen::Index(th >= 0));
-  Eigen::Index slider_input = -1, motor_input = -1;
+/// Every hub has its actuator, slider first; on a locked or prescribed hub its force goes into
+/// the drive's reaction (a controller may still command it).
+void add_actuators(const ArmDofMap& dofs, dae::MechanicalSystem& sys, HubSlots& slots)
+{
+  const Eigen::Index s = dofs.s(), th = dofs.theta();
+  sys.B = Eigen::MatrixXd::Zero(dofs.n_dofs(), Eigen::Index(s >= 0) + Eigen::Index(th >= 0));
   if (s >= 0) {
-    slider_input = Eigen::Index(sys.actuators.size());
-    sys.B(s, slider_input) = 1.0;
+    slots.slider_input = Eigen::Index(sys.actuators.size());
+    sys.B(s, slots.slider_input) = 1.0;
     sys.actuators.push_back({"slider_force", "N"});
   }
   if (th >= 0) {
-    motor_input = Eigen::Index(sys.actuators.size());
-    sys.B(th, motor_input) = 1.0;
+    slots.motor_input = Eigen::Index(sys.actuators.size());
+    sys.B(th, slots.motor_input) = 1.0;
     sys.actuators.push_back({"hub_torque", "N·m"});
   }
+}
 
+/// Row 0: the tip on the surface (its multiplier is minus the contact force); then one row
+/// q_hub = g(t) for each locked or prescribed hub.
+void add_constraints(const ArmDescription& arm, const ArmDofMap& dofs, dae::MechanicalSystem& sys, HubSlots& slots)
+{
+  const Eigen::Index s = dofs.s(), th = dofs.theta(), wE = dofs.w(dofs.n_elements), pE = dofs.twist(dofs.n_elements);
+  const double sigma = arm.sign();
   Triplets g;
   if (s >= 0) g.emplace_back(0, s, 1.0);
-  if (th >= 0) g.emplace_back(0, th, l);
+  if (th >= 0) g.emplace_back(0, th, arm.beam.length);
   g.emplace_back(0, wE, sigma);
-  if (pE >= 0 && tip.contact_offset != 0.0) g.emplace_back(0, pE, sigma * tip.contact_offset);
-  // Locked and prescribed hubs: one row each, q_hub = g(t).
+  if (pE >= 0 && arm.tip.contact_offset != 0.0) g.emplace_back(0, pE, sigma * arm.tip.contact_offset);
   std::vector<dae::MotionPtr> motions{nullptr};
-  Eigen::Index slider_row = -1, motor_row = -1;
   for (const auto& [hub_of, coordinate, row] :
-       {std::tuple{&arm.slider, s, &slider_row}, std::tuple{&arm.motor, th, &motor_row}}) {
+       {std::tuple{&arm.slider, s, &slots.slider_row}, std::tuple{&arm.motor, th, &slots.motor_row}}) {
     if (coordinate < 0 || hub_of->drive.drive == Drive::actuated) continue;
     *row = Eigen::Index(motions.size());
     g.emplace_back(*row, coordinate, 1.0);
     motions.push_back(hub_of->drive.drive == Drive::prescribed ? hub_of->drive.motion : dae::hold());
   }
-  sys.G = from_triplets(Eigen::Index(motions.size()), n, g);
+  sys.G = from_triplets(Eigen::Index(motions.size()), dofs.n_dofs(), g);
   if (motions.size() > 1) sys.motions = motions;
+}
 
-  // Readings, in the order of the header's list.
+/// The readings, in the order of the header's list.
+template <class Beam, class Bar>
+void add_readings(ArmDiscretization& out, const HubSlots& slots)
+{
+  const ArmDescription& arm = out.arm;
+  const ArmDofMap& dofs = out.dofs;
+  const ArmDiscretizationOptions& options = out.options;
+  auto& sys = out.system;
+  const Eigen::Index s = dofs.s(), th = dofs.theta(), wE = dofs.w(dofs.n_elements), pE = dofs.twist(dofs.n_elements);
+  const double h = dofs.element_length(), sigma = arm.sign();
   auto reading = [&](const char* name, const char* unit, dae::Functional f) {
     sys.readings.push_back({name, unit, std::move(f)});
   };
+  const Beam beam{h, section_of(arm.beam)};
   const ElementDofs<Beam> root = bending_dofs<Beam>(dofs, 0);
   const typename Beam::Vector shear = beam.shear_force_shape(0.0), moment = beam.moment_shape(0.0);
   if (s >= 0) {
@@ -208,26 +226,51 @@ ArmDiscretization assemble(const ArmDescription& arm, const ArmDofMap& dofs, con
   if (s >= 0) {
     dae::Functional f;
     f.add(Part::a, s, sigma * arm.slider.inertia);
-    f.add(Part::input, slider_input, -sigma);
-    if (slider_row >= 0) f.add(Part::multiplier, slider_row, -sigma);  // the drive's force
+    f.add(Part::input, slots.slider_input, -sigma);
+    if (slots.slider_row >= 0) f.add(Part::multiplier, slots.slider_row, -sigma);  // the drive's force
     reading("root_shear_reaction", "N", std::move(f));
   }
   if (th >= 0) {
     dae::Functional f;
-    f.add(Part::input, motor_input, -sigma);
+    f.add(Part::input, slots.motor_input, -sigma);
     f.add(Part::a, th, sigma * arm.motor.inertia);
-    if (motor_row >= 0) f.add(Part::multiplier, motor_row, -sigma);  // the drive's torque
+    if (slots.motor_row >= 0) f.add(Part::multiplier, slots.motor_row, -sigma);  // the drive's torque
     reading("root_moment_reaction", "N·m", std::move(f));
   }
-  if constexpr (twisting) {
+  if constexpr (!std::is_same_v<Bar, NoTorsion>) {
     const Bar bar{h, section_of(arm.torsion)};
     reading("torsion_moment", "N·m", on_dofs<Bar>(torsion_dofs<Bar>(dofs, 0), bar.torque_shape(0.0)));
   }
   reading("w_tip", "m", dae::Functional{}.add(Part::q, wE, 1.0));
-  reading("rotation_tip", "rad", dae::Functional{}.add(Part::q, dofs.slope(N), 1.0));
+  reading("rotation_tip", "rad", dae::Functional{}.add(Part::q, dofs.slope(dofs.n_elements), 1.0));
   if (pE >= 0) reading("phi_tip", "rad", dae::Functional{}.add(Part::q, pE, 1.0));
-  if (slider_row >= 0) reading("slider_force_reaction", "N", dae::Functional{}.add(Part::multiplier, slider_row, 1.0));
-  if (motor_row >= 0) reading("hub_torque_reaction", "N·m", dae::Functional{}.add(Part::multiplier, motor_row, 1.0));
+  if (slots.slider_row >= 0)
+    reading("slider_force_reaction", "N", dae::Functional{}.add(Part::multiplier, slots.slider_row, 1.0));
+  if (slots.motor_row >= 0)
+    reading("hub_torque_reaction", "N·m", dae::Functional{}.add(Part::multiplier, slots.motor_row, 1.0));
+}
+
+template <class Beam, class Bar>
+ArmDiscretization assemble(const ArmDescription& arm, const ArmDofMap& dofs, const ArmDiscretizationOptions& options)
+{
+  const Eigen::Index n = dofs.n_dofs();
+  Triplets tm, tk;
+  element_triplets<Beam, Bar>(arm, dofs, tm, tk);
+  rigid_mass_triplets(arm, dofs, Beam{dofs.element_length(), section_of(arm.beam)}.rotary_inertia(), tm);
+
+  ArmDiscretization out;
+  out.arm = arm;
+  out.dofs = dofs;
+  out.timoshenko = options.timoshenko;
+  out.options = options;
+  auto& sys = out.system;
+  sys.M = from_triplets(n, n, tm);
+  sys.K = from_triplets(n, n, tk);
+  sys.C = rayleigh_damping(n, tm, tk, dofs.n_hub(), options.damping);  // hubs: not damped
+  HubSlots slots;
+  add_actuators(dofs, sys, slots);
+  add_constraints(arm, dofs, sys, slots);
+  add_readings<Beam, Bar>(out, slots);
   return out;
 }
 

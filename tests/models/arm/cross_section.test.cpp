@@ -10,6 +10,7 @@
 
 #include "flexarm/config/load_scenario.hpp"
 #include "flexarm/error.hpp"
+#include "flexarm/math_constants.hpp"
 #include "flexarm/models/arm/cross_section.hpp"
 
 using namespace flexarm::models::arm;
@@ -17,7 +18,7 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-const double pi = 3.14159265358979323846;
+using flexarm::pi;
 
 /// St-Venant's series for β summed term by term (tanh and all), to 10⁵ terms: the same
 /// series as rectangle_torsion_factor's, without its ζ(5) rearrangement.

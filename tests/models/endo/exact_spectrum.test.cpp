@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include "flexarm/analysis/modes.hpp"
+#include "flexarm/math_constants.hpp"
 #include "flexarm/models/endo/discretization.hpp"
 #include "flexarm/models/endo/exact_spectrum.hpp"
 
@@ -14,7 +15,7 @@ namespace analysis = flexarm::analysis;
 
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
+using flexarm::pi;
 
 double cutoff(const EndoArm& arm) { return std::sqrt(arm.shear_stiffness() / arm.rotary_inertia_per_length); }
 

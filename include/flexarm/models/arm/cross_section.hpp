@@ -4,6 +4,8 @@
 /// material"). The arm bends in the plane of its motion, about the axis across it.
 #include <cmath>
 
+#include "flexarm/math_constants.hpp"
+
 namespace flexarm::models::arm {
 
 /// The geometry of a cross-section [m].
@@ -39,7 +41,7 @@ struct SectionConstants {
 /// e^{−nπr}: exact to round-off in a few terms. β(1) = 0.1406, β(2) = 0.229, β(∞) = 1/3.
 [[nodiscard]] inline double rectangle_torsion_factor(double r)
 {
-  const double pi = 3.14159265358979323846, zeta5 = 1.03692775514336992633;
+  const double zeta5 = 1.03692775514336992633;
   double tail = 0.0;  // Σ (1 − tanh x_n)/n⁵ = Σ 2/(n⁵ (e^{nπr} + 1))
   for (int n = 1; n * pi * r < 60.0; n += 2) tail += 2.0 / (std::pow(double(n), 5) * (std::exp(n * pi * r) + 1.0));
   return 1.0 / 3.0 - 64.0 / std::pow(pi, 5) / r * (31.0 / 32.0 * zeta5 - tail);
@@ -61,7 +63,7 @@ struct SectionConstants {
     c.torsion_constant = rectangle_torsion_factor(a / t) * a * t * t * t;
     c.shear_coefficient = 10.0 * (1.0 + nu) / (12.0 + 11.0 * nu);
   } else {
-    const double pi = 3.14159265358979323846, D = s.outer_diameter, d = s.inner_diameter;
+    const double D = s.outer_diameter, d = s.inner_diameter;
     const double D2 = D * D, d2 = d * d, m2 = d2 / D2, p = (1.0 + m2) * (1.0 + m2);
     c.area = pi / 4.0 * (D2 - d2);
     c.second_moment = pi / 64.0 * (D2 - d2) * (D2 + d2);
