@@ -47,7 +47,11 @@ add_library(flexarm
   src/analysis/modes.cpp
   src/analysis/dynamic_stiffness.cpp
   src/analysis/laplace_response.cpp
-  src/analysis/linear_closed_loop.cpp
+  src/analysis/lti_closed_loop.cpp
+  src/analysis/linearize.cpp
+  src/analysis/propagator.cpp
+  src/analysis/closed_loop_modes.cpp
+  src/analysis/closed_loop_spectrum.cpp
   src/analysis/reduction.cpp
   src/models/structural_damping.cpp
   src/models/modal_arm.cpp

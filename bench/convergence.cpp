@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "flexarm/analysis/linear_closed_loop.hpp"
+#include "flexarm/analysis/closed_loop_spectrum.hpp"
 #include "flexarm/analysis/modes.hpp"
 #include "flexarm/config/load_scenario.hpp"
 #include "flexarm/error.hpp"

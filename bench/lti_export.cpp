@@ -13,7 +13,7 @@
 
 #include <Eigen/Core>
 
-#include "flexarm/analysis/linear_closed_loop.hpp"
+#include "flexarm/analysis/lti_closed_loop.hpp"
 #include "flexarm/config/load_scenario.hpp"
 #include "flexarm/dae/closed_loop_dae.hpp"
 #include "flexarm/trace/linear_rows.hpp"
@@ -46,12 +46,12 @@ int main(int argc, char** argv)
     const config::Scenario sc = config::load_scenario(argv[1], std::vector<std::string>(argv + 3, argv + argc));
     const models::BuiltModel model = sc.spec->build();
     const dae::ClosedLoopDae dae(model.system, *model.controller, model.instrument);
-    const analysis::LinearClosedLoop loop(model.system, *model.controller, model.instrument);
+    const analysis::LtiClosedLoop loop = analysis::linearize(model.system, *model.controller, model.instrument);
     const trace::LinearRows rows(loop, dae, model.columns);
     const Eigen::VectorXd d = Eigen::VectorXd::Zero(model.system.n_actuators());
-    write(dir + "/A.txt", loop.system_matrix());
-    write(dir + "/f.txt", loop.forcing(d));
-    write(dir + "/z0.txt", loop.rest(d));
+    write(dir + "/A.txt", analysis::system_matrix(loop));
+    write(dir + "/f.txt", analysis::forcing(loop, d));
+    write(dir + "/z0.txt", analysis::rest(loop, d));
     write(dir + "/C.txt", rows.affine_by_z());
     write(dir + "/c0.txt", rows.affine_constant());
     std::ofstream names(dir + "/columns.txt");

@@ -5,7 +5,7 @@
 // CI runs a reduced form (small N, short times) so that it cannot rot.
 #include <benchmark/benchmark.h>
 
-#include "flexarm/analysis/linear_closed_loop.hpp"
+#include "flexarm/analysis/propagator.hpp"
 #include "flexarm/analysis/reduction.hpp"
 #include "flexarm/dae/closed_loop_dae.hpp"
 #include "flexarm/models/morita2002/model.hpp"
@@ -51,9 +51,9 @@ void Jacobian(benchmark::State& state) { DaeCall<true>(state); }
 void ExactRow(benchmark::State& state)
 {
   const auto model = spec(state).build();
-  const analysis::LinearClosedLoop loop(model.system, *model.controller, model.instrument);
-  const auto step = loop.step(1e-3);
-  Eigen::VectorXd z = loop.rest(Eigen::VectorXd::Zero(1)), input = Eigen::VectorXd::Zero(2);
+  const analysis::LtiClosedLoop loop = analysis::linearize(model.system, *model.controller, model.instrument);
+  const auto step = analysis::propagator(loop, 1e-3);
+  Eigen::VectorXd z = analysis::rest(loop, Eigen::VectorXd::Zero(1)), input = Eigen::VectorXd::Zero(2);
   input[0] = 1.0;
   for (auto _ : state) {
     z = step.phi * z + step.gamma * input;
@@ -65,8 +65,8 @@ void ExactRow(benchmark::State& state)
 void MatrixExponential(benchmark::State& state)
 {
   const auto model = spec(state).build();
-  const analysis::LinearClosedLoop loop(model.system, *model.controller, model.instrument);
-  for (auto _ : state) benchmark::DoNotOptimize(loop.step(1e-3).phi.data());
+  const analysis::LtiClosedLoop loop = analysis::linearize(model.system, *model.controller, model.instrument);
+  for (auto _ : state) benchmark::DoNotOptimize(analysis::propagator(loop, 1e-3).phi.data());
   state.SetComplexityN(state.range(0));
 }
 

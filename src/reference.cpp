@@ -8,7 +8,7 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "flexarm/analysis/linear_closed_loop.hpp"
+#include "flexarm/analysis/closed_loop_spectrum.hpp"
 #include "flexarm/dae/closed_loop_dae.hpp"
 #include "flexarm/error.hpp"
 #include "flexarm/scenario_runner.hpp"

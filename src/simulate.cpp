@@ -8,7 +8,8 @@
 #include <optional>
 #include <vector>
 
-#include "flexarm/analysis/linear_closed_loop.hpp"
+#include "flexarm/analysis/lti_closed_loop.hpp"
+#include "flexarm/analysis/propagator.hpp"
 #include "flexarm/error.hpp"
 #include "flexarm/trace/linear_rows.hpp"
 
@@ -75,16 +76,17 @@ class IdaStepper final : public Stepper {
 /// of trace columns come straight from z (trace::LinearRows).
 class ExactStepper final : public Stepper {
  public:
-  /// `loop`: dae's closed loop (analysis::LinearClosedLoop of its system, controller, filter).
+  /// `loop`: dae's closed loop (analysis::linearize of its system, controller, filter).
   ExactStepper(dae::ClosedLoopDae& dae, const SimulationOptions& options, const std::vector<trace::Column>* columns,
-               analysis::LinearClosedLoop&& loop)
+               analysis::LtiClosedLoop&& loop)
       : dae_(dae), loop_(std::move(loop)), dt_(options.output_interval)
   {
-    full_ = loop_.step(dt_);
+    full_ = analysis::propagator(loop_, dt_);
     input_.setZero(1 + dae.disturbance().size());
     input_[0] = 1.0;
     input_.tail(dae.disturbance().size()) = dae.disturbance();
-    z_ = options.start_at_equilibrium ? loop_.equilibrium(dae.disturbance()) : loop_.rest(dae.disturbance());
+    z_ = options.start_at_equilibrium ? analysis::equilibrium(loop_, dae.disturbance())
+                                      : analysis::rest(loop_, dae.disturbance());
     if (columns) rows_.emplace(loop_, dae, *columns);
     check();
   }
@@ -107,9 +109,9 @@ class ExactStepper final : public Stepper {
       // An interval within round-off of Δt (a row moved onto a breakpoint or t_end): the full
       // step and a first-order correction, exact to ((h − Δt)·|A|)², far below round-off.
       z_ = full_.phi * z_ + full_.gamma * input_;
-      loop_.nudge(z_, h - dt_, dae_.disturbance());
+      analysis::nudge(loop_, z_, h - dt_, dae_.disturbance());
     } else if (h > 0.0) {
-      const auto partial = loop_.step(h);
+      const auto partial = analysis::propagator(loop_, h);
       z_ = partial.phi * z_ + partial.gamma * input_;
     }
     t_ = t;
@@ -141,14 +143,14 @@ class ExactStepper final : public Stepper {
   void form() const
   {
     if (formed_) return;
-    loop_.to_dae(z_, dae_.disturbance(), dae_.layout(), y_, yp_);
+    analysis::to_dae(loop_, z_, dae_.disturbance(), dae_.layout(), y_, yp_);
     formed_ = true;
   }
 
   dae::ClosedLoopDae& dae_;
-  analysis::LinearClosedLoop loop_;
+  analysis::LtiClosedLoop loop_;
   double dt_;
-  analysis::LinearClosedLoop::Step full_;
+  analysis::Propagator full_;
   std::optional<trace::LinearRows> rows_;  // with the columns it was given
   Eigen::VectorXd input_, z_, next_;
   mutable Eigen::VectorXd y_, yp_;
@@ -161,7 +163,7 @@ class ExactStepper final : public Stepper {
 double exact_roundoff_drift(const dae::MechanicalSystem& system, const control::Controller& controller,
                             const dae::OutputFilter& filter, double t_end)
 {
-  return analysis::LinearClosedLoop(system, controller, filter).roundoff_drift(t_end);
+  return analysis::roundoff_drift(analysis::linearize(system, controller, filter), t_end);
 }
 
 bool motions_propagate_exactly(const dae::MechanicalSystem& system)
@@ -229,8 +231,8 @@ SimulationResult run(dae::ClosedLoopDae& dae, const SimulationOptions& options,
     if (!propagates_exactly(dae.controller()))
       throw ConfigError("solver.method: exact needs a stateless controller that declares itself linear; " +
                         dae.controller().name() + " does not (use solver.method: ida)");
-    analysis::LinearClosedLoop loop(dae.system(), dae.controller(), dae.filter());
-    const double drift = loop.roundoff_drift(t_end);
+    analysis::LtiClosedLoop loop = analysis::linearize(dae.system(), dae.controller(), dae.filter());
+    const double drift = analysis::roundoff_drift(loop, t_end);
     if (drift <= exact_drift_limit) {
       stepper = std::make_unique<ExactStepper>(dae, options, columns, std::move(loop));
     } else {

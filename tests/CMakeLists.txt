@@ -17,7 +17,8 @@ add_executable(flexarm_tests
   trace/run_summary.test.cpp
   trace/csv_writer.test.cpp
   trace/linear_rows.test.cpp
-  analysis/linear_closed_loop.test.cpp
+  analysis/lti_closed_loop.test.cpp
+  analysis/propagator.test.cpp
   analysis/modes.test.cpp
   analysis/dynamic_stiffness.test.cpp
   analysis/laplace_response.test.cpp

@@ -1,4 +1,4 @@
-// solver.method: exact (analysis::LinearClosedLoop::step) against IDA at tight tolerances on
+// solver.method: exact (analysis::propagator) against IDA at tight tolerances on
 // every shipped scenario: two independent ways to the same semi-discrete solution.
 #include <cmath>
 

@@ -11,7 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "flexarm/analysis/linear_closed_loop.hpp"
+#include "flexarm/analysis/closed_loop_modes.hpp"
+#include "flexarm/analysis/closed_loop_spectrum.hpp"
 #include "flexarm/config/load_scenario.hpp"
 #include "flexarm/control/no_control.hpp"
 #include "flexarm/error.hpp"
@@ -237,8 +238,9 @@ TEST_CASE("reference: an unstable loop's series has its growing poles and grows 
     // converge like h⁴).
     const auto fe_theta = [&](int elements) {
       const models::BuiltModel m = scenario(elements).spec->build();
-      const analysis::LinearClosedLoop fe(m.system, *m.controller, m.instrument);
-      return fe.read("theta", fe.from_rest(c.t_end));
+      const analysis::LtiClosedLoop fe = analysis::linearize(m.system, *m.controller, m.instrument);
+      return analysis::read(m.system.reading("theta").functional,
+                            analysis::from_rest(fe, analysis::modal_response(fe), c.t_end));
     };
     const double a = fe_theta(16), a32 = fe_theta(32), b = ref.rows.back()[theta];
     INFO("theta(t_end): FE " << a << " (32 elements " << a32 << "), reference " << b);

@@ -103,7 +103,7 @@ TEST_CASE("Strain-gauge and consistent root moments converge to each other as N 
 
 TEST_CASE("A PDS step settles on the desired force within a minute", "[simulate][long]")
 {
-  // The slowest closed-loop mode decays at 0.206 /s (analysis::LinearClosedLoop), so after
+  // The slowest closed-loop mode decays at 0.206 /s (analysis::eigensystem), so after
   // 60 s its share is e^{-12}. The high modes are barely damped (the hub hardly moves in
   // them): the raw multiplier keeps a ripple of a few mN, the low-passed reading settles.
   const Trace tr =

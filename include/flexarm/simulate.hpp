@@ -41,7 +41,7 @@ using RowObserver = std::function<void(const std::vector<double>& row)>;
 [[nodiscard]] Method resolve_method(Method requested, const control::Controller& controller,
                                     const dae::MechanicalSystem& system, std::string& reason);
 
-/// The most round-off (analysis::LinearClosedLoop::roundoff_drift over t_end) that exact
+/// The most round-off (analysis::roundoff_drift over t_end) that exact
 /// propagation is allowed: above it, `auto` runs IDA instead and `exact` is refused.
 inline constexpr double exact_drift_limit = 1e-7;
 

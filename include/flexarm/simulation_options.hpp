@@ -36,7 +36,7 @@ enum class Method {
   automatic,  ///< exact where the closed loop is LTI between breakpoints (a linear, stateless
               ///< controller), IDA otherwise
   ida,        ///< SUNDIALS IDA (variable-order BDF) on the DAE: any controller
-  exact,      ///< exact propagation of the LTI closed loop (analysis::LinearClosedLoop): linear,
+  exact,      ///< exact propagation of the LTI closed loop (analysis::linearize, analysis::propagator): linear,
               ///< stateless controllers with inputs constant between breakpoints; no time error
 };
 

@@ -21,7 +21,7 @@ Eigen::VectorXd probe_state(Eigen::Index n)
 
 }  // namespace
 
-LinearRows::LinearRows(const analysis::LinearClosedLoop& loop, const dae::ClosedLoopDae& dae,
+LinearRows::LinearRows(const analysis::LtiClosedLoop& loop, const dae::ClosedLoopDae& dae,
                        const std::vector<Column>& columns)
     : loop_(loop), dae_(dae), columns_(columns)
 {
@@ -49,11 +49,9 @@ LinearRows::LinearRows(const analysis::LinearClosedLoop& loop, const dae::Closed
   }
 
   if (!energies_.empty()) {
-    const auto q = loop.q_map(), v = loop.v_map();
-    q_first_ = q.first;
-    v_first_ = v.first;
-    q_by_z_ = q.matrix;
-    v_by_z_ = v.matrix;
+    v_first_ = loop.r;
+    q_by_z_ = loop.q_by_z;
+    v_by_z_ = loop.v_by_z;
   }
   affine_values_.resize(Eigen::Index(affine_.size()));
   update_disturbance();
@@ -83,7 +81,7 @@ void LinearRows::update_disturbance()
 
 void LinearRows::form_dae_state(const Eigen::VectorXd& z) const
 {
-  loop_.to_dae(z, dae_.disturbance(), dae_.layout(), y_, yp_);
+  analysis::to_dae(loop_, z, dae_.disturbance(), dae_.layout(), y_, yp_);
 }
 
 void LinearRows::evaluate(double t, const Eigen::VectorXd& z, std::vector<double>& row) const
@@ -94,7 +92,7 @@ void LinearRows::evaluate(double t, const Eigen::VectorXd& z, std::vector<double
   for (std::size_t k = 0; k < affine_.size(); ++k)
     row[affine_[k] + 1] = affine_values_[Eigen::Index(k)] + affine_constant_[Eigen::Index(k)];
   if (!energies_.empty()) {
-    q_.noalias() = q_by_z_ * z.segment(q_first_, q_by_z_.cols());
+    q_.noalias() = q_by_z_ * z.head(q_by_z_.cols());
     v_.noalias() = v_by_z_ * z.segment(v_first_, v_by_z_.cols());
     for (std::size_t j : energies_) row[j + 1] = (*columns_[j].energy)(q_, v_);
   }

@@ -4,7 +4,7 @@
 
 #include <catch2/catch.hpp>
 
-#include "flexarm/analysis/linear_closed_loop.hpp"
+#include "flexarm/analysis/closed_loop_modes.hpp"
 #include "flexarm/analysis/modes.hpp"
 #include "flexarm/error.hpp"
 #include "../support/morita.hpp"
@@ -132,19 +132,20 @@ TEST_CASE("Generic analyses on the second model: spectrum and exact response", "
   const SliderContact spec;
   const auto m = spec.build();
   const Exact exact(spec);
-  const analysis::LinearClosedLoop lti(m.system, *m.controller);
+  const analysis::LtiClosedLoop lti = analysis::linearize(m.system, *m.controller);
+  const analysis::ModalResponse response = analysis::modal_response(lti);
   // One coordinate survives the constraint: the pair −σ ± iω_d.
-  REQUIRE(lti.eigenvalues().size() == 2);
-  for (const auto& l : lti.eigenvalues()) {
+  REQUIRE(response.modes.values.size() == 2);
+  for (const auto& l : response.modes.values) {
     INFO("eigenvalue " << l);
     CHECK(l.real() == Approx(-exact.sigma).epsilon(1e-12));
     CHECK(std::abs(l.imag()) == Approx(exact.omega_d).epsilon(1e-12));
   }
   for (double t : {0.0, 0.05, 0.3}) {
-    const auto st = lti.from_rest(t);
+    const auto st = analysis::from_rest(lti, response, t);
     INFO("t = " << t);
-    CHECK(lti.read("s", st) == Approx(exact.s(t)).epsilon(1e-10).margin(1e-15));
-    CHECK(lti.read("contact_force", st) == Approx(exact.force(t)).epsilon(1e-10));
+    CHECK(analysis::read(m.system.reading("s").functional, st) == Approx(exact.s(t)).epsilon(1e-10).margin(1e-15));
+    CHECK(analysis::read(m.system.reading("contact_force").functional, st) == Approx(exact.force(t)).epsilon(1e-10));
   }
   // Open loop, nothing locked: slider and plate move as one mass on the plate spring.
   const auto omega = analysis::constrained_modes(m.system, {}, 5);

@@ -8,6 +8,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "flexarm/analysis/propagator.hpp"
 #include "flexarm/error.hpp"
 #include "../support/slider_contact.hpp"
 
@@ -24,7 +25,7 @@ struct Loop {
   sc::SliderContact spec;
   models::BuiltModel model = spec.build();
   std::vector<trace::Column> columns = with_spring(model);
-  analysis::LinearClosedLoop loop{model.system, *model.controller, model.instrument};
+  analysis::LtiClosedLoop loop = analysis::linearize(model.system, *model.controller, model.instrument);
   dae::ClosedLoopDae dae{model.system, *model.controller, model.instrument};
 
   static std::vector<trace::Column> with_spring(const models::BuiltModel& m)
@@ -57,7 +58,7 @@ TEST_CASE("LinearRows: the rows at the closed-loop equilibrium are the statics i
   std::vector<double> row(3, -1.0);  // resized to t and one value per column
   SECTION("without disturbance: s = s_d = f_d/k_w, f = f_d")
   {
-    rows.evaluate(0.75, l.loop.equilibrium(Eigen::VectorXd::Zero(1)), row);
+    rows.evaluate(0.75, analysis::equilibrium(l.loop, Eigen::VectorXd::Zero(1)), row);
     REQUIRE(row.size() == l.columns.size() + 1);
     CHECK(row[0] == 0.75);
     const double s_d = f_d / k_w;
@@ -82,7 +83,7 @@ TEST_CASE("LinearRows: the rows at the closed-loop equilibrium are the statics i
     trace::LinearRows moved(l.loop, l.dae, l.columns);  // built under d
     rows.update_disturbance();
     for (const trace::LinearRows* r : {&rows, &moved}) {
-      r->evaluate(0.0, l.loop.equilibrium(Eigen::VectorXd::Constant(1, d)), row);
+      r->evaluate(0.0, analysis::equilibrium(l.loop, Eigen::VectorXd::Constant(1, d)), row);
       CHECK(row[l.col("s")] == Approx(s).epsilon(1e-12));
       CHECK(row[l.col("contact_force")] == Approx(k_w * s).epsilon(1e-12));
       CHECK(row[l.col("slider_force")] == Approx(-k_p * (s - f_d / k_w) + f_d).epsilon(1e-12));
@@ -107,8 +108,8 @@ TEST_CASE("LinearRows: rows along the exact propagation follow the oscillator's 
   const sc::ClosedForm exact(l.spec);
   const Eigen::VectorXd d = Eigen::VectorXd::Zero(1);
   const double h = 0.05;
-  const auto step = l.loop.step(h);
-  Eigen::VectorXd z = l.loop.rest(d), one_d(2);
+  const auto step = analysis::propagator(l.loop, h);
+  Eigen::VectorXd z = analysis::rest(l.loop, d), one_d(2);
   one_d << 1.0, 0.0;
   std::vector<double> row;
   for (int k = 1; k <= 40; ++k) {
@@ -137,7 +138,7 @@ TEST_CASE("LinearRows: every column agrees with trace::evaluate at (y, ẏ) of t
   std::vector<double> mapped, direct;
   rows.evaluate(0.3, z, mapped);
   Eigen::VectorXd y, yp;
-  l.loop.to_dae(z, l.dae.disturbance(), l.dae.layout(), y, yp);
+  analysis::to_dae(l.loop, z, l.dae.disturbance(), l.dae.layout(), y, yp);
   trace::evaluate(l.columns, l.dae, 0.3, y, yp, direct);
   REQUIRE(mapped.size() == direct.size());
   for (std::size_t j = 0; j < direct.size(); ++j) {

@@ -4,13 +4,13 @@
 
 #include <Eigen/Core>
 
-#include "flexarm/analysis/linear_closed_loop.hpp"
+#include "flexarm/analysis/lti_closed_loop.hpp"
 #include "flexarm/dae/closed_loop_dae.hpp"
 #include "flexarm/trace/columns.hpp"
 
 namespace flexarm::trace {
 
-/// The trace columns as functions of the state z of an analysis::LinearClosedLoop, so that a
+/// The trace columns as functions of the state z of an analysis::LtiClosedLoop, so that a
 /// row costs O(n) per affine column instead of the several O(n·n_dofs) products of forming
 /// the DAE's (y, ẏ) first. Affine columns (Column::Form::affine: affine in y, ẏ and
 /// the disturbance d together) are one row of C z + c₀(d) each: C is found once by evaluating
@@ -24,7 +24,7 @@ class LinearRows {
  public:
   /// `loop` and `dae` (the same closed loop, whose disturbance is the current one) and
   /// `columns` must outlive this.
-  LinearRows(const analysis::LinearClosedLoop& loop, const dae::ClosedLoopDae& dae, const std::vector<Column>& columns);
+  LinearRows(const analysis::LtiClosedLoop& loop, const dae::ClosedLoopDae& dae, const std::vector<Column>& columns);
 
   /// The DAE's disturbance changed (a new interval): the affine columns' constants follow.
   void update_disturbance();
@@ -42,14 +42,14 @@ class LinearRows {
   /// The DAE's (y, ẏ) at z under the current disturbance, into y_, yp_.
   void form_dae_state(const Eigen::VectorXd& z) const;
 
-  const analysis::LinearClosedLoop& loop_;
+  const analysis::LtiClosedLoop& loop_;
   const dae::ClosedLoopDae& dae_;
   const std::vector<Column>& columns_;
   std::vector<std::size_t> affine_, general_;  ///< column indices
   Eigen::MatrixXd affine_by_z_;                ///< one row per affine column
   Eigen::VectorXd affine_constant_;            ///< c₀ at the current disturbance
   std::vector<std::size_t> energies_;
-  Eigen::Index q_first_ = 0, v_first_ = 0;  ///< q = Q z.segment(q_first_, ·), v likewise
+  Eigen::Index v_first_ = 0;  ///< q = Q z.head(·), v = V z.segment(v_first_, ·)
   Eigen::MatrixXd q_by_z_, v_by_z_;
   mutable Eigen::VectorXd affine_values_, y_, yp_, q_, v_;
 };

@@ -8,7 +8,7 @@
 #include <catch2/catch.hpp>
 
 #include "../../support/trace.hpp"
-#include "flexarm/analysis/linear_closed_loop.hpp"
+#include "flexarm/analysis/closed_loop_modes.hpp"
 #include "flexarm/analysis/statics.hpp"
 #include "flexarm/config/load_scenario.hpp"
 #include "flexarm/error.hpp"
@@ -138,16 +138,17 @@ TEST_CASE("endo: the step's closed loop settles at eq. (3) and is exponentially 
 {
   const auto sc = shipped("step.yaml");
   const models::BuiltModel m = sc.spec->build();
-  const analysis::LinearClosedLoop loop(m.system, *m.controller, m.instrument);
-  const analysis::LinearClosedLoop::State eq = loop.equilibrium();
+  const analysis::LtiClosedLoop loop = analysis::linearize(m.system, *m.controller, m.instrument);
+  const Eigen::VectorXd no_d = Eigen::VectorXd::Zero(m.system.n_actuators());
+  const analysis::LtiClosedLoop::State eq = analysis::state(loop, analysis::equilibrium(loop, no_d), no_d);
   const DesiredState d = desired_state(endo_arm(), -100.0, 0.1);
-  CHECK(analysis::LinearClosedLoop::read(m.system.reading("contact_force").functional, eq) ==
-        Approx(100.0).epsilon(1e-8));
-  CHECK(analysis::LinearClosedLoop::read(m.system.reading("s").functional, eq) == Approx(0.1).epsilon(1e-10));
-  CHECK(analysis::LinearClosedLoop::read(m.system.reading("theta").functional, eq) == Approx(d.theta_d).epsilon(1e-10));
+  CHECK(analysis::read(m.system.reading("contact_force").functional, eq) == Approx(100.0).epsilon(1e-8));
+  CHECK(analysis::read(m.system.reading("s").functional, eq) == Approx(0.1).epsilon(1e-10));
+  CHECK(analysis::read(m.system.reading("theta").functional, eq) == Approx(d.theta_d).epsilon(1e-10));
+  const Eigen::VectorXcd eigenvalues = analysis::eigensystem(loop).values;
   double abscissa = -1e300;
-  for (const auto& e : loop.eigenvalues()) abscissa = std::max(abscissa, e.real());
-  std::cout << "endo step: closed-loop spectral abscissa " << abscissa << " 1/s (" << loop.eigenvalues().size()
+  for (const auto& e : eigenvalues) abscissa = std::max(abscissa, e.real());
+  std::cout << "endo step: closed-loop spectral abscissa " << abscissa << " 1/s (" << eigenvalues.size()
             << " eigenvalues)\n";
   CHECK(abscissa < 0.0);
 
@@ -170,8 +171,10 @@ TEST_CASE("endo: a controller computing with E x 1.05 settles at lambda_d / 1.05
   // lθ + s = −λc and lθ_d' + s_d = −λ_d c/1.05: hence λ = λ_d/1.05 whatever the gains.
   const auto sc = shipped("step_E105.yaml");
   const models::BuiltModel m = sc.spec->build();
-  const analysis::LinearClosedLoop loop(m.system, *m.controller, m.instrument);
-  const double f = analysis::LinearClosedLoop::read(m.system.reading("contact_force").functional, loop.equilibrium());
+  const analysis::LtiClosedLoop loop = analysis::linearize(m.system, *m.controller, m.instrument);
+  const Eigen::VectorXd no_d = Eigen::VectorXd::Zero(m.system.n_actuators());
+  const double f = analysis::read(m.system.reading("contact_force").functional,
+                                  analysis::state(loop, analysis::equilibrium(loop, no_d), no_d));
   std::cout << "endo E x 1.05: steady contact force " << f << " N, error " << f - 100.0 << " N\n";
   CHECK(f == Approx(100.0 / 1.05).epsilon(1e-9));
   const Trace tr = test_support::run(m, sc.simulation);
