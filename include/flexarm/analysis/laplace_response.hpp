@@ -104,7 +104,16 @@ class ResidueSeries {
     Eigen::VectorXd amount;
     double rate;
   };
+  struct Singularities;
   [[nodiscard]] static bool acts(double start, double t);
+  // The constructor's steps: the closed loop's poles, each alone or in a cluster summed by a
+  // contour of its own, then each input's own poles and the filters'.
+  void add(Term term);
+  void cluster_terms(const std::vector<Complex>& members, double cluster, const Singularities& around);
+  void pole_terms(Complex c, double weight, const Singularities& around);
+  void contour_terms(Complex c, double r, double weight, bool fine);
+  void input_terms(std::size_t input, const std::vector<Complex>& poles);
+  void filter_terms(std::size_t input);
   LaplaceModel model_;
   std::vector<LaplaceInput> inputs_;
   std::vector<double> bandwidth_;
