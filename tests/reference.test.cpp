@@ -84,8 +84,8 @@ TEST_CASE("continuum arm with its hubs locked: the poles are ±i times the Wittr
 {
   SECTION("Morita's arm (Euler-Bernoulli bending, torsion, tip body), motor locked")
   {
-    models::arm::ArmDescription arm =
-        models::morita2002::describe(models::morita2002::morita2002_arm(), models::arm::BeamTheory::euler_bernoulli);
+    models::arm::ArmDescription arm = models::morita2002::arm_description(models::morita2002::morita2002_arm(),
+                                                                          models::arm::BeamTheory::euler_bernoulli);
     arm.motor.drive.drive = models::arm::Drive::locked;
     const std::vector<double> exact =
         models::morita2002::exact_locked_motor_frequencies(models::morita2002::morita2002_arm(), 8);
@@ -100,7 +100,7 @@ TEST_CASE("continuum arm with its hubs locked: the poles are ±i times the Wittr
   {
     models::arm::HubDrive locked;
     locked.drive = models::arm::Drive::locked;
-    const models::arm::ArmDescription arm = models::endo::describe(models::endo::endo_arm(), locked, locked);
+    const models::arm::ArmDescription arm = models::endo::arm_description(models::endo::endo_arm(), locked, locked);
     const std::vector<double> exact = models::endo::exact_locked_hub_frequencies(models::endo::endo_arm(), 8);
     const std::vector<Complex> poles = uncontrolled_poles(arm, 1.02 * exact[7]);
     REQUIRE(poles.size() == 8);

@@ -7,6 +7,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "flexarm/models/arm/model.hpp"
+
 namespace flexarm::config {
 
 namespace {
@@ -30,26 +32,88 @@ void check_peaks(const Section& m, const double (&peak)[3], const char* const (&
 
 }  // namespace
 
-models::ModelSize arm_size(const models::arm::ArmDofMap& dofs, int modes, const models::arm::HubDrive* slider,
-                           const models::arm::HubDrive* motor)
+double read_arm_length(const Section& arm)
 {
+  const double length = arm.real("length", std::nullopt, positive, "> 0");
+  if (length < 1e-6 || length > 1e6)
+    arm.fail("length", "must lie in [1e-6, 1e6] m (a flexible arm; the element matrices of a much shorter or "
+                       "longer one are not representable in floating point)");
+  return length;
+}
+
+models::TimoshenkoVariant read_timoshenko_element(const Section& disc)
+{
+  return disc.choice("timoshenko_element", "exact", {"exact", "linear"}) == "linear" ? models::TimoshenkoVariant::linear
+                                                                                     : models::TimoshenkoVariant::exact;
+}
+
+models::arm::TorsionElement read_torsion_element(const Section& disc)
+{
+  return disc.choice("torsion_element", "quadratic", {"quadratic", "linear"}) == "linear"
+             ? models::arm::TorsionElement::linear
+             : models::arm::TorsionElement::quadratic;
+}
+
+models::arm::BeamTheory read_beam_theory(const Section& arm, const Section& disc,
+                                         const std::vector<std::string>& timoshenko_keys,
+                                         models::TimoshenkoVariant& element)
+{
+  if (disc.choice("beam", "euler_bernoulli", {"euler_bernoulli", "timoshenko"}) == "timoshenko") {
+    element = read_timoshenko_element(disc);
+    return models::arm::BeamTheory::timoshenko;
+  }
+  const char* why = "belongs to a Timoshenko beam: set discretization.beam: timoshenko or remove it";
+  for (const auto& key : timoshenko_keys)
+    if (arm.has(key)) arm.fail(key, why);
+  if (disc.has("timoshenko_element")) disc.fail("timoshenko_element", why);
+  return models::arm::BeamTheory::euler_bernoulli;
+}
+
+models::arm::Hub read_hub(const Section& hub, const char* inertia_key)
+{
+  models::arm::Hub h;
+  h.present = true;
+  h.inertia = hub.real(inertia_key, std::nullopt, positive, "> 0");
+  h.drive = read_hub_drive(hub);
+  return h;
+}
+
+void require_actuated(const Section& hub, const models::arm::HubDrive& drive, const std::string& commanded)
+{
+  if (drive.drive != models::arm::Drive::actuated)
+    hub.fail("drive", std::string("this hub is ") +
+                          (drive.drive == models::arm::Drive::locked ? "locked" : "prescribed") + ", but " + commanded);
+}
+
+models::LoadSensor read_load_sensor(const Section& sensors, const char* key)
+{
+  return sensors.choice(key, "consistent_reaction", {"consistent_reaction", "strain_gauge"}) == "strain_gauge"
+             ? models::LoadSensor::strain_gauge
+             : models::LoadSensor::consistent_reaction;
+}
+
+models::ModelSize arm_size(const models::arm::ArmModel& arm)
+{
+  const models::arm::ArmDofMap dofs = arm.dofs();
   models::ModelSize z;
   z.elements = dofs.n_elements;
   z.fe_coordinates = long(dofs.n_dofs());
   z.interior = long(dofs.n_dofs() - dofs.n_hub());
-  z.modes = modes;
+  z.modes = arm.modes;
   // The modal arm keeps the hub coordinates and adds the contact force's static shape.
-  z.coordinates = modes > 0 ? long(dofs.n_hub()) + 1 + modes : z.fe_coordinates;
+  z.coordinates = arm.modes > 0 ? long(dofs.n_hub()) + 1 + arm.modes : z.fe_coordinates;
   z.constraints = 1;
-  for (const auto& [hub, actuator] : {std::pair{slider, "slider_force"}, std::pair{motor, "hub_torque"}}) {
-    if (!hub) continue;
+  for (const auto& [hub, actuator] :
+       {std::pair{&arm.arm.slider, "slider_force"}, std::pair{&arm.arm.motor, "hub_torque"}}) {
+    if (!hub->present) continue;
     z.actuators.emplace_back(actuator);
-    if (hub->drive != models::arm::Drive::actuated) {
+    if (hub->drive.drive != models::arm::Drive::actuated) {
       ++z.constraints;
       z.held.emplace_back(actuator);
     }
     dae::Exosystem generator;
-    if (hub->drive == models::arm::Drive::prescribed && hub->motion && !hub->motion->exosystem(generator))
+    if (hub->drive.drive == models::arm::Drive::prescribed && hub->drive.motion &&
+        !hub->drive.motion->exosystem(generator))
       z.exact_applies = false;
   }
   return z;

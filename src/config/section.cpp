@@ -121,6 +121,12 @@ Section Section::section(const std::string& key, std::vector<std::string> keys) 
   return Section(reader_, node(key), path(key), std::move(keys));
 }
 
+Section Section::required(const std::string& key, std::vector<std::string> keys, const std::string& why) const
+{
+  if (!has(key)) fail(key, "required section is missing" + (why.empty() ? std::string() : " (" + why + ")"));
+  return section(key, std::move(keys));
+}
+
 double Section::real(const std::string& key, std::optional<double> fallback, const std::function<bool(double)>& ok,
                      const char* range) const
 {

@@ -46,6 +46,10 @@ class Section {
   [[nodiscard]] YAML::Node node(const std::string& key) const;
   [[nodiscard]] std::string path(const std::string& key) const;
   [[nodiscard]] Section section(const std::string& key, std::vector<std::string> keys) const;
+  /// section(key, keys), which must be given: ConfigError "required section is missing" (and
+  /// `why`, in parentheses) otherwise.
+  [[nodiscard]] Section required(const std::string& key, std::vector<std::string> keys,
+                                 const std::string& why = {}) const;
   [[nodiscard]] const Reader& reader() const { return reader_; }
 
   /// A finite real; `ok` (if given) must accept it, `range` says what it allows.

@@ -130,29 +130,7 @@ void from_section(const config::Section& arm, ArmDescription& a, std::vector<Der
   a.torsion = {torsion, GJ, rk2};
 }
 
-ArmDofMap dof_map(const ArmModel& s)
-{
-  const ArmDescription& a = s.arm;
-  return {s.discretization.elements, 1.0, a.slider.present, a.motor.present, a.torsion.present,
-          s.discretization.torsion};
-}
-
-ModelSize size(const ModelSpec& spec)
-{
-  const auto& s = dynamic_cast<const ArmModel&>(spec);
-  return config::arm_size(dof_map(s), s.modes, s.arm.slider.present ? &s.arm.slider.drive : nullptr,
-                          s.arm.motor.present ? &s.arm.motor.drive : nullptr);
-}
-
-void read_hub(const config::Section& top, const char* name, const char* inertia_key, Hub& hub)
-{
-  if (!top.has(name)) return;
-  const config::Section s = top.section(name, {inertia_key, "drive", "motion"});
-  hub.present = true;
-  if (!s.has(inertia_key)) s.fail(inertia_key, "required key is missing");
-  hub.inertia = s.real(inertia_key, std::nullopt, positive, "> 0");
-  hub.drive = config::read_hub_drive(s);
-}
+ModelSize size(const ModelSpec& spec) { return config::arm_size(dynamic_cast<const ArmModel&>(spec)); }
 
 std::shared_ptr<const ModelSpec> parse(const config::Section& top)
 {
@@ -160,17 +138,13 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
   ArmDescription& a = spec->arm;
   a.deflection = Deflection::along_rotation;
 
-  if (!top.has("arm")) top.fail("arm", "required section is missing");
   const config::Section arm =
-      top.section("arm", {"length", "mass_per_length", "bending_stiffness", "youngs_modulus", "second_moment_of_area",
-                          "shear_stiffness", "shear_modulus", "area", "shear_coefficient", "rotary_inertia_per_length",
-                          "torsional_stiffness", "torsional_inertia_per_length", "section", "density", "torsion"});
+      top.required("arm", {"length", "mass_per_length", "bending_stiffness", "youngs_modulus", "second_moment_of_area",
+                           "shear_stiffness", "shear_modulus", "area", "shear_coefficient", "rotary_inertia_per_length",
+                           "torsional_stiffness", "torsional_inertia_per_length", "section", "density", "torsion"});
   const config::Section disc =
       top.section("discretization", {"elements", "beam", "timoshenko_element", "torsion_element", "modes"});
-  a.beam.length = arm.real("length", std::nullopt, positive, "> 0");
-  if (a.beam.length < 1e-6 || a.beam.length > 1e6)
-    arm.fail("length", "must lie in [1e-6, 1e6] m (the element matrices of a much shorter or longer arm are not "
-                       "representable in floating point)");
+  a.beam.length = config::read_arm_length(arm);
   // The beam by its constants, or by its section and material (from_section).
   const bool by_section = arm.has("section");
   if (!by_section) {
@@ -179,26 +153,18 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
     a.beam.mass_per_length = arm.real("mass_per_length", std::nullopt, positive, "> 0");
     a.beam.bending_stiffness = stiffness(arm, "bending_stiffness", {"youngs_modulus", "second_moment_of_area"}, "EI");
   }
-  a.beam.theory = disc.choice("beam", "euler_bernoulli", {"euler_bernoulli", "timoshenko"}) == "timoshenko"
-                      ? BeamTheory::timoshenko
-                      : BeamTheory::euler_bernoulli;
+  // (With a section, from_section refuses the Timoshenko beam's constants; shear_modulus is the material's.)
+  const std::vector<std::string> timoshenko_keys =
+      by_section ? std::vector<std::string>{}
+                 : std::vector<std::string>{"shear_stiffness", "shear_modulus", "area", "shear_coefficient",
+                                            "rotary_inertia_per_length"};
+  a.beam.theory = config::read_beam_theory(arm, disc, timoshenko_keys, spec->discretization.timoshenko);
   if (by_section) from_section(arm, a, spec->derived);
-  if (a.beam.theory == BeamTheory::timoshenko) {
-    if (!by_section) {
-      a.beam.shear_stiffness =
-          stiffness(arm, "shear_stiffness", {"shear_coefficient", "shear_modulus", "area"}, "kappa G A");
-      a.beam.rotary_inertia_per_length = arm.real("rotary_inertia_per_length", 0.0, non_negative, ">= 0");
-    }
-    spec->discretization.timoshenko = disc.choice("timoshenko_element", "exact", {"exact", "linear"}) == "linear"
-                                          ? TimoshenkoVariant::linear
-                                          : TimoshenkoVariant::exact;
-  } else if (!by_section) {  // (with a section, from_section refused these; shear_modulus is the material's)
-    for (const char* key :
-         {"shear_stiffness", "shear_modulus", "area", "shear_coefficient", "rotary_inertia_per_length"})
-      if (arm.has(key)) arm.fail(key, "belongs to a Timoshenko beam: set discretization.beam: timoshenko or remove it");
+  if (a.beam.theory == BeamTheory::timoshenko && !by_section) {
+    a.beam.shear_stiffness =
+        stiffness(arm, "shear_stiffness", {"shear_coefficient", "shear_modulus", "area"}, "kappa G A");
+    a.beam.rotary_inertia_per_length = arm.real("rotary_inertia_per_length", 0.0, non_negative, ">= 0");
   }
-  if (a.beam.theory != BeamTheory::timoshenko && disc.has("timoshenko_element"))
-    disc.fail("timoshenko_element", "belongs to a Timoshenko beam: set discretization.beam: timoshenko or remove it");
   // Torsion: on when its stiffness is given (with a section: arm.torsion: true).
   if (!by_section) {
     a.torsion.present = arm.has("torsional_stiffness");
@@ -211,16 +177,14 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
       arm.fail("torsional_inertia_per_length", "belongs to torsion: give arm.torsional_stiffness too, or remove it");
     }
   }
-  if (a.torsion.present)
-    spec->discretization.torsion = disc.choice("torsion_element", "quadratic", {"quadratic", "linear"}) == "linear"
-                                       ? TorsionElement::linear
-                                       : TorsionElement::quadratic;
+  if (a.torsion.present) spec->discretization.torsion = config::read_torsion_element(disc);
   else if (disc.has("torsion_element"))
     disc.fail("torsion_element", by_section ? "belongs to torsion: set arm.torsion: true"
                                             : "belongs to torsion: give arm.torsional_stiffness");
 
-  read_hub(top, "slider", "mass", a.slider);
-  read_hub(top, "motor", "inertia", a.motor);
+  const std::vector<std::string> hub_keys{"inertia", "mass", "drive", "motion"};
+  if (top.has("slider")) a.slider = config::read_hub(top.section("slider", {"mass", "drive", "motion"}), "mass");
+  if (top.has("motor")) a.motor = config::read_hub(top.section("motor", {"inertia", "drive", "motion"}), "inertia");
 
   const config::Section tip = top.section("tip_body", {"mass", "inertia_x", "com_offset", "contact_offset"});
   a.tip.mass = tip.real("mass", 0.0, non_negative, ">= 0");
@@ -235,12 +199,8 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
 
   // The controller and what it needs of the arm.
   std::vector<std::string> keys{"type", "allow_unproven_gains", "kp", "kd", "ks"};
-  for (int i = 1; i <= 8; ++i) {
-    keys.push_back("k" + std::to_string(i));
-    keys.push_back("k" + std::to_string(i) + "_tilde");
-  }
-  if (!top.has("controller")) top.fail("controller", "required section is missing");
-  const config::Section ctl = top.section("controller", keys);
+  for (const std::string& k : endo::boundary_gain_keys()) keys.push_back(k);
+  const config::Section ctl = top.required("controller", keys);
   const std::string type = ctl.choice("type", "", {"none", "pd", "pds", "boundary"});
   if (type.empty()) ctl.fail("type", "required key is missing (none, pd, pds or boundary)");
   auto refuse_keys = [&](auto belongs) {
@@ -248,26 +208,24 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
       if (key != "type" && key != "allow_unproven_gains" && !belongs(key) && ctl.has(key))
         ctl.fail(key, "does not belong to controller type " + type);
   };
-  auto hub_must_be_actuated = [&](const char* section, const Hub& hub, const char* actuator) {
-    if (!hub.present)
-      top.fail(section, "required section is missing (controller " + type + " commands " + actuator + ")");
-    if (hub.drive.drive != Drive::actuated)
-      top.section(section, {"inertia", "mass", "drive", "motion"})
-          .fail("drive", std::string("this hub is ") + (hub.drive.drive == Drive::locked ? "locked" : "prescribed") +
-                             ", but controller " + type + " commands it (" + actuator + "): use drive: actuated");
+  auto hub_must_be_actuated = [&](const char* name, const Hub& hub, const char* actuator) {
+    const std::string commands = "controller " + type + " commands ";
+    config::require_actuated(top.required(name, hub_keys, commands + actuator), hub.drive,
+                             commands + "it (" + actuator + "): use drive: actuated");
   };
-  const config::Section contact = top.section("contact", {"desired_force", "desired_slider_position"});
+  const std::vector<std::string> contact_keys{"desired_force", "desired_slider_position"};
+  const config::Section contact =
+      type == "none" ? top.section("contact", contact_keys)
+                     : top.required("contact", contact_keys, "contact.desired_force, the force to hold");
   const config::Section sensors =
       top.section("sensors", {"root_moment", "gauge_position", "cancellation", "force_filter_bandwidth"});
   spec->force_filter_bandwidth = sensors.real("force_filter_bandwidth", 200.0, positive, "> 0");
   if (type == "none") {
     spec->control = Control::none;
     refuse_keys([](const std::string&) { return false; });
-    for (const char* key : {"desired_force", "desired_slider_position"})
+    for (const auto& key : contact_keys)
       if (contact.has(key)) contact.fail(key, "belongs to a controller (controller.type is none)");
   } else {
-    if (!top.has("contact"))
-      top.fail("contact", "required section is missing (contact.desired_force, the force to hold)");
     if (!contact.has("desired_force")) contact.fail("desired_force", "required key is missing (the force to hold) [N]");
     spec->desired_force = contact.real("desired_force", std::nullopt, config::drive, config::drive_range);
   }
@@ -276,17 +234,14 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
     refuse_keys([](const std::string& k) { return k == "kp" || k == "kd" || k == "ks"; });
     hub_must_be_actuated("motor", a.motor, "hub_torque");
     if (a.slider.present && a.slider.drive.drive != Drive::locked)
-      top.section("slider", {"mass", "drive", "motion"})
+      top.section("slider", hub_keys)
           .fail("drive", "controller " + type +
                              " commands the motor only: the slider must be locked (drive: locked) "
                              "or left out");
     if (contact.has("desired_slider_position"))
       contact.fail("desired_slider_position", "belongs to controller type boundary");
     spec->pds_gains = morita2002::read_pds_gains(ctl, type == "pd");
-    spec->moment_sensor =
-        sensors.choice("root_moment", "consistent_reaction", {"consistent_reaction", "strain_gauge"}) == "strain_gauge"
-            ? MomentSensor::strain_gauge
-            : MomentSensor::consistent_reaction;
+    spec->sensor = config::read_load_sensor(sensors, "root_moment");
   } else if (sensors.has("root_moment")) {
     sensors.fail("root_moment", "belongs to controller type pd or pds");
   }
@@ -301,10 +256,7 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
     spec->desired_slider_position =
         contact.real("desired_slider_position", std::nullopt, config::drive, config::drive_range);
     spec->boundary_gains = endo::read_boundary_gains(ctl, a.slider.inertia, a.motor.inertia);
-    spec->cancellation =
-        sensors.choice("cancellation", "consistent_reaction", {"consistent_reaction", "strain_gauge"}) == "strain_gauge"
-            ? endo::Cancellation::strain_gauge
-            : endo::Cancellation::consistent_reaction;
+    spec->sensor = config::read_load_sensor(sensors, "cancellation");
   } else if (sensors.has("cancellation")) {
     sensors.fail("cancellation", "belongs to controller type boundary");
   }
@@ -312,12 +264,12 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
     spec->discretization.gauge_position = sensors.real("gauge_position", std::nullopt);
     if (*spec->discretization.gauge_position < 0 || *spec->discretization.gauge_position > a.beam.length)
       sensors.fail("gauge_position", "must lie on the arm, 0 <= r_g <= arm.length");
-  } else if (spec->moment_sensor == MomentSensor::strain_gauge) {
+  } else if (spec->control == Control::pds && spec->sensor == LoadSensor::strain_gauge) {
     spec->discretization.gauge_position = 0.0;  // the strain at the root
   }
 
   spec->discretization.elements = int(disc.integer("elements", 16, 1, 1000000));
-  const ArmDofMap dofs = dof_map(*spec);
+  const ArmDofMap dofs = spec->dofs();
   // The beam's coordinates besides the hubs'; one of them is the contact force's static shape.
   const config::ArmReduction r =
       config::read_arm_reduction(top, disc, spec->discretization.elements, long(dofs.n_dofs() - dofs.n_hub() - 1));

@@ -142,7 +142,6 @@ ArmDiscretization assemble(const ArmDescription& arm, const ArmDofMap& dofs, con
   ArmDiscretization out;
   out.arm = arm;
   out.dofs = dofs;
-  out.timoshenko = options.timoshenko;
   out.options = options;
   auto& sys = out.system;
   sys.M = from_triplets(n, n, tm);
@@ -256,7 +255,7 @@ void check_station(const ArmDiscretization& disc, double x)
 dae::Functional bending(const ArmDiscretization& disc, double x, Field field)
 {
   check_station(disc, x);
-  return with_beam_element(disc.arm.beam.theory, disc.timoshenko,
+  return with_beam_element(disc.arm.beam.theory, disc.options.timoshenko,
                            [&](auto beam) { return bending_field<typename decltype(beam)::type>(disc, x, field); });
 }
 
@@ -327,6 +326,12 @@ std::shared_ptr<const analysis::FeMesh> fe_mesh(const ArmDiscretization& disc, c
   return mesh;
 }
 
+ArmDofMap dof_map(const ArmDescription& arm, const ArmDiscretizationOptions& options)
+{
+  return {options.elements,  arm.beam.length,     arm.slider.present,
+          arm.motor.present, arm.torsion.present, options.torsion};
+}
+
 ArmDiscretization assemble_arm(const ArmDescription& arm, const ArmDiscretizationOptions& options)
 {
   if (options.elements < 1) throw ConfigError("assemble_arm: need at least 1 element");
@@ -342,8 +347,7 @@ ArmDiscretization assemble_arm(const ArmDescription& arm, const ArmDiscretizatio
       throw ConfigError("assemble_arm: a prescribed hub needs its motion");
   if (!arm.torsion.present && (arm.tip.inertia_x != 0.0 || arm.tip.com_offset != 0.0 || arm.tip.contact_offset != 0.0))
     throw ConfigError("assemble_arm: a tip body with offsets or J_x needs torsion (nothing else turns it)");
-  const ArmDofMap dofs{options.elements,  arm.beam.length,     arm.slider.present,
-                       arm.motor.present, arm.torsion.present, options.torsion};
+  const ArmDofMap dofs = dof_map(arm, options);
   return with_beam_element(arm.beam.theory, options.timoshenko, [&](auto beam) {
     using BeamElement = typename decltype(beam)::type;
     if (!arm.torsion.present) return assemble<BeamElement, NoTorsion>(arm, dofs, options);

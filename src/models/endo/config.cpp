@@ -13,32 +13,17 @@ namespace {
 using config::non_negative;
 using config::positive;
 
-arm::ArmDofMap dof_map(const Endo& s) { return {s.discretization.elements, 1.0, true, true, false}; }
-
-ModelSize size(const ModelSpec& spec)
-{
-  const auto& s = dynamic_cast<const Endo&>(spec);
-  return config::arm_size(dof_map(s), s.discretization.modes, &s.discretization.slider, &s.discretization.motor);
-}
-
-config::Section required(const config::Section& top, const std::string& name, std::vector<std::string> keys)
-{
-  if (!top.has(name)) top.fail(name, "required section is missing");
-  return top.section(name, std::move(keys));
-}
+ModelSize size(const ModelSpec& spec) { return config::arm_size(to_arm(dynamic_cast<const Endo&>(spec))); }
 
 std::shared_ptr<const ModelSpec> parse(const config::Section& top)
 {
   auto s = std::make_shared<Endo>();
   EndoArm& a = s->arm;
 
-  const config::Section arm = required(top, "arm",
-                                       {"length", "mass_per_length", "rotary_inertia_per_length", "youngs_modulus",
-                                        "shear_modulus", "area", "second_moment_of_area", "shear_coefficient"});
-  a.length = arm.real("length", std::nullopt, positive, "> 0");
-  if (a.length < 1e-6 || a.length > 1e6)
-    arm.fail("length", "must lie in [1e-6, 1e6] m (the element matrices of a much shorter or longer arm are not "
-                       "representable in floating point)");
+  const config::Section arm =
+      top.required("arm", {"length", "mass_per_length", "rotary_inertia_per_length", "youngs_modulus", "shear_modulus",
+                           "area", "second_moment_of_area", "shear_coefficient"});
+  a.length = config::read_arm_length(arm);
   a.mass_per_length = arm.real("mass_per_length", std::nullopt, positive, "> 0");
   a.rotary_inertia_per_length = arm.real("rotary_inertia_per_length", std::nullopt, positive, "> 0");
   a.youngs_modulus = arm.real("youngs_modulus", std::nullopt, positive, "> 0");
@@ -50,24 +35,22 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
   (void)arm.product({"youngs_modulus", "second_moment_of_area"}, "EI");
   (void)arm.product({"shear_coefficient", "shear_modulus", "area"}, "K = kappa G A");
 
-  const config::Section slider = required(top, "slider", {"mass", "drive", "motion"});
-  const config::Section motor = required(top, "motor", {"inertia", "drive", "motion"});
-  a.slider_mass = slider.real("mass", std::nullopt, positive, "> 0");
-  a.motor_inertia = motor.real("inertia", std::nullopt, positive, "> 0");
-  s->discretization.slider = config::read_hub_drive(slider);
-  s->discretization.motor = config::read_hub_drive(motor);
-  a.tip_mass = required(top, "tip_body", {"mass"}).real("mass", std::nullopt, non_negative, ">= 0");
+  const config::Section slider = top.required("slider", {"mass", "drive", "motion"});
+  const config::Section motor = top.required("motor", {"inertia", "drive", "motion"});
+  const arm::Hub slider_hub = config::read_hub(slider, "mass"), motor_hub = config::read_hub(motor, "inertia");
+  a.slider_mass = slider_hub.inertia;
+  a.motor_inertia = motor_hub.inertia;
+  s->discretization.slider = slider_hub.drive;
+  s->discretization.motor = motor_hub.drive;
+  a.tip_mass = top.required("tip_body", {"mass"}).real("mass", std::nullopt, non_negative, ">= 0");
 
   const config::Section contact = top.section("contact", {"desired_force", "desired_slider_position"});
   s->desired_force = contact.real("desired_force", 100.0, config::drive, config::drive_range);
   s->desired_slider_position = contact.real("desired_slider_position", 0.1, config::drive, config::drive_range);
 
   std::vector<std::string> keys{"type", "allow_unproven_gains", "youngs_modulus", "shear_modulus"};
-  for (int i = 1; i <= 8; ++i) {
-    keys.push_back("k" + std::to_string(i));
-    keys.push_back("k" + std::to_string(i) + "_tilde");
-  }
-  const config::Section ctl = required(top, "controller", keys);
+  for (const std::string& k : boundary_gain_keys()) keys.push_back(k);
+  const config::Section ctl = top.required("controller", keys);
   const std::string type = ctl.choice("type", "", {"boundary", "none"});
   if (type.empty()) ctl.fail("type", "required key is missing (boundary or none)");
   if (type == "none") {
@@ -75,15 +58,11 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
     for (const auto& key : keys)
       if (key != "type" && ctl.has(key)) ctl.fail(key, "controller type none takes no other keys");
   } else {
-    // The boundary controller commands both hubs: neither may be locked or prescribed.
     for (const auto& [section, drive] :
          {std::pair{&slider, &s->discretization.slider}, std::pair{&motor, &s->discretization.motor}})
-      if (drive->drive != Drive::actuated)
-        section->fail("drive", "this hub is " + std::string(drive->drive == Drive::locked ? "locked" : "prescribed") +
-                                   ", but the boundary controller commands it (slider_force and hub_torque): use "
-                                   "drive: actuated, or controller.type: none");
-  }
-  if (s->boundary_control) {
+      config::require_actuated(*section, *drive,
+                               "the boundary controller commands it (slider_force and hub_torque): use drive: "
+                               "actuated, or controller.type: none");
     s->gains = read_boundary_gains(ctl, a.slider_mass, a.motor_inertia);
     s->controller_constants.youngs_modulus = ctl.real("youngs_modulus", a.youngs_modulus, positive, "> 0");
     s->controller_constants.shear_modulus = ctl.real("shear_modulus", a.shear_modulus, positive, "> 0");
@@ -95,20 +74,16 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
   }
 
   const config::Section sensors = top.section("sensors", {"cancellation", "force_filter_bandwidth"});
-  s->cancellation = sensors.choice("cancellation", "consistent_reaction", {"consistent_reaction", "strain_gauge"}) ==
-                            "strain_gauge"
-                        ? Cancellation::strain_gauge
-                        : Cancellation::consistent_reaction;
+  s->cancellation = config::read_load_sensor(sensors, "cancellation");
   s->force_filter_bandwidth = sensors.real("force_filter_bandwidth", 200.0, positive, "> 0");
 
   const config::Section disc = top.section("discretization", {"elements", "timoshenko_element", "modes"});
   s->discretization.elements = int(disc.integer("elements", 16, 1, 1000000));
-  s->discretization.element = disc.choice("timoshenko_element", "exact", {"exact", "linear"}) == "linear"
-                                  ? BeamElement::linear
-                                  : BeamElement::exact;
+  s->discretization.element = config::read_timoshenko_element(disc);
   // The beam's coordinates besides s and θ; one of them is the contact force's static shape.
+  const arm::ArmDofMap dofs = to_arm(*s).dofs();
   const config::ArmReduction r =
-      config::read_arm_reduction(top, disc, s->discretization.elements, long(dof_map(*s).n_dofs() - 3));
+      config::read_arm_reduction(top, disc, s->discretization.elements, long(dofs.n_dofs() - dofs.n_hub() - 1));
   s->discretization.modes = r.modes;
   s->discretization.modal_ratio = r.modal_ratio;
   s->discretization.damping = r.damping;
@@ -116,6 +91,16 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
 }
 
 }  // namespace
+
+std::vector<std::string> boundary_gain_keys()
+{
+  std::vector<std::string> keys;
+  for (int i = 1; i <= 8; ++i) {
+    keys.push_back("k" + std::to_string(i));
+    keys.push_back("k" + std::to_string(i) + "_tilde");
+  }
+  return keys;
+}
 
 /// k1..k8 (the paper's k_i) or k1_tilde..k8_tilde (k̃_i = M k_i, J k_i), one form for all eight.
 BoundaryGains read_boundary_gains(const config::Section& ctl, double slider_mass, double motor_inertia)

@@ -1,10 +1,8 @@
 #include "flexarm/models/endo/discretization.hpp"
 
-#include "flexarm/error.hpp"
-
 namespace flexarm::models::endo {
 
-arm::ArmDescription describe(const EndoArm& a, const HubDrive& slider, const HubDrive& motor)
+arm::ArmDescription arm_description(const EndoArm& a, const HubDrive& slider, const HubDrive& motor)
 {
   arm::ArmDescription d;
   d.slider = {true, a.slider_mass, slider};
@@ -20,16 +18,18 @@ arm::ArmDescription describe(const EndoArm& a, const HubDrive& slider, const Hub
   return d;
 }
 
-arm::ArmDiscretization assemble_endo(const EndoArm& arm, const EndoDiscretizationOptions& options)
+arm::ArmDiscretizationOptions arm_options(const EndoDiscretizationOptions& options)
 {
-  if (options.elements < 1) throw ConfigError("assemble_endo: need at least 1 element");
-  if (!(options.damping.alpha >= 0.0 && options.damping.beta >= 0.0))
-    throw ConfigError("assemble_endo: Rayleigh damping coefficients must be >= 0");
   arm::ArmDiscretizationOptions o;
   o.elements = options.elements;
   o.timoshenko = options.element;
   o.damping = options.damping;
-  return arm::assemble_arm(describe(arm, options.slider, options.motor), o);
+  return o;
+}
+
+arm::ArmDiscretization assemble_endo(const EndoArm& arm, const EndoDiscretizationOptions& options)
+{
+  return arm::assemble_arm(arm_description(arm, options.slider, options.motor), arm_options(options));
 }
 
 }  // namespace flexarm::models::endo

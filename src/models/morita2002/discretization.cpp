@@ -1,10 +1,8 @@
 #include "flexarm/models/morita2002/discretization.hpp"
 
-#include "flexarm/error.hpp"
-
 namespace flexarm::models::morita2002 {
 
-arm::ArmDescription describe(const MoritaArm& a, BeamTheory beam)
+arm::ArmDescription arm_description(const MoritaArm& a, BeamTheory beam)
 {
   arm::ArmDescription d;
   d.motor.present = true;
@@ -23,23 +21,22 @@ arm::ArmDescription describe(const MoritaArm& a, BeamTheory beam)
   return d;
 }
 
-arm::ArmDiscretization assemble_morita(const MoritaArm& arm, const MoritaDiscretizationOptions& options,
-                                       const MoritaSensors& sensors)
+arm::ArmDiscretizationOptions arm_options(const MoritaDiscretizationOptions& options, const MoritaSensors& sensors)
 {
-  if (options.elements < 1) throw ConfigError("assemble_morita: need at least 1 element");
-  if (!(sensors.gauge_position >= 0.0 && sensors.gauge_position <= arm.length))
-    throw ConfigError("assemble_morita: the strain gauge must lie on the arm, 0 <= r_g <= L");
-  if (options.beam == BeamTheory::timoshenko && !(arm.shear_stiffness > 0.0 && arm.rotary_inertia_per_length >= 0.0))
-    throw ConfigError(
-        "assemble_morita: a Timoshenko beam needs shear_stiffness > 0 and rotary_inertia_per_length >= 0");
   arm::ArmDiscretizationOptions o;
   o.elements = options.elements;
   o.timoshenko = options.timoshenko;
   o.torsion = options.torsion;
   o.damping = options.damping;
   o.gauge_position = sensors.gauge_position;
-  o.root_strain_readings = false;  // the trace's root_moment is the controller's sensor
-  return arm::assemble_arm(describe(arm, options.beam), o);
+  o.root_strain_readings = false;
+  return o;
+}
+
+arm::ArmDiscretization assemble_morita(const MoritaArm& arm, const MoritaDiscretizationOptions& options,
+                                       const MoritaSensors& sensors)
+{
+  return arm::assemble_arm(arm_description(arm, options.beam), arm_options(options, sensors));
 }
 
 }  // namespace flexarm::models::morita2002

@@ -15,7 +15,7 @@ using namespace flexarm::models::endo;
 
 namespace {
 
-models::arm::ArmDiscretization assemble(int N, BeamElement element)
+models::arm::ArmDiscretization assemble(int N, models::TimoshenkoVariant element)
 {
   EndoDiscretizationOptions o;
   o.elements = N;
@@ -35,7 +35,7 @@ TEST_CASE("endo: the mass matrix is the kinetic energy of Section II.A", "[model
   const double gauss[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831, 0.9061798459386640};
   const double weight[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665,
                             0.2369268850561891};
-  for (BeamElement element : {BeamElement::exact, BeamElement::linear})
+  for (models::TimoshenkoVariant element : {models::TimoshenkoVariant::exact, models::TimoshenkoVariant::linear})
     for (int N : {1, 3, 8}) {
       const models::arm::ArmDiscretization d = assemble(N, element);
       const Eigen::MatrixXd M(d.system.M);
@@ -69,8 +69,8 @@ TEST_CASE("endo: locked-hub FE frequencies converge to the exact spectrum", "[mo
   const EndoArm a = endo_arm();
   constexpr int count = 4;
   const std::vector<double> exact = exact_locked_hub_frequencies(a, count);
-  for (BeamElement element : {BeamElement::exact, BeamElement::linear}) {
-    const char* name = element == BeamElement::exact ? "exact" : "linear";
+  for (models::TimoshenkoVariant element : {models::TimoshenkoVariant::exact, models::TimoshenkoVariant::linear}) {
+    const char* name = element == models::TimoshenkoVariant::exact ? "exact" : "linear";
     std::vector<double> previous;
     for (int N : {2, 4, 8, 16, 32, 64}) {
       const models::arm::ArmDiscretization d = assemble(N, element);
@@ -97,7 +97,7 @@ TEST_CASE("endo: locked-hub FE frequencies converge to the exact spectrum", "[mo
         }
       previous = errors;
     }
-    CHECK(std::abs(previous[0]) < (element == BeamElement::exact ? 1e-4 : 1e-3));
+    CHECK(std::abs(previous[0]) < (element == models::TimoshenkoVariant::exact ? 1e-4 : 1e-3));
   }
 }
 
@@ -107,8 +107,8 @@ TEST_CASE("endo exact spectrum, hubs free: the rigid turn at 0, then the FE's li
   const auto exact = exact_free_hub_frequencies(arm, 6);
   REQUIRE(exact.size() == 6);
   CHECK(exact[0] == 0.0);  // the turn about the contact point
-  const auto lo = analysis::natural_modes(assemble(32, BeamElement::exact).system, {}, 6).omega;
-  const auto hi = analysis::natural_modes(assemble(64, BeamElement::exact).system, {}, 6).omega;
+  const auto lo = analysis::natural_modes(assemble(32, models::TimoshenkoVariant::exact).system, {}, 6).omega;
+  const auto hi = analysis::natural_modes(assemble(64, models::TimoshenkoVariant::exact).system, {}, 6).omega;
   for (int i = 1; i < 6; ++i) {
     INFO("mode " << i + 1 << ": exact " << exact[std::size_t(i)] << ", FE " << lo[i] << ", " << hi[i]);
     const double e32 = lo[i] / exact[std::size_t(i)] - 1, e64 = hi[i] / exact[std::size_t(i)] - 1;

@@ -58,7 +58,7 @@ struct StaticError {
   double w = 0.0, phi = 0.0, theta = 0.0;
 };
 
-StaticError static_error(int elements, BeamElement element)
+StaticError static_error(int elements, models::TimoshenkoVariant element)
 {
   const EndoArm arm = endo_arm();
   EndoDiscretizationOptions o;
@@ -84,7 +84,7 @@ StaticError static_error(int elements, BeamElement element)
 TEST_CASE("endo: the exact-stiffness element's statics equal eq. (3) at every node, for any N", "[models][endo]")
 {
   for (int N : {1, 2, 3, 5, 16, 64}) {
-    const StaticError e = static_error(N, BeamElement::exact);
+    const StaticError e = static_error(N, models::TimoshenkoVariant::exact);
     INFO("N = " << N << ": w " << e.w << ", phi " << e.phi << ", theta " << e.theta);
     CHECK(e.w <= 1e-11);
     CHECK(e.phi <= 1e-11);
@@ -100,7 +100,7 @@ TEST_CASE("endo: the linear element's static rotations are exact at the nodes, i
   // deflection misses the bending part's O(h²) (docs/models.md states the errors).
   double previous = 0.0;
   for (int N : {4, 8, 16, 32, 64}) {
-    const StaticError e = static_error(N, BeamElement::linear);
+    const StaticError e = static_error(N, models::TimoshenkoVariant::linear);
     std::cout << "endo linear element statics, N = " << N << ": max nodal error w " << e.w << ", phi " << e.phi
               << ", theta " << e.theta << " (relative)\n";
     CHECK(e.phi <= 1e-12);
@@ -221,7 +221,7 @@ tip_body: {mass: 0.5}
 
   // The boundary controller on Morita's arm: its readings are not there.
   const models::BuiltModel morita = models::morita2002::Morita2002{}.build();
-  const BoundaryController controller(paper_gains(endo_arm()), {}, Cancellation::consistent_reaction);
+  const BoundaryController controller(paper_gains(endo_arm()), {}, models::LoadSensor::consistent_reaction);
   CHECK_THROWS_AS(dae::ClosedLoopDae(morita.system, controller), ConfigError);
   CHECK_THROWS_WITH(dae::ClosedLoopDae(morita.system, controller), Catch::Contains("'s'"));
 }

@@ -64,7 +64,7 @@ TEST_CASE("equilibrium compares the root moment at the root, wherever the gauge 
   for (double rg : {0.0, 0.4, 0.85}) {
     Morita2002 spec;
     spec.sensors.gauge_position = rg;
-    spec.root_moment = RootMomentSensor::strain_gauge;
+    spec.root_moment = models::LoadSensor::strain_gauge;
     spec.discretization.elements = 5;
     const auto model = spec.build();
     for (const auto& row : model.equilibrium) {

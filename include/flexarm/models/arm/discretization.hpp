@@ -69,10 +69,12 @@ struct ArmDiscretizationOptions {
 struct ArmDiscretization {
   ArmDescription arm;
   ArmDofMap dofs;
-  TimoshenkoVariant timoshenko = TimoshenkoVariant::exact;
   ArmDiscretizationOptions options;  ///< what it was assembled with
   dae::MechanicalSystem system;
 };
+
+/// The coordinates assemble_arm gives `arm` with `options` (known before assembling it).
+[[nodiscard]] ArmDofMap dof_map(const ArmDescription& arm, const ArmDiscretizationOptions& options);
 
 /// Galerkin projection of the arm's energies on N bending elements (Hermite cubic, or a
 /// Timoshenko element) and, with torsion, N torsion elements. With σ = arm.sign():

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "flexarm/control/controller.hpp"
+#include "flexarm/models/load_sensor.hpp"
 
 namespace flexarm::models::endo {
 
@@ -32,19 +33,14 @@ struct BoundaryTarget {
   double moment_scale = 1.0;  ///< EI_controller / EI_plant
 };
 
-/// Which reading the commands F_s = F − Kw'(0), τ_m = τ − EIφ'(0) subtract.
-enum class Cancellation {
-  consistent_reaction,  ///< root_shear_reaction, root_moment_reaction: the discrete arm's load on each hub,
-                        ///< so M s̈ = F and J θ̈ = τ hold exactly, as in the paper's model (1)
-  strain_gauge,         ///< root_shear, root_moment (scaled by the controller's constants)
-};
-
 /// Net hub force and torque (4)–(5), with the controller's estimates K̂w'(0) = shear_scale ·
 /// root_shear and ÊIφ'(0) = moment_scale · root_moment (strain gauges read strain; the
 /// controller converts with its own constants, and K̂ w_d'(0) = λ_d, ÊI φ_d'(0) = λ_d l):
 ///   F = k̃₁(K̂w'(0) − λ_d) + k̃₂ K̂ẇ'(0) − k̃₃(s − s_d) − k̃₄ṡ,
 ///   τ = k̃₅(ÊIφ'(0) − λ_d l) + k̃₆ ÊIφ̇'(0) − k̃₇(θ − θ_d) − k̃₈θ̇,
-/// and the commands F_s = F − (root load on the slider), τ_m = τ − (root load on the motor).
+/// and the commands F_s = F − (root load on the slider), τ_m = τ − (root load on the motor):
+/// the consistent reactions (`cancellation`, so that M s̈ = F and J θ̈ = τ hold exactly, as in
+/// the paper's model (1)) or the strain gauges root_shear, root_moment (scaled as above).
 /// Readings: s, s_dot, theta, theta_dot, root_shear, root_shear_rate, root_moment,
 /// root_moment_rate (and root_shear_reaction, root_moment_reaction with the consistent
 /// cancellation); commands slider_force, hub_torque. The rates of the strain readings are the
@@ -53,7 +49,7 @@ enum class Cancellation {
 class BoundaryController final : public control::Controller {
  public:
   /// `gains_tilde`: k̃₁..k̃₈ (the paper's k_i times M or J).
-  BoundaryController(const BoundaryGains& gains_tilde, const BoundaryTarget& target, Cancellation cancellation)
+  BoundaryController(const BoundaryGains& gains_tilde, const BoundaryTarget& target, LoadSensor cancellation)
       : k_(gains_tilde), target_(target), cancellation_(cancellation)
   {
   }
@@ -62,7 +58,7 @@ class BoundaryController final : public control::Controller {
   {
     std::vector<std::string> r{"s",          "s_dot",           "theta",       "theta_dot",
                                "root_shear", "root_shear_rate", "root_moment", "root_moment_rate"};
-    if (cancellation_ == Cancellation::consistent_reaction) {
+    if (cancellation_ == LoadSensor::consistent_reaction) {
       r.emplace_back("root_shear_reaction");
       r.emplace_back("root_moment_reaction");
     }
@@ -77,7 +73,7 @@ class BoundaryController final : public control::Controller {
                      k_[2] * (m[0] - g.s_d) - k_[3] * m[1];
     const double tau = k_[4] * (g.moment_scale * m[6] - g.lambda_d * g.length) + k_[5] * g.moment_scale * m[7] -
                        k_[6] * (m[2] - g.theta_d) - k_[7] * m[3];
-    const bool consistent = cancellation_ == Cancellation::consistent_reaction;
+    const bool consistent = cancellation_ == LoadSensor::consistent_reaction;
     u[0] = F - (consistent ? m[8] : g.shear_scale * m[4]);
     u[1] = tau - (consistent ? m[9] : g.moment_scale * m[6]);
   }
@@ -88,7 +84,7 @@ class BoundaryController final : public control::Controller {
     const BoundaryTarget& g = target_;
     auto& D = lin.command_by_reading;
     D.setZero();
-    const bool consistent = cancellation_ == Cancellation::consistent_reaction;
+    const bool consistent = cancellation_ == LoadSensor::consistent_reaction;
     D(0, 0) = -k_[2];
     D(0, 1) = -k_[3];
     D(0, 4) = (k_[0] - (consistent ? 0.0 : 1.0)) * g.shear_scale;
@@ -108,12 +104,12 @@ class BoundaryController final : public control::Controller {
 
   [[nodiscard]] const BoundaryGains& gains_tilde() const { return k_; }
   [[nodiscard]] const BoundaryTarget& target() const { return target_; }
-  [[nodiscard]] Cancellation cancellation() const { return cancellation_; }
+  [[nodiscard]] LoadSensor cancellation() const { return cancellation_; }
 
  private:
   BoundaryGains k_;
   BoundaryTarget target_;
-  Cancellation cancellation_;
+  LoadSensor cancellation_;
 };
 
 }  // namespace flexarm::models::endo

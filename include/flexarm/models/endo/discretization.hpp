@@ -7,14 +7,12 @@
 
 namespace flexarm::models::endo {
 
-/// The Timoshenko element variant of the arm (models::TimoshenkoVariant).
-using BeamElement = TimoshenkoVariant;
 using arm::Drive;
 using arm::HubDrive;
 
 struct EndoDiscretizationOptions {
   int elements = 16;  ///< N ≥ 1
-  BeamElement element = BeamElement::exact;
+  TimoshenkoVariant element = TimoshenkoVariant::exact;
   RayleighDamping damping;  ///< on the beam's coordinates (not s, θ)
   /// > 0: the model builder projects the arm on s, θ, the contact force's static shape and
   /// this many lowest modes with the hub locked (analysis::craig_bampton_basis); 0: full FE.
@@ -28,9 +26,12 @@ struct EndoDiscretizationOptions {
 /// Endo's arm in the builder's terms: slider M and motor J with their drives, a Timoshenko
 /// beam (EI = E·I, K = κGA, ρ, I_ρ), no torsion, tip point mass m, Deflection::along_rotation
 /// (lθ + w(l) + s = 0).
-[[nodiscard]] arm::ArmDescription describe(const EndoArm& arm, const HubDrive& slider, const HubDrive& motor);
+[[nodiscard]] arm::ArmDescription arm_description(const EndoArm& arm, const HubDrive& slider, const HubDrive& motor);
 
-/// arm::assemble_arm of describe(arm): the energies of Section II.A,
+/// Its discretisation in the builder's terms: N elements of the chosen variant, the damping.
+[[nodiscard]] arm::ArmDiscretizationOptions arm_options(const EndoDiscretizationOptions& options);
+
+/// arm::assemble_arm of arm_description(arm) with arm_options: the energies of Section II.A,
 /// 2E_k = ρ∫(xθ̇ + ẇ + ṡ)² + Jθ̇² + Mṡ² + I_ρ∫(θ̇ + φ̇)² + m(lθ̇ + ẇ(l) + ṡ)²,
 /// 2E_p = EI∫φ'² + K∫(φ − w')², on N Timoshenko elements; q = [s, θ, then per node i = 1..N:
 /// w_i, φ_i] (dofs.slope() is Endo's φ). Readings: those of arm::assemble_arm, with

@@ -42,16 +42,22 @@ struct MoritaSensors {
 
 /// Morita's arm in the builder's terms: an actuated motor J_m, no slider, the beam, torsion
 /// GJ and ρκ², the tip body, Deflection::against_rotation (eq. (4): Lθ − w_E − l_zφ_E = 0).
-[[nodiscard]] arm::ArmDescription describe(const MoritaArm& arm, BeamTheory beam);
+[[nodiscard]] arm::ArmDescription arm_description(const MoritaArm& arm, BeamTheory beam);
 
-/// arm::assemble_arm of describe(arm): the energies (5)–(6) on N Hermite bending (or
-/// Timoshenko) and N torsion elements; q = [θ, then per element (φ at its midpoint if
-/// quadratic), w, w', φ of its right node] (dofs.twist() is Morita's φ). Among the readings:
+/// Its discretisation in the builder's terms: the strain gauge at sensors.gauge_position and no
+/// root-strain readings (the trace's root_moment is the sensor the controller chose).
+[[nodiscard]] arm::ArmDiscretizationOptions arm_options(const MoritaDiscretizationOptions& options,
+                                                        const MoritaSensors& sensors);
+
+/// arm::assemble_arm of arm_description(arm) with arm_options: the energies (5)–(6) on N
+/// Hermite bending (or Timoshenko) and N torsion elements; q = [θ, then per element (φ at its
+/// midpoint if quadratic), w, w', φ of its right node] (dofs.twist() is Morita's φ). Among the
+/// readings:
 ///   theta, theta_dot, contact_force = −λ [N],
 ///   root_moment_gauge = EI w_h''(r_g) [N·m] (strain gauge at sensors.gauge_position),
 ///   root_moment_reaction = τ + d − J_m θ̈ [N·m] (the load the discrete arm exerts on the motor),
 ///   torsion_moment = GJ φ_h'(0) [N·m], w_tip = w(L) [m], phi_tip = φ(L) [rad].
-/// Throws ConfigError for N < 1 or a gauge off the arm.
+/// Throws ConfigError for N < 1, a gauge off the arm or a Timoshenko beam without κGA > 0.
 [[nodiscard]] arm::ArmDiscretization assemble_morita(const MoritaArm& arm, const MoritaDiscretizationOptions& options,
                                                      const MoritaSensors& sensors = {});
 

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "flexarm/control/controller.hpp"
+#include "flexarm/models/load_sensor.hpp"
 
 namespace flexarm::models::morita2002 {
 
@@ -19,6 +20,13 @@ struct PdsGains {
 [[nodiscard]] inline bool satisfies_lyapunov_conditions(const PdsGains& g)
 {
   return g.kp > 0 && g.kd > 0 && 1.0 + g.ks > 0;
+}
+
+/// The reading that carries the law's M_root: root_moment_reaction (the consistent reaction)
+/// or root_moment_gauge (the strain gauge EI w''(r_g)).
+[[nodiscard]] inline const char* root_moment_reading_for(LoadSensor sensor)
+{
+  return sensor == LoadSensor::strain_gauge ? "root_moment_gauge" : "root_moment_reaction";
 }
 
 /// τ = −K_p(θ − θ_d) − K_d θ̇ − K_s(M_root − M_root,d) + M_root,d   (eq. (51))
