@@ -53,6 +53,7 @@
 #include "flexarm/models/model.hpp"
 #include "flexarm/models/model_size.hpp"
 #include "flexarm/models/beam_theory.hpp"
+#include "flexarm/models/load_sensor.hpp"
 #include "flexarm/models/modal_arm.hpp"
 #include "flexarm/models/structural_damping.hpp"
 #include "flexarm/models/arm/description.hpp"

@@ -3,6 +3,7 @@
 // papers' configs written as `model: arm` reproduce their presets.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -13,6 +14,8 @@
 #include "flexarm/analysis/statics.hpp"
 #include "flexarm/config/load_scenario.hpp"
 #include "flexarm/models/arm/discretization.hpp"
+#include "flexarm/models/endo/model.hpp"
+#include "flexarm/models/morita2002/model.hpp"
 
 using namespace flexarm;
 using namespace flexarm::models::arm;
@@ -210,6 +213,55 @@ TEST_CASE("arm: Morita's and Endo's configs as model: arm reproduce model: morit
       double scale = 0.0;
       for (const auto& r : a.rows) scale = std::max(scale, std::abs(r[a.col(column)]));
       CHECK(test_support::max_difference(a, b, column) <= 1e-11 * scale);
+    }
+  }
+}
+
+TEST_CASE("arm: a preset builds what its to_arm() translation builds, with its own column names", "[models][arm]")
+{
+  // The preset's decoration renames, adds and drops columns but changes nothing else: the
+  // arm model it translates to runs to the same bits in every column the two share.
+  const std::string data = FLEXARM_DATA_DIR;
+  const std::vector<std::string> short_run{"solver.t_end=0.05"};
+  struct Case {
+    std::string config;
+    std::vector<std::pair<std::string, std::string>> columns;  // preset's, arm model's
+  };
+  for (const Case& c : {Case{"/morita2002/pds_step.yaml",
+                             {{"theta", "theta"},
+                              {"tau", "tau_m"},
+                              {"contact_force", "contact_force"},
+                              {"root_moment", "root_moment_reaction"},
+                              {"root_moment_gauge", "root_moment_gauge"},
+                              {"w_tip", "w_tip"},
+                              {"phi_tip", "phi_tip"}}},
+                        Case{"/endo/step_E105.yaml",
+                             {{"s", "s"}, {"F_s", "F_s"}, {"tau_m", "tau_m"}, {"root_moment", "root_moment"}}}}) {
+    INFO(c.config);
+    const auto scenario = config::load_scenario(data + c.config, short_run);
+    const models::ModelSpec& spec = *scenario.spec;
+    const auto* morita = dynamic_cast<const models::morita2002::Morita2002*>(&spec);
+    const auto* endo = dynamic_cast<const models::endo::Endo*>(&spec);
+    REQUIRE((morita || endo));
+    const ArmModel translated = morita ? models::morita2002::to_arm(*morita) : models::endo::to_arm(*endo);
+    const models::BuiltModel preset = spec.build(), general = translated.build();
+    CHECK(general.name == "arm");
+    REQUIRE(general.system.n_dofs() == preset.system.n_dofs());
+    CHECK((Eigen::MatrixXd(preset.system.M) - Eigen::MatrixXd(general.system.M)).norm() == 0.0);
+    CHECK((preset.q_static - general.q_static).norm() == 0.0);
+    const auto a = test_support::run(preset, scenario.simulation);
+    const auto b = test_support::run(general, scenario.simulation);
+    REQUIRE(a.rows.size() == b.rows.size());
+    for (const auto& [p, g] : c.columns) {
+      INFO(p);
+      double worst = 0.0;
+      for (std::size_t k = 0; k < a.rows.size(); ++k)
+        worst = std::max(worst, std::abs(a.rows[k][a.col(p)] - b.rows[k][b.col(g)]));
+      CHECK(worst == 0.0);
+    }
+    if (morita) {
+      CHECK(a.columns.back() == "lyapunov");
+      CHECK(std::find(a.columns.begin(), a.columns.end(), "rotation_tip") == a.columns.end());
     }
   }
 }
