@@ -49,11 +49,13 @@ add_library(flexarm
   src/analysis/laplace_response.cpp
   src/analysis/linear_closed_loop.cpp
   src/analysis/reduction.cpp
+  src/analysis/reference.cpp
   src/models/structural_damping.cpp
   src/models/modal_arm.cpp
   src/models/arm/continuum.cpp
   src/models/arm/discretization.cpp
   src/models/arm/model.cpp
+  src/models/arm/natural_frequencies.cpp
   src/models/arm/numerical_range.cpp
   src/models/morita2002/discretization.cpp
   src/models/morita2002/closed_forms.cpp
@@ -64,7 +66,6 @@ add_library(flexarm
   src/models/endo/closed_forms.cpp
   src/models/endo/exact_spectrum.cpp
   src/models/endo/model.cpp
-  src/reference.cpp
   src/scenario_runner.cpp
   src/resource_estimate.cpp)
 add_library(flexarm::flexarm ALIAS flexarm)

@@ -19,11 +19,12 @@
 #include <string>
 #include <vector>
 
+#include "flexarm/analysis/continuum.hpp"
 #include "flexarm/analysis/linear_closed_loop.hpp"
 #include "flexarm/analysis/modes.hpp"
+#include "flexarm/analysis/reference.hpp"
 #include "flexarm/config/load_scenario.hpp"
 #include "flexarm/error.hpp"
-#include "flexarm/reference.hpp"
 #include "flexarm/scenario_runner.hpp"
 
 using namespace flexarm;
@@ -123,9 +124,9 @@ std::vector<Row> sweep(const Case& c, int max_n, int trace_max_n, double t_end, 
     for (const auto& e : model.equilibrium)
       r.static_error = std::max(std::isnan(r.static_error) ? 0.0 : r.static_error,
                                 std::abs(e.fe - e.closed_form) / std::max(std::abs(e.closed_form), 1e-300));
-    if (model.exact_frequencies) {
+    if (model.continuum) {
       const auto fe = analysis::natural_modes(model.system, model.hub_coordinates, n_modes);
-      if (exact.empty()) exact = model.exact_frequencies(model.hub_coordinates, n_modes);  // hubs locked
+      if (exact.empty()) exact = model.continuum->natural_frequencies(model.hub_coordinates, n_modes);  // hubs locked
       for (Eigen::Index i = 0; i < fe.omega.size() && i < n_modes; ++i)
         r.omega_error[std::size_t(i)] = fe.omega[i] / exact[std::size_t(i)] - 1;
     }

@@ -31,6 +31,7 @@ add_executable(flexarm_tests
   models/arm/arm.test.cpp
   models/arm/continuum.test.cpp
   models/arm/cross_section.test.cpp
+  models/arm/natural_frequencies.test.cpp
   models/slider_contact.test.cpp
   reference.test.cpp
   simulate.test.cpp

@@ -1,7 +1,7 @@
 // The continuum closed loop in the Laplace domain (models/arm/continuum.hpp) and its residue
-// series (analysis/laplace_response.hpp, flexarm/reference.hpp): its poles with the hubs locked
-// are the Wittrick–Williams frequencies, computed by independent code in the real frequency
-// domain; its statics are the closed forms; the FE traces converge to it; its error estimate
+// series (analysis/laplace_response.hpp, analysis/reference.hpp): its poles with the hubs locked
+// are the natural frequencies, computed by independent code in the real frequency domain (the
+// papers' characteristic functions); its statics are the closed forms; the FE traces converge to it; its error estimate
 // bounds the change to a finer series.
 #include <catch2/catch.hpp>
 
@@ -21,12 +21,16 @@
 #include "flexarm/models/endo/exact_spectrum.hpp"
 #include "flexarm/models/morita2002/discretization.hpp"
 #include "flexarm/models/morita2002/exact_spectrum.hpp"
-#include "flexarm/reference.hpp"
+#include "flexarm/analysis/reference.hpp"
+#include "support/roots.hpp"
 #include "support/trace.hpp"
 
 using namespace flexarm;
 using models::arm::ContinuumClosedLoop;
 using analysis::Complex;
+using analysis::ContinuumSearch;
+using analysis::ReferenceOptions;
+using analysis::ReferenceTrace;
 
 namespace {
 
@@ -71,8 +75,8 @@ Series reference_of(const config::Scenario& sc, double frequency)
   Series s;
   ReferenceOptions o;
   o.frequency = frequency;
-  s.trace = reference(sc.spec->build(), sc.simulation, o,
-                      [&](const ReferenceTrace&, const std::vector<double>& r) { s.rows.push_back(r); });
+  s.trace = analysis::reference(sc.spec->build(), sc.simulation, o,
+                                [&](const ReferenceTrace&, const std::vector<double>& r) { s.rows.push_back(r); });
   return s;
 }
 
@@ -80,15 +84,19 @@ const std::vector<double> check_times{0.1, 0.5, 1.0, 2.0, 5.0};
 
 }  // namespace
 
-TEST_CASE("continuum arm with its hubs locked: the poles are ±i times the Wittrick-Williams frequencies")
+TEST_CASE(
+    "continuum arm with its hubs locked: the poles are ±i times the roots of the papers' characteristic functions")
 {
   SECTION("Morita's arm (Euler-Bernoulli bending, torsion, tip body), motor locked")
   {
     models::arm::ArmDescription arm =
         models::morita2002::describe(models::morita2002::morita2002_arm(), models::arm::BeamTheory::euler_bernoulli);
     arm.motor.drive.drive = models::arm::Drive::locked;
-    const std::vector<double> exact =
-        models::morita2002::exact_locked_motor_frequencies(models::morita2002::morita2002_arm(), 8);
+    const std::vector<double> exact = test_support::characteristic_roots(
+        [](double w) {
+          return models::morita2002::locked_motor_characteristic(models::morita2002::morita2002_arm(), w);
+        },
+        8, 10.0);
     const std::vector<Complex> poles = uncontrolled_poles(arm, 0.5 * (exact[7] + exact[7] * 1.05));
     REQUIRE(poles.size() >= 8);
     for (std::size_t k = 0; k < 8; ++k) {
@@ -101,7 +109,8 @@ TEST_CASE("continuum arm with its hubs locked: the poles are ±i times the Wittr
     models::arm::HubDrive locked;
     locked.drive = models::arm::Drive::locked;
     const models::arm::ArmDescription arm = models::endo::describe(models::endo::endo_arm(), locked, locked);
-    const std::vector<double> exact = models::endo::exact_locked_hub_frequencies(models::endo::endo_arm(), 8);
+    const std::vector<double> exact = test_support::characteristic_roots(
+        [](double w) { return models::endo::locked_hub_characteristic(models::endo::endo_arm(), w); }, 8, 1000.0);
     const std::vector<Complex> poles = uncontrolled_poles(arm, 1.02 * exact[7]);
     REQUIRE(poles.size() == 8);
     for (std::size_t k = 0; k < 8; ++k) {
@@ -113,12 +122,12 @@ TEST_CASE("continuum arm with its hubs locked: the poles are ±i times the Wittr
 
 TEST_CASE("continuum closed loop at s = 0: the papers' statics")
 {
-  using Output = ContinuumClosedLoop::Output;
+  using Output = analysis::ContinuumOutput;
   SECTION("Morita PDS: f = f_d, theta = theta_d of (16)-(18)")
   {
     const models::BuiltModel m = shipped("morita2002/pds_step.yaml").spec->build();
-    const ContinuumClosedLoop loop(m.continuum, m.controller.get(),
-                                   {{Output::Kind::reading, "contact_force"}, {Output::Kind::reading, "theta"}});
+    const analysis::LaplaceModel loop = m.continuum->close(
+        m.controller.get(), {{Output::Kind::reading, "contact_force"}, {Output::Kind::reading, "theta"}});
     const Eigen::VectorXcd y = loop.transfer(0.0).col(ContinuumClosedLoop::setpoints);
     CHECK(std::abs(y[0] - 2.0) <= 1e-12 * 2.0);
     CHECK(std::abs(y[1] - m.equilibrium.front().closed_form) <= 1e-12 * std::abs(m.equilibrium.front().closed_form));
@@ -126,8 +135,8 @@ TEST_CASE("continuum closed loop at s = 0: the papers' statics")
   SECTION("Endo boundary control: f = 100 N, s = s_d")
   {
     const models::BuiltModel m = shipped("endo/step.yaml").spec->build();
-    const ContinuumClosedLoop loop(m.continuum, m.controller.get(),
-                                   {{Output::Kind::reading, "contact_force"}, {Output::Kind::reading, "s"}});
+    const analysis::LaplaceModel loop = m.continuum->close(
+        m.controller.get(), {{Output::Kind::reading, "contact_force"}, {Output::Kind::reading, "s"}});
     const Eigen::VectorXcd y = loop.transfer(0.0).col(ContinuumClosedLoop::setpoints);
     CHECK(std::abs(y[0] - 100.0) <= 1e-11 * 100.0);
     CHECK(std::abs(y[1] - 0.1) <= 1e-12);
@@ -185,7 +194,7 @@ TEST_CASE("reference: no continuum counterpart of mass-proportional damping")
 {
   const config::Scenario sc = shipped("endo/prescribed_rotation.yaml", {"damping.rayleigh.alpha=1"});
   const models::BuiltModel m = sc.spec->build();
-  CHECK_THROWS_AS(reference(m, sc.simulation, {}, [](const ReferenceTrace&, const std::vector<double>&) {}),
+  CHECK_THROWS_AS(analysis::reference(m, sc.simulation, {}, [](const ReferenceTrace&, const std::vector<double>&) {}),
                   ConfigError);
 }
 
@@ -204,8 +213,8 @@ ReferenceOptions small_search(double frequency)
 Series reference_with(const config::Scenario& sc, const ReferenceOptions& o)
 {
   Series s;
-  s.trace = reference(sc.spec->build(), sc.simulation, o,
-                      [&](const ReferenceTrace&, const std::vector<double>& r) { s.rows.push_back(r); });
+  s.trace = analysis::reference(sc.spec->build(), sc.simulation, o,
+                                [&](const ReferenceTrace&, const std::vector<double>& r) { s.rows.push_back(r); });
   return s;
 }
 
@@ -250,7 +259,7 @@ TEST_CASE("spectrum --exact: the rectangle reaches right of every FE eigenvalue,
 {
   const config::Scenario sc =
       shipped("morita2002/pds_step.yaml", {"controller.allow_unproven_gains=true", "controller.ks=-3"});
-  const ContinuumSearch s = continuum_search(sc.spec->build(), small_search(2000.0));
+  const ContinuumSearch s = analysis::continuum_search(sc.spec->build(), small_search(2000.0));
   CHECK(s.poles.re_max > 1.62);
   CHECK(std::any_of(s.poles.poles.begin(), s.poles.poles.end(),
                     [](Complex p) { return std::abs(p - 1.6189735) < 1e-5; }));
@@ -297,7 +306,8 @@ TEST_CASE("reference: a frequency whose last octave holds no pole, or beyond wha
     o.frequency_source = "--frequency";
     bool observed = false;
     try {
-      (void)reference(m, sc.simulation, o, [&](const ReferenceTrace&, const std::vector<double>&) { observed = true; });
+      (void)analysis::reference(m, sc.simulation, o,
+                                [&](const ReferenceTrace&, const std::vector<double>&) { observed = true; });
       FAIL("accepted");
     } catch (const ConfigError& e) {
       const std::string what = e.what();
@@ -311,16 +321,12 @@ TEST_CASE("reference: a frequency whose last octave holds no pole, or beyond wha
 TEST_CASE("ResidueSeries::onset: a pole left out of the series shows as its response's jump at the start")
 {
   const models::BuiltModel m = shipped("morita2002/pds_step.yaml").spec->build();
-  using Output = ContinuumClosedLoop::Output;
-  const ContinuumClosedLoop loop(m.continuum, m.controller.get(), {{Output::Kind::reading, "theta"}});
-  const analysis::LaplaceModel lm = laplace(loop);
-  const ContinuumClosedLoop bare(m.continuum, m.controller.get(), {});
+  using Output = analysis::ContinuumOutput;
+  const analysis::LaplaceModel lm = m.continuum->close(m.controller.get(), {{Output::Kind::reading, "theta"}});
+  const analysis::LaplaceModel bare = m.continuum->close(m.controller.get(), {});
   const std::vector<analysis::LaplaceInput> step{{ContinuumClosedLoop::setpoints, 0.0, {0.0}, {1.0}}};
-  models::arm::ArmDiscretizationOptions o;
-  o.elements = 16;
-  const auto g =
-      analysis::closed_loop_spectrum(models::arm::assemble_arm(m.continuum->arm, o).system, *m.controller).eigenvalues;
-  analysis::PoleSet all = analysis::find_poles(laplace(bare), g, -100.0, 1.0, 2000.0);
+  const auto g = analysis::closed_loop_spectrum(m.continuum->guess_system(16), *m.controller).eigenvalues;
+  analysis::PoleSet all = analysis::find_poles(bare, g, -100.0, 1.0, 2000.0);
   const analysis::ResidueSeries complete(lm, all, step, Eigen::VectorXd::Zero(1), {0.0}, 1.0);
   const auto full = complete.onset(0);
   CHECK(std::abs(full.value[0]) <= full.error[0]);
@@ -346,8 +352,8 @@ TEST_CASE("reference: a series that fails its own check is a SolverError before 
       {"damping.rayleigh.beta=2e-2", "solver.t_end=0.1", "discretization.modes=all", "discretization.elements=16"});
   bool observed = false;
   try {
-    (void)reference(sc.spec->build(), sc.simulation, small_search(0.0),
-                    [&](const ReferenceTrace&, const std::vector<double>&) { observed = true; });
+    (void)analysis::reference(sc.spec->build(), sc.simulation, small_search(0.0),
+                              [&](const ReferenceTrace&, const std::vector<double>&) { observed = true; });
     FAIL("accepted");
   } catch (const SolverError& e) {
     CHECK(std::string(e.what()).find("fails its own check: theta_dot") != std::string::npos);

@@ -49,6 +49,7 @@
 #include "flexarm/analysis/bisect.hpp"
 #include "flexarm/analysis/dynamic_stiffness.hpp"
 #include "flexarm/analysis/laplace_response.hpp"
+#include "flexarm/analysis/continuum.hpp"
 
 #include "flexarm/models/model.hpp"
 #include "flexarm/models/model_size.hpp"
@@ -59,6 +60,7 @@
 #include "flexarm/models/arm/discretization.hpp"
 #include "flexarm/models/arm/numerical_range.hpp"
 #include "flexarm/models/arm/continuum.hpp"
+#include "flexarm/models/arm/natural_frequencies.hpp"
 #include "flexarm/models/arm/model.hpp"
 #include "flexarm/models/morita2002/parameters.hpp"
 #include "flexarm/models/morita2002/discretization.hpp"
@@ -76,4 +78,4 @@
 
 #include "flexarm/resource_estimate.hpp"
 #include "flexarm/scenario_runner.hpp"
-#include "flexarm/reference.hpp"
+#include "flexarm/analysis/reference.hpp"

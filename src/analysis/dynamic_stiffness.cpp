@@ -15,46 +15,50 @@
 
 namespace flexarm::analysis {
 
-Eigen::MatrixXd dynamic_stiffness(const MemberField& f, double a)
+template <class Real>
+Dense<Real> dynamic_stiffness(const MemberField& f, double a)
 {
   // A basis of solutions y_j(ξ) = v_j e^{λ_j(ξ − ξ_j)} on ξ = x/a ∈ [0, 1] from the eigenpairs
   // of A a, with ξ_j = 1 for a growing exponential and 0 otherwise, so that no entry exceeds
   // one: a stiff shear (κGA ≫ EI/a², waves e^{±x√(K/EI)}) does not overflow. The end
   // stiffness F U⁻¹ does not depend on the basis. A defective A (a double root, e.g. at the
-  // cutoff frequency) falls back to the transfer matrix e^{A a}.
-  using Complex = Eigen::MatrixXcd;
+  // cutoff frequency) falls back to the transfer matrix e^{A a}. (The balancing's powers of two
+  // are exact in either precision.)
+  using C = std::complex<Real>;
+  using Complex = Eigen::Matrix<C, Eigen::Dynamic, Eigen::Dynamic>;
   const Eigen::Index k = f.displacement.rows(), n = 2 * k;
   Eigen::VectorXd d;
-  const Eigen::MatrixXd C = balance(f.A * a, d);
-  const Eigen::EigenSolver<Eigen::MatrixXd> eig(C);
+  const Dense<Real> B = balance(f.A * a, d).template cast<Real>();
+  const Eigen::EigenSolver<Dense<Real>> eig(B);
   Complex Y0(n, n), Y1(n, n);
   bool basis = eig.info() == Eigen::Success;
   if (basis) {
-    const Complex V = d.cast<std::complex<double>>().asDiagonal() * eig.eigenvectors();
-    const Eigen::VectorXcd lambda = eig.eigenvalues();
+    const Complex V = d.cast<C>().asDiagonal() * eig.eigenvectors();
+    const Eigen::Matrix<C, Eigen::Dynamic, 1> lambda = eig.eigenvalues();
     for (Eigen::Index j = 0; j < n; ++j) {
       const bool grows = lambda[j].real() > 0.0;
-      Y0.col(j) = V.col(j) * (grows ? std::exp(-lambda[j]) : 1.0);
-      Y1.col(j) = V.col(j) * (grows ? 1.0 : std::exp(lambda[j]));
+      Y0.col(j) = V.col(j) * (grows ? std::exp(-lambda[j]) : C(1.0));
+      Y1.col(j) = V.col(j) * (grows ? C(1.0) : std::exp(lambda[j]));
     }
     const Eigen::JacobiSVD<Complex> svd(Y0);
-    basis = svd.singularValues()(n - 1) > 1e-11 * svd.singularValues()(0);
+    basis = svd.singularValues()(n - 1) > Real(1e-11) * svd.singularValues()(0);
   }
   if (!basis) {
     Y0 = Complex::Identity(n, n);
-    Y1 = (d.asDiagonal() * C.exp() * d.cwiseInverse().asDiagonal()).cast<std::complex<double>>();
+    Y1 = (d.cast<Real>().asDiagonal() * B.exp() * d.cwiseInverse().cast<Real>().asDiagonal()).template cast<C>();
   }
   Complex U(n, n), F(n, n);
-  U << f.displacement.cast<std::complex<double>>() * Y0, f.displacement.cast<std::complex<double>>() * Y1;
-  F << -f.force.cast<std::complex<double>>() * Y0, f.force.cast<std::complex<double>>() * Y1;
-  const Eigen::MatrixXd D = U.transpose().partialPivLu().solve(F.transpose()).transpose().real();  // F U⁻¹
-  return 0.5 * (D + D.transpose());
+  U << f.displacement.cast<C>() * Y0, f.displacement.cast<C>() * Y1;
+  F << -f.force.cast<C>() * Y0, f.force.cast<C>() * Y1;
+  const Dense<Real> D = U.transpose().partialPivLu().solve(F.transpose()).transpose().real();  // F U⁻¹
+  return Real(0.5) * (D + D.transpose());
 }
 
-Eigen::MatrixXd chain(const Eigen::MatrixXd& member, int members, bool clamped_first)
+template <class Real>
+Dense<Real> chain(const Dense<Real>& member, int members, bool clamped_first)
 {
   const Eigen::Index k = member.rows() / 2, first = clamped_first ? 1 : 0, n = k * (members + 1 - first);
-  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(n, n);
+  Dense<Real> D = Dense<Real>::Zero(n, n);
   for (int e = 0; e < members; ++e) {
     // Member e joins node e (clamped for e = 0 if asked) and node e + 1; node j's dofs at (j − first)k.
     const Eigen::Index right = (Eigen::Index(e) + 1 - first) * k;
@@ -67,6 +71,11 @@ Eigen::MatrixXd chain(const Eigen::MatrixXd& member, int members, bool clamped_f
   }
   return D;
 }
+
+template Dense<double> dynamic_stiffness<double>(const MemberField&, double);
+template Dense<long double> dynamic_stiffness<long double>(const MemberField&, double);
+template Dense<double> chain<double>(const Dense<double>&, int, bool);
+template Dense<long double> chain<long double>(const Dense<long double>&, int, bool);
 
 int negative_eigenvalues(const Eigen::MatrixXd& S)
 {
@@ -86,6 +95,29 @@ int determinant_sign(const Eigen::MatrixXd& S)
   lu.compute(A);
   if (lu.info() != Eigen::Success) return 0;  // a zero pivot: singular
   return int(lu.signDeterminant());
+}
+
+double polish_root(const std::function<Dense<long double>(double)>& stiffness, double root)
+{
+  // det S at root(1 ± h) as a sign and log |det|, by sparse LU in long double.
+  constexpr double h = 1e-12;
+  struct Signed {
+    int sign;
+    long double log_abs;
+  };
+  const auto det = [&](double w) -> Signed {
+    const Eigen::SparseMatrix<long double> A = stiffness(w).sparseView();
+    Eigen::SparseLU<Eigen::SparseMatrix<long double>> lu;
+    lu.compute(A);
+    if (lu.info() != Eigen::Success) return {0, 0.0L};
+    return {int(lu.signDeterminant()), lu.logAbsDeterminant()};
+  };
+  const double lo = root * (1 - h), hi = root * (1 + h);
+  const Signed a = det(lo), b = det(hi);
+  if (a.sign == 0 || b.sign == 0 || a.sign == b.sign) return root;
+  // The secant's zero: lo + (hi − lo)·det(lo)/(det(lo) − det(hi)), with det(hi)/det(lo) < 0.
+  const long double ratio = std::exp(b.log_abs - a.log_abs);
+  return double((long double)lo + ((long double)hi - (long double)lo) / (1.0L + ratio));
 }
 
 std::vector<double> roots_by_count(const std::function<int(double)>& below, int count, double scale,

@@ -9,7 +9,7 @@
 #include "flexarm/error.hpp"
 #include "flexarm/models/endo/discretization.hpp"
 #include "flexarm/models/morita2002/discretization.hpp"
-#include "flexarm/models/morita2002/exact_spectrum.hpp"
+#include "../support/roots.hpp"
 
 using namespace flexarm;
 
@@ -49,7 +49,7 @@ TEST_CASE("natural_modes: dense and shift-invert Lanczos give the same modes", "
   // Same shapes up to round-off (each sign fixed by its largest entry).
   CHECK((dense.shapes - lanczos.shapes).cwiseAbs().maxCoeff() <= 1e-6 * dense.shapes.cwiseAbs().maxCoeff());
   // And the exact roots (Appendix A), from above: consistent mass and conforming elements.
-  const auto exact = models::morita2002::exact_locked_motor_frequencies(models::morita2002::morita2002_arm(), 12);
+  const auto exact = test_support::morita_frequencies(models::morita2002::morita2002_arm(), true, 12);
   for (Eigen::Index j = 0; j < 12; ++j) {
     CHECK(dense.omega[j] >= exact[std::size_t(j)] * (1 - 1e-10));
     CHECK(dense.omega[j] == Approx(exact[std::size_t(j)]).epsilon(1e-4));
@@ -135,7 +135,7 @@ TEST_CASE("frequency_roundoff bounds the round-off and grows like N^4 (Hermite) 
   CHECK(worst(m64, b64) / worst(m32, b32) == Approx(16.0).epsilon(0.1));
   // At N = 1000 round-off exceeds the discretisation error (docs/validation.md §11); the error
   // against the exact roots stays below the bound, which is not vacuous (below 1e-4).
-  const auto exact = models::morita2002::exact_locked_motor_frequencies(arm, 3);
+  const auto exact = test_support::morita_frequencies(arm, true, 3);
   const auto [m, b] = morita(1000, analysis::EigenMethod::lanczos);
   for (Eigen::Index j = 0; j < 3; ++j) {
     INFO("mode " << j + 1);

@@ -166,8 +166,19 @@ assert len(w) == 5 and len(fe) == 5 and all(a < b for a, b in zip(w, w[1:])), w
 assert all(f >= e for f, e in zip(fe, w)), (fe, w)  # consistent FE frequencies lie above the exact ones
 assert abs(w[0] - 5803.978) < 0.01 and d["hub"] == "locked", d
 PY
-"$flexsim" modes "$root/data/arm/morita_pds_step.yaml" --exact >/dev/null 2>"$work/stderr"
-[[ $? -eq 2 && "$(cat "$work/stderr")" == *"the continuum's exact closed-loop poles are in spectrum --exact"* ]] && pass || fail "modes --exact on model arm: $(cat "$work/stderr")"
+# Every arm has exact frequencies: model arm's copy of Morita's arm has the preset's, Morita's
+# Timoshenko variant its own (below the Euler-Bernoulli ones: shear flexibility lowers them).
+"$flexsim" modes "$root/data/arm/morita_pds_step.yaml" --count 3 --exact --format json >"$work/arm_modes.json" &&
+  "$flexsim" modes "$root/data/morita2002/pds_step.yaml" --count 3 --exact --format json >"$work/eb_modes.json" &&
+  "$flexsim" modes "$root/data/morita2002/pds_step.yaml" --count 3 --exact --format json \
+    --set discretization.beam=timoshenko --set arm.shear_stiffness=500 >"$work/t_modes.json"
+/usr/bin/python3 - "$work/arm_modes.json" "$work/eb_modes.json" "$work/t_modes.json" <<'PY' && pass || fail "modes --exact on model arm and on Morita's Timoshenko arm"
+import json, sys
+arm, eb, t = (json.load(open(p)) for p in sys.argv[1:])
+assert arm["omega"] == eb["omega"] and abs(eb["omega"][0] - 13.8541258) < 1e-6, (arm, eb)
+assert all(a < b for a, b in zip(t["omega"], eb["omega"])), (t, eb)
+assert all(f >= e for f, e in zip(t["fe_omega"], t["omega"])), t
+PY
 "$flexsim" modes "$root/data/morita2002/pds_step.yaml" --count 3 --stations 5 --shapes "$work/shapes.csv" >/dev/null &&
   [[ "$(head -1 "$work/shapes.csv")" == "mode,omega,x,w,torsion" && $(($(wc -l <"$work/shapes.csv") - 1)) -eq 15 ]] &&
   pass || fail "modes --shapes"

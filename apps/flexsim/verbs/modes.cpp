@@ -15,6 +15,7 @@
 #include "../signals.hpp"
 #include "../verb.hpp"
 
+#include "flexarm/analysis/continuum.hpp"
 #include "flexarm/analysis/modes.hpp"
 #include "flexarm/config/load_scenario.hpp"
 #include "flexarm/error.hpp"
@@ -244,12 +245,10 @@ int modes(const ModesRequest& r)
   if (anchor && anchor->at(int(sc.elements)) > roundoff_limit)
     refuse_roundoff(sc.elements_location, "the lowest modes", anchor->at(int(sc.elements)), anchor);
   const flexarm::models::BuiltModel model = sc.spec->build();
-  if (r.exact && !model.exact_frequencies)
-    throw ConfigError("--exact: the exact natural frequencies are those of models morita2002 (Euler-Bernoulli) and "
-                      "endo; for model " +
-                      model.name + " (" + model.discretization +
-                      ") the continuum's exact closed-loop poles are in spectrum --exact and its exact response "
-                      "in reference");
+  if (r.exact && !model.continuum)
+    throw ConfigError("--exact: the exact natural frequencies are those of a model's continuum counterpart, which "
+                      "model " +
+                      model.name + " (" + model.discretization + ") does not have: " + model.continuum_unavailable);
   // --hub free frees what the analysis would hold, not a hub the config's drive holds (locked,
   // or prescribed: a motion holds its hub in the homogeneous problem); FE and exact alike.
   const std::vector<Eigen::Index> held =
@@ -287,7 +286,7 @@ int modes(const ModesRequest& r)
   check_roundoff(relative, fe.rigid, sc.elements_location, anchor);
   std::vector<double> omega(fe.omega.data(), fe.omega.data() + fe.omega.size()), exact;
   std::vector<double> roundoff(bound.data(), bound.data() + bound.size());
-  if (r.exact) exact = model.exact_frequencies(held, int(omega.size()));
+  if (r.exact) exact = model.continuum->natural_frequencies(held, int(omega.size()));
   if (shapes)
     if (const int code = write_shapes(*shapes, model, fe, xs); code != 0) return code;
 

@@ -14,7 +14,7 @@
 #include "../verb.hpp"
 
 #include "flexarm/error.hpp"
-#include "flexarm/reference.hpp"
+#include "flexarm/analysis/reference.hpp"
 #include "flexarm/trace/csv_writer.hpp"
 
 namespace flexsim {
@@ -45,7 +45,7 @@ int reference(const ReferenceRequest& r)
   }
   const std::optional<flexarm::trace::OutputTarget> sidecar = sidecar_target(target, {r.input.config});
   const flexarm::models::BuiltModel model = sc.spec->build();
-  flexarm::ReferenceOptions options;
+  flexarm::analysis::ReferenceOptions options;
   options.frequency = r.frequency;
   options.frequency_source = "--frequency";
   // Rows are written as they are computed; the file opens at the first, when the columns are
@@ -55,8 +55,8 @@ int reference(const ReferenceRequest& r)
   std::vector<OutputFile*> outputs;  // write_guarded reads it after a failure: then it holds `out`
   std::vector<double> last, worst, late;
   long rows = 0;
-  flexarm::ReferenceTrace trace;
-  const auto observe = [&](const flexarm::ReferenceTrace& so_far, const std::vector<double>& row) {
+  flexarm::analysis::ReferenceTrace trace;
+  const auto observe = [&](const flexarm::analysis::ReferenceTrace& so_far, const std::vector<double>& row) {
     for (const double v : row)
       if (!std::isfinite(v)) throw flexarm::SolverError(row[0], "the continuum reference is not finite");
     if (!out) {
@@ -79,7 +79,7 @@ int reference(const ReferenceRequest& r)
       outputs,
       [&] {
         try {
-          trace = flexarm::reference(model, sc.simulation, options, observe);
+          trace = flexarm::analysis::reference(model, sc.simulation, options, observe);
         } catch (const ConfigError&) {
           throw;
         } catch (const flexarm::SolverError&) {

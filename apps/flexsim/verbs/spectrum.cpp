@@ -16,7 +16,7 @@
 #include "flexarm/analysis/modes.hpp"
 #include "flexarm/config/load_scenario.hpp"
 #include "flexarm/error.hpp"
-#include "flexarm/reference.hpp"
+#include "flexarm/analysis/reference.hpp"
 #include "flexarm/resource_estimate.hpp"
 
 namespace flexsim {
@@ -122,12 +122,12 @@ void print_settling(const flexarm::analysis::ClosedLoopSpectrum& spectrum,
 int exact_spectrum(const flexarm::config::Scenario& sc, const flexarm::models::BuiltModel& model,
                    const SpectrumRequest& r)
 {
-  flexarm::ReferenceOptions options;
+  flexarm::analysis::ReferenceOptions options;
   options.frequency = r.frequency;
   options.frequency_source = "--frequency";
-  flexarm::ContinuumSearch search;
+  flexarm::analysis::ContinuumSearch search;
   try {
-    search = flexarm::continuum_search(model, options);
+    search = flexarm::analysis::continuum_search(model, options);
   } catch (const ConfigError&) {
     throw;
   } catch (const flexarm::Error& e) {

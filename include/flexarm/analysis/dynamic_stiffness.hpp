@@ -19,15 +19,22 @@ struct MemberField {
   Eigen::MatrixXd force;         ///< k × 2k
 };
 
+/// A dense matrix in double, or in long double where a root is polished (polish_root).
+template <class Real>
+using Dense = Eigen::Matrix<Real, Eigen::Dynamic, Eigen::Dynamic>;
+
 /// The exact dynamic stiffness of the member over length a: the 2k × 2k symmetric matrix that
 /// maps the end displacements (d(0), d(a)) of the harmonic solution through them to its end
 /// forces (−force·y(0), force·y(a)). From the transfer matrix e^{Aa}: keep a short enough that
 /// the member's own clamped frequencies lie above ω (then its entries are well conditioned).
-[[nodiscard]] Eigen::MatrixXd dynamic_stiffness(const MemberField& field, double a);
+/// Computed in Real (double or long double) from the field's double entries.
+template <class Real = double>
+[[nodiscard]] Dense<Real> dynamic_stiffness(const MemberField& field, double a);
 
 /// m equal members end to end: the stiffness on the nodes 1..m (node 0 at x = 0 clamped), or
 /// on 0..m with `clamped_first` false, node by node (k dofs each).
-[[nodiscard]] Eigen::MatrixXd chain(const Eigen::MatrixXd& member, int members, bool clamped_first = true);
+template <class Real>
+[[nodiscard]] Dense<Real> chain(const Dense<Real>& member, int members, bool clamped_first = true);
 
 /// The number of negative eigenvalues of a symmetric matrix.
 [[nodiscard]] int negative_eigenvalues(const Eigen::MatrixXd& symmetric);
@@ -35,6 +42,13 @@ struct MemberField {
 /// The sign of det S (+1, −1; 0 if a pivot vanishes), by sparse LU with partial pivoting: between
 /// its members' poles a dynamic stiffness's determinant changes sign at each simple root.
 [[nodiscard]] int determinant_sign(const Eigen::MatrixXd& S);
+
+/// A simple root of det S(ω) known to a few hundred ulps (`root`, e.g. a sign change of
+/// determinant_sign), polished: the secant of det S in long double through root(1 ± 1e-12),
+/// where det S is linear to 1e-24 and its value accurate to 1e-6 (its error ε_ld‖S‖ against
+/// the smallest eigenvalue's 1e-12‖S‖), so the result is the root rounded to double. `root`
+/// itself where det S does not change sign there (a double root, or none that close).
+[[nodiscard]] double polish_root(const std::function<Dense<long double>(double)>& stiffness, double root);
 
 /// The `count` lowest roots of a counting function: below(ω) = the number of natural
 /// frequencies below ω, a nondecreasing step function (Wittrick–Williams: J₀ + the negative

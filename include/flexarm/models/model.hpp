@@ -14,16 +14,9 @@
 #include "flexarm/dae/mechanical_system.hpp"
 #include "flexarm/trace/columns.hpp"
 
-namespace flexarm::models {
-
-namespace arm {
-struct ContinuumArm;
-}
-
-}  // namespace flexarm::models
-
 namespace flexarm::analysis {
 struct FeMesh;
+class Continuum;
 }
 
 namespace flexarm::models {
@@ -82,17 +75,14 @@ struct BuiltModel {
   /// modal arm): what `flexsim modes --hub locked` holds, and their names ("slider", "motor").
   std::vector<Eigen::Index> hub_coordinates;
   std::vector<std::string> hub_names;
-  /// Optional: the lowest n natural frequencies [rad/s] of the continuum arm with the hub
-  /// coordinates in `held` (a subset of hub_coordinates) held at zero and the others free,
-  /// counted exactly (Wittrick–Williams; empty: the model has none).
-  std::function<std::vector<double>(const std::vector<Eigen::Index>& held, int n)> exact_frequencies;
   /// The FE mesh behind `system` (analysis/modes.hpp: elements, how K's round-off grows with
   /// them, a modal arm's mesh matrices and basis), for `flexsim modes`' round-off bound; null:
   /// `system` is its own mesh, of unknown size.
   std::shared_ptr<const analysis::FeMesh> fe_mesh;
-  /// Optional: the arm as a distributed-parameter model (models/arm/continuum.hpp), for
-  /// `flexsim reference` and `spectrum --exact`; null, with the reason in continuum_unavailable.
-  std::shared_ptr<const arm::ContinuumArm> continuum;
+  /// Optional: the model undiscretised (analysis/continuum.hpp; every arm's: models/arm/continuum.hpp),
+  /// for `flexsim reference`, `spectrum --exact` and `modes --exact`; null, with the reason in
+  /// continuum_unavailable.
+  std::shared_ptr<const analysis::Continuum> continuum;
   std::string continuum_unavailable = "the model has no continuum counterpart";
 };
 

@@ -86,11 +86,7 @@ BuiltModel ArmModel::build() const
   const double lambda_d = -desired_force, sigma = arm.sign();
 
   BuiltModel m;
-  {
-    ContinuumOf continuum = continuum_of(disc, modal_ratio);
-    m.continuum = std::move(continuum.arm);
-    if (!m.continuum) m.continuum_unavailable = std::move(continuum.unavailable);
-  }
+  m.continuum = continuum_of(disc, modal_ratio);
   m.name = "arm";
   m.discretization = describe_discretization(describe_arm(arm, discretization), S.n_dofs(), modes, modal_ratio);
   m.discretization_brief = "N = " + std::to_string(discretization.elements);

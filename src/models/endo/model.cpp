@@ -10,7 +10,6 @@
 #include "flexarm/analysis/statics.hpp"
 #include "flexarm/models/arm/numerical_range.hpp"
 #include "flexarm/models/endo/closed_forms.hpp"
-#include "flexarm/models/endo/exact_spectrum.hpp"
 
 namespace flexarm::models::endo {
 
@@ -58,11 +57,7 @@ BuiltModel Endo::build() const
     });
 
   BuiltModel m;
-  {
-    arm::ContinuumOf continuum = arm::continuum_of(disc, discretization.modal_ratio);
-    m.continuum = std::move(continuum.arm);
-    if (!m.continuum) m.continuum_unavailable = std::move(continuum.unavailable);
-  }
+  m.continuum = arm::continuum_of(disc, discretization.modal_ratio);
   m.name = "endo";
   const int N = discretization.elements;
   const char* element = discretization.element == BeamElement::exact ? "exact-stiffness" : "linear";
@@ -127,11 +122,6 @@ BuiltModel Endo::build() const
   m.hub_coordinates = hub;
   m.hub_names = arm::hub_names(disc.dofs);
   m.fe_mesh = mesh_of_modes;
-  m.exact_frequencies = [a = arm, s = disc.dofs.s(), t = disc.dofs.theta()](const std::vector<Eigen::Index>& held,
-                                                                            int n) {
-    auto is_held = [&](Eigen::Index i) { return std::find(held.begin(), held.end(), i) != held.end(); };
-    return exact_hub_frequencies(a, {is_held(s), is_held(t)}, n);
-  };
   if (!boundary_control) {
     m.notes = arm::describe_drives(disc.arm, false);
     m.system = std::move(disc.system);

@@ -8,7 +8,6 @@
 #include "flexarm/analysis/reduction.hpp"
 #include "flexarm/analysis/statics.hpp"
 #include "flexarm/models/morita2002/closed_forms.hpp"
-#include "flexarm/models/morita2002/exact_spectrum.hpp"
 #include "flexarm/models/morita2002/lyapunov.hpp"
 
 namespace flexarm::models::morita2002 {
@@ -46,11 +45,7 @@ BuiltModel Morita2002::build() const
       arm::naming_keys(keys, {"contact.desired_force"}, [&] { return analysis::static_solve(S, lambda_d, {hub}); });
 
   BuiltModel m;
-  {
-    arm::ContinuumOf continuum = arm::continuum_of(disc, discretization.modal_ratio);
-    m.continuum = std::move(continuum.arm);
-    if (!m.continuum) m.continuum_unavailable = std::move(continuum.unavailable);
-  }
+  m.continuum = arm::continuum_of(disc, discretization.modal_ratio);
   m.name = "morita2002";
   const int N = discretization.elements;
   std::string elements = "N = " + std::to_string(N) + " elements";
@@ -110,11 +105,6 @@ BuiltModel Morita2002::build() const
   m.hub_coordinates = {theta};
   m.hub_names = arm::hub_names(disc.dofs);
   m.fe_mesh = mesh_of_modes;
-  if (discretization.beam == BeamTheory::euler_bernoulli)  // Appendix A is the Euler–Bernoulli arm's
-    m.exact_frequencies = [a = arm, theta](const std::vector<Eigen::Index>& held, int n) {
-      const bool locked = std::find(held.begin(), held.end(), theta) != held.end();
-      return locked ? exact_locked_motor_frequencies(a, n) : exact_free_motor_frequencies(a, n);
-    };
   m.system = std::move(disc.system);
   return m;
 }

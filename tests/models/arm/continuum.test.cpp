@@ -10,6 +10,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "flexarm/dae/motion.hpp"
 #include "flexarm/error.hpp"
 #include "flexarm/math_constants.hpp"
 #include "flexarm/models/arm/discretization.hpp"
@@ -390,25 +391,50 @@ TEST_CASE("ContinuumClosedLoop: the readings it defines, and what it refuses", "
                     "the continuum arm has no actuator slider_force");
 }
 
-TEST_CASE("continuum_of: the FE arm's continuum, or why there is none", "[models][arm][continuum]")
+TEST_CASE("continuum_of: the FE arm's continuum, and why its closed loop may have none", "[models][arm][continuum]")
 {
   models::arm::ArmDiscretization disc;
-  disc.arm = plain_arm();
+  disc.arm = plain_arm(Drive::prescribed);
+  disc.arm.motor.drive.motion = dae::cosine_ramp(0.01, 5.0);
+  disc.arm.motor.drive.location = "c.yaml:3:5: motor.motion";
+  disc.dofs.motor = true;  // θ at index 0
   disc.options.damping.beta = 1e-3;
   disc.options.gauge_position = 0.25;
   const auto c = models::arm::continuum_of(disc, 0.0);
-  REQUIRE(c.arm);
-  CHECK(c.unavailable.empty());
-  CHECK(c.arm->stiffness_damping == 1e-3);
-  CHECK(c.arm->gauge_position == 0.25);
-  CHECK(c.arm->arm.beam.length == disc.arm.beam.length);
-  CHECK(c.arm->arm.motor.drive.drive == Drive::locked);
+  REQUIRE(c);
+  CHECK(c->closed_loop_unavailable().empty());
+  CHECK(c->stiffness_damping() == 1e-3);
+  CHECK(c->defines("root_moment_gauge"));
+  CHECK(c->defines("hub_torque_reaction"));  // the prescribed drive's multiplier
+  CHECK_FALSE(c->defines("s"));
+  CHECK_FALSE(c->continuous("hub_torque_reaction"));
+  CHECK(c->continuous("theta"));  // a prescribed hub moves: its coordinate is a state
+  CHECK(c->describe_drives(false).find("motor") != std::string::npos);
+  CHECK(c->guess_system(4).n_dofs() == disc.arm.motor.present + 4 * 2);
+  // The named channels, in the columns of the transfer matrix.
+  using Kind = analysis::ContinuumChannel::Kind;
+  const auto channels = c->channels();
+  REQUIRE(channels.size() == ContinuumClosedLoop::n_channels);
+  CHECK(channels[ContinuumClosedLoop::setpoints].kind == Kind::setpoints);
+  CHECK(channels[ContinuumClosedLoop::motor_disturbance].name == "hub_torque");
+  CHECK(channels[ContinuumClosedLoop::slider_disturbance].name == "slider_force");
+  CHECK(channels[ContinuumClosedLoop::motor_motion].kind == Kind::motion);
+  CHECK(channels[ContinuumClosedLoop::motor_motion].motion == disc.arm.motor.drive.motion);
+  CHECK(channels[ContinuumClosedLoop::motor_motion].location == "c.yaml:3:5: motor.motion");
+  CHECK_FALSE(channels[ContinuumClosedLoop::slider_motion].motion);
+  // The closed loop as a Laplace model: the prescribed motion's channel moves θ one to one at s = 0.
+  const analysis::LaplaceModel loop = c->close(nullptr, {{Output::Kind::reading, "theta"}});
+  CHECK(loop.transfer(0.0)(0, ContinuumClosedLoop::motor_motion).real() == Approx(1.0).epsilon(1e-12));
+  // The natural frequencies by the FE system's index of θ: held, the clamped-pinned beam.
+  const auto x = clamped_pinned_roots();
+  const auto held = c->natural_frequencies({0}, 2);
+  CHECK(held[0] == Approx(x[0] * x[0]).epsilon(1e-13));
+  CHECK(c->natural_frequencies({}, 2) == held);  // the prescribed drive holds θ anyway
 
   const auto modal = models::arm::continuum_of(disc, 0.02);
-  CHECK_FALSE(modal.arm);
-  CHECK(modal.unavailable.find("damping.modal_ratio") != std::string::npos);
+  CHECK(modal->closed_loop_unavailable().find("damping.modal_ratio") != std::string::npos);
+  CHECK(modal->natural_frequencies({0}, 2) == held);  // the undamped arm's
   disc.options.damping.alpha = 0.5;
   const auto mass = models::arm::continuum_of(disc, 0.0);
-  CHECK_FALSE(mass.arm);
-  CHECK(mass.unavailable.find("damping.rayleigh.alpha") != std::string::npos);
+  CHECK(mass->closed_loop_unavailable().find("damping.rayleigh.alpha") != std::string::npos);
 }

@@ -8,7 +8,7 @@
 #include <catch2/catch.hpp>
 
 #include "flexarm/analysis/modes.hpp"
-#include "flexarm/models/endo/exact_spectrum.hpp"
+#include "../../support/roots.hpp"
 
 using namespace flexarm;
 using namespace flexarm::models::endo;
@@ -68,7 +68,7 @@ TEST_CASE("endo: locked-hub FE frequencies converge to the exact spectrum", "[mo
 {
   const EndoArm a = endo_arm();
   constexpr int count = 4;
-  const std::vector<double> exact = exact_locked_hub_frequencies(a, count);
+  const std::vector<double> exact = test_support::endo_frequencies(a, {true, true}, count);
   for (BeamElement element : {BeamElement::exact, BeamElement::linear}) {
     const char* name = element == BeamElement::exact ? "exact" : "linear";
     std::vector<double> previous;
@@ -104,7 +104,7 @@ TEST_CASE("endo: locked-hub FE frequencies converge to the exact spectrum", "[mo
 TEST_CASE("endo exact spectrum, hubs free: the rigid turn at 0, then the FE's limits", "[endo]")
 {
   const EndoArm arm = endo_arm();
-  const auto exact = exact_free_hub_frequencies(arm, 6);
+  const auto exact = test_support::endo_frequencies(arm, {false, false}, 6);
   REQUIRE(exact.size() == 6);
   CHECK(exact[0] == 0.0);  // the turn about the contact point
   const auto lo = analysis::natural_modes(assemble(32, BeamElement::exact).system, {}, 6).omega;
@@ -115,9 +115,9 @@ TEST_CASE("endo exact spectrum, hubs free: the rigid turn at 0, then the FE's li
     CHECK(e64 > 0.0);
     CHECK(e64 < 1e-3);
     CHECK(std::log2(e32 / e64) == Approx(2.0).margin(0.2));  // h², as with the hubs locked
-    CHECK(free_hub_count_below(arm, exact[std::size_t(i)] * (1 - 1e-8)) == i);
-    CHECK(free_hub_count_below(arm, exact[std::size_t(i)] * (1 + 1e-8)) == i + 1);
+    CHECK(test_support::endo_count_below(arm, {false, false}, exact[std::size_t(i)] * (1 - 1e-8)) == i);
+    CHECK(test_support::endo_count_below(arm, {false, false}, exact[std::size_t(i)] * (1 + 1e-8)) == i + 1);
   }
-  const auto locked = exact_locked_hub_frequencies(arm, 6);
+  const auto locked = test_support::endo_frequencies(arm, {true, true}, 6);
   for (int i = 0; i < 6; ++i) CHECK(exact[std::size_t(i)] <= locked[std::size_t(i)]);
 }

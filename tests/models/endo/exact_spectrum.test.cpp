@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -8,9 +9,12 @@
 #include "flexarm/analysis/modes.hpp"
 #include "flexarm/models/endo/discretization.hpp"
 #include "flexarm/models/endo/exact_spectrum.hpp"
+#include "../../support/roots.hpp"
 
 using namespace flexarm::models::endo;
 namespace analysis = flexarm::analysis;
+using test_support::endo_count_below;
+using test_support::endo_frequencies;
 
 namespace {
 
@@ -90,7 +94,7 @@ TEST_CASE("endo exact spectrum: Euler-Bernoulli limit is the clamped-pinned beam
     arm.shear_coefficient *= s;
     arm.rotary_inertia_per_length /= s;
     const double scale = std::sqrt(arm.bending_stiffness() / arm.mass_per_length) / (arm.length * arm.length);
-    const auto w = exact_locked_hub_frequencies(arm, 5);
+    const auto w = endo_frequencies(arm, {true, true}, 5);
     REQUIRE(w.size() == 5);
     for (int i = 0; i < 5; ++i) (s == 1e6 ? dev6 : dev9).push_back(w[i] / (beta[i] * beta[i] * scale) - 1);
   }
@@ -109,7 +113,7 @@ TEST_CASE("endo exact spectrum: matches Chebyshev collocation for the paper's ar
   // round-off of D² ~ N⁴ε shows at ≈1e-12 in mode 1), so 1e-10 relative bounds the
   // collocation error with margin. Ten modes, so a root missed by the scan would show here.
   const auto arm = endo_arm();
-  const auto exact = exact_locked_hub_frequencies(arm, 10);
+  const auto exact = endo_frequencies(arm, {true, true}, 10);
   const auto c60 = collocation_frequencies(arm, 60, 10), c80 = collocation_frequencies(arm, 80, 10);
   REQUIRE(c60.size() == 10);
   REQUIRE(c80.size() == 10);
@@ -128,7 +132,7 @@ TEST_CASE("endo exact spectrum: roots are ascending, simple and as many as asked
 {
   const auto arm = endo_arm();
   for (int count : {1, 3, 12}) {
-    const auto w = exact_locked_hub_frequencies(arm, count);
+    const auto w = endo_frequencies(arm, {true, true}, count);
     REQUIRE(int(w.size()) == count);
     for (int i = 0; i < count; ++i) {
       if (i > 0) CHECK(w[i] > w[i - 1]);
@@ -148,13 +152,13 @@ TEST_CASE("endo exact spectrum: roots are ascending, simple and as many as asked
 TEST_CASE("endo exact spectrum: the Wittrick-Williams count steps by one at each root", "[endo]")
 {
   const EndoArm arm = endo_arm();
-  const auto roots = exact_locked_hub_frequencies(arm, 10);
+  const auto roots = endo_frequencies(arm, {true, true}, 10);
   REQUIRE(roots.size() == 10);
   for (int i = 0; i < 10; ++i) {
     INFO("root " << i + 1 << " = " << roots[std::size_t(i)]);
     const double r = roots[std::size_t(i)];
-    CHECK(locked_hub_count_below(arm, r * (1 - 1e-8)) == i);
-    CHECK(locked_hub_count_below(arm, r * (1 + 1e-8)) == i + 1);
+    CHECK(endo_count_below(arm, {true, true}, r * (1 - 1e-8)) == i);
+    CHECK(endo_count_below(arm, {true, true}, r * (1 + 1e-8)) == i + 1);
     // And each root is a sign change of the characteristic function.
     CHECK((locked_hub_characteristic(arm, r * (1 - 1e-8)) < 0) != (locked_hub_characteristic(arm, r * (1 + 1e-8)) < 0));
   }
@@ -165,7 +169,7 @@ TEST_CASE("endo exact spectrum: one hub held, one free, against the FE arm", "[e
   // Slider held (a locked drive), motor free: neither the locked nor the free spectrum. The FE
   // arm with the same hub held converges to it from above at h² (Timoshenko elements).
   const EndoArm arm = endo_arm();
-  const auto exact = exact_hub_frequencies(arm, {true, false}, 3);
+  const auto exact = endo_frequencies(arm, {true, false}, 3);
   REQUIRE(exact.size() == 3);
   CHECK(exact[0] == Approx(1895.0441442).epsilon(1e-9));
   EndoDiscretizationOptions o;
@@ -176,10 +180,26 @@ TEST_CASE("endo exact spectrum: one hub held, one free, against the FE arm", "[e
     CHECK(fe.omega[Eigen::Index(j)] >= exact[j]);
     CHECK(fe.omega[Eigen::Index(j)] == Approx(exact[j]).epsilon(3e-4));
   }
-  // The general count is the locked and the free one where it must be.
-  for (const double w : {1000.0, 7000.0, 30000.0}) {
-    CHECK(hub_count_below(arm, {true, true}, w) == locked_hub_count_below(arm, w));
-    CHECK(hub_count_below(arm, {false, false}, w) == free_hub_count_below(arm, w));
+  // Holding a hub is one constraint more: the spectra interlace.
+  const auto free = endo_frequencies(arm, {false, false}, 4), locked = endo_frequencies(arm, {true, true}, 3);
+  for (std::size_t j = 0; j < 3; ++j) {
+    CHECK(free[j] <= exact[j]);
+    CHECK(exact[j] <= locked[j]);
+    CHECK(exact[j] <= free[j + 1]);
   }
-  CHECK(exact_hub_frequencies(arm, {false, false}, 3) == exact_free_hub_frequencies(arm, 3));
+}
+
+TEST_CASE("endo exact spectrum: the arm's field-matrix count gives the roots of the characteristic function", "[endo]")
+{
+  // The count (models/arm/natural_frequencies.hpp) and locked_hub_characteristic share no code;
+  // both are pinned to a few ulps (the characteristic's sign change bisected to 4ε, the count's
+  // polished in long double): 8ε covers both. Modes 1-3 lie below the cutoff, 4-12 above.
+  const EndoArm arm = endo_arm();
+  const auto count = endo_frequencies(arm, {true, true}, 12);
+  const auto oracle =
+      test_support::characteristic_roots([&](double w) { return locked_hub_characteristic(arm, w); }, 12, 100.0);
+  for (std::size_t i = 0; i < 12; ++i) {
+    INFO("root " << i + 1 << ": count " << count[i] << ", characteristic " << oracle[i]);
+    CHECK(std::abs(count[i] - oracle[i]) <= 8 * std::numeric_limits<double>::epsilon() * oracle[i]);
+  }
 }

@@ -1,5 +1,6 @@
 #include <cmath>
 #include <iostream>
+#include <limits>
 
 #include <catch2/catch.hpp>
 
@@ -7,9 +8,12 @@
 #include "flexarm/models/morita2002/discretization.hpp"
 #include "flexarm/models/morita2002/exact_spectrum.hpp"
 #include "../../support/morita.hpp"
+#include "../../support/roots.hpp"
 
 using namespace flexarm;
 using namespace flexarm::models::morita2002;
+using test_support::morita_count_below;
+using test_support::morita_frequencies;
 
 namespace {
 
@@ -28,7 +32,7 @@ TEST_CASE("Exact spectrum reduces to a clamped-pinned beam when l_z = 0", "[mode
   // (Blevins, Formulas for Natural Frequency and Mode Shape, table 8-1).
   auto arm = test_support::morita_arm();
   arm.tip.contact_offset = 0.0;
-  const auto roots = exact_locked_motor_frequencies(arm, 8);
+  const auto roots = morita_frequencies(arm, true, 8);
   const double scale = std::sqrt(arm.bending_stiffness / arm.mass_per_length) / (arm.length * arm.length);
   for (double beta : {3.926602312, 7.068582745, 10.21017612, 13.35176878}) {
     const double omega = beta * beta * scale;
@@ -63,7 +67,7 @@ namespace {
 std::vector<std::vector<double>> convergence(TorsionElement torsion, int n_modes)
 {
   const auto arm = test_support::morita_arm();
-  const auto exact = exact_locked_motor_frequencies(arm, n_modes);
+  const auto exact = morita_frequencies(arm, true, n_modes);
   std::cout << "\nlocked-motor frequencies, " << (torsion == TorsionElement::linear ? "linear" : "quadratic")
             << " torsion: relative error of omega^2 (observed order)\n   N";
   for (int i = 0; i < n_modes; ++i) std::cout << "   mode " << i + 1 << " (" << exact[std::size_t(i)] << ")";
@@ -130,6 +134,24 @@ TEST_CASE("With linear torsion elements the torsion-bar mode converges like h^2"
   }
 }
 
+TEST_CASE("Exact locked-motor roots: the arm's field-matrix count gives the roots of Appendix A's determinant",
+          "[models][morita2002][exact_spectrum]")
+{
+  // The count (models/arm/natural_frequencies.hpp: the field matrix's members, the tip body,
+  // the contact) and the paper's 3 x 3 determinant share no code. Each root of the determinant
+  // is its sign change bisected to 4ε, the count's is polished in long double (to within an
+  // ulp of the 50-digit roots below): 8ε covers both. The scan's step of 1 rad/s resolves the
+  // closest pair, 6.5 rad/s apart near 1587 rad/s.
+  const auto arm = test_support::morita_arm();
+  const auto count = morita_frequencies(arm, true, 12);
+  const auto oracle =
+      test_support::characteristic_roots([&](double w) { return locked_motor_characteristic(arm, w); }, 12, 1.0);
+  for (std::size_t i = 0; i < 12; ++i) {
+    INFO("root " << i + 1 << ": count " << count[i] << ", determinant " << oracle[i]);
+    CHECK(std::abs(count[i] - oracle[i]) <= 8 * std::numeric_limits<double>::epsilon() * oracle[i]);
+  }
+}
+
 TEST_CASE("Exact locked-motor roots: counted by Wittrick-Williams, equal to a 50-digit reference",
           "[models][morita2002][exact_spectrum]")
 {
@@ -140,21 +162,21 @@ TEST_CASE("Exact locked-motor roots: counted by Wittrick-Williams, equal to a 50
                                 1590.512100516578115,  2244.6884805323520987, 3020.2680593491228739,
                                 3180.8294796847538445, 3910.7487071499196051, 4771.1949891795492589};
   const auto arm = test_support::morita_arm();
-  const auto roots = exact_locked_motor_frequencies(arm, 12);
+  const auto roots = morita_frequencies(arm, true, 12);
   REQUIRE(roots.size() == 12);
   for (int i = 0; i < 12; ++i) {
     INFO("root " << i + 1);
-    CHECK(roots[std::size_t(i)] == Approx(reference[i]).epsilon(1e-14));
+    CHECK(roots[std::size_t(i)] == Approx(reference[i]).epsilon(1e-15));
     // The count steps by one at each root, and only there: below, between and above.
     const double r = roots[std::size_t(i)];
-    CHECK(locked_motor_count_below(arm, r * (1 - 1e-9)) == i);
-    CHECK(locked_motor_count_below(arm, r * (1 + 1e-9)) == i + 1);
-    if (i + 1 < 12) CHECK(locked_motor_count_below(arm, 0.5 * (r + roots[std::size_t(i) + 1])) == i + 1);
+    CHECK(morita_count_below(arm, true, r * (1 - 1e-9)) == i);
+    CHECK(morita_count_below(arm, true, r * (1 + 1e-9)) == i + 1);
+    if (i + 1 < 12) CHECK(morita_count_below(arm, true, 0.5 * (r + roots[std::size_t(i) + 1])) == i + 1);
   }
   // Modes 6 and 7 (a bending and the torsion mode) lie 0.4 % apart: a coarse sign scan of the
   // characteristic function steps over such pairs; the count does not.
-  CHECK(locked_motor_count_below(arm, 1587.0) == 6);
-  CHECK(locked_motor_count_below(arm, 0.0) == 0);
+  CHECK(morita_count_below(arm, true, 1587.0) == 6);
+  CHECK(morita_count_below(arm, true, 0.0) == 0);
 }
 
 TEST_CASE("Exact free-motor roots: the FE arm with its motor free converges to them from above",
@@ -163,7 +185,7 @@ TEST_CASE("Exact free-motor roots: the FE arm with its motor free converges to t
   // The motor's inertia on the root's slope (absolute displacement u = rθ − w): no
   // characteristic function is involved, only the Wittrick–Williams count.
   const auto arm = test_support::morita_arm();
-  const auto exact = exact_free_motor_frequencies(arm, 8);
+  const auto exact = morita_frequencies(arm, false, 8);
   REQUIRE(exact.size() == 8);
   const auto coarse = analysis::natural_modes(assemble_morita(arm, 16).system, {}, 8).omega;
   const auto fine = analysis::natural_modes(assemble_morita(arm, 32).system, {}, 8).omega;
@@ -173,11 +195,11 @@ TEST_CASE("Exact free-motor roots: the FE arm with its motor free converges to t
     CHECK(e32 >= -1e-12);  // consistent mass, conforming elements: from above
     CHECK(e32 < 1e-3);
     if (e32 > 1e-9) CHECK(std::log2(e16 / e32) == Approx(4.0).margin(0.3));  // Hermite: h⁴
-    CHECK(free_motor_count_below(arm, exact[std::size_t(i)] * (1 - 1e-9)) == i);
-    CHECK(free_motor_count_below(arm, exact[std::size_t(i)] * (1 + 1e-9)) == i + 1);
+    CHECK(morita_count_below(arm, false, exact[std::size_t(i)] * (1 - 1e-9)) == i);
+    CHECK(morita_count_below(arm, false, exact[std::size_t(i)] * (1 + 1e-9)) == i + 1);
   }
   // Freeing the motor lowers every frequency, and interlaces with the locked ones (one constraint).
-  const auto locked = exact_locked_motor_frequencies(arm, 8);
+  const auto locked = morita_frequencies(arm, true, 8);
   for (int i = 0; i < 8; ++i) CHECK(exact[std::size_t(i)] <= locked[std::size_t(i)]);
   for (int i = 0; i + 1 < 8; ++i) CHECK(locked[std::size_t(i)] <= exact[std::size_t(i) + 1]);
 }

@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include "flexarm/analysis/continuum.hpp"
 #include "flexarm/control/controller.hpp"
 #include "flexarm/models/arm/description.hpp"
 
@@ -27,13 +28,22 @@ struct ContinuumArm {
   std::optional<double> gauge_position;  ///< r_g [m]
 };
 
-/// The continuum counterpart of an FE arm, or the reason there is none (mass-proportional or
-/// modal damping have no distributed counterpart defined by the FE model).
-struct ContinuumOf {
-  std::shared_ptr<const ContinuumArm> arm;
-  std::string unavailable;
+/// The section state y = (u, ψ, M, Q[, φ̃, T]) of ContinuumClosedLoop's equations: its components.
+struct Section {
+  static constexpr int u = 0, psi = 1, moment = 2, shear = 3, twist = 4, torque = 5;
 };
-[[nodiscard]] ContinuumOf continuum_of(const ArmDiscretization& disc, double modal_ratio);
+
+/// y' = A y at s (ContinuumClosedLoop's equations), every stiffness k(1 + βs): the one home of
+/// the arm's field ODEs, Euler–Bernoulli or Timoshenko bending with or without torsion.
+[[nodiscard]] Eigen::MatrixXcd field_matrix(const ArmDescription& arm, std::complex<double> s,
+                                            double stiffness_damping = 0.0);
+
+/// The FE arm's continuum counterpart (analysis/continuum.hpp), with its hub coordinates in
+/// disc.system for natural_frequencies(held). Its closed loop is unavailable where the damping
+/// has no distributed counterpart defined by the FE model (mass-proportional or modal damping);
+/// its natural frequencies are those of the undamped arm either way.
+[[nodiscard]] std::shared_ptr<const analysis::Continuum> continuum_of(const ArmDiscretization& disc,
+                                                                      double modal_ratio);
 
 /// The continuum arm under a linear, stateless control law u = c₀ + L m (the FE model's own
 /// controller, bound by reading and actuator names), in the Laplace domain from rest.
@@ -63,12 +73,7 @@ class ContinuumClosedLoop {
     motor_motion,        ///< g(s) of a locked or prescribed motor
     n_channels
   };
-  /// An output: a reading the FE model declares under the same name (docs/trace.md), or an
-  /// actuator's command.
-  struct Output {
-    enum class Kind { reading, command } kind = Kind::reading;
-    std::string name;
-  };
+  using Output = analysis::ContinuumOutput;
 
   /// `controller` may be null (no law: every command zero). Throws ConfigError when the law is
   /// not linear and stateless, or reads a reading the continuum does not define, and when an
@@ -93,17 +98,22 @@ class ContinuumClosedLoop {
   [[nodiscard]] const ContinuumArm& arm() const { return *arm_; }
   [[nodiscard]] const std::vector<Output>& outputs() const { return outputs_; }
 
+  /// The law, bound: command i drives the hub of side[i] (the slider 0, the motor 1: the order
+  /// of the hub unknowns), u_i = c0[i] + Σ_r gain(i, r) · reading[r].
+  struct Law {
+    std::vector<std::size_t> side;
+    std::vector<std::string> readings;
+    Eigen::MatrixXd gain;
+    Eigen::VectorXd c0;
+  };
+
  private:
   struct System;
   [[nodiscard]] System assemble(Complex s, int members) const;
 
   std::shared_ptr<const ContinuumArm> arm_;
   std::vector<Output> outputs_;
-  // The law, bound: u[actuator_of[i]] = c0[i] + Σ_r gain(i, r) · reading[r].
-  std::vector<int> commanded_;  ///< actuator (0 slider, 1 motor) of each command
-  std::vector<std::string> law_readings_;
-  Eigen::MatrixXd gain_;
-  Eigen::VectorXd c0_;
+  Law law_;
 };
 
 }  // namespace flexarm::models::arm

@@ -1,6 +1,7 @@
 #pragma once
-/// @file Exact natural frequencies of the Endo–Sasaki–Matsuno arm, slider and motor locked or free.
-#include <vector>
+/// @file The characteristic function of the Endo–Sasaki–Matsuno arm with slider and motor locked:
+/// the oracle that the arm's Wittrick–Williams count (models/arm/natural_frequencies.hpp) is tested
+/// against.
 
 #include "flexarm/models/endo/parameters.hpp"
 
@@ -18,35 +19,5 @@ namespace flexarm::models::endo {
 /// and μ₂ − μ₁ ≠ 0. Returns the bracket, divided by cosh √μ₁ l when μ₁ > 0 (no overflow): it is
 /// continuous, has no poles, and changes sign at each simple root.
 [[nodiscard]] double locked_hub_characteristic(const EndoArm& arm, double omega);
-
-/// How many natural frequencies of the locked-hub arm lie below ω (Wittrick–Williams): the
-/// negative eigenvalues of the exact dynamic stiffness of the beam cut into members short
-/// enough that none has a clamped–clamped frequency below ω (a Poincaré bound), the tip
-/// pinned. A count, not a grid: no root can be stepped over.
-[[nodiscard]] int locked_hub_count_below(const EndoArm& arm, double omega);
-
-/// The lowest `count` natural frequencies ω [rad/s], ascending, each the bisection limit of a
-/// jump of locked_hub_count_below (to a relative 4ε; a double root appears twice); they are
-/// the roots of locked_hub_characteristic.
-[[nodiscard]] std::vector<double> exact_locked_hub_frequencies(const EndoArm& arm, int count);
-
-/// The same with slider and motor free (M, J on the root's displacement and rotation, the tip
-/// on the surface): the count, and the lowest `count` frequencies as the count's jumps (to a
-/// relative 4ε; the rigid turn about the contact point is the first, at 0).
-[[nodiscard]] int free_hub_count_below(const EndoArm& arm, double omega);
-[[nodiscard]] std::vector<double> exact_free_hub_frequencies(const EndoArm& arm, int count);
-
-/// Which hubs are held at zero (a locked or prescribed drive, or `modes --hub locked`); the
-/// others are free, their M or J on the root's displacement or rotation.
-struct HeldHubs {
-  bool slider = true;
-  bool motor = true;
-};
-
-/// The count and the lowest `count` frequencies with each hub held or free as `held` says:
-/// both held, the locked-hub ones above (refined by the characteristic function); neither,
-/// the free-hub ones; one held, the count's jumps (to a relative 4ε).
-[[nodiscard]] int hub_count_below(const EndoArm& arm, HeldHubs held, double omega);
-[[nodiscard]] std::vector<double> exact_hub_frequencies(const EndoArm& arm, HeldHubs held, int count);
 
 }  // namespace flexarm::models::endo

@@ -1,7 +1,8 @@
 #pragma once
 /// @file The exact response of a scenario's continuum closed loop (`flexsim reference`) and its
-/// exact closed-loop poles (`flexsim spectrum --exact`): the arm's Laplace-domain solution
-/// (models/arm/continuum.hpp) inverted as a residue series (analysis/laplace_response.hpp).
+/// exact closed-loop poles (`flexsim spectrum --exact`): the model's continuum closed loop
+/// (BuiltModel::continuum, analysis/continuum.hpp) inverted as a residue series
+/// (analysis/laplace_response.hpp).
 #include <cstddef>
 #include <functional>
 #include <string>
@@ -11,7 +12,7 @@
 #include "flexarm/models/model.hpp"
 #include "flexarm/simulation_options.hpp"
 
-namespace flexarm {
+namespace flexarm::analysis {
 
 struct ReferenceOptions {
   /// Poles with |im| up to this [rad/s] enter the series; those above half of it make the error
@@ -30,7 +31,7 @@ struct ReferenceOptions {
 /// counted by the argument principle in a rectangle right of every FE eigenvalue below it and
 /// left of them but for those that `left_out` counts (and `reason` explains).
 struct ContinuumSearch {
-  analysis::PoleSet poles;
+  PoleSet poles;
   int left_out = 0;
   std::string reason;
 };
@@ -42,7 +43,7 @@ struct ReferenceTrace {
   std::vector<std::string> header;   ///< t, the columns, then `<column>_error` for each
   std::vector<std::string> units;    ///< of the columns (without t)
   std::vector<std::string> skipped;  ///< trace columns without a continuum value (residuals, energies)
-  analysis::PoleSet poles;
+  PoleSet poles;
   int left_out = 0;  ///< FE eigenvalues left of the rectangle (ContinuumSearch)
   std::string left_out_reason;
   double abscissa = -1e300;  ///< the series' largest real part: > 0, the response grows
@@ -62,4 +63,4 @@ using ReferenceRow = std::function<void(const ReferenceTrace& so_far, const std:
 ReferenceTrace reference(const models::BuiltModel& model, const SimulationOptions& simulation,
                          const ReferenceOptions& options, const ReferenceRow& observe);
 
-}  // namespace flexarm
+}  // namespace flexarm::analysis

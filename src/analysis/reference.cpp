@@ -1,4 +1,4 @@
-#include "flexarm/reference.hpp"
+#include "flexarm/analysis/reference.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,20 +8,15 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "flexarm/analysis/continuum.hpp"
 #include "flexarm/analysis/linear_closed_loop.hpp"
 #include "flexarm/dae/closed_loop_dae.hpp"
 #include "flexarm/error.hpp"
 #include "flexarm/scenario_runner.hpp"
-#include "flexarm/models/arm/continuum.hpp"
-#include "flexarm/models/arm/description.hpp"
-#include "flexarm/models/arm/discretization.hpp"
 
-namespace flexarm {
+namespace flexarm::analysis {
 
 namespace {
-
-using analysis::Complex;
-using models::arm::ContinuumClosedLoop;
 
 /// Beyond this many elements the dense FE eigensolver that seeds the search costs more than
 /// the search itself; the series' frequency is bounded by what its spectrum resolves.
@@ -29,31 +24,21 @@ constexpr int max_guess_elements = 128;
 
 std::string num(double v) { return readable(v, 4); }
 
-const models::arm::ContinuumArm& continuum_of(const models::BuiltModel& model)
+/// The model's continuum, where its closed loop has one.
+const Continuum& continuum_of(const models::BuiltModel& model)
 {
-  if (!model.continuum)
-    throw ConfigError("model " + model.name + " has no exact continuum solution here: " + model.continuum_unavailable);
+  const std::string unavailable = model.continuum ? model.continuum->closed_loop_unavailable()
+                                                  : model.continuum_unavailable;
+  if (!unavailable.empty())
+    throw ConfigError("model " + model.name + " has no exact continuum solution here: " + unavailable);
   return *model.continuum;
 }
 
-analysis::LaplaceModel laplace(const ContinuumClosedLoop& loop)
+/// The FE closed loop's eigenvalues (upper half plane, by increasing im) on N elements of the
+/// same structure and damping.
+ClosedLoopSpectrum fe_spectrum(const models::BuiltModel& model, int N)
 {
-  return {[&loop](Complex s) { return loop.transfer(s); },
-          [&loop](Complex s, int members) { return loop.determinant(s, members); },
-          [&loop](double s_abs) { return loop.members_for(s_abs); }};
-}
-
-/// The FE closed loop's eigenvalues (upper half plane, by increasing im) on N elements with the
-/// beam's own element and the same damping.
-analysis::ClosedLoopSpectrum fe_spectrum(const models::BuiltModel& model, int N)
-{
-  const models::arm::ContinuumArm& c = continuum_of(model);
-  models::arm::ArmDiscretizationOptions o;
-  o.elements = N;
-  o.damping.beta = c.stiffness_damping;
-  o.gauge_position = c.gauge_position;
-  const models::arm::ArmDiscretization disc = models::arm::assemble_arm(c.arm, o);
-  return analysis::closed_loop_spectrum(disc.system, *model.controller);
+  return closed_loop_spectrum(continuum_of(model).guess_system(N), *model.controller);
 }
 
 /// The imaginary parts > 0 of a spectrum, ascending.
@@ -145,7 +130,7 @@ struct Rectangle {
 /// damping's poles accumulate at −1/β (every stiffness k(1 + βs) vanishes there), which no
 /// rectangle may enclose: the edge stays at −0.8/β or right of it; poles that decay by
 /// e^{−50} within one output interval matter at t = 0 alone (`fastest`, −∞ for spectrum); and
-/// the continuum's discretisation grows with |s| (ContinuumClosedLoop::members_for): a search
+/// the continuum's discretisation grows with |s| (LaplaceModel::level_for): a search
 /// sized for Ω reaches 4 Ω to the left (a motor inertia of 1e-300 puts a real pole of the FE
 /// loop at −8.5e5 1/s and of the full mesh further: unbounded memory before this limit).
 Rectangle rectangle(const std::vector<Complex>& g, double frequency, double beta, double fastest)
@@ -175,17 +160,17 @@ Rectangle rectangle(const std::vector<Complex>& g, double frequency, double beta
 }
 
 struct Search {
-  analysis::PoleSet poles;
+  PoleSet poles;
   Rectangle rectangle;
 };
 
 /// `fastest`: the rectangle's limit on the left (rectangle()); `horizon`: the series' t_end, 0 for
 /// the poles alone.
-Search search(const models::BuiltModel& model, const ContinuumClosedLoop& loop, const ReferenceOptions& options,
+Search search(const models::BuiltModel& model, const LaplaceModel& loop, const ReferenceOptions& options,
               double fastest, double horizon)
 {
   const int N0 = options.guess_elements > 0 ? options.guess_elements : 64;
-  const analysis::ClosedLoopSpectrum fe = fe_spectrum(model, N0);
+  const ClosedLoopSpectrum fe = fe_spectrum(model, N0);
   const std::vector<Complex>& coarse = fe.eigenvalues;
   double frequency = frequency_of(coarse, options);
   Search out;
@@ -215,12 +200,12 @@ Search search(const models::BuiltModel& model, const ContinuumClosedLoop& loop, 
     for (const Complex& e : coarse)
       if (std::abs(e) <= resolved)
         throw ConfigError("the reference needs every hub held by a drive or a control law: with " +
-                          models::arm::describe_drives(loop.arm().arm, model.controller->name() != "none") +
+                          continuum_of(model).describe_drives(model.controller->name() != "none") +
                           " the arm has a rigid-body motion (a closed-loop pole at s = 0, where the response to "
                           "a constant input grows without bound); lock a hub (drive: locked) or control it");
   const std::vector<Complex> g = guesses(model, shown, coarse, N0, frequency, default_frequency(oscillating(coarse)));
-  out.rectangle = rectangle(g, frequency, loop.arm().stiffness_damping, fastest);
-  out.poles = analysis::find_poles(laplace(loop), g, out.rectangle.re_min, out.rectangle.re_max, frequency);
+  out.rectangle = rectangle(g, frequency, continuum_of(model).stiffness_damping(), fastest);
+  out.poles = find_poles(loop, g, out.rectangle.re_min, out.rectangle.re_max, frequency);
   return out;
 }
 
@@ -228,24 +213,18 @@ Search search(const models::BuiltModel& model, const ContinuumClosedLoop& loop, 
 /// velocities, elastic loads, the filtered force. A drive's multiplier (the force that makes a
 /// locked or prescribed hub follow), a load's rate and a command follow the input at once. (A
 /// locked hub's coordinate is 0 by its constraint: its terms are round-off alone.)
-bool continuous(const trace::Column& c, const models::arm::ArmDescription& arm)
+bool continuous(const trace::Column& c, const Continuum& continuum)
 {
   using Kind = trace::Column::Source::Kind;
   if (c.source.kind == Kind::filtered) return true;
-  if (c.source.kind != Kind::reading) return false;
-  for (const char* jumps : {"slider_force_reaction", "hub_torque_reaction", "root_shear_rate", "root_moment_rate"})
-    if (c.source.name == jumps) return false;
-  const auto locked = [](const models::arm::Hub& h) { return h.drive.drive == models::arm::Drive::locked; };
-  if (locked(arm.slider) && (c.source.name == "s" || c.source.name == "s_dot")) return false;
-  if (locked(arm.motor) && (c.source.name == "theta" || c.source.name == "theta_dot")) return false;
-  return true;
+  return c.source.kind == Kind::reading && continuum.continuous(c.source.name);
 }
 
 /// The motion of a prescribed hub as a Laplace input, or a refusal naming its config line.
-analysis::LaplaceInput motion_input(const models::arm::Hub& h, int channel, bool from_equilibrium)
+LaplaceInput motion_input(const ContinuumChannel& ch, int channel, bool from_equilibrium)
 {
-  const dae::Motion& motion = *h.drive.motion;
-  const std::string& where = h.drive.location.empty() ? std::string("the prescribed motion") : h.drive.location;
+  const dae::Motion& motion = *ch.motion;
+  const std::string& where = ch.location.empty() ? std::string("the prescribed motion") : ch.location;
   if (from_equilibrium)
     throw ConfigError(where + ": a loop driven by a prescribed motion has no equilibrium to start from; the "
                               "reference starts it from rest (initial.state: rest)");
@@ -263,7 +242,7 @@ analysis::LaplaceInput motion_input(const models::arm::Hub& h, int channel, bool
   const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> eig(x.S.cast<Complex>());
   const Eigen::MatrixXcd V = eig.eigenvectors();
   const Eigen::VectorXcd left = x.c.cast<Complex>() * V, right = V.partialPivLu().solve(x.w0.cast<Complex>());
-  analysis::LaplaceInput in{channel, 0.0, {}, {}};
+  LaplaceInput in{channel, 0.0, {}, {}};
   for (Eigen::Index i = 0; i < V.cols(); ++i)
     if (std::abs(left[i] * right[i]) > 0.0) {
       in.nu.push_back(std::abs(eig.eigenvalues()[i]) < 1e-12 ? Complex(0.0) : eig.eigenvalues()[i]);
@@ -276,7 +255,7 @@ analysis::LaplaceInput motion_input(const models::arm::Hub& h, int channel, bool
 struct Entry {
   std::string name, unit;
   int output = -1;         ///< index into the continuum's outputs, or
-  int disturbed = -1;      ///< the actuator (0 slider, 1 motor) whose disturbance it is
+  std::string disturbed;   ///< the actuator whose disturbance it is
   std::size_t column = 0;  ///< index into model.columns
   bool continuous = false;
 };
@@ -300,20 +279,19 @@ std::map<std::string, double> unit_peaks(const std::vector<Entry>& entries, cons
 /// itself, or for a column that may jump its share in the Laplace transform); otherwise the
 /// truncation at Ω, whose estimate is scaled to cover it. Beyond, the series lacks poles that
 /// matter, and the reference fails (SolverError).
-void check_starts(analysis::ResidueSeries& series, const std::vector<Entry>& entries,
-                  const std::vector<analysis::LaplaceInput>& inputs, const ReferenceTrace& trace,
-                  const SimulationOptions& simulation, const ReferenceOptions& options)
+void check_starts(ResidueSeries& series, const std::vector<Entry>& entries, const std::vector<LaplaceInput>& inputs,
+                  const ReferenceTrace& trace, const SimulationOptions& simulation, const ReferenceOptions& options)
 {
   constexpr double unexplained = 10.0;
   for (std::size_t i = 0; i < inputs.size(); ++i) {
-    const analysis::ResidueSeries::Onset o = series.onset(i);
+    const ResidueSeries::Onset o = series.onset(i);
     const auto peak = unit_peaks(entries, [&](const Entry& e) { return o.magnitude[e.output]; });
     double ratio = 1.0;
     const Entry* worst = nullptr;
     for (const Entry& e : entries) {
       if (!e.continuous || e.output < 0) continue;
       const double misfit = std::abs(o.value[e.output]);
-      const double allowed = o.error[e.output] + analysis::ResidueSeries::roundoff * peak.at(e.unit);
+      const double allowed = o.error[e.output] + ResidueSeries::roundoff * peak.at(e.unit);
       if (misfit > ratio * allowed) {
         ratio = misfit / allowed;
         worst = &e;
@@ -367,12 +345,13 @@ double fe_statics_error(const models::BuiltModel& model)
 
 /// Unless a motion drives the loop, its static state (where the loop is stable, the one its
 /// rows settle to) must be the FE model's under the disturbance acting at t_end.
-void check_statics(const analysis::ResidueSeries& series, const std::vector<Entry>& entries,
-                   const std::vector<analysis::LaplaceInput>& inputs, const models::BuiltModel& model,
+void check_statics(const ResidueSeries& series, const std::vector<Entry>& entries,
+                   const std::vector<LaplaceInput>& inputs, const models::BuiltModel& model,
                    const SimulationOptions& simulation)
 {
-  for (const analysis::LaplaceInput& in : inputs)
-    if (in.channel == ContinuumClosedLoop::slider_motion || in.channel == ContinuumClosedLoop::motor_motion) return;
+  const std::vector<ContinuumChannel> channels = continuum_of(model).channels();
+  for (const LaplaceInput& in : inputs)
+    if (channels[std::size_t(in.channel)].kind == ContinuumChannel::Kind::motion) return;
   const std::vector<double> fe = static_row(model, simulation, simulation.t_end);
   const Eigen::VectorXd settled = series.final_value();
   Eigen::VectorXd magnitude = Eigen::VectorXd::Zero(settled.size());
@@ -383,8 +362,7 @@ void check_statics(const analysis::ResidueSeries& series, const std::vector<Entr
   for (const Entry& e : entries) {
     if (e.output < 0) continue;
     const double a = settled[e.output], b = fe[e.column + 1];
-    if (std::abs(a - b) <= tolerance * peak.at(e.unit) + analysis::ResidueSeries::roundoff * magnitude[e.output])
-      continue;
+    if (std::abs(a - b) <= tolerance * peak.at(e.unit) + ResidueSeries::roundoff * magnitude[e.output]) continue;
     char what[400];
     std::snprintf(what, sizeof what,
                   "the continuum reference fails its own check: its static state has %s = %.9g %s, the FE "
@@ -394,12 +372,19 @@ void check_statics(const analysis::ResidueSeries& series, const std::vector<Entr
   }
 }
 
+/// The channel of this kind and name, or −1.
+int channel_of(const std::vector<ContinuumChannel>& channels, ContinuumChannel::Kind kind, const std::string& name)
+{
+  for (std::size_t i = 0; i < channels.size(); ++i)
+    if (channels[i].kind == kind && channels[i].name == name) return int(i);
+  return -1;
+}
+
 }  // namespace
 
 ContinuumSearch continuum_search(const models::BuiltModel& model, const ReferenceOptions& options)
 {
-  (void)continuum_of(model);
-  const ContinuumClosedLoop loop(model.continuum, model.controller.get(), {});
+  const LaplaceModel loop = continuum_of(model).close(model.controller.get(), {});
   const Search s = search(model, loop, options, -std::numeric_limits<double>::infinity(), 0.0);
   return {s.poles, s.rectangle.left_out, s.rectangle.reason};
 }
@@ -407,63 +392,56 @@ ContinuumSearch continuum_search(const models::BuiltModel& model, const Referenc
 ReferenceTrace reference(const models::BuiltModel& model, const SimulationOptions& simulation,
                          const ReferenceOptions& options, const ReferenceRow& observe)
 {
-  (void)continuum_of(model);
-  const models::arm::ArmDescription& arm = model.continuum->arm;
+  const Continuum& continuum = continuum_of(model);
   // The columns with a continuum value: readings, commands, disturbances, the filtered reading.
   using Kind = trace::Column::Source::Kind;
-  std::vector<ContinuumClosedLoop::Output> outputs;
+  std::vector<ContinuumOutput> outputs;
   std::vector<double> bandwidth;
   std::vector<Entry> entries;
   ReferenceTrace trace;
-  {
-    const ContinuumClosedLoop probe(model.continuum, nullptr, {});
-    for (std::size_t k = 0; k < model.columns.size(); ++k) {
-      const trace::Column& c = model.columns[k];
-      const auto& src = c.source;
-      Entry e{c.name, c.unit, -1, -1, k, continuous(c, arm)};
-      if (src.kind == Kind::reading && probe.has_reading(src.name)) {
-        outputs.push_back({ContinuumClosedLoop::Output::Kind::reading, src.name});
-        bandwidth.push_back(0.0);
-      } else if (src.kind == Kind::filtered && model.instrument.bandwidth > 0.0 &&
-                 probe.has_reading(model.instrument.reading)) {
-        outputs.push_back({ContinuumClosedLoop::Output::Kind::reading, model.instrument.reading});
-        bandwidth.push_back(model.instrument.bandwidth);
-      } else if (src.kind == Kind::command) {
-        outputs.push_back({ContinuumClosedLoop::Output::Kind::command, src.name});
-        bandwidth.push_back(0.0);
-      } else if (src.kind == Kind::disturbance) {
-        e.disturbed = src.name == "slider_force" ? 0 : 1;
-      } else {
-        trace.skipped.push_back(c.name);
-        continue;
-      }
-      if (e.disturbed < 0) e.output = int(outputs.size()) - 1;
-      entries.push_back(e);
+  for (std::size_t k = 0; k < model.columns.size(); ++k) {
+    const trace::Column& c = model.columns[k];
+    const auto& src = c.source;
+    Entry e{c.name, c.unit, -1, {}, k, continuous(c, continuum)};
+    if (src.kind == Kind::reading && continuum.defines(src.name)) {
+      outputs.push_back({ContinuumOutput::Kind::reading, src.name});
+      bandwidth.push_back(0.0);
+    } else if (src.kind == Kind::filtered && model.instrument.bandwidth > 0.0 &&
+               continuum.defines(model.instrument.reading)) {
+      outputs.push_back({ContinuumOutput::Kind::reading, model.instrument.reading});
+      bandwidth.push_back(model.instrument.bandwidth);
+    } else if (src.kind == Kind::command) {
+      outputs.push_back({ContinuumOutput::Kind::command, src.name});
+      bandwidth.push_back(0.0);
+    } else if (src.kind == Kind::disturbance) {
+      e.disturbed = src.name;
+    } else {
+      trace.skipped.push_back(c.name);
+      continue;
     }
+    if (e.disturbed.empty()) e.output = int(outputs.size()) - 1;
+    entries.push_back(e);
   }
-  const ContinuumClosedLoop loop(model.continuum, model.controller.get(), outputs);
-  const analysis::LaplaceModel lm = laplace(loop);
+  const LaplaceModel loop = continuum.close(model.controller.get(), outputs);
+  const std::vector<ContinuumChannel> channels = continuum.channels();
 
-  // Inputs: the set points from rest (or the equilibrium as the start), the pulses, the motions.
-  std::vector<analysis::LaplaceInput> inputs;
+  // Inputs: the prescribed motions, the set points from rest (or the equilibrium as the start),
+  // the pulses.
+  std::vector<LaplaceInput> inputs;
   Eigen::VectorXd initial = Eigen::VectorXd::Zero(Eigen::Index(outputs.size()));
-  for (int hub = 0; hub < 2; ++hub) {
-    const models::arm::Hub& h = hub == 0 ? arm.slider : arm.motor;
-    if (h.present && h.drive.drive == models::arm::Drive::prescribed)
-      inputs.push_back(motion_input(h,
-                                    hub == 0 ? ContinuumClosedLoop::slider_motion : ContinuumClosedLoop::motor_motion,
-                                    simulation.start_at_equilibrium));
-  }
-  if (simulation.start_at_equilibrium) initial = loop.transfer(0.0).col(ContinuumClosedLoop::setpoints).real();
-  else inputs.push_back({ContinuumClosedLoop::setpoints, 0.0, {0.0}, {1.0}});
+  for (std::size_t ch = 0; ch < channels.size(); ++ch)
+    if (channels[ch].kind == ContinuumChannel::Kind::motion && channels[ch].motion)
+      inputs.push_back(motion_input(channels[ch], int(ch), simulation.start_at_equilibrium));
+  const int setpoints = channel_of(channels, ContinuumChannel::Kind::setpoints, "setpoints");
+  if (simulation.start_at_equilibrium) initial = loop.transfer(0.0).col(setpoints).real();
+  else inputs.push_back({setpoints, 0.0, {0.0}, {1.0}});
   for (const auto& p : simulation.disturbance.pulses) {
     // As in run: the actuator the FE model declares (a locked or prescribed hub's drive takes
     // the pulse into its reaction).
-    const int hub = p.actuator == "slider_force" ? 0 : p.actuator == "hub_torque" ? 1 : -1;
-    if (hub < 0 || model.system.find_actuator(p.actuator) < 0 || !(hub == 0 ? arm.slider : arm.motor).present)
+    const int channel = channel_of(channels, ContinuumChannel::Kind::disturbance, p.actuator);
+    if (channel < 0 || model.system.find_actuator(p.actuator) < 0)
       throw ConfigError((p.location.empty() ? "disturbance" : p.location) + ": the model has no actuator " +
                         p.actuator + " to disturb");
-    const int channel = hub == 0 ? ContinuumClosedLoop::slider_disturbance : ContinuumClosedLoop::motor_disturbance;
     // A pulse from t_end on does not act in the rows (run notes it), nor does its end.
     if (p.start < simulation.t_end) inputs.push_back({channel, p.start, {0.0}, {p.value}});
     if (p.end < simulation.t_end) inputs.push_back({channel, p.end, {0.0}, {-p.value}});
@@ -473,7 +451,7 @@ ReferenceTrace reference(const models::BuiltModel& model, const SimulationOption
   trace.poles = found.poles;
   trace.left_out = found.rectangle.left_out;
   trace.left_out_reason = found.rectangle.reason;
-  analysis::ResidueSeries series(lm, trace.poles, inputs, initial, bandwidth, simulation.t_end);
+  ResidueSeries series(loop, trace.poles, inputs, initial, bandwidth, simulation.t_end);
   trace.terms = series.terms();
   // The largest real part resolved: within 100 ε|p| of 0 it is round-off (a barely damped mode).
   for (const Complex& p : trace.poles.poles) {
@@ -496,7 +474,7 @@ ReferenceTrace reference(const models::BuiltModel& model, const SimulationOption
   std::vector<double> row(trace.header.size());
   for (long k = 0; k < rows; ++k) {
     const double t = double(k) * simulation.output_interval;
-    const analysis::ResidueSeries::Value v = series.at(t);
+    const ResidueSeries::Value v = series.at(t);
     row[0] = t;
     for (std::size_t j = 0; j < entries.size(); ++j) {
       const Entry& e = entries[j];
@@ -505,9 +483,8 @@ ReferenceTrace reference(const models::BuiltModel& model, const SimulationOption
         value = v.y[e.output];
         error = v.error[e.output];
       } else {
-        const std::string actuator = e.disturbed == 0 ? "slider_force" : "hub_torque";
         for (const auto& p : simulation.disturbance.pulses)
-          if (p.actuator == actuator && t > p.start && t <= p.end) value += p.value;
+          if (p.actuator == e.disturbed && t > p.start && t <= p.end) value += p.value;
       }
       row[1 + j] = value;
       row[1 + entries.size() + j] = error;
@@ -517,4 +494,4 @@ ReferenceTrace reference(const models::BuiltModel& model, const SimulationOption
   return trace;
 }
 
-}  // namespace flexarm
+}  // namespace flexarm::analysis
