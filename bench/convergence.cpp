@@ -81,12 +81,12 @@ Exact exact_of(const Case& c, double t_end, double frequency)
   sets.push_back("solver.t_end=" + std::to_string(t_end));
   const config::Scenario sc = config::load_scenario(std::string(FLEXARM_DATA_DIR) + "/" + c.config, sets);
   const models::BuiltModel model = sc.spec->build();
-  ReferenceOptions o;
+  analysis::ReferenceOptions o;
   o.frequency = frequency;
   Exact e;
-  const ReferenceTrace rt =
-      reference(model, sc.simulation, o,
-                [&](const ReferenceTrace&, const std::vector<double>& r) { e.trace.trace.push_back(r); });
+  const analysis::ReferenceTrace rt = analysis::reference(
+      model, sc.simulation, o,
+      [&](const analysis::ReferenceTrace&, const std::vector<double>& r) { e.trace.trace.push_back(r); });
   e.trace.columns = rt.header;
   e.poles = rt.poles.poles;  // the series' own, searched once
   if (model.instrument.bandwidth > 0.0) e.poles.push_back(model.instrument.pole());

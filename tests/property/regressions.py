@@ -319,6 +319,16 @@ def modes_pairs_agree(tol):
     return expect
 
 
+@on_json()
+def exact_as_the_preset(r, ctx, data):
+    """modes --exact on Morita's arm written as model: arm: the preset's exact roots, the FE's close to them."""
+    preset, q = json_of(ctx.flexsim("modes", PDS, [], ["--exact", "--count", "3", "--format", "json"]))
+    if q:
+        return q
+    problems = [] if data["omega"] == preset["omega"] else [f"exact {data['omega']}, the preset's {preset['omega']}"]
+    return problems + modes_pairs_agree(0.01)(r, ctx)
+
+
 @on_json(2)
 def first_mode_right_or_warned(r, ctx, data):
     """modes at large N: refused, or warned about round-off, or mode 1 right to 1e-3."""
@@ -711,9 +721,9 @@ REGRESSIONS = [
             f, "modes", "case.yaml", "--shapes", "case.yaml"], expect=shapes_named),
     Reg("F9-long-table", "the documented 2 … 100 000-point table: 60 000 points are accepted", "validate",
         ARM_PRESCRIBED, text=long_table, expect=rc_in(0)),
-    Reg("F10-modes-exact-arm", "modes --exact on model: arm is refused naming --exact and pointing to the verbs "
-        "that have its continuum", "modes", ARM_PDS, (), ("--exact", "--count", "3", "--format", "json"),
-        expect=refused("spectrum --exact")),
+    Reg("F10-modes-exact-arm", "modes --exact on model: arm (once refused) gives the continuum's roots: those of "
+        "the preset it copies, the FE's within 1 %", "modes", ARM_PDS, (), ("--exact", "--count", "3", "--format",
+                                                                           "json"), expect=exact_as_the_preset),
     Reg("F10-escape-path", "a config path's control characters are escaped in the summary", "run", ARM_PDS,
         setup=copy_config("a\x1bb.yaml", ARM_PDS), argv=lambda f, c: [f, "run", "a\x1bb.yaml", "--set", "solver.t_end=0.002", "-o", "o.csv"],
         expect=no_raw(b"\x1b")),

@@ -1,8 +1,9 @@
 #pragma once
 /// @file The arm as a distributed-parameter model in the Laplace domain: the beam's ODEs in x
 /// solved exactly at each complex s, with the hubs, the tip body, the contact and a linear
-/// control law as boundary conditions. What `flexsim reference` and `spectrum --exact` solve
-/// (docs/theory.md §12).
+/// control law as boundary conditions; every arm's analysis::Continuum. What `flexsim
+/// reference` and `spectrum --exact` solve, and whose field matrix `modes --exact` counts
+/// (natural_frequencies.hpp; docs/theory.md §12).
 #include <complex>
 #include <memory>
 #include <optional>
