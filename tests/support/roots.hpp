@@ -3,6 +3,7 @@
 // (models/arm/natural_frequencies.hpp), and the roots of the papers' characteristic functions
 // (their oracles) by a sign scan.
 #include <functional>
+#include <limits>
 #include <vector>
 
 #include "flexarm/analysis/bisect.hpp"
@@ -11,6 +12,13 @@
 #include "flexarm/models/morita2002/discretization.hpp"
 
 namespace test_support {
+
+/// How far (relative) the count's roots may lie from the exact ones: within an ulp where the
+/// long double polish has more digits than double (measured 1.1 ulp), 4ε with margin; where
+/// long double is double, the determinant's sign change alone (measured up to 16 ulps), 32ε.
+constexpr double count_error =
+    (std::numeric_limits<long double>::digits > std::numeric_limits<double>::digits ? 4 : 32) *
+    std::numeric_limits<double>::epsilon();
 
 /// The lowest `count` roots ω > 0 of a continuous characteristic function without poles: its
 /// sign scanned at `step`, each change bisected to 4ε. An oracle only where the roots lie

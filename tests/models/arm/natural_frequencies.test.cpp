@@ -24,8 +24,6 @@ using models::arm::natural_frequencies_below;
 
 namespace {
 
-constexpr double eps = std::numeric_limits<double>::epsilon();
-
 /// Morita's arm with a Timoshenko beam whose shear matters (κGA = 500 N, ρI = 1e-4 kg·m):
 /// bending, torsion and the tip body together, as arm_roots.py's morita-timoshenko cases.
 ArmDescription morita_timoshenko()
@@ -36,14 +34,14 @@ ArmDescription morita_timoshenko()
   return models::morita2002::describe(p, BeamTheory::timoshenko);
 }
 
-/// Each root within 4ε of its 50-digit reference: the count's roots are polished in long double
-/// (measured: within 1.1 ulp), the reference solves the same double parameters.
+/// Each root within count_error of its 50-digit reference (which solves the same double
+/// parameters).
 void check_against(const std::vector<double>& roots, const std::vector<double>& reference)
 {
   REQUIRE(roots.size() >= reference.size());
   for (std::size_t i = 0; i < reference.size(); ++i) {
     INFO("root " << i + 1 << ": " << roots[i] << ", 50 digits " << reference[i]);
-    CHECK(std::abs(roots[i] - reference[i]) <= 4 * eps * reference[i]);
+    CHECK(std::abs(roots[i] - reference[i]) <= test_support::count_error * reference[i]);
   }
 }
 

@@ -192,14 +192,15 @@ TEST_CASE("endo exact spectrum: one hub held, one free, against the FE arm", "[e
 TEST_CASE("endo exact spectrum: the arm's field-matrix count gives the roots of the characteristic function", "[endo]")
 {
   // The count (models/arm/natural_frequencies.hpp) and locked_hub_characteristic share no code;
-  // both are pinned to a few ulps (the characteristic's sign change bisected to 4ε, the count's
-  // polished in long double): 8ε covers both. Modes 1-3 lie below the cutoff, 4-12 above.
+  // the characteristic's sign change is bisected to 4ε, the count's root is within
+  // count_error. Modes 1-3 lie below the cutoff, 4-12 above.
   const EndoArm arm = endo_arm();
   const auto count = endo_frequencies(arm, {true, true}, 12);
   const auto oracle =
       test_support::characteristic_roots([&](double w) { return locked_hub_characteristic(arm, w); }, 12, 100.0);
   for (std::size_t i = 0; i < 12; ++i) {
     INFO("root " << i + 1 << ": count " << count[i] << ", characteristic " << oracle[i]);
-    CHECK(std::abs(count[i] - oracle[i]) <= 8 * std::numeric_limits<double>::epsilon() * oracle[i]);
+    CHECK(std::abs(count[i] - oracle[i]) <=
+          (4 * std::numeric_limits<double>::epsilon() + test_support::count_error) * oracle[i]);
   }
 }

@@ -139,16 +139,16 @@ TEST_CASE("Exact locked-motor roots: the arm's field-matrix count gives the root
 {
   // The count (models/arm/natural_frequencies.hpp: the field matrix's members, the tip body,
   // the contact) and the paper's 3 x 3 determinant share no code. Each root of the determinant
-  // is its sign change bisected to 4ε, the count's is polished in long double (to within an
-  // ulp of the 50-digit roots below): 8ε covers both. The scan's step of 1 rad/s resolves the
-  // closest pair, 6.5 rad/s apart near 1587 rad/s.
+  // is its sign change bisected to 4ε, the count's within count_error of the 50-digit roots
+  // below. The scan's step of 1 rad/s resolves the closest pair, 6.5 rad/s apart near 1587 rad/s.
   const auto arm = test_support::morita_arm();
   const auto count = morita_frequencies(arm, true, 12);
   const auto oracle =
       test_support::characteristic_roots([&](double w) { return locked_motor_characteristic(arm, w); }, 12, 1.0);
   for (std::size_t i = 0; i < 12; ++i) {
     INFO("root " << i + 1 << ": count " << count[i] << ", determinant " << oracle[i]);
-    CHECK(std::abs(count[i] - oracle[i]) <= 8 * std::numeric_limits<double>::epsilon() * oracle[i]);
+    CHECK(std::abs(count[i] - oracle[i]) <=
+          (4 * std::numeric_limits<double>::epsilon() + test_support::count_error) * oracle[i]);
   }
 }
 
@@ -166,7 +166,7 @@ TEST_CASE("Exact locked-motor roots: counted by Wittrick-Williams, equal to a 50
   REQUIRE(roots.size() == 12);
   for (int i = 0; i < 12; ++i) {
     INFO("root " << i + 1);
-    CHECK(roots[std::size_t(i)] == Approx(reference[i]).epsilon(1e-15));
+    CHECK(roots[std::size_t(i)] == Approx(reference[i]).epsilon(test_support::count_error + 1e-16));
     // The count steps by one at each root, and only there: below, between and above.
     const double r = roots[std::size_t(i)];
     CHECK(morita_count_below(arm, true, r * (1 - 1e-9)) == i);
