@@ -53,11 +53,13 @@ add_library(flexarm
   src/analysis/closed_loop_modes.cpp
   src/analysis/closed_loop_spectrum.cpp
   src/analysis/reduction.cpp
+  src/analysis/reference.cpp
   src/models/structural_damping.cpp
   src/models/modal_arm.cpp
   src/models/arm/continuum.cpp
   src/models/arm/discretization.cpp
   src/models/arm/model.cpp
+  src/models/arm/natural_frequencies.cpp
   src/models/arm/numerical_range.cpp
   src/models/morita2002/discretization.cpp
   src/models/morita2002/closed_forms.cpp
@@ -68,7 +70,6 @@ add_library(flexarm
   src/models/endo/closed_forms.cpp
   src/models/endo/exact_spectrum.cpp
   src/models/endo/model.cpp
-  src/reference.cpp
   src/scenario_runner.cpp
   src/resource_estimate.cpp)
 add_library(flexarm::flexarm ALIAS flexarm)

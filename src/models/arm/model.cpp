@@ -191,11 +191,7 @@ BuiltArm build_arm(const ArmModel& spec)
   const ArmDescription& arm = spec.arm;
 
   BuiltModel m;
-  {
-    ContinuumOf continuum = continuum_of(disc, spec.modal_ratio);
-    m.continuum = std::move(continuum.arm);
-    if (!m.continuum) m.continuum_unavailable = std::move(continuum.unavailable);
-  }
+  m.continuum = continuum_of(disc, spec.modal_ratio);
   m.name = "arm";
   m.discretization = describe_discretization(describe_arm(arm, spec.discretization), disc.system.n_dofs(), spec.modes,
                                              spec.modal_ratio);

@@ -1,11 +1,9 @@
 #include "flexarm/models/endo/model.hpp"
 
-#include <algorithm>
 
 #include "flexarm/analysis/statics.hpp"
 #include "flexarm/error.hpp"
 #include "flexarm/models/endo/closed_forms.hpp"
-#include "flexarm/models/endo/exact_spectrum.hpp"
 
 namespace flexarm::models::endo {
 
@@ -49,12 +47,7 @@ BuiltModel Endo::build() const
   arm::BuiltArm built = arm::build_arm(to_arm(*this));
   BuiltModel& m = built.model;
   const dae::MechanicalSystem& S = m.system;
-  const arm::ArmDofMap& dofs = built.mesh->full.dofs;
   m.name = "endo";
-  m.exact_frequencies = [a = arm, s = dofs.s(), t = dofs.theta()](const std::vector<Eigen::Index>& held, int n) {
-    auto is_held = [&](Eigen::Index i) { return std::find(held.begin(), held.end(), i) != held.end(); };
-    return exact_hub_frequencies(a, {is_held(s), is_held(t)}, n);
-  };
   if (!boundary_control) return std::move(m);
 
   m.notes = arm::describe_sensor(arm::Control::boundary, cancellation);

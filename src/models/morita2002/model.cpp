@@ -5,7 +5,6 @@
 #include "flexarm/analysis/statics.hpp"
 #include "flexarm/error.hpp"
 #include "flexarm/models/morita2002/closed_forms.hpp"
-#include "flexarm/models/morita2002/exact_spectrum.hpp"
 #include "flexarm/models/morita2002/lyapunov.hpp"
 
 namespace flexarm::models::morita2002 {
@@ -89,11 +88,6 @@ BuiltModel Morita2002::build() const
                    {"hub_torque_d", "N·m", d.root_moment_d, fe.u[S.actuator("hub_torque")]}};
 
   arm::set_field_output(m, built.mesh, {{{"w", "m"}, arm::displacement_at}, {{"torsion", "rad"}, arm::twist_at}});
-  if (discretization.beam == BeamTheory::euler_bernoulli)  // Appendix A is the Euler–Bernoulli arm's
-    m.exact_frequencies = [a = arm, theta](const std::vector<Eigen::Index>& held, int n) {
-      const bool locked = std::find(held.begin(), held.end(), theta) != held.end();
-      return locked ? exact_locked_motor_frequencies(a, n) : exact_free_motor_frequencies(a, n);
-    };
   return std::move(m);
 }
 
