@@ -17,7 +17,7 @@
 
 #include "flexarm/assembly/scatter.hpp"
 
-#include "flexarm/dae/signal.hpp"
+#include "flexarm/dae/reading.hpp"
 #include "flexarm/dae/motion.hpp"
 #include "flexarm/dae/mechanical_system.hpp"
 #include "flexarm/dae/residual_problem.hpp"

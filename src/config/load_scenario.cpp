@@ -156,145 +156,169 @@ struct Override {
   std::string key, created;
 };
 
-/// Applies "a.b.c=value" to the tree. Copy-on-write: a section or list on the way that YAML
-/// aliases share with another place is copied first, so the edit changes this key only.
-Override apply_override(YAML::Node& root, const std::string& assignment)
+/// One component of an override's key path: "name" or "name[i]" (an existing item of a list,
+/// e.g. a torque pulse).
+struct Component {
+  std::string text;  ///< as given
+  std::string name;
+  long index = -1;  ///< -1: none
+};
+
+/// An override's key path and the value it sets.
+struct Assignment {
+  std::string key, shown;  ///< the dotted key, and as messages print it
+  std::vector<Component> parts;
+  YAML::Node value;
+};
+
+Component split_component(const std::string& part, const std::string& shown)
+{
+  const auto open = part.find('[');
+  if (open == std::string::npos) return {part, part, -1};
+  const auto close = part.find(']', open);
+  long index = -1;
+  try {
+    if (close != part.size() - 1) throw std::invalid_argument(part);
+    std::size_t used = 0;
+    index = std::stol(part.substr(open + 1, close - open - 1), &used);
+    if (used != close - open - 1 || index < 0) throw std::invalid_argument(part);
+  } catch (const std::exception&) {
+    throw ConfigError("--set " + shown + ": '" + printable(part) + "' is not name or name[index]");
+  }
+  return {part, part.substr(0, open), index};
+}
+
+/// "a.b[1].c=value", checked: the components named, the value one checked YAML document.
+Assignment parse_assignment(const std::string& assignment)
 {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw ConfigError("--set " + printable(assignment) + ": expected key.path=value");
-  const std::string key = assignment.substr(0, eq), value = assignment.substr(eq + 1);
-  const std::string shown = printable(key);
+  Assignment a;
+  a.key = assignment.substr(0, eq);
+  a.shown = printable(a.key);
+  const std::string value = assignment.substr(eq + 1);
   std::vector<std::string> parts;
-  std::stringstream ss(key);
+  std::stringstream ss(a.key);
   for (std::string p; std::getline(ss, p, '.');) {
-    if (p.empty()) throw ConfigError("--set " + shown + ": empty component in key path");
+    if (p.empty()) throw ConfigError("--set " + a.shown + ": empty component in key path");
     parts.push_back(p);
   }
-  if (key.back() == '.') throw ConfigError("--set " + shown + ": empty component in key path");
-  YAML::Node parsed;
+  if (a.key.back() == '.') throw ConfigError("--set " + a.shown + ": empty component in key path");
   try {
-    parsed = load_one_document(value, "--set " + shown);
+    a.value = load_one_document(value, "--set " + a.shown);
     long visited = 0;
-    check_tree(parsed, "--set " + shown, "", 0, visited);
+    check_tree(a.value, "--set " + a.shown, "", 0, visited);
   } catch (const YAML::Exception& e) {
-    throw ConfigError("--set " + shown + ": cannot parse value '" + printable(value) + "': " + e.msg);
+    throw ConfigError("--set " + a.shown + ": cannot parse value '" + printable(value) + "': " + e.msg);
   }
-  if (!parsed.IsDefined() || parsed.IsNull())
-    throw ConfigError("--set " + shown + "=" + printable(value) + ": no value (an empty or null value would " +
+  if (!a.value.IsDefined() || a.value.IsNull())
+    throw ConfigError("--set " + a.shown + "=" + printable(value) + ": no value (an empty or null value would " +
                       "silently mean the default: leave the --set out for that)");
-  // A component is "name" or "name[i]" (an existing item of a list, e.g. a torque pulse).
-  auto split = [&](const std::string& part) -> std::pair<std::string, long> {
-    const auto open = part.find('[');
-    if (open == std::string::npos) return {part, -1};
-    const auto close = part.find(']', open);
-    long index = -1;
-    try {
-      if (close != part.size() - 1) throw std::invalid_argument(part);
-      std::size_t used = 0;
-      index = std::stol(part.substr(open + 1, close - open - 1), &used);
-      if (used != close - open - 1 || index < 0) throw std::invalid_argument(part);
-    } catch (const std::exception&) {
-      throw ConfigError("--set " + shown + ": '" + printable(part) + "' is not name or name[index]");
+  for (const auto& p : parts) a.parts.push_back(split_component(p, a.shown));
+  return a;
+}
+
+/// The nodes on the assignment's path that the tree has, root first, by const lookups (yaml-cpp's
+/// operator[] on non-const nodes creates keys, and assigning one Node to another overwrites the
+/// first one's content in every place an alias shares it: the walk pushes handles instead);
+/// `created` is the first section on the way that the tree lacks (empty: none).
+std::vector<YAML::Node> existing_path(const YAML::Node& root, const Assignment& a, std::string& created)
+{
+  std::vector<YAML::Node> chain{root};
+  std::string path;
+  for (const auto& [text, name, index] : a.parts) {
+    path = join_key(path, name);
+    const YAML::Node& map = chain.back();
+    if (!map.IsMap() || !map[name].IsDefined()) {
+      created = path;
+      break;
     }
-    return {part.substr(0, open), index};
+    chain.push_back(map[name]);
+    if (index >= 0 && chain.back().IsSequence() && std::size_t(index) < chain.back().size()) {
+      const YAML::Node& list = chain.back();
+      chain.push_back(list[std::size_t(index)]);
+    }
+    path += index >= 0 ? "[" + std::to_string(index) + "]" : "";
+  }
+  return chain;
+}
+
+[[noreturn]] void no_item(const Assignment& a, const std::string& name, long index)
+{
+  throw ConfigError("--set " + a.shown + ": '" + printable(name) + "' has no item " + std::to_string(index) +
+                    " (lists can be edited, not extended, with --set)");
+}
+
+void check_parent(const Assignment& a, const YAML::Node& node, std::size_t i)
+{
+  if (node.IsDefined() && !node.IsNull() && !node.IsMap())
+    throw ConfigError("--set " + a.shown + ": the parent of '" + printable(a.parts[i].text) + "' is not a section");
+}
+
+/// The edit where no alias shares a node on the path (the usual case): in place, so every
+/// section keeps its mark (its file:line:column in later messages).
+void edit_in_place(YAML::Node& root, const Assignment& a)
+{
+  std::vector<YAML::Node> chain{root};
+  for (std::size_t i = 0; i < a.parts.size(); ++i) {
+    const auto& [text, name, index] = a.parts[i];
+    const bool last = i + 1 == a.parts.size();
+    check_parent(a, chain.back(), i);
+    if (index < 0) {
+      if (last) chain.back()[name] = a.value;
+      else chain.push_back(chain.back()[name]);
+      continue;
+    }
+    chain.push_back(chain.back()[name]);
+    if (!chain.back().IsSequence() || std::size_t(index) >= chain.back().size()) no_item(a, name, index);
+    if (last) chain.back()[std::size_t(index)] = a.value;
+    else chain.push_back(chain.back()[std::size_t(index)]);
+  }
+}
+
+/// The edit where an alias shares a node on the path: the maps and lists on the path are
+/// rebuilt (keys and untouched values stay the same nodes, with their marks), so the places
+/// the aliases share keep their values. (yaml-cpp cannot give a copied node a mark, so the
+/// rebuilt sections lose theirs: that is why the usual case edits in place.)
+YAML::Node edit_copy_on_write(const YAML::Node& node, const Assignment& a, std::size_t i)
+{
+  if (i == a.parts.size()) return a.value;
+  // Plain references, not a structured binding: lambdas may capture those only from C++20.
+  const std::string& name = a.parts[i].name;
+  const long index = a.parts[i].index;
+  check_parent(a, node, i);
+  auto changed = [&](const YAML::Node& child) -> YAML::Node {
+    if (index < 0) return edit_copy_on_write(child, a, i + 1);
+    if (!child.IsDefined() || !child.IsSequence() || std::size_t(index) >= child.size()) no_item(a, name, index);
+    YAML::Node list(YAML::NodeType::Sequence);
+    for (std::size_t j = 0; j < child.size(); ++j)
+      list.push_back(j == std::size_t(index) ? edit_copy_on_write(child[j], a, i + 1) : child[j]);
+    return list;
   };
-  Override result{key, ""};
-  {
-    std::vector<YAML::Node> chain{root};  // handles (never assigned to: see below)
-    std::string path;
-    for (const auto& part : parts) {
-      const auto [name, index] = split(part);
-      path = join_key(path, name);
-      const YAML::Node& map = chain.back();
-      if (!map.IsMap() || !map[name].IsDefined()) {  // const lookups: nothing is inserted
-        result.created = path;
-        break;
-      }
-      chain.push_back(map[name]);
-      if (index >= 0 && chain.back().IsSequence() && std::size_t(index) < chain.back().size()) {
-        const YAML::Node& list = chain.back();
-        chain.push_back(list[std::size_t(index)]);
-      }
-      path += index >= 0 ? "[" + std::to_string(index) + "]" : "";
+  YAML::Node map(YAML::NodeType::Map);
+  bool found = false;
+  if (node.IsMap()) {
+    for (const auto& kv : node) {
+      const bool match = !found && kv.first.IsScalar() && kv.first.Scalar() == name;
+      found = found || match;
+      map.force_insert(kv.first, match ? changed(kv.second) : kv.second);
     }
   }
-  // Where no alias shares a node on the way (the usual case), edit in place. yaml-cpp's
-  // operator[] on non-const nodes creates keys, and assigning one Node to another overwrites
-  // the first one's content (in every place an alias shares it): walk by pushing copies
-  // (handles) instead.
-  bool aliased = false;
-  {
-    std::vector<YAML::Node> path{root};  // handles, never assigned to (see below)
-    for (std::size_t i = 0; i < parts.size() && !aliased && path.back().IsDefined() && path.back().IsMap(); ++i) {
-      const auto [name, index] = split(parts[i]);
-      const YAML::Node& map = path.back();
-      path.push_back(map[name]);  // const: a missing key gives an undefined node
-      if (index >= 0 && path.back().IsDefined() && path.back().IsSequence() &&
-          std::size_t(index) < path.back().size()) {
-        aliased = shared(root, path.back());
-        const YAML::Node& list = path.back();
-        path.push_back(list[std::size_t(index)]);
-      }
-      aliased = aliased || (path.back().IsDefined() && shared(root, path.back()));
-    }
-  }
-  if (!aliased) {
-    std::vector<YAML::Node> chain{root};
-    for (std::size_t i = 0; i < parts.size(); ++i) {
-      const auto [name, index] = split(parts[i]);
-      const bool last = i + 1 == parts.size();
-      if (chain.back().IsDefined() && !chain.back().IsNull() && !chain.back().IsMap())
-        throw ConfigError("--set " + shown + ": the parent of '" + printable(parts[i]) + "' is not a section");
-      if (index < 0) {
-        if (last) chain.back()[name] = parsed;
-        else chain.push_back(chain.back()[name]);
-        continue;
-      }
-      chain.push_back(chain.back()[name]);
-      if (!chain.back().IsSequence() || std::size_t(index) >= chain.back().size())
-        throw ConfigError("--set " + shown + ": '" + printable(name) + "' has no item " + std::to_string(index) +
-                          " (lists can be edited, not extended, with --set)");
-      if (last) chain.back()[std::size_t(index)] = parsed;
-      else chain.push_back(chain.back()[std::size_t(index)]);
-    }
-    return result;
-  }
-  // Copy-on-write: rebuild the maps and lists on the path (keys and untouched values are the
-  // same nodes, with their marks), so the places the aliases share keep their values.
-  std::function<YAML::Node(const YAML::Node&, std::size_t)> edit = [&](const YAML::Node& node,
-                                                                       std::size_t i) -> YAML::Node {
-    if (i == parts.size()) return parsed;
-    // Plain variables, not a structured binding: lambdas may capture those only from C++20
-    // (clang 14, which builds the fuzzer, refuses it).
-    const auto name_and_index = split(parts[i]);
-    const auto& name = name_and_index.first;
-    const auto index = name_and_index.second;
-    if (node.IsDefined() && !node.IsNull() && !node.IsMap())
-      throw ConfigError("--set " + shown + ": the parent of '" + printable(parts[i]) + "' is not a section");
-    auto changed = [&](const YAML::Node& child) -> YAML::Node {
-      if (index < 0) return edit(child, i + 1);
-      if (!child.IsDefined() || !child.IsSequence() || std::size_t(index) >= child.size())
-        throw ConfigError("--set " + shown + ": '" + printable(name) + "' has no item " + std::to_string(index) +
-                          " (lists can be edited, not extended, with --set)");
-      YAML::Node list(YAML::NodeType::Sequence);
-      for (std::size_t j = 0; j < child.size(); ++j)
-        list.push_back(j == std::size_t(index) ? edit(child[j], i + 1) : child[j]);
-      return list;
-    };
-    YAML::Node map(YAML::NodeType::Map);
-    bool found = false;
-    if (node.IsMap()) {
-      for (const auto& kv : node) {
-        const bool match = !found && kv.first.IsScalar() && kv.first.Scalar() == name;
-        found = found || match;
-        map.force_insert(kv.first, match ? changed(kv.second) : kv.second);
-      }
-    }
-    if (!found) map.force_insert(name, changed(YAML::Node()));
-    return map;
-  };
-  root = edit(root, 0);
+  if (!found) map.force_insert(name, changed(YAML::Node()));
+  return map;
+}
+
+/// Applies "a.b.c=value" to the tree, changing this key only.
+Override apply_override(YAML::Node& root, const std::string& assignment)
+{
+  const Assignment a = parse_assignment(assignment);
+  Override result{a.key, ""};
+  const std::vector<YAML::Node> path = existing_path(root, a, result.created);
+  const bool aliased =
+      std::any_of(path.begin() + 1, path.end(), [&](const YAML::Node& node) { return shared(root, node); });
+  if (aliased) root = edit_copy_on_write(root, a, 0);
+  else edit_in_place(root, a);
   return result;
 }
 

@@ -16,7 +16,7 @@ std::string declared(const List& items)
 
 }  // namespace
 
-const Signal& MechanicalSystem::reading(const std::string& name) const
+const Reading& MechanicalSystem::reading(const std::string& name) const
 {
   const Eigen::Index k = find_reading(name);
   if (k < 0) throw ConfigError("the model has no reading '" + name + "' (it declares: " + declared(readings) + ")");

@@ -17,7 +17,7 @@ Column functional_column(std::string name, std::string unit, dae::Functional fun
 
 Column reading_column(const dae::MechanicalSystem& system, const std::string& reading, std::string name)
 {
-  const dae::Signal& s = system.reading(reading);
+  const dae::Reading& s = system.reading(reading);
   Column c = functional_column(name.empty() ? s.name : std::move(name), s.unit, s.functional);
   c.source = {Column::Source::Kind::reading, s.name};
   return c;

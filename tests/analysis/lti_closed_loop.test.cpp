@@ -109,7 +109,8 @@ TEST_CASE("The force instrument never changes the mechanics' propagator, whateve
   Eigen::VectorXd input = Eigen::VectorXd::Zero(1 + d.size());
   input[0] = 1.0;
   for (double bandwidth : {200.0, 5000.0, 1e8, 1e300}) {
-    const analysis::LtiClosedLoop loop = analysis::linearize(model.system, *model.controller, {"contact_force", bandwidth});
+    const analysis::LtiClosedLoop loop =
+        analysis::linearize(model.system, *model.controller, {"contact_force", bandwidth});
     const auto s = analysis::propagator(loop, h);
     INFO("bandwidth " << bandwidth);
     REQUIRE(loop.size() == n + 2);
@@ -125,8 +126,8 @@ TEST_CASE("The force instrument never changes the mechanics' propagator, whateve
     for (int k = 1; k <= 50; ++k) {
       z = s.phi * z + s.gamma * input;
       if (bandwidth < 1e100)  // the eigen-decomposition's basis is too ill-conditioned beyond
-        worst = std::max(worst,
-                         std::abs(analysis::state(loop, z, d).filtered - analysis::from_rest(loop, *response, k * h).filtered));
+        worst = std::max(worst, std::abs(analysis::state(loop, z, d).filtered -
+                                         analysis::from_rest(loop, *response, k * h).filtered));
       else  // ω = 1e300: the instrument follows the force exactly
         worst = std::max(worst, std::abs(analysis::state(loop, z, d).filtered -
                                          read(model, "contact_force", analysis::state(loop, z, d))));
@@ -284,8 +285,8 @@ TEST_CASE("The closed loop as data: its state satisfies the DAE, rate() is A z +
   INFO("the equations' residual " << balance.transpose() << " at forces of " << forces << " N");
   CHECK(balance.norm() <= 1e-13 * forces);
   // The law F = −k_p(s − s_d) − k_d ṡ + f_d, and the instrument's reading the state's.
-  CHECK(s.u[0] == Approx(-spec.kp * (s.q[0] - spec.desired_force / spec.parameters.plate_stiffness) -
-                         spec.kd * s.v[0] + spec.desired_force)
+  CHECK(s.u[0] == Approx(-spec.kp * (s.q[0] - spec.desired_force / spec.parameters.plate_stiffness) - spec.kd * s.v[0] +
+                         spec.desired_force)
                       .epsilon(1e-13));
   CHECK(s.filtered == z[2]);
   // rate() and system_matrix()/forcing() are one system, and the equilibrium is its zero.

@@ -7,9 +7,15 @@
 #include <Eigen/SparseCore>
 
 #include "flexarm/dae/motion.hpp"
-#include "flexarm/dae/signal.hpp"
+#include "flexarm/dae/reading.hpp"
 
 namespace flexarm::dae {
+
+/// An actuator a model declares: one column of the input map B.
+struct Actuator {
+  std::string name;  ///< e.g. "hub_torque"
+  std::string unit;  ///< e.g. "N·m"
+};
 
 /// M q̈ + C q̇ + K q = B u + Gᵀλ,  G q = g(t), with the readings and actuators the model declares.
 /// Column j of B is actuators[j]; G has one row per bilateral constraint, λ its multipliers;
@@ -18,13 +24,13 @@ namespace flexarm::dae {
 /// Controllers, disturbances, traces and analyses refer to readings and actuators by name.
 struct MechanicalSystem {
   using Sparse = Eigen::SparseMatrix<double>;
-  Sparse M;                             ///< mass, symmetric positive definite
-  Sparse C;                             ///< damping (may be empty: no structural damping)
-  Sparse K;                             ///< stiffness, symmetric positive semi-definite
-  Eigen::MatrixXd B;                    ///< n × n_actuators input map
-  Sparse G;                             ///< n_constraints × n
-  std::vector<ActuatorInfo> actuators;  ///< one per column of B
-  std::vector<Signal> readings;         ///< what sensors (and traces) can read
+  Sparse M;                         ///< mass, symmetric positive definite
+  Sparse C;                         ///< damping (may be empty: no structural damping)
+  Sparse K;                         ///< stiffness, symmetric positive semi-definite
+  Eigen::MatrixXd B;                ///< n × n_actuators input map
+  Sparse G;                         ///< n_constraints × n
+  std::vector<Actuator> actuators;  ///< one per column of B
+  std::vector<Reading> readings;    ///< what sensors (and traces) can read
   /// Empty, or one per constraint row: g_k(t) of that row (nullptr: g_k = 0).
   std::vector<MotionPtr> motions;
 
@@ -56,7 +62,7 @@ struct MechanicalSystem {
     return -1;
   }
   /// The reading called `name`; throws ConfigError listing the declared ones if there is none.
-  [[nodiscard]] const Signal& reading(const std::string& name) const;
+  [[nodiscard]] const Reading& reading(const std::string& name) const;
   /// Index of the actuator called `name`; throws ConfigError listing the declared ones.
   [[nodiscard]] Eigen::Index actuator(const std::string& name) const;
 };

@@ -54,16 +54,10 @@ struct Functional {
 }
 
 /// A reading a model declares: a name controllers and traces bind to, its unit, its functional.
-struct Signal {
+struct Reading {
   std::string name;  ///< e.g. "theta"; unique within a model
   std::string unit;  ///< SI, e.g. "rad"
   Functional functional;
-};
-
-/// An actuator a model declares: one column of the input map B.
-struct ActuatorInfo {
-  std::string name;  ///< e.g. "hub_torque"
-  std::string unit;  ///< e.g. "N·m"
 };
 
 }  // namespace flexarm::dae
