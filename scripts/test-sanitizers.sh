@@ -7,13 +7,17 @@ cd "$(dirname "$0")/.."
 # Benchmarks are left out: their code is measurement, not the library, and Google Benchmark is
 # not built with the sanitizers.
 # -O1 with line tables only: the sanitizers' advice, every report's file and line kept, and a
-# fraction of -O2 -g's build time. clang, with the config-loader fuzzer in the same tree
-# (FLEXARM_BUILD_FUZZER: libFuzzer's coverage confined to flexarm::config), so that
-# scripts/fuzz.sh reuses it instead of building a third tree. Measured on 2 cores: gcc built
-# this tree in 10.9 minutes and clang in 9.2, and a separate fuzzer tree took 3 more.
-CXX=${CXX:-clang++} cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+# fraction of -O2 -g's build time. With clang (install-deps.sh --fuzz), the config-loader fuzzer
+# is built in the same tree (FLEXARM_BUILD_FUZZER: libFuzzer's coverage confined to
+# flexarm::config), and scripts/fuzz.sh reuses it instead of building a third tree; without
+# clang, the default compiler and no fuzzer. Measured on 2 cores: clang builds this tree, fuzzer
+# included, in 10.5 minutes; gcc took 10.9 and a separate fuzzer tree 3 more.
+compiler=${CXX:-$(command -v clang++ || true)}
+fuzzer=OFF
+[[ -n $compiler && $("$compiler" --version) == *clang* ]] && fuzzer=ON
+CXX=${compiler:-c++} cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
-  -DFLEXARM_SANITIZE=ON -DFLEXARM_BUILD_FUZZER=ON -DFLEXARM_BUILD_BENCHMARKS=OFF >/dev/null
+  -DFLEXARM_SANITIZE=ON -DFLEXARM_BUILD_FUZZER=$fuzzer -DFLEXARM_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-sanitize -j"$(nproc)"
 # Left out here, run by scripts/test.sh: flexsim_cli and exact_verifier (every verb end to end
 # on the shipped configs: 218 and 104 s under the sanitizers) and the reference's agreement with
