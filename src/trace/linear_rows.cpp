@@ -47,12 +47,6 @@ LinearRows::LinearRows(const analysis::LtiClosedLoop& loop, const dae::ClosedLoo
       affine_by_z_(Eigen::Index(k), i) = columns[affine_[k]].value(dae, y_, yp_) - affine_constant_[Eigen::Index(k)];
     e[i] = 0.0;
   }
-
-  if (!energies_.empty()) {
-    v_first_ = loop.r;
-    q_by_z_ = loop.q_by_z;
-    v_by_z_ = loop.v_by_z;
-  }
   affine_values_.resize(Eigen::Index(affine_.size()));
   update_disturbance();
 }
@@ -92,8 +86,8 @@ void LinearRows::evaluate(double t, const Eigen::VectorXd& z, std::vector<double
   for (std::size_t k = 0; k < affine_.size(); ++k)
     row[affine_[k] + 1] = affine_values_[Eigen::Index(k)] + affine_constant_[Eigen::Index(k)];
   if (!energies_.empty()) {
-    q_.noalias() = q_by_z_ * z.head(q_by_z_.cols());
-    v_.noalias() = v_by_z_ * z.segment(v_first_, v_by_z_.cols());
+    q_.noalias() = loop_.q_by_z * z.head(loop_.q_by_z.cols());
+    v_.noalias() = loop_.v_by_z * z.segment(loop_.r, loop_.v_by_z.cols());
     for (std::size_t j : energies_) row[j + 1] = (*columns_[j].energy)(q_, v_);
   }
   if (general_.empty()) return;

@@ -48,9 +48,7 @@ class LinearRows {
   std::vector<std::size_t> affine_, general_;  ///< column indices
   Eigen::MatrixXd affine_by_z_;                ///< one row per affine column
   Eigen::VectorXd affine_constant_;            ///< c₀ at the current disturbance
-  std::vector<std::size_t> energies_;
-  Eigen::Index v_first_ = 0;  ///< q = Q z.head(·), v = V z.segment(v_first_, ·)
-  Eigen::MatrixXd q_by_z_, v_by_z_;
+  std::vector<std::size_t> energies_;          ///< from q = loop_.q_by_z z.head(·), v = loop_.v_by_z z.segment(r, ·)
   mutable Eigen::VectorXd affine_values_, y_, yp_, q_, v_;
 };
 
