@@ -33,6 +33,7 @@ add_library(flexarm
   src/dae/closed_loop_dae.cpp
   src/dae/closed_loop_jacobian.cpp
   src/dae/consistent_state.cpp
+  src/dae/contact_switch.cpp
   src/integrator/ida_integrator.cpp
   src/control/controller.cpp
   src/simulate.cpp
@@ -49,6 +50,8 @@ add_library(flexarm
   src/analysis/laplace_response.cpp
   src/analysis/lti_closed_loop.cpp
   src/analysis/linearize.cpp
+  src/analysis/contact_loop.cpp
+  src/analysis/crossing_search.cpp
   src/analysis/propagator.cpp
   src/analysis/closed_loop_modes.cpp
   src/analysis/closed_loop_spectrum.cpp

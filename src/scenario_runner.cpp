@@ -24,7 +24,7 @@ class RowGuard {
   RowGuard(const models::BuiltModel& model, const SimulationOptions& options, Method method)
       : names_(trace::header(model.columns)), breakpoints_(options.disturbance.breakpoints())
   {
-    if (model.non_increasing.empty()) return;
+    if (model.non_increasing.empty() || options.contact.unilateral) return;
     const auto it = std::find(names_.begin(), names_.end(), model.non_increasing);
     if (it == names_.end()) throw Error("run_model: no column " + model.non_increasing + " to watch");
     column_ = std::size_t(it - names_.begin());
@@ -132,16 +132,17 @@ std::vector<double> field_stations(const models::BuiltModel& model, int count, c
 
 trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOptions& options, const RowSink& sink)
 {
-  return run_model(model, options, sink, FieldSink{});
+  return run_model(model, options, sink, FieldSink{}, {});
 }
 
 trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOptions& options, const RowSink& sink,
-                            const FieldSink& field)
+                            const FieldSink& field, const EventObserver& on_event)
 {
   const auto start = std::chrono::steady_clock::now();
-  dae::ClosedLoopDae dae(model.system, *model.controller, model.instrument);
+  dae::ClosedLoopDae dae(model.system, *model.controller, model.instrument, options.contact);
   std::string reason;
-  RowGuard guard(model, options, resolve_method(options.method, *model.controller, model.system, reason));
+  RowGuard guard(model, options,
+                 resolve_method(options.method, *model.controller, model.system, options.contact, reason));
   // The summary's own columns and the field's ride behind the trace's (the exact propagator
   // evaluates them all as one product C z + c₀); each row is split into the trace row, the
   // summary's row (the trace row and its own columns) and the field rows.
@@ -184,7 +185,10 @@ trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOpt
   };
   SimulationResult result;
   try {
-    result = simulate(dae, options, columns, observe);
+    result = simulate(dae, options, columns, observe, [&](const dae::ContactEvent& e) {
+      summary.add(e);
+      if (on_event) on_event(e);
+    });
   } catch (const SolverError& e) {
     // With gains no proof covers, a solution that grows past double precision is the loop's
     // own instability, not a failure of the numerics: say so.
@@ -206,6 +210,27 @@ trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOpt
   s.gains_proven = model.gains_proven;
   if (!model.gains_proven) s.spectral_abscissa = spectral_abscissa(model);
   return s;
+}
+
+void add_contact_columns(models::BuiltModel& model, const dae::ContactLaw& contact)
+{
+  if (!contact.unilateral) return;
+  const dae::MechanicalSystem& S = model.system;
+  if (S.contact_row < 0)
+    throw ConfigError("contact.type: unilateral needs a contact row, and this model declares none");
+  dae::Functional gap;
+  for (Eigen::Index j = 0; j < S.G.outerSize(); ++j)
+    for (dae::MechanicalSystem::Sparse::InnerIterator it(S.G, j); it; ++it)
+      if (it.row() == S.contact_row) gap.add(dae::Part::q, j, -it.value());
+  model.columns.push_back(trace::functional_column("gap", "m", std::move(gap)));
+  trace::Column mode;
+  mode.name = "contact";
+  mode.unit = "-";
+  mode.value = [](const dae::ClosedLoopDae& dae, const Eigen::VectorXd&, const Eigen::VectorXd&) {
+    return dae.contact_mode() == dae::ContactMode::closed ? 1.0 : 0.0;
+  };
+  mode.form = trace::Column::Form::affine;  // constant within a mode (trace::LinearRows re-reads it at a switch)
+  model.columns.push_back(std::move(mode));
 }
 
 std::vector<double> static_row(const models::BuiltModel& model, const SimulationOptions& simulation, double t)

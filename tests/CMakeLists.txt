@@ -36,6 +36,7 @@ add_executable(flexarm_tests
   models/slider_contact.test.cpp
   reference.test.cpp
   simulate.test.cpp
+  contact.test.cpp
   accuracy.test.cpp
   exact.test.cpp
   config/load_scenario.test.cpp

@@ -48,6 +48,13 @@ void OutputFile::write(const std::vector<double>& row)
   holding_ = true;
 }
 
+void OutputFile::write(const std::vector<double>& row, std::size_t label_column, const std::string& label)
+{
+  writer_.write(row, label_column, label);
+  if (!holding_) signal_state::hold_rows();
+  holding_ = true;
+}
+
 void OutputFile::commit()
 {
   writer_.commit();

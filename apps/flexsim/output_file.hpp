@@ -23,6 +23,8 @@ class OutputFile {
   OutputFile& operator=(const OutputFile&) = delete;
 
   void write(const std::vector<double>& row);
+  /// A row with the word `label` in column `label_column` (flexarm::trace::CsvWriter).
+  void write(const std::vector<double>& row, std::size_t label_column, const std::string& label);
   void commit();
   /// Keeps the complete rows so far (CsvWriter::keep_partial) and says where they are, e.g.
   /// "the 12 complete rows computed so far (to t = 0.011 s) are in x.partial.csv; x.csv was not

@@ -24,6 +24,20 @@ void check_method(const Scenario& sc, const BuiltModel& model)
     throw flexarm::ConfigError(printable(sc.source) +
                                ": initial.state: equilibrium: a loop driven by a prescribed "
                                "motion has no equilibrium; start from rest (initial.state: rest)");
+  const auto& contact = sc.simulation.contact;
+  if (contact.unilateral && model.system.contact_row < 0)
+    throw flexarm::ConfigError(printable(sc.source) + ": contact.type: unilateral: model " + model.name +
+                               " declares no contact row");
+  if ((sc.simulation.initial_gap != 0.0 || sc.simulation.approach_velocity != 0.0) &&
+      model.system.approach_coordinate < 0)
+    throw flexarm::ConfigError(printable(sc.source) +
+                               ": initial.gap and initial.approach_velocity move the arm rigidly by its motor, or by "
+                               "its slider where it has no motor, and this arm has neither free (locked, prescribed "
+                               "or absent)");
+  if (sc.simulation.method == flexarm::Method::exact && contact.unilateral && model.system.has_motions())
+    throw flexarm::ConfigError(sc.method_location +
+                               ": exact cannot run a unilateral contact with a prescribed motion (its switches are "
+                               "found on the closed loop's modes, which a driven loop lacks); use ida or auto");
   if (sc.simulation.method == flexarm::Method::exact && !flexarm::motions_propagate_exactly(model.system))
     throw flexarm::ConfigError(sc.method_location + ": exact cannot carry a spline-table motion (it has no linear "
                                                     "generator); use ida or auto");
@@ -90,6 +104,24 @@ std::optional<flexarm::trace::OutputTarget> field_target(const Scenario& sc, con
     throw flexarm::ConfigError(sc.field.file_location + ": the field file " + printable(path) +
                                " would be the trace's (or its partial's) own file; give it another name");
   return f;
+}
+
+std::optional<flexarm::trace::OutputTarget> events_target(const Scenario& sc, const std::string& config,
+                                                          const flexarm::trace::OutputTarget& trace,
+                                                          const std::optional<flexarm::trace::OutputTarget>& field)
+{
+  if (!sc.simulation.contact.unilateral || trace.descriptor >= 0) return std::nullopt;
+  const std::string path = flexarm::trace::derived_name(trace.path, "_events.csv");
+  flexarm::trace::OutputTarget e =
+      flexarm::trace::check_output(path, {config}, "the events of " + printable(trace.path), "the contact's events");
+  const auto same = [](const std::string& a, const std::string& b) {
+    return !a.empty() && !b.empty() && std::filesystem::weakly_canonical(a) == std::filesystem::weakly_canonical(b);
+  };
+  for (const auto* other : {&trace, field ? &*field : nullptr})
+    if (other && (same(e.target, other->target) || same(e.target, other->partial) || same(e.partial, other->target)))
+      throw flexarm::ConfigError("the contact's events file " + printable(path) + " would be " +
+                                 printable(other->path) + " (or its partial); give the trace another name");
+  return e;
 }
 
 }  // namespace flexsim

@@ -23,6 +23,14 @@ namespace flexsim {
                                                                        const std::string& config,
                                                                        const flexarm::trace::OutputTarget& trace);
 
+/// Where a unilateral contact's events go: "<trace stem>_events.csv" beside the trace, checked
+/// like the trace and refused when it would be the trace's, the field file's or a partial of
+/// theirs. None for a bilateral contact, and none for a trace streamed to a descriptor (no
+/// directory to put it in: the summary still counts the events).
+[[nodiscard]] std::optional<flexarm::trace::OutputTarget> events_target(
+    const flexarm::config::Scenario& sc, const std::string& config, const flexarm::trace::OutputTarget& trace,
+    const std::optional<flexarm::trace::OutputTarget>& field);
+
 /// `solver.method: exact` propagates an LTI closed loop: the controller must say it is linear;
 /// `initial.state: equilibrium` needs a loop without prescribed motions.
 void check_method(const flexarm::config::Scenario& sc, const flexarm::models::BuiltModel& model);

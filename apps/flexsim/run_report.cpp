@@ -48,7 +48,8 @@ std::string neglected(const flexarm::trace::RunSummary& s)
 }  // namespace
 
 void print_summary(const Scenario& sc, const BuiltModel& model, const std::string& trace_path,
-                   const flexarm::trace::RunSummary& s, const std::optional<FieldShown>& field)
+                   const flexarm::trace::RunSummary& s, const std::optional<FieldShown>& field,
+                   const std::optional<std::string>& events_file)
 {
   const bool target = !std::isnan(s.desired_force);  // a run without control has none
   std::printf("flexsim run %s: %s%s, %s%s%s\n", printable(sc.source).c_str(),
@@ -62,7 +63,20 @@ void print_summary(const Scenario& sc, const BuiltModel& model, const std::strin
     std::printf("  contact force     final %.7g N, range %.6g to %.6g N; low-passed %.7g N\n", s.final_force,
                 s.min_force, s.max_force, s.final_force_filtered);
   if (target) std::printf("  overshoot         %.4g %% (of the raw contact force, beyond f_d)\n", 100.0 * s.overshoot);
-  if (s.min_force < 0.0)
+  const flexarm::trace::ContactSummary& c = s.contact;
+  if (c.unilateral) {
+    std::printf(
+        "  contact           unilateral: %ld impacts (%ld captured), %ld releases, %ld closings; %s at the end\n",
+        c.impacts, c.captures, c.releases, c.closes, c.open_at_end ? "open" : "closed");
+    if (c.releases > 0)
+      std::printf("                    first release at t = %.6g s, last at t = %.6g s\n", c.first_release,
+                  c.last_release);
+    if (c.impacts > 0) std::printf("                    fastest impact %.4g m/s\n", c.max_impact_velocity);
+    std::printf("                    smallest force %.4g N", s.min_force);
+    if (!sc.simulation.contact.surface.rigid()) std::printf(", largest penetration %.4g m", c.max_penetration);
+    std::printf("\n");
+  }
+  if (s.min_force < 0.0 && !c.unilateral)
     std::printf("  note              f < 0 from t = %.4g s (min %.4g N): the model's contact is bilateral, so the\n"
                 "                    tip pulled the surface there; a real contact would have opened\n",
                 s.first_pull_time, s.min_force);
@@ -77,8 +91,8 @@ void print_summary(const Scenario& sc, const BuiltModel& model, const std::strin
                 s.decay_rate, s.decay_from, s.decay_to);
   for (const auto& [column, peak] : s.peaks) {
     std::string unit;
-    for (const auto& c : model.columns)
-      if (c.name == column) unit = c.unit;
+    for (const auto& col : model.columns)
+      if (col.name == column) unit = col.unit;
     std::printf("  peak |%s|%*s%.4e %s\n", column.c_str(), std::max(1, 11 - int(column.size())), "", peak,
                 unit.c_str());
   }
@@ -126,10 +140,12 @@ void print_summary(const Scenario& sc, const BuiltModel& model, const std::strin
   if (field)
     std::printf("  field             %s (%zu stations, every %ld trace rows)\n", field->file.c_str(), field->stations,
                 field->stride);
+  if (events_file) std::printf("  events            %s\n", events_file->c_str());
 }
 
 Json summary_json(const Scenario& sc, const BuiltModel& model, const std::string& trace_path,
-                  const flexarm::trace::RunSummary& s, const std::optional<FieldShown>& field)
+                  const flexarm::trace::RunSummary& s, const std::optional<FieldShown>& field,
+                  const std::optional<std::string>& events_file)
 {
   Json overflowed = Json::array();
   auto number = [&](const std::string& key, double v) {
@@ -194,6 +210,23 @@ Json summary_json(const Scenario& sc, const BuiltModel& model, const std::string
   j["trace"] = trace_path;
   j["field"] = field ? Json{{"file", field->file}, {"stations", field->stations}, {"stride", field->stride}}
                      : Json(nullptr);
+  const flexarm::trace::ContactSummary& c = s.contact;
+  if (c.unilateral)
+    j["contact"] = {{"type", "unilateral"},
+                    {"impacts", c.impacts},
+                    {"captures", c.captures},
+                    {"releases", c.releases},
+                    {"closes", c.closes},
+                    {"first_release", number("contact.first_release", c.first_release)},
+                    {"last_release", number("contact.last_release", c.last_release)},
+                    {"max_impact_velocity", number("contact.max_impact_velocity", c.max_impact_velocity)},
+                    {"min_force", number("contact.min_force", s.min_force)},
+                    {"max_penetration", sc.simulation.contact.surface.rigid()
+                                            ? Json(nullptr)
+                                            : number("contact.max_penetration", c.max_penetration)},
+                    {"open_at_end", c.open_at_end},
+                    {"events_file", events_file ? Json(*events_file) : Json(nullptr)}};
+  else j["contact"] = {{"type", "bilateral"}};
   j["overflowed"] = overflowed;
   return j;
 }

@@ -23,14 +23,15 @@ struct FieldShown {
 /// The summary as text (flexsim run's default output).
 void print_summary(const flexarm::config::Scenario& sc, const flexarm::models::BuiltModel& model,
                    const std::string& trace_path, const flexarm::trace::RunSummary& s,
-                   const std::optional<FieldShown>& field);
+                   const std::optional<FieldShown>& field, const std::optional<std::string>& events_file = {});
 
 /// The same summary as one JSON object. JSON has no NaN or infinity: a figure the run does not
 /// define is null (each key's doc says when), and one that overflowed is null with its key
 /// listed under "overflowed".
 [[nodiscard]] Json summary_json(const flexarm::config::Scenario& sc, const flexarm::models::BuiltModel& model,
                                 const std::string& trace_path, const flexarm::trace::RunSummary& s,
-                                const std::optional<FieldShown>& field);
+                                const std::optional<FieldShown>& field,
+                                const std::optional<std::string>& events_file = {});
 
 /// On stderr, where -q and JSON readers see it: the run left the linear model's range (a
 /// warning, not a failure: the trace is still the linear model's exact answer).

@@ -6,6 +6,7 @@
 
 #include "flexarm/models/model.hpp"
 #include "flexarm/resource_estimate.hpp"
+#include "flexarm/simulate.hpp"
 #include "flexarm/simulation_options.hpp"
 #include "flexarm/trace/run_summary.hpp"
 
@@ -44,7 +45,14 @@ struct FieldSink {
                                              double t);
 
 /// run_model with a field output as well. A non-finite field value is a SolverError too.
+/// With a unilateral contact (options.contact), each switch goes to `on_event` as it happens
+/// and into the summary; the model's non-increasing column is not watched (its identity is
+/// the closed contact's).
 trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOptions& options, const RowSink& sink,
-                            const FieldSink& field);
+                            const FieldSink& field, const EventObserver& on_event = {});
+
+/// A unilateral contact's trace columns after the model's: `gap` [m] (−G_c q: > 0 away from
+/// the surface, < 0 a penetration) and `contact` (1 closed, 0 open). Nothing for a bilateral one.
+void add_contact_columns(models::BuiltModel& model, const dae::ContactLaw& contact);
 
 }  // namespace flexarm

@@ -17,7 +17,11 @@ struct SimulationResult {
   integrator::IdaStats stats;
   double t_reached = 0.0;  ///< [s]
   long rows = 0;
+  long events = 0;  ///< switches of a unilateral contact
 };
+
+/// Called with each switch of a unilateral contact as it happens (before the rows after it).
+using EventObserver = std::function<void(const dae::ContactEvent& event)>;
 
 /// Called at t = 0 and at every output time with the state there.
 using Observer = std::function<void(double t, const Eigen::VectorXd& y, const Eigen::VectorXd& yp)>;
@@ -40,6 +44,11 @@ using RowObserver = std::function<void(const std::vector<double>& row)>;
 /// a linear generator.
 [[nodiscard]] Method resolve_method(Method requested, const control::Controller& controller,
                                     const dae::MechanicalSystem& system, std::string& reason);
+/// The same for a run whose contact follows `contact`: a unilateral contact with a prescribed
+/// motion runs on IDA (its switches are found on the loop's modes, and a driven loop has none).
+[[nodiscard]] Method resolve_method(Method requested, const control::Controller& controller,
+                                    const dae::MechanicalSystem& system, const dae::ContactLaw& contact,
+                                    std::string& reason);
 
 /// The most round-off (analysis::roundoff_drift over t_end) that exact
 /// propagation is allowed: above it, `auto` runs IDA instead and `exact` is refused.
@@ -65,5 +74,18 @@ SimulationResult simulate(dae::ClosedLoopDae& dae, const SimulationOptions& opti
 /// and never forms (y, ẏ): a row costs O(n) per affine column, not O(n·n_dofs).
 SimulationResult simulate(dae::ClosedLoopDae& dae, const SimulationOptions& options,
                           const std::vector<trace::Column>& columns, const RowObserver& observe);
+
+/// The same with a unilateral contact (dae.contact_law()): rows as above, and each switch of
+/// the contact to `on_event` as it happens. The run starts open where options.initial_gap or
+/// approach_velocity says so (dae::ContactSwitch::open_start), else closed; a closed start
+/// whose force would pull opens at once. Between switches the loop is that of one mode;
+/// each switch is located on the solution (IDA: its interpolant; exact: the loop's modes,
+/// analysis::CrossingSearch) and the state there switched (dae::ContactSwitch). Throws
+/// SolverError after more than options.max_events switches, and where a row finds the force
+/// negative or a rigid surface penetrated beyond round-off; every row and event before has
+/// been passed on.
+SimulationResult simulate(dae::ClosedLoopDae& dae, const SimulationOptions& options,
+                          const std::vector<trace::Column>& columns, const RowObserver& observe,
+                          const EventObserver& on_event);
 
 }  // namespace flexarm

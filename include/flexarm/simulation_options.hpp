@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "flexarm/control/disturbance.hpp"
+#include "flexarm/dae/contact.hpp"
 #include "flexarm/integrator/ida_integrator.hpp"
 
 namespace flexarm {
@@ -54,6 +55,15 @@ struct SimulationOptions {
   /// Start from the closed-loop equilibrium (the desired state) instead of rest: for
   /// disturbance responses.
   bool start_at_equilibrium = false;
+  /// The contact's law (contact.type, …): bilateral unless it says otherwise.
+  dae::ContactLaw contact;
+  /// An open start (unilateral contact only): the arm at rest, undeformed, its tip this far
+  /// from the surface [m], moving toward it at approach_velocity [m/s] by a rigid hub motion.
+  double initial_gap = 0.0;
+  double approach_velocity = 0.0;
+  /// The most switches of the contact a run may make (solver.max_events): beyond, it stops
+  /// (a chattering contact: raise contact.capture_velocity).
+  long max_events = 10000;
 };
 
 }  // namespace flexarm

@@ -153,6 +153,8 @@ struct ModalCoordinates {
 /// moved Morita's 256-element arm by 4e-8 rad in θ.
 ModalCoordinates modal_coordinates(const Plant& p, const Eigen::MatrixXd& T, const ParticularSolution& w)
 {
+  if (T.cols() == 0)
+    throw NumericalError("the closed loop: its constraints leave no degree of freedom to move (solver.method: ida)");
   const Eigen::MatrixXd Ms = T.transpose() * p.M * T, Ks = T.transpose() * p.K * T;
   const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> modal(Ks, Ms);
   if (modal.info() != Eigen::Success || !modal.eigenvectors().allFinite())

@@ -57,7 +57,15 @@ void to_dae(const LtiClosedLoop& loop, const Eigen::VectorXd& z, const Eigen::Ve
   y.segment(L.q(), L.n_q) = s.q;
   y.segment(L.v(), L.n_q) = s.v;
   y.segment(L.u(), L.n_inputs) = s.u;
-  y.segment(L.lambda(), L.n_constraints) = s.lambda;
+  const LtiClosedLoop::LawRow& law = loop.law_row;
+  if (law.row < 0) {
+    y.segment(L.lambda(), L.n_constraints) = s.lambda;
+  } else {  // the loop's multipliers are the other rows
+    if (s.lambda.size() + 1 != L.n_constraints) throw Error("to_dae: the DAE's layout does not match this closed loop");
+    y.segment(L.lambda(), law.row) = s.lambda.head(law.row);
+    y[L.lambda() + law.row] = law.by_q.dot(s.q) + law.by_v.dot(s.v);
+    y.segment(L.lambda() + law.row + 1, L.n_constraints - law.row - 1) = s.lambda.tail(L.n_constraints - law.row - 1);
+  }
   yp.segment(L.q(), L.n_q) = s.v;
   yp.segment(L.v(), L.n_q) = s.a;
   if (loop.instrument.active()) {  // (s, ṡ) = (x₁, ω x₂), (ṡ, s̈) = ω ẋ

@@ -187,6 +187,8 @@ dae::MechanicalSystem project(const dae::MechanicalSystem& S, const Eigen::Matri
   r.G = Eigen::MatrixXd(S.G * V).sparseView();
   r.actuators = S.actuators;
   r.motions = S.motions;
+  r.contact_row = S.contact_row;
+  r.approach_coordinate = S.approach_coordinate;  // the hub coordinates keep their indices in V
   for (const auto& s : S.readings) r.readings.push_back({s.name, s.unit, project(s.functional, V)});
   return r;
 }

@@ -18,6 +18,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "flexarm/config/arm_keys.hpp"
 #include "flexarm/error.hpp"
 #include "flexarm/models/arm/config.hpp"
 #include "flexarm/models/endo/config.hpp"
@@ -481,8 +482,8 @@ void read_model(const ModelParser& parser, const Section& top, const YAML::Node&
 
 void read_solver(const Section& top, Scenario& s)
 {
-  const Section solver = top.section(
-      "solver", {"t_end", "method", "rtol", "atol", "algebraic_atol", "max_order", "max_steps", "max_step"});
+  const Section solver = top.section("solver", {"t_end", "method", "rtol", "atol", "algebraic_atol", "max_order",
+                                                "max_steps", "max_step", "max_events"});
   auto& sim = s.simulation;
   const std::string method = solver.choice("method", "auto", {"auto", "ida", "exact"});
   sim.method = method == "exact" ? Method::exact : method == "ida" ? Method::ida : Method::automatic;
@@ -504,6 +505,53 @@ void read_solver(const Section& top, Scenario& s)
   sim.ida.max_order = int(solver.integer("max_order", 5, 1, 5));
   sim.ida.max_steps = solver.integer("max_steps", 100000, 1, 1000000000);
   sim.ida.max_step = solver.real("max_step", 0.0, non_negative, ">= 0 (0: no limit)");
+  sim.max_events = solver.integer("max_events", sim.max_events, 1, 1000000000);
+}
+
+/// contact.type, restitution, capture_velocity and surface: the contact's law, every model's
+/// (its own keys of `contact` its parser has read and checked).
+void read_contact(const Section& top, Scenario& s)
+{
+  std::vector<std::string> keys = with_contact_law({});
+  const YAML::Node node = Section::present(top.node("contact"));
+  if (node.IsMap())
+    for (const auto& kv : node) keys.push_back(kv.first.as<std::string>());
+  const Section contact = top.section("contact", keys);
+  dae::ContactLaw& law = s.simulation.contact;
+  law.unilateral = contact.choice("type", "bilateral", {"bilateral", "unilateral"}) == "unilateral";
+  if (!law.unilateral) {
+    for (const char* key : {"restitution", "capture_velocity", "surface"})
+      if (contact.has(key)) contact.fail(key, "applies to a contact that can open: set contact.type: unilateral");
+    return;
+  }
+  law.restitution = contact.real(
+      "restitution", 0.0, [](double e) { return e >= 0.0 && e <= 1.0; }, "in [0, 1]");
+  law.capture_velocity = contact.real("capture_velocity", dae::default_capture_velocity, non_negative, ">= 0 [m/s]");
+  if (contact.has("surface")) {
+    const Section surface = contact.section("surface", {"stiffness", "damping"});
+    law.surface.stiffness = surface.real("stiffness", std::nullopt, positive, "> 0 [N/m]");
+    law.surface.damping = surface.real("damping", 0.0, non_negative, ">= 0 [N s/m]");
+    if (contact.has("restitution"))
+      contact.fail("restitution", "applies to an impact on a rigid surface; a compliant surface (contact.surface) "
+                                  "loses energy by its damping");
+  }
+}
+
+/// initial.state, gap and approach_velocity.
+void read_initial(const Section& top, Scenario& s)
+{
+  const Section initial = top.section("initial", {"state", "gap", "approach_velocity"});
+  SimulationOptions& sim = s.simulation;
+  sim.start_at_equilibrium = initial.choice("state", "rest", {"rest", "equilibrium"}) == "equilibrium";
+  for (const char* key : {"gap", "approach_velocity"}) {
+    if (!initial.has(key)) continue;
+    if (!sim.contact.unilateral) initial.fail(key, "needs contact.type: unilateral (a bilateral contact cannot open)");
+    if (sim.start_at_equilibrium)
+      initial.fail(key, "initial.state: equilibrium starts with the tip on the surface; use initial.state: rest");
+  }
+  sim.initial_gap = initial.real(
+      "gap", 0.0, [](double g) { return g >= 0.0 && g <= 1e3; }, ">= 0 [m]");
+  sim.approach_velocity = initial.real("approach_velocity", 0.0, drive, drive_range);
 }
 
 /// output.field.stations given as a list of positions x [m]: each finite, each once.
@@ -722,8 +770,8 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
   read_model(parser, top, root, s);
   read_solver(top, s);
   read_output(top, path, s);
-  const Section initial = top.section("initial", {"state"});
-  s.simulation.start_at_equilibrium = initial.choice("state", "rest", {"rest", "equilibrium"}) == "equilibrium";
+  read_contact(top, s);
+  read_initial(top, s);
   read_disturbance(top, s);
   check_model_size(parser, reader, root, s);
   return s;

@@ -16,8 +16,8 @@ using Triplet = Eigen::Triplet<double>;
 using Sparse = Eigen::SparseMatrix<double>;
 
 ClosedLoopDae::ClosedLoopDae(const MechanicalSystem& system, const control::Controller& controller,
-                             const OutputFilter& filter)
-    : system_(system), controller_(controller), filter_(filter)
+                             const OutputFilter& filter, const ContactLaw& contact)
+    : system_(system), controller_(controller), filter_(filter), contact_(contact)
 {
   check_shapes();
   bind_by_name();
@@ -32,6 +32,47 @@ void ClosedLoopDae::check_shapes() const
   if (!(filter.bandwidth >= 0.0)) throw Error("ClosedLoopDae: the filter bandwidth must be >= 0");
   if (system.B.rows() != system.n_dofs() || Index(system.actuators.size()) != system.B.cols())
     throw Error("ClosedLoopDae: B must be n_dofs x n_actuators, one column per declared actuator");
+  if (contact_.unilateral && !(system.contact_row >= 0 && system.contact_row < system.n_constraints()))
+    throw ConfigError("contact.type: unilateral needs a contact row, and this model declares none");
+}
+
+void ClosedLoopDae::set_contact_mode(ContactMode mode)
+{
+  if (mode == ContactMode::open && !contact_.unilateral) throw Error("ClosedLoopDae: a bilateral contact cannot open");
+  mode_ = mode;
+  if (contact_.unilateral) values_y_ = mode == ContactMode::open ? values_y_open_ : values_y_closed_;
+}
+
+namespace {
+
+/// G_c x for the contact row c.
+double contact_row_times(const Sparse& G, Index c, const Eigen::Ref<const Eigen::VectorXd>& x)
+{
+  double sum = 0.0;
+  for (Index j = 0; j < G.outerSize(); ++j)
+    for (Sparse::InnerIterator it(G, j); it; ++it)
+      if (it.row() == c) sum += it.value() * x[it.col()];
+  return sum;
+}
+
+}  // namespace
+
+double ClosedLoopDae::gap(const ConstVector& y) const
+{
+  const Index c = system_.contact_row;
+  return c < 0 ? 0.0 : -contact_row_times(system_.G, c, y.segment(layout_.q(), layout_.n_q));
+}
+
+double ClosedLoopDae::approach_rate(const ConstVector& y) const
+{
+  const Index c = system_.contact_row;
+  return c < 0 ? 0.0 : contact_row_times(system_.G, c, y.segment(layout_.v(), layout_.n_q));
+}
+
+double ClosedLoopDae::contact_force(const ConstVector& y) const
+{
+  const Index c = system_.contact_row;
+  return c < 0 ? 0.0 : -y[layout_.lambda() + c];
 }
 
 void ClosedLoopDae::bind_by_name()
@@ -147,6 +188,13 @@ void ClosedLoopDae::residual(double t, const ConstVector& y, const ConstVector& 
       r[L.lambda() + Index(k)] -= S.motions[k]->value(t);
       r[L.mu() + Index(k)] -= S.motions[k]->rate(t);
     }
+  if (contact_by_law()) {  // open: λ_c = 0; a compliant surface: λ_c = −(k p + c ṗ), p = G_c q
+    const Index c = S.contact_row;
+    const double k = mode_ == ContactMode::open ? 0.0 : contact_.surface.stiffness;
+    const double d = mode_ == ContactMode::open ? 0.0 : contact_.surface.damping;
+    r[L.lambda() + c] = lambda[c] + k * r[L.lambda() + c] + d * r[L.mu() + c];
+    r[L.mu() + c] = mu[c];
+  }
 }
 
 Eigen::VectorXd ClosedLoopDae::differential_ids() const

@@ -125,6 +125,27 @@ std::vector<Triplet> reserved_controller_terms(const MechanicalSystem& system, c
   return reserved;
 }
 
+/// The contact row's entries of ∂F/∂y in a mode held by a law: λ_c + k G_c q + c G_c v = 0
+/// and μ_c = 0 (k = c = 0: open). `y` is the rigid closed mode's; the result replaces its
+/// λ_c and μ_c rows.
+std::vector<Triplet> contact_law_terms(const std::vector<Triplet>& y, const MechanicalSystem& system,
+                                       const StateLayout& L, double k, double c)
+{
+  const Index lc = L.lambda() + system.contact_row, mc = L.mu() + system.contact_row;
+  std::vector<Triplet> out;
+  for (const auto& e : y)
+    if (e.row() != lc && e.row() != mc) out.push_back(e);
+  out.emplace_back(lc, lc, 1.0);
+  out.emplace_back(mc, mc, 1.0);
+  for (Index j = 0; j < system.G.outerSize(); ++j)
+    for (Sparse::InnerIterator it(system.G, j); it; ++it)
+      if (it.row() == system.contact_row) {
+        out.emplace_back(lc, L.q() + j, k * it.value());
+        out.emplace_back(lc, L.v() + j, c * it.value());
+      }
+  return out;
+}
+
 }  // namespace
 
 void ClosedLoopDae::build_jacobian_pattern()
@@ -133,10 +154,26 @@ void ClosedLoopDae::build_jacobian_pattern()
   Terms constant;
   mechanics_terms(system_, L, constant);
   if (L.n_filter > 0) filter_terms(filter_.bandwidth, *filter_input_, L, constant);
-  const std::vector<Triplet> reserved = reserved_controller_terms(system_, L, command_of_actuator_);
-  fix_pattern(constant.y, constant.yp, reserved);
+  std::vector<Triplet> reserved = reserved_controller_terms(system_, L, command_of_actuator_);
+  if (!contact_.unilateral) {
+    fix_pattern(constant.y, constant.yp, reserved);
+    index_controller_slots();
+    return;
+  }
+  // One pattern for every mode: the union of their entries.
+  const std::vector<Triplet> open = contact_law_terms(constant.y, system_, L, 0.0, 0.0);
+  const std::vector<Triplet> closed =
+      contact_.surface.rigid()
+          ? constant.y
+          : contact_law_terms(constant.y, system_, L, contact_.surface.stiffness, contact_.surface.damping);
+  for (const auto* mode : std::initializer_list<const std::vector<Triplet>*>{&open, &closed, &constant.y})
+    for (const auto& e : *mode) reserved.emplace_back(e.row(), e.col(), 0.0);
+  fix_pattern(closed, constant.yp, reserved);
+  values_y_closed_ = values_y_;
+  values_y_open_ = on_pattern(structure_, open);
   index_controller_slots();
 }
+
 
 void ClosedLoopDae::fix_pattern(const std::vector<Triplet>& y, const std::vector<Triplet>& yp,
                                 const std::vector<Triplet>& reserved)

@@ -11,7 +11,6 @@
 #include <Eigen/SparseLU>
 
 #include "flexarm/error.hpp"
-#include "triplets.hpp"
 
 namespace flexarm::dae {
 
@@ -96,7 +95,11 @@ void ClosedLoopDae::make_consistent(double t, Vector y, Vector yp) const
           if (e >= 0 && z >= 0 && it.value() != 0.0) tr.emplace_back(e, z, it.value());
         }
     }
-    append(tr, system_.G, n + ns + nu, 0);
+    const Index law_row = contact_by_law() ? system_.contact_row : -1;  // λ_c by the contact's law
+    for (Index j = 0; j < system_.G.outerSize(); ++j)
+      for (Sparse::InnerIterator it(system_.G, j); it; ++it)
+        if (it.row() != law_row) tr.emplace_back(n + ns + nu + it.row(), j, it.value());
+    if (law_row >= 0) tr.emplace_back(n + ns + nu + law_row, n + ns + nu + law_row, 1.0);
     Sparse A(nz, nz);
     A.setFromTriplets(tr.begin(), tr.end());
     residual(t, y, yp, r);
@@ -105,6 +108,7 @@ void ClosedLoopDae::make_consistent(double t, Vector y, Vector yp) const
     f.tail(nc) = system_.G * yp.segment(L.v(), n);
     for (std::size_t k = 0; k < system_.motions.size(); ++k)  // G v̇ = g̈(t)
       if (system_.motions[k]) f[n + ns + nu + Index(k)] -= system_.motions[k]->acceleration(t);
+    if (law_row >= 0) f[n + ns + nu + law_row] = r[L.lambda() + law_row];
 
     ScaledLu lu(std::move(A), t, "consistent initial conditions");
     const Eigen::VectorXd dz = lu.solve(f);

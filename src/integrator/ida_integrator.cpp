@@ -51,6 +51,9 @@ struct IdaIntegrator::Impl {
   std::string last_message;
   std::exception_ptr pending;
   IdaStats before_restart;  // IDAReInit zeroes IDA's counters; runs report the totals
+  // The event function is known to be >= 0 up to t_checked (phi_checked there), if checked.
+  bool checked = false;
+  double t_checked = 0.0, phi_checked = 0.0;
 
   IdaStats counters() const
   {
@@ -147,6 +150,57 @@ struct IdaIntegrator::Impl {
                              "): an input is far out of the range the model can be integrated in");
   }
 
+  /// The interpolated state at t within the last step, into (yi, ypi).
+  void interpolate(double t_at, Eigen::VectorXd& yi, Eigen::VectorXd& ypi) const
+  {
+    yi.resize(y.size());
+    ypi.resize(y.size());
+    N_Vector out = N_VMake_Serial(sunindextype(yi.size()), yi.data(), ctx.get());
+    N_Vector out_p = N_VMake_Serial(sunindextype(ypi.size()), ypi.data(), ctx.get());
+    const NVectorPtr hold(out), hold_p(out_p);
+    check(IDAGetDky(mem.get(), t_at, 0, out), "IDAGetDky");
+    check(IDAGetDky(mem.get(), t_at, 1, out_p), "IDAGetDky");
+  }
+
+  /// Checks the event function on (t_checked, b], b within the last step (at its end `at_end`:
+  /// the step's own solution). Returns the event's time, the state there in y_out/yp_out, or
+  /// NaN (then t_checked = b).
+  double check_event(double b, bool at_end, const IdaIntegrator::EventFunction& event)
+  {
+    Eigen::VectorXd yb, ypb;
+    if (at_end) {
+      yb = y;
+      ypb = yp;
+    } else {
+      interpolate(b, yb, ypb);
+    }
+    const double phi_b = event(b, yb, ypb);
+    if (!(phi_b < 0.0) || !(phi_checked >= 0.0)) {
+      t_checked = b;
+      phi_checked = phi_b;
+      return std::numeric_limits<double>::quiet_NaN();
+    }
+    // Bisection: φ >= 0 at lo, < 0 at hi (φ may jump, so no secant).
+    double lo = t_checked, hi = b;
+    Eigen::VectorXd ym, ypm;
+    for (int i = 0; i < 200 && hi - lo > 4.0 * std::numeric_limits<double>::epsilon() * std::abs(hi); ++i) {
+      const double mid = 0.5 * (lo + hi);
+      if (mid <= lo || mid >= hi) break;
+      interpolate(mid, ym, ypm);
+      if (event(mid, ym, ypm) < 0.0) {
+        hi = mid;
+        yb = ym;
+        ypb = ypm;
+      } else {
+        lo = mid;
+      }
+    }
+    y_out = yb;
+    yp_out = ypb;
+    t_checked = hi;
+    return hi;
+  }
+
   void copy_pattern(SUNMatrix J) const
   {
     const auto& p = problem->jacobian_pattern();
@@ -164,6 +218,7 @@ IdaIntegrator::IdaIntegrator(const dae::ResidualProblem& problem, const IdaOptio
   Impl& s = *impl_;
   s.problem = &problem;
   s.t = t0;
+  s.t_checked = t0;
   const auto n = static_cast<sunindextype>(problem.size());
   if (y0.size() != n || yp0.size() != n) throw Error("IdaIntegrator: y0 and yp0 must have the problem's size");
 
@@ -233,7 +288,18 @@ void IdaIntegrator::set_stop_time(double t_stop)
 
 double IdaIntegrator::advance_to(double t_out)
 {
+  const std::optional<double> none = advance_to_event(t_out, nullptr);
+  (void)none;
+  return t_out;
+}
+
+std::optional<double> IdaIntegrator::advance_to_event(double t_out, const EventFunction& event)
+{
   Impl& s = *impl_;
+  if (event && !s.checked) {  // y_out is the state at t_checked (the start, or the last output)
+    s.phi_checked = event(s.t_checked, s.y_out, s.yp_out);
+    s.checked = true;
+  }
   void* mem = s.mem.get();
   if (t_out > s.t_stop) throw Error("IdaIntegrator::advance_to: t_out is past the stop time");
   sunrealtype tn = 0;
@@ -255,6 +321,10 @@ double IdaIntegrator::advance_to(double t_out)
     const double remaining = s.t_stop - tn;
     const bool halve = std::isfinite(remaining) && h < remaining && remaining < 2 * h;
     s.check(IDASetStopTime(mem, halve ? tn + 0.5 * remaining : s.t_stop), "IDASetStopTime");
+    if (event && s.t_checked < tn) {  // the rest of the last step, before it is left
+      const double t_event = s.check_event(tn, true, event);
+      if (!std::isnan(t_event)) return t_event;
+    }
     s.last_message.clear();
     s.t = tn;
     const int flag = IDASolve(mem, t_out, &tn, s.ny.get(), s.nyp.get(), IDA_ONE_STEP);
@@ -264,17 +334,19 @@ double IdaIntegrator::advance_to(double t_out)
     if (flag == IDA_ILL_INPUT) s.explain_first_step();
     s.check(flag, "IDASolve");
   }
+  if (event && s.t_checked < t_out) {
+    const double t_event = s.check_event(t_out, tn == t_out, event);
+    if (!std::isnan(t_event)) return t_event;
+  }
   if (tn == t_out) {
     s.y_out = s.y;
     s.yp_out = s.yp;
   } else {  // interpolate within the last step
-    N_Vector out = N_VMake_Serial(sunindextype(s.y_out.size()), s.y_out.data(), s.ctx.get());
-    N_Vector out_p = N_VMake_Serial(sunindextype(s.yp_out.size()), s.yp_out.data(), s.ctx.get());
-    const NVectorPtr hold(out), hold_p(out_p);
-    s.check(IDAGetDky(mem, t_out, 0, out), "IDAGetDky");
-    s.check(IDAGetDky(mem, t_out, 1, out_p), "IDAGetDky");
+    s.interpolate(t_out, s.y_out, s.yp_out);
   }
-  return t_out;
+  if (!event) s.checked = false;
+  s.t_checked = std::max(s.t_checked, t_out);
+  return std::nullopt;
 }
 
 void IdaIntegrator::restart(double t, const Eigen::VectorXd& y, const Eigen::VectorXd& yp, double initial_step)
@@ -285,6 +357,8 @@ void IdaIntegrator::restart(double t, const Eigen::VectorXd& y, const Eigen::Vec
   s.y_out = y;
   s.yp_out = yp;
   s.t = t;
+  s.t_checked = t;
+  s.checked = false;
   s.before_restart = s.counters();
   s.check(IDAReInit(s.mem.get(), t, s.ny.get(), s.nyp.get()), "IDAReInit");
   // IDA's own first-step heuristic weighs ẏ by 1/atol where a component is near zero, which

@@ -324,8 +324,11 @@ CsvWriter::~CsvWriter()
   if (!temporary_.empty()) ::unlink(temporary_.c_str());
 }
 
-void CsvWriter::write(const std::vector<double>& row)
+void CsvWriter::write(const std::vector<double>& row) { write(row, row.size(), {}); }
+
+void CsvWriter::write(const std::vector<double>& row, std::size_t label_column, const std::string& label)
 {
+  if (label.find_first_of(",\"\r\n") != std::string::npos) throw Error("CsvWriter: a label must be a plain word");
   if (row.size() != columns_.size())
     throw Error("CsvWriter: a row has " + std::to_string(row.size()) + " values for " +
                 std::to_string(columns_.size()) + " columns");
@@ -334,8 +337,14 @@ void CsvWriter::write(const std::vector<double>& row)
   // times faster than printf's %.17g, which dominated long runs.
   char number[32];
   for (std::size_t i = 0; i < row.size(); ++i) {
+    const char separator = i + 1 < row.size() ? ',' : '\n';
+    if (i == label_column) {
+      buffer_ += label;
+      buffer_ += separator;
+      continue;
+    }
     char* end = std::to_chars(number, number + sizeof number - 1, row[i]).ptr;
-    *end++ = i + 1 < row.size() ? ',' : '\n';
+    *end++ = separator;
     buffer_.append(number, std::size_t(end - number));
   }
   ++buffered_rows_;

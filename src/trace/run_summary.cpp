@@ -23,6 +23,9 @@ SummaryAccumulator::SummaryAccumulator(const std::vector<std::string>& columns, 
   position_ = find("constraint_residual");
   velocity_ = find("velocity_residual");
   lyapunov_ = find("lyapunov");
+  gap_ = find("gap");
+  contact_ = find("contact");
+  s_.contact.unilateral = gap_ != none && contact_ != none;
   s_.has_lyapunov = lyapunov_ != none;
   for (const auto& name : peak_columns) {
     const std::size_t i = find(name);
@@ -84,8 +87,29 @@ void SummaryAccumulator::add(const std::vector<double>& row)
     if (s_.rows > 0) s_.peak_lyapunov_increase = std::max(s_.peak_lyapunov_increase, v - min_v_);
     min_v_ = std::min(min_v_, v);
   }
+  if (gap_ != none) s_.contact.max_penetration = std::max(s_.contact.max_penetration, -row[gap_]);
+  if (contact_ != none) s_.contact.open_at_end = row[contact_] == 0.0;
   s_.t_end = t;
   ++s_.rows;
+}
+
+void SummaryAccumulator::add(const dae::ContactEvent& event)
+{
+  ContactSummary& c = s_.contact;
+  c.unilateral = true;
+  switch (event.kind) {
+    case dae::ContactEventKind::capture: ++c.captures; [[fallthrough]];
+    case dae::ContactEventKind::impact:
+      ++c.impacts;
+      c.max_impact_velocity = std::max(c.max_impact_velocity, event.velocity_before);
+      break;
+    case dae::ContactEventKind::release:
+      ++c.releases;
+      if (std::isnan(c.first_release)) c.first_release = event.t;
+      c.last_release = event.t;
+      break;
+    case dae::ContactEventKind::close: ++c.closes; break;
+  }
 }
 
 RunSummary SummaryAccumulator::finish(const integrator::IdaStats& stats, double wall_seconds) const

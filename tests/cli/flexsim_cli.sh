@@ -233,6 +233,12 @@ assert all(len(p) == 2 and p[1] >= 0 for p in e) and all(a[1] <= b[1] for a, b i
 assert abs(e[-1][1] - 28975.53) < 0.01 and d["spectral_abscissa"] == max(p[0] for p in e), d
 PY
 for cfg in "$root"/data/*/*.yaml; do
+  if grep -q "type: unilateral" "$cfg"; then  # the continuum holds the tip on the surface: refused, naming the key
+    "$flexsim" reference "$cfg" --frequency 6000 --set solver.t_end=0.2 -q -o "$work/each.csv" 2>"$work/stderr"
+    [[ $? -eq 2 && "$(cat "$work/stderr")" == *"contact.type: unilateral"* ]] && pass ||
+      fail "reference on the unilateral $cfg: $(cat "$work/stderr")"
+    continue
+  fi
   "$flexsim" reference "$cfg" --frequency 6000 --set solver.t_end=0.2 -q -o "$work/each.csv" 2>"$work/stderr" &&
     pass || fail "reference on $cfg: $(cat "$work/stderr")"
 done

@@ -34,6 +34,11 @@ struct ReferenceRequest {
 int reference(const ReferenceRequest& r)
 {
   const flexarm::config::Scenario sc = load_config(r.input);
+  // The continuum is solved in the Laplace domain with the tip held on the surface.
+  if (sc.simulation.contact.unilateral)
+    throw flexarm::ConfigError(printable(sc.source) +
+                               ": contact.type: unilateral: the continuum reference holds the tip on the surface "
+                               "(a linear, bilateral contact); compare with --set contact.type=bilateral");
   flexarm::trace::OutputTarget target;
   if (r.output) {
     target = flexarm::trace::check_output(*r.output, {r.input.config}, "-o", "the reference");

@@ -113,7 +113,8 @@ int run(const RunRequest& r)
   std::optional<flexarm::trace::OutputTarget> field_sidecar;
   if (field_out) field_sidecar = sidecar_target(*field_out, {config});
   if (sc.size) announce_setup(flexarm::check_resources(*sc.size, sc.simulation));
-  const BuiltModel model = sc.spec->build();
+  BuiltModel model = sc.spec->build();
+  flexarm::add_contact_columns(model, sc.simulation.contact);
   check_method(sc, model);
   flexarm::RunEstimate estimate = flexarm::check_resources(model, sc.simulation);
   if (!sc.size) announce_setup(estimate);
@@ -124,9 +125,16 @@ int run(const RunRequest& r)
         flexarm::field_stations(model, sc.field.station_count, sc.field.stations, sc.field.stations_location);
     field.stride = sc.field.stride;
   }
+  const std::optional<flexarm::trace::OutputTarget> events_out = events_target(sc, config, target, field_out);
   OutputFile trace(target, flexarm::trace::header(model.columns));
-  std::unique_ptr<OutputFile> field_file;
+  std::unique_ptr<OutputFile> field_file, events_file;
   std::vector<OutputFile*> outputs{&trace};
+  if (events_out) {
+    events_file = std::make_unique<OutputFile>(*events_out,
+                                               std::vector<std::string>{"t", "event", "normal_velocity_before",
+                                                                        "normal_velocity_after", "impulse", "contact"});
+    outputs.push_back(events_file.get());
+  }
   if (field_out) {
     std::vector<std::string> columns{"t", "x"};
     for (const auto& q : model.field_quantities) columns.push_back(q.name);
@@ -150,8 +158,15 @@ int run(const RunRequest& r)
               stop_if_asked();
               progress.update(row[0]);
             },
-            field);
+            field,
+            [&](const flexarm::dae::ContactEvent& e) {
+              if (!events_file) return;
+              const double closed = e.mode_after == flexarm::dae::ContactMode::closed ? 1.0 : 0.0;
+              events_file->write({e.t, 0.0, e.velocity_before, e.velocity_after, e.impulse, closed}, 1,
+                                 flexarm::dae::event_name(e.kind));
+            });
         progress.clear();
+        if (events_file) events_file->commit();
         if (field_file) field_file->commit();
         trace.commit();
       },
@@ -164,13 +179,16 @@ int run(const RunRequest& r)
   warn_if_out_of_range(summary);
   std::optional<FieldShown> field_shown;
   if (field_file) field_shown = FieldShown{field_out->path, field.stations.size(), field.stride};
-  const Json summary_object = summary_json(sc, model, target.path, summary, field_shown);
+  const std::optional<std::string> events_shown = events_out ? std::optional<std::string>(events_out->path)
+                                                             : std::nullopt;
+  const Json summary_object = summary_json(sc, model, target.path, summary, field_shown, events_shown);
   write_sidecars(r, sc, model, summary, summary_object, target, trace_sidecar, field_out, field_sidecar);
   if (r.format == "json") {
     print_json(summary_object);
   } else if (!r.quiet) {
     if (field_shown) field_shown->file = printable(field_shown->file);
-    print_summary(sc, model, printable(target.path), summary, field_shown);
+    print_summary(sc, model, printable(target.path), summary, field_shown,
+                  events_shown ? std::optional<std::string>(printable(*events_shown)) : std::nullopt);
   }
   const int stdout_code = finish_stdout(0);
   if (stdout_code != 0)

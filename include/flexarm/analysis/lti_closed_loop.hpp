@@ -6,6 +6,7 @@
 
 #include "flexarm/control/controller.hpp"
 #include "flexarm/dae/closed_loop_dae.hpp"
+#include "flexarm/dae/contact.hpp"
 #include "flexarm/dae/mechanical_system.hpp"
 
 namespace flexarm::analysis {
@@ -73,6 +74,14 @@ struct LtiClosedLoop {
   Eigen::MatrixXd u_by_z, u_by_d;
   Multipliers multipliers;
   Instrument instrument;
+  /// Where the system's contact row is held by a law instead of by the loop (an open contact,
+  /// a compliant surface: linearize's contact overload): that row of the system's G, and its
+  /// multiplier λ_c = by_q q + by_v v. The loop's own multipliers are the other rows, in
+  /// order. row < 0: the loop holds every row.
+  struct LawRow {
+    Eigen::Index row = -1;
+    Eigen::RowVectorXd by_q, by_v;
+  } law_row;
 
   /// Mechanical states, 2r + nw.
   [[nodiscard]] Eigen::Index n_mechanics() const { return 2 * r + nw; }
@@ -89,6 +98,21 @@ struct LtiClosedLoop {
 /// eigensolver fails.
 [[nodiscard]] LtiClosedLoop linearize(const dae::MechanicalSystem& system, const control::Controller& controller,
                                       const dae::OutputFilter& filter = {});
+
+/// The closed loop of `system` under `controller` in a mode of its unilateral contact `law`:
+/// closed on a rigid surface, linearize(system, controller, filter); open, the loop without
+/// the contact row (λ_c = 0); closed on a compliant surface, without the row and with the
+/// surface's spring and damper k G_cᵀG_c, c G_cᵀG_c (λ_c = −k G_c q − c G_c v). Readings of
+/// λ_c read that law instead. The loop's to_dae writes the system's whole layout.
+[[nodiscard]] LtiClosedLoop linearize(const dae::MechanicalSystem& system, const control::Controller& controller,
+                                      const dae::OutputFilter& filter, const dae::ContactLaw& law,
+                                      dae::ContactMode mode);
+
+/// The state z of `loop` (not driven by a motion) at the DAE's coordinates q and velocities
+/// v, the nearest in the mass norm (exact where q and v satisfy the loop's constraints), the
+/// instrument's two states `filter` (s, ṡ) where it has one.
+[[nodiscard]] Eigen::VectorXd coordinates(const LtiClosedLoop& loop, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                                          const Eigen::Vector2d& filter);
 
 /// The closed loop at z under disturbance d.
 [[nodiscard]] LtiClosedLoop::State state(const LtiClosedLoop& loop, const Eigen::VectorXd& z, const Eigen::VectorXd& d);

@@ -16,6 +16,14 @@ struct ArmModel;
 
 namespace flexarm::config {
 
+/// The keys of `contact` every model takes besides its own: the contact's law, read by
+/// config::load_scenario for every model (docs/config.md).
+[[nodiscard]] inline std::vector<std::string> with_contact_law(std::vector<std::string> keys)
+{
+  for (const char* key : {"type", "restitution", "capture_velocity", "surface"}) keys.emplace_back(key);
+  return keys;
+}
+
 /// `arm.length` [m], > 0 and within [1e-6, 1e6] (the element matrices scale like powers of l/N
 /// up to the fourth: outside this range they overflow or underflow).
 [[nodiscard]] double read_arm_length(const Section& arm);

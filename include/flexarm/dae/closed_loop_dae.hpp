@@ -5,8 +5,9 @@
 
 #include <Eigen/SparseCore>
 
-#include "flexarm/dae/output_filter.hpp"
 #include "flexarm/control/controller.hpp"
+#include "flexarm/dae/contact.hpp"
+#include "flexarm/dae/output_filter.hpp"
 #include "flexarm/dae/mechanical_system.hpp"
 #include "flexarm/dae/residual_problem.hpp"
 
@@ -46,13 +47,21 @@ struct StateLayout {
 /// free of the aliasing a filter applied to sampled output would suffer. Both constraint levels are
 /// enforced exactly at every step: no drift, no penalty, no Baumgarte parameters. λ, μ and u
 /// are algebraic. d is an input disturbance held constant per integration interval.
+///
+/// A unilateral contact (ContactLaw) switches the contact row c between modes, the size and
+/// the Jacobian's pattern staying the same (so KLU's symbolic factorisation survives a
+/// switch): closed on a rigid surface, the rows above; open, λ_c = 0 and μ_c = 0; closed on a
+/// compliant surface, λ_c + k G_c q + c G_c v = 0 and μ_c = 0 (the surface's push k p + c ṗ,
+/// p = G_c q the penetration).
 
 class ClosedLoopDae final : public ResidualProblem {
  public:
   /// Binds the controller's readings and actuators (and the filter's reading) to the
   /// system's by name; a name the system does not declare throws ConfigError. Both
   /// references must outlive the DAE.
-  ClosedLoopDae(const MechanicalSystem& system, const control::Controller& controller, const OutputFilter& filter = {});
+  /// A unilateral `contact` needs the system's contact row (MechanicalSystem::contact_row).
+  ClosedLoopDae(const MechanicalSystem& system, const control::Controller& controller, const OutputFilter& filter = {},
+                const ContactLaw& contact = {});
 
   /// The filtered channel at y (0 without a filter).
   [[nodiscard]] double filtered(const ConstVector& y) const { return layout_.n_filter > 0 ? y[layout_.s()] : 0.0; }
@@ -61,6 +70,17 @@ class ClosedLoopDae final : public ResidualProblem {
   [[nodiscard]] const MechanicalSystem& system() const { return system_; }
   [[nodiscard]] const control::Controller& controller() const { return controller_; }
   [[nodiscard]] const OutputFilter& filter() const { return filter_; }
+  [[nodiscard]] const ContactLaw& contact_law() const { return contact_; }
+
+  /// The contact's mode (always closed for a bilateral contact); set it only between
+  /// intervals, then make the state consistent.
+  void set_contact_mode(ContactMode mode);
+  [[nodiscard]] ContactMode contact_mode() const { return mode_; }
+  /// The gap −G_c q [m] (< 0: a penetration), the tip's speed toward the surface G_c v
+  /// [m/s] and the contact force −λ_c [N]; 0 where the system has no contact row.
+  [[nodiscard]] double gap(const ConstVector& y) const;
+  [[nodiscard]] double approach_rate(const ConstVector& y) const;
+  [[nodiscard]] double contact_force(const ConstVector& y) const;
 
   /// Disturbance added to the commands until the next call, one entry per system actuator
   /// (set it only between intervals).
@@ -101,6 +121,13 @@ class ClosedLoopDae final : public ResidualProblem {
   void jacobian_parts(double t, const ConstVector& y, const ConstVector& yp, Eigen::SparseMatrix<double>& dF_dy,
                       Eigen::SparseMatrix<double>& dF_dyp) const;
 
+  /// The contact row's λ and μ rows where the mode holds them by a law (open, or a compliant
+  /// surface's push) instead of G_c q = G_c v = 0.
+  [[nodiscard]] bool contact_by_law() const
+  {
+    return contact_.unilateral && (mode_ == ContactMode::open || !contact_.surface.rigid());
+  }
+
  private:
   struct Entry {  ///< a slot in the value array and how a channel reading moves it
     std::int64_t slot;
@@ -128,6 +155,8 @@ class ClosedLoopDae final : public ResidualProblem {
   const MechanicalSystem& system_;
   const control::Controller& controller_;
   OutputFilter filter_;
+  ContactLaw contact_;
+  ContactMode mode_ = ContactMode::closed;
   const Functional* filter_input_ = nullptr;
   StateLayout layout_;
   std::vector<Eigen::Index> readings_;             ///< bound: controller reading j is system reading readings_[j]
@@ -139,8 +168,10 @@ class ClosedLoopDae final : public ResidualProblem {
   mutable control::Linearization lin_;
   JacobianPattern pattern_;
   Eigen::SparseMatrix<double> structure_;  ///< pattern_ as a matrix, values unused
-  std::vector<double> values_y_;           ///< constant part of ∂F/∂y
-  std::vector<double> values_yp_;          ///< constant part of ∂F/∂ẏ
+  std::vector<double> values_y_;           ///< constant part of ∂F/∂y, in the current contact mode
+  std::vector<double> values_y_closed_;    ///< that part in each mode of a unilateral contact
+  std::vector<double> values_y_open_;
+  std::vector<double> values_yp_;  ///< constant part of ∂F/∂ẏ
   /// Controller rows (u rows, then x rows): per bound reading and per state, the slots they touch.
   std::vector<std::vector<std::vector<Entry>>> reading_entries_;
   std::vector<std::vector<std::int64_t>> state_slots_;

@@ -33,6 +33,13 @@ struct MechanicalSystem {
   std::vector<Reading> readings;    ///< what sensors (and traces) can read
   /// Empty, or one per constraint row: g_k(t) of that row (nullptr: g_k = 0).
   std::vector<MotionPtr> motions;
+  /// The row of G that holds the tip on the surface (its multiplier is minus the contact
+  /// force), −1: none. A unilateral contact (dae/contact.hpp) opens and closes this row.
+  Eigen::Index contact_row = -1;
+  /// A coordinate whose unit change moves the arm rigidly, undeformed, toward the surface
+  /// with no other constraint row involved (a free motor, else a free slider), −1: none. An
+  /// initial gap or approach velocity is set on it.
+  Eigen::Index approach_coordinate = -1;
 
   /// True when some constraint row follows a motion (G q = g(t) with g not all zero); a
   /// locked coordinate (g ≡ 0) is not one.

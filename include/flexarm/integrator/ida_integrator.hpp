@@ -1,6 +1,8 @@
 #pragma once
 /// @file SUNDIALS IDA (variable-order BDF) behind a SUNDIALS-free facade.
+#include <functional>
 #include <memory>
+#include <optional>
 
 #include <Eigen/Core>
 
@@ -49,6 +51,15 @@ class IdaIntegrator {
   /// Advances to t_out ≤ the stop time, interpolating within the last step, and returns t_out.
   /// y() and yp() then hold the state at t_out.
   double advance_to(double t_out);
+  /// A function of the state whose change of sign from >= 0 to < 0 is an event.
+  using EventFunction = std::function<double(double t, const Eigen::VectorXd& y, const Eigen::VectorXd& yp)>;
+  /// advance_to, stopping early at the first time t_e <= t_out at which `event` becomes < 0,
+  /// located by bisection on IDA's interpolant to the round-off of t (the first point where
+  /// it is < 0). Returns t_e, or none where it reached t_out without one; y() and yp() hold
+  /// the state there. `event` is checked at the end of every internal step and at t_out: a
+  /// sign change back and forth within one step goes unseen. After an event the caller
+  /// restarts the integrator.
+  std::optional<double> advance_to_event(double t_out, const EventFunction& event);
   /// Restarts from a new consistent state (after a breakpoint), trying `initial_step` first.
   void restart(double t, const Eigen::VectorXd& y, const Eigen::VectorXd& yp, double initial_step);
 

@@ -66,6 +66,9 @@ class CsvWriter {
 
   /// One row, a value per column (shortest exact form).
   void write(const std::vector<double>& row);
+  /// One row whose column `label_column` is the word `label` (no comma, quote or line break;
+  /// its entry in `row` is not written), the others numbers.
+  void write(const std::vector<double>& row, std::size_t label_column, const std::string& label);
   [[nodiscard]] const std::vector<std::string>& columns() const { return columns_; }
   /// Flushes, fsyncs and renames the trace onto its target (a stream: flushes); throws
   /// WriteError on failure (the temporary file is then still there for keep_partial()).

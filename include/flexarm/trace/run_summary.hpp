@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "flexarm/dae/contact.hpp"
 #include "flexarm/integrator/ida_integrator.hpp"
 
 namespace flexarm::trace {
@@ -24,6 +25,21 @@ struct RangeMeasure {
   /// The first row past linear_range_limit; NaN: none [s].
   double exceeded_from = std::numeric_limits<double>::quiet_NaN();
   [[nodiscard]] bool exceeded() const { return !(peak <= linear_range_limit); }
+};
+
+/// A unilateral contact's switches over a run (docs/trace.md).
+struct ContactSummary {
+  static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  bool unilateral = false;
+  long impacts = 0;                  ///< velocity jumps at a rigid surface (impact and capture events)
+  long releases = 0;                 ///< openings
+  long closes = 0;                   ///< closings without a jump (close events)
+  long captures = 0;                 ///< of the impacts, those the capture velocity closed
+  double first_release = nan;        ///< [s]
+  double last_release = nan;         ///< [s]
+  double max_impact_velocity = 0.0;  ///< the fastest approach at an impact [m/s]
+  double max_penetration = 0.0;      ///< max −gap over the rows (a compliant surface's) [m]
+  bool open_at_end = false;          ///< the contact is open at the last row
 };
 
 /// Columns are found by name in the trace header; a summary field whose column the model
@@ -63,6 +79,7 @@ struct RunSummary {
   std::string method_reason;  ///< why that method
   integrator::IdaStats stats;
   double wall_seconds = 0.0;
+  ContactSummary contact;
 };
 
 class SummaryAccumulator {
@@ -75,12 +92,15 @@ class SummaryAccumulator {
                      const std::vector<std::string>& peak_columns = {}, double arm_length = 0.0);
 
   void add(const std::vector<double>& row);
+  /// A switch of a unilateral contact (the summary then reports ContactSummary).
+  void add(const dae::ContactEvent& event);
   [[nodiscard]] RunSummary finish(const integrator::IdaStats& stats, double wall_seconds) const;
 
  private:
   static constexpr std::size_t none = std::size_t(-1);
   RunSummary s_;
-  std::size_t t_ = 0, force_ = none, filtered_ = none, position_ = none, velocity_ = none, lyapunov_ = none;
+  std::size_t t_ = 0, force_ = none, filtered_ = none, position_ = none, velocity_ = none, lyapunov_ = none,
+              gap_ = none, contact_ = none;
   std::vector<std::size_t> peak_index_;
   std::vector<std::pair<std::size_t, double>> range_;  ///< column and divisor of each s_.range
   double max_force_ = -std::numeric_limits<double>::infinity();

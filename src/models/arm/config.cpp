@@ -214,9 +214,9 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
                              commands + "it (" + actuator + "): use drive: actuated");
   };
   const std::vector<std::string> contact_keys{"desired_force", "desired_slider_position"};
-  const config::Section contact =
-      type == "none" ? top.section("contact", contact_keys)
-                     : top.required("contact", contact_keys, "contact.desired_force, the force to hold");
+  const config::Section contact = type == "none" ? top.section("contact", config::with_contact_law(contact_keys))
+                                                 : top.required("contact", config::with_contact_law(contact_keys),
+                                                                "contact.desired_force, the force to hold");
   const config::Section sensors =
       top.section("sensors", {"root_moment", "gauge_position", "cancellation", "force_filter_bandwidth"});
   spec->force_filter_bandwidth = sensors.real("force_filter_bandwidth", 200.0, positive, "> 0");

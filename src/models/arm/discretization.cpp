@@ -187,6 +187,11 @@ void add_constraints(const ArmDescription& arm, const ArmDofMap& dofs, dae::Mech
   }
   sys.G = from_triplets(Eigen::Index(motions.size()), dofs.n_dofs(), g);
   if (motions.size() > 1) sys.motions = motions;
+  sys.contact_row = 0;
+  // The hub coordinates are absolute and the beam's relative to the hub, so a unit hub
+  // coordinate alone moves the arm rigidly: the motor where it is free, else the slider.
+  if (th >= 0 && arm.motor.drive.drive == Drive::actuated) sys.approach_coordinate = th;
+  else if (s >= 0 && arm.slider.drive.drive == Drive::actuated) sys.approach_coordinate = s;
 }
 
 /// The readings, in the order of the header's list.

@@ -44,7 +44,8 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
   s->discretization.motor = motor_hub.drive;
   a.tip_mass = top.required("tip_body", {"mass"}).real("mass", std::nullopt, non_negative, ">= 0");
 
-  const config::Section contact = top.section("contact", {"desired_force", "desired_slider_position"});
+  const config::Section contact =
+      top.section("contact", config::with_contact_law({"desired_force", "desired_slider_position"}));
   s->desired_force = contact.real("desired_force", 100.0, config::drive, config::drive_range);
   s->desired_slider_position = contact.real("desired_slider_position", 0.1, config::drive, config::drive_range);
 

@@ -32,7 +32,7 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
   s->arm.tip.com_offset = tip.real("com_offset", std::nullopt);
   s->arm.tip.contact_offset = tip.real("contact_offset", std::nullopt);
 
-  const config::Section contact = top.section("contact", {"desired_force"});
+  const config::Section contact = top.section("contact", config::with_contact_law({"desired_force"}));
   s->desired_force = contact.real("desired_force", 2.0, config::drive, config::drive_range);
 
   const config::Section ctl = top.required("controller", {"type", "kp", "kd", "ks", "allow_unproven_gains"});
