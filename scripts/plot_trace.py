@@ -6,7 +6,7 @@ Usage: plot_trace.py TRACE.csv [TRACE2.csv ...] [-o OUT.png] [--title TEXT] [--l
 Several traces are overlaid, each labelled by its file name (or --label). The panels follow the
 columns present: contact force, slider position, motor angle, hub commands and disturbances,
 root loads, tip torsion, tip deflection and slope (Morita et al. 2002 Figs. 2 and 3, Endo et al.
-Fig. 2(c)-(f), and any `model: arm` trace). EQ.json (`flexsim equilibrium CONFIG --format json`)
+Fig. 2(c)-(f), and any `model: arm` trace), and a unilateral contact's gap. EQ.json (`flexsim equilibrium CONFIG --format json`)
 adds the desired values as dotted lines. Uses Debian's python3-matplotlib (run it with
 /usr/bin/python3).
 """
@@ -38,6 +38,7 @@ PANELS = [
     ("tip torsion φ(L) [rad]", [("phi_tip", "φ(L)")], "phi_tip_d"),
     ("tip deflection w(L) [m]", [("w_tip", "w(L)")], "w_tip_d"),
     ("tip slope [rad]", [("rotation_tip", "rotation at the tip")], None),
+    ("gap to the surface [m]", [("gap", "gap (contact.type: unilateral)")], None),
 ]
 
 

@@ -307,3 +307,48 @@ TEST_CASE("A bilateral contact cannot start open, and a unilateral one needs a c
   const control::NoControl none;
   CHECK_THROWS_AS(dae::ClosedLoopDae(S, none, {}, rigid(0.0)), ConfigError);
 }
+
+TEST_CASE("The approach's switch times converge with N (exact) and with rtol (IDA, toward exact)", "[contact]")
+{
+  // data/morita2002/pds_approach.yaml to just past the first release: the first impact
+  // (t ≈ 0.1167 s) and the release that follows it about 1.86 ms later.
+  const std::string config = std::string(FLEXARM_DATA_DIR) + "/morita2002/pds_approach.yaml";
+  auto switches = [&](const std::vector<std::string>& sets) {
+    std::vector<std::string> all{"solver.t_end=0.125"};
+    all.insert(all.end(), sets.begin(), sets.end());
+    const config::Scenario sc = config::load_scenario(config, all);
+    models::BuiltModel model = sc.spec->build();
+    add_contact_columns(model, sc.simulation.contact);
+    std::vector<dae::ContactEvent> events;
+    (void)run_model(
+        model, sc.simulation, [](const std::vector<double>&) {}, FieldSink{},
+        [&](const dae::ContactEvent& e) { events.push_back(e); });
+    REQUIRE(events.size() >= 2);
+    CHECK(events[0].kind == ContactEventKind::impact);
+    CHECK(events[1].kind == ContactEventKind::release);
+    return std::pair{events[0].t, events[1].t};
+  };
+  // Exact, modal arm of 16 modes on N elements: the release's delay after the impact.
+  std::vector<double> delay;
+  for (const char* n : {"16", "32", "64", "128"}) {
+    const auto [impact, release] = switches({"solver.method=exact", std::string("discretization.elements=") + n});
+    delay.push_back(release - impact);
+  }
+  INFO("release delays at N = 16, 32, 64, 128: " << delay[0] << ", " << delay[1] << ", " << delay[2] << ", "
+                                                 << delay[3]);
+  CHECK(std::abs(delay[1] - delay[3]) < std::abs(delay[0] - delay[3]));
+  CHECK(std::abs(delay[2] - delay[3]) < std::abs(delay[1] - delay[3]));
+  CHECK(std::abs(delay[2] - delay[3]) < 1e-3 * delay[3]);
+  // IDA at N = 64 against exact: the error in both times falls with rtol.
+  const auto [impact, release] = switches({"solver.method=exact"});
+  double last = 1.0;
+  for (const char* rtol : {"1e-5", "1e-7", "1e-9"}) {
+    const auto [i, r] = switches({"solver.method=ida", std::string("solver.rtol=") + rtol, "solver.atol=1e-12"});
+    const double error = std::max(std::abs(i - impact), std::abs(r - release));
+    INFO("rtol " << rtol << ": impact " << i << " (exact " << impact << "), release " << r << " (exact " << release
+                 << ")");
+    CHECK(error < last);
+    last = error;
+  }
+  CHECK(last < 1e-7);
+}

@@ -93,10 +93,12 @@ std::optional<CrossingSearch::Crossing> CrossingSearch::first(double h) const
   const Index nf = cv_.rows(), n = modes_.values.size();
   const Eigen::VectorXcd& l = modes_.values;
   bound(h);
-  // Where the bound stops helping, visit points this close: there the terms move on by one
-  // multiplication each (the factor e^{λ·floor} is the same at every such step), and are
-  // recomputed from β every 64 steps so that the products' round-off stays below the margin.
-  const double floor = h / 4096.0;
+  // Where the bound stops helping, visit points this close: an eighth of a radian of the
+  // fastest mode (no term turns further between two points), or 1/4096 of the interval if
+  // that is longer. There the terms move on by one multiplication each (the factor
+  // e^{λ·floor} is the same at every such step), recomputed from β every 64 steps so that the
+  // products' round-off stays below the margin.
+  const double floor = n == 0 ? h : std::min(h, std::max(h / 4096.0, 0.125 / speed_[n - 1]));
   if (!(floor == floor_h_)) {
     floor_factor_ = (l * floor).array().exp().matrix();
     floor_h_ = floor;

@@ -550,7 +550,7 @@ void read_initial(const Section& top, Scenario& s)
       initial.fail(key, "initial.state: equilibrium starts with the tip on the surface; use initial.state: rest");
   }
   sim.initial_gap = initial.real(
-      "gap", 0.0, [](double g) { return g >= 0.0 && g <= 1e3; }, ">= 0 [m]");
+      "gap", 0.0, [](double g) { return g >= 0.0 && g <= 1e3; }, "in [0, 1000] [m]");
   sim.approach_velocity = initial.real("approach_velocity", 0.0, drive, drive_range);
 }
 

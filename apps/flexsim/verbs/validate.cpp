@@ -24,7 +24,8 @@ int validate(const ConfigInput& input)
   const std::string& config = input.config;
   const Scenario sc = load_config(input);
   // What run would refuse: an output name that would destroy a file, a run too large.
-  (void)field_target(sc, config, output_target(sc, config, std::nullopt));
+  const flexarm::trace::OutputTarget trace = output_target(sc, config, std::nullopt);
+  (void)events_target(sc, config, trace, field_target(sc, config, trace));
   if (sc.size) (void)flexarm::check_resources(*sc.size, sc.simulation);
   // Building the model checks what the types cannot (e.g. the static system is solvable).
   const BuiltModel model = sc.spec->build();
@@ -44,6 +45,18 @@ int validate(const ConfigInput& input)
   for (const flexarm::models::DerivedQuantity& d : sc.spec->derived)
     std::printf("    %s = %g%s%s (%s)%s%s\n", d.key.c_str(), d.value, d.unit.empty() ? "" : " ", d.unit.c_str(),
                 d.formula.c_str(), d.unused.empty() ? "" : "; not used: ", d.unused.c_str());
+  const flexarm::dae::ContactLaw& contact = sc.simulation.contact;
+  if (contact.unilateral) {
+    std::printf("  contact: unilateral, ");
+    if (contact.surface.rigid())
+      std::printf("rigid surface, restitution %g, capture below %g m/s", contact.restitution, contact.capture_velocity);
+    else std::printf("compliant surface %g N/m, %g N s/m", contact.surface.stiffness, contact.surface.damping);
+    std::printf("; starts %s",
+                sc.simulation.initial_gap != 0.0 || sc.simulation.approach_velocity != 0.0 ? "open" : "closed");
+    if (sc.simulation.initial_gap != 0.0) std::printf(", %g m from the surface", sc.simulation.initial_gap);
+    if (sc.simulation.approach_velocity != 0.0) std::printf(", approaching at %g m/s", sc.simulation.approach_velocity);
+    std::printf("; at most %ld switches (solver.max_events)\n", sc.simulation.max_events);
+  }
   if (sc.field.enabled)
     std::printf("  field: %ld rows (about %.3g MB of CSV), counted against output.max_rows with the trace's\n",
                 sc.field_rows, double(sc.field_rows) * double(2 + model.field_quantities.size()) * 24e-6);

@@ -14,14 +14,14 @@ namespace flexarm::analysis {
 
 /// Functions φ_j(z) = c_j z + c0_j of the state of `loop`, written mode by mode:
 /// φ_j(t + s) = p_j + Σ_k β_jk e^{λ_k s} with β_jk = (c_j V)_k α_k, α = V⁻¹(z(t) − z_p) and
-/// z_p = −A⁻¹f the equilibrium under the interval's constant forcing f. No crossing can hide
-/// between two points the search visits: from s it steps on by the largest Δ that the bound
-/// φ(s + Δ) ≥ φ_slow(s) − Σ_{fast} |β| − Δ Σ_{slow} |β λ| keeps positive (φ_slow the
-/// particular part and the slow modes' terms at s; the modes split at whichever |λ| gives the
-/// longest step), so a function far from 0 is passed in a few
-/// steps whatever its high modes do, and one near 0 is followed closely. The bracket found is
-/// refined by bisection to the round-off of t. Cost: O(n²) to start, O(n) per row and per
-/// point visited.
+/// z_p = −A⁻¹f the equilibrium under the interval's constant forcing f. From s the search
+/// steps on by the largest Δ that the bound φ(s + Δ) ≥ φ_slow(s) − Σ_{fast} |β| − Δ Σ_{slow}
+/// |β λ| keeps positive (φ_slow the particular part and the slow modes' terms at s; the modes
+/// split at whichever |λ| gives the longest step): no crossing hides in such a step, and a
+/// function far from 0 is passed in a few steps whatever its high modes do. Near 0, where the
+/// bound proves no step, it visits points an eighth of a radian of the fastest mode apart (or
+/// 1/4096 of the interval, if longer). The bracket found is refined by bisection to the
+/// round-off of t. Cost: O(n²) to start, O(n) per row and per point visited.
 class CrossingSearch {
  public:
   /// `by_z`: one row c_j per function over the loop's whole state (size()). Throws Error
