@@ -37,6 +37,8 @@ add_library(flexarm
   src/integrator/ida_integrator.cpp
   src/control/controller.cpp
   src/simulate.cpp
+  src/stepping/ida_stepper.cpp
+  src/stepping/exact_stepper.cpp
   src/trace/columns.cpp
   src/trace/linear_rows.cpp
   src/trace/csv_writer.cpp

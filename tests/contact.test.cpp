@@ -339,16 +339,17 @@ TEST_CASE("The approach's switch times converge with N (exact) and with rtol (ID
   CHECK(std::abs(delay[1] - delay[3]) < std::abs(delay[0] - delay[3]));
   CHECK(std::abs(delay[2] - delay[3]) < std::abs(delay[1] - delay[3]));
   CHECK(std::abs(delay[2] - delay[3]) < 1e-3 * delay[3]);
-  // IDA at N = 64 against exact: the error in both times falls with rtol.
+  // IDA at N = 64 against exact: the error in both times falls with rtol (measured: 4.1e-8 s
+  // at 1e-5, 5.5e-9 s at 1e-7, 5.2e-9 s at 1e-9, where it levels off).
   const auto [impact, release] = switches({"solver.method=exact"});
-  double last = 1.0;
+  std::vector<double> errors;
   for (const char* rtol : {"1e-5", "1e-7", "1e-9"}) {
     const auto [i, r] = switches({"solver.method=ida", std::string("solver.rtol=") + rtol, "solver.atol=1e-12"});
-    const double error = std::max(std::abs(i - impact), std::abs(r - release));
+    errors.push_back(std::max(std::abs(i - impact), std::abs(r - release)));
     INFO("rtol " << rtol << ": impact " << i << " (exact " << impact << "), release " << r << " (exact " << release
                  << ")");
-    CHECK(error < last);
-    last = error;
   }
-  CHECK(last < 1e-7);
+  CHECK(errors[1] < 0.5 * errors[0]);
+  CHECK(errors[2] <= errors[1] * (1.0 + 1e-3));
+  CHECK(errors[2] < 1e-7);
 }

@@ -1,0 +1,289 @@
+#include <cmath>
+#include <optional>
+#include <string>
+
+#include "flexarm/analysis/crossing_search.hpp"
+#include "flexarm/analysis/propagator.hpp"
+#include "flexarm/dae/contact_switch.hpp"
+#include "flexarm/simulate.hpp"
+#include "flexarm/trace/linear_rows.hpp"
+#include "stepper.hpp"
+
+namespace flexarm::stepping {
+
+namespace {
+
+/// z(t + h) = Φ(h) z + Γ(h)(1, d): the full output interval's propagator is computed once per
+/// contact mode, the partial ones at breakpoints and switches as they come. (y, ẏ) are formed
+/// only when asked for; rows of trace columns come straight from z (trace::LinearRows). A
+/// unilateral contact has one loop per mode (analysis::linearize's contact overload), its
+/// switches found between rows on that loop's modes (analysis::CrossingSearch) and its state
+/// carried across a switch through the DAE's coordinates (dae::ContactSwitch,
+/// analysis::coordinates).
+class ExactStepper final : public Stepper {
+ public:
+  /// `closed`: dae's closed loop (analysis::linearize of its system, controller, filter).
+  ExactStepper(dae::ClosedLoopDae& dae, const SimulationOptions& options, const std::vector<trace::Column>* columns,
+               analysis::LtiClosedLoop&& closed)
+      : dae_(dae), dt_(options.output_interval), columns_(columns)
+  {
+    input_.setZero(1 + dae.disturbance().size());
+    input_[0] = 1.0;
+    input_.tail(dae.disturbance().size()) = dae.disturbance();
+    if (!dae.contact_law().unilateral) {
+      current_ = build(dae::ContactMode::closed, std::move(closed));
+      z_ = options.start_at_equilibrium ? analysis::equilibrium(current_->loop, dae.disturbance())
+                                        : analysis::rest(current_->loop, dae.disturbance());
+      check();
+      return;
+    }
+    switch_.emplace(dae);
+    const dae::ContactMode first = starts_open(options) ? dae::ContactMode::open : dae::ContactMode::closed;
+    for (const dae::ContactMode mode : {dae::ContactMode::open, dae::ContactMode::closed}) {
+      dae.set_contact_mode(mode);  // LinearRows read the mode's columns (contact) as they are in it
+      // The closed loop given is the rigid surface's; a compliant one's has the surface's spring.
+      analysis::LtiClosedLoop loop =
+          mode == dae::ContactMode::closed && dae.contact_law().surface.rigid()
+              ? std::move(closed)
+              : analysis::linearize(dae.system(), dae.controller(), dae.filter(), dae.contact_law(), mode);
+      const double drift = analysis::roundoff_drift(loop, options.t_end);
+      if (drift > exact_drift_limit)
+        throw ExactUnavailable(formatted("the %s contact's loop would lose %.2g of the trace to round-off",
+                                         mode == dae::ContactMode::open ? "open" : "closed", drift));
+      modes_[index(mode)] = build(mode, std::move(loop));
+    }
+    dae.set_contact_mode(first);
+    current_ = modes_[index(first)];
+    Eigen::VectorXd y(dae.size()), yp(dae.size());
+    if (first == dae::ContactMode::open) {
+      switch_->open_start(dae, options.initial_gap, options.approach_velocity, y, yp);
+      z_ = from_dae(*current_, y);
+    } else {
+      z_ = options.start_at_equilibrium ? analysis::equilibrium(current_->loop, dae.disturbance())
+                                        : analysis::rest(current_->loop, dae.disturbance());
+    }
+    enter(*current_);
+    form();
+    y = y_;
+    yp = yp_;
+    const std::size_t before = initial_events.size();
+    switch_->settle(0.0, dae, y, yp, initial_events);
+    if (initial_events.size() > before) take(y);
+    check();
+  }
+  void begin_interval(double, double) override
+  {
+    input_.tail(dae_.disturbance().size()) = dae_.disturbance();  // z is continuous; u, λ follow d
+    enter(*current_);
+  }
+  bool advance_to(double t, bool whole_row_interval) override
+  {
+    Mode& m = *current_;
+    if (m.search) {
+      while (const auto crossing = m.search->first(t - t_)) {
+        const analysis::Propagator partial = analysis::propagator(m.loop, crossing->s);
+        const Eigen::VectorXd z = partial.phi * z_ + partial.gamma * input_;
+        // The gap crossing is a switch; the compliant surface's push is one only where the
+        // tip penetrates (dae::switching_value).
+        const Eigen::Vector3d c = m.contact_by_z * z + m.contact_constant;
+        t_ += crossing->s;
+        z_ = z;
+        formed_ = false;
+        check();
+        if (crossing->function == 0 || c[0] < 0.0) return true;
+        m.search->start(z_, dae_.disturbance(), m.search_constant);
+        whole_row_interval = false;
+      }
+    }
+    // Whole intervals are told, not inferred from t − t_: at t ~ 1e5 Δt that difference
+    // differs from Δt by more than round-off of Δt.
+    const double h = t - t_;
+    if (whole_row_interval) {
+      next_.noalias() = m.full.phi * z_;
+      next_.noalias() += m.full.gamma * input_;
+      z_.swap(next_);
+    } else if (std::abs(h - dt_) <= 1e-6 * dt_) {
+      // An interval within round-off of Δt (a row moved onto a breakpoint or t_end): the full
+      // step and a first-order correction, exact to ((h − Δt)·|A|)², far below round-off.
+      z_ = m.full.phi * z_ + m.full.gamma * input_;
+      analysis::nudge(m.loop, z_, h - dt_, dae_.disturbance());
+    } else if (h > 0.0) {
+      const auto partial = analysis::propagator(m.loop, h);
+      z_ = partial.phi * z_ + partial.gamma * input_;
+    }
+    if (m.search) {  // the modal state follows, resynchronised now and then against drift
+      if (++m.advances % 256 == 0) m.search->start(z_, dae_.disturbance(), m.search_constant);
+      else m.search->advance(whole_row_interval ? dt_ : h);
+    }
+    t_ = t;
+    formed_ = false;
+    check();
+    return false;
+  }
+  void switch_contact(std::vector<dae::ContactEvent>& events) override
+  {
+    form();
+    Eigen::VectorXd y = y_, yp = yp_;
+    switch_->apply(t_, dae_, y, yp, events);
+    take(y);
+  }
+  void contact_values(double& gap, double& force) const override
+  {
+    if (!current_->search) {
+      gap = 0.0;
+      force = 0.0;
+      return;
+    }
+    const Eigen::Vector3d c = current_->contact_by_z * z_ + current_->contact_constant;
+    gap = c[0];
+    force = c[2];
+  }
+  const Eigen::VectorXd& y() const override
+  {
+    form();
+    return y_;
+  }
+  const Eigen::VectorXd& yp() const override
+  {
+    form();
+    return yp_;
+  }
+  void row(const dae::ClosedLoopDae& dae, const std::vector<trace::Column>& columns, double t,
+           std::vector<double>& out) const override
+  {
+    if (current_->rows) current_->rows->evaluate(t, z_, out);
+    else Stepper::row(dae, columns, t, out);
+  }
+
+ private:
+  /// One contact mode's loop and what is computed from it once.
+  struct Mode {
+    dae::ContactMode mode = dae::ContactMode::closed;
+    analysis::LtiClosedLoop loop;
+    analysis::Propagator full;
+    std::optional<trace::LinearRows> rows;  // with the columns it was given
+    /// A unilateral contact's: gap, approach rate and force as c z + c₀ (c₀ at the current d),
+    /// and the switching functions the search follows (their constants likewise).
+    Eigen::Matrix<double, 3, Eigen::Dynamic> contact_by_z;
+    Eigen::Vector3d contact_constant = Eigen::Vector3d::Zero();
+    std::optional<analysis::CrossingSearch> search;
+    Eigen::VectorXd search_constant;
+    long advances = 0;
+  };
+  static std::size_t index(dae::ContactMode mode) { return mode == dae::ContactMode::open ? 1 : 0; }
+
+  /// The mode's propagator, rows and, for a unilateral contact, its switching functions
+  /// (closed: the force; open: the gap, and on a compliant surface its would-be push).
+  Mode* build(dae::ContactMode mode, analysis::LtiClosedLoop&& loop)
+  {
+    auto m = std::make_unique<Mode>();
+    m->mode = mode;
+    m->loop = std::move(loop);
+    m->full = analysis::propagator(m->loop, dt_);
+    if (columns_) m->rows.emplace(m->loop, dae_, *columns_);
+    if (dae_.contact_law().unilateral) {
+      const Eigen::Index n = m->loop.size();
+      m->contact_by_z.resize(3, n);
+      const Eigen::Vector3d at_zero = contact_at(m->loop, Eigen::VectorXd::Zero(n));
+      Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
+      for (Eigen::Index i = 0; i < n; ++i) {
+        e[i] = 1.0;
+        m->contact_by_z.col(i) = contact_at(m->loop, e) - at_zero;
+        e[i] = 0.0;
+      }
+      const dae::Surface& surface = dae_.contact_law().surface;
+      Eigen::MatrixXd functions(mode == dae::ContactMode::closed || surface.rigid() ? 1 : 2, n);
+      if (mode == dae::ContactMode::closed) {
+        functions.row(0) = m->contact_by_z.row(2);
+      } else {
+        functions.row(0) = m->contact_by_z.row(0);
+        if (functions.rows() > 1)
+          functions.row(1) = surface.stiffness * m->contact_by_z.row(0) - surface.damping * m->contact_by_z.row(1);
+      }
+      try {
+        m->search.emplace(m->loop, functions);
+      } catch (const Error& why) {
+        throw ExactUnavailable(std::string("the ") + (mode == dae::ContactMode::open ? "open" : "closed") +
+                               " contact's switches cannot be found on its modes: " + why.what());
+      }
+    }
+    Mode* raw = m.get();
+    owned_.push_back(std::move(m));
+    return raw;
+  }
+  /// Gap, approach rate and force at z of `loop` under the current disturbance.
+  Eigen::Vector3d contact_at(const analysis::LtiClosedLoop& loop, const Eigen::VectorXd& z) const
+  {
+    Eigen::VectorXd y, yp;
+    analysis::to_dae(loop, z, dae_.disturbance(), dae_.layout(), y, yp);
+    return {dae_.gap(y), dae_.approach_rate(y), dae_.contact_force(y)};
+  }
+  /// The mode becomes current under the current disturbance: its rows' constants, its
+  /// switching functions' and the search's start.
+  void enter(Mode& m)
+  {
+    current_ = &m;
+    if (m.rows) m.rows->update_disturbance();
+    formed_ = false;
+    if (!m.search) return;
+    m.contact_constant = contact_at(m.loop, Eigen::VectorXd::Zero(m.loop.size()));
+    const dae::Surface& surface = dae_.contact_law().surface;
+    m.search_constant.resize(m.mode == dae::ContactMode::closed || surface.rigid() ? 1 : 2);
+    if (m.mode == dae::ContactMode::closed) {
+      m.search_constant[0] = m.contact_constant[2] + dae::force_tolerance;
+    } else {
+      m.search_constant[0] = m.contact_constant[0] + dae::gap_tolerance;
+      if (m.search_constant.size() > 1)
+        m.search_constant[1] = surface.stiffness * m.contact_constant[0] - surface.damping * m.contact_constant[1] +
+                               dae::force_tolerance;
+    }
+    m.search->start(z_, dae_.disturbance(), m.search_constant);
+  }
+  /// The state (y) of the DAE, in its current mode, as that mode's z.
+  Eigen::VectorXd from_dae(const Mode& m, const Eigen::VectorXd& y) const
+  {
+    const dae::StateLayout& L = dae_.layout();
+    Eigen::Vector2d filter = Eigen::Vector2d::Zero();
+    if (L.n_filter > 0) filter = y.segment(L.s(), 2);
+    return analysis::coordinates(m.loop, y.segment(L.q(), L.n_q), y.segment(L.v(), L.n_q), filter);
+  }
+  /// After a switch: the DAE's mode's loop, at the DAE's state y.
+  void take(const Eigen::VectorXd& y)
+  {
+    Mode& m = *modes_[index(dae_.contact_mode())];
+    z_ = from_dae(m, y);
+    enter(m);
+  }
+  void check() const
+  {
+    if (!z_.allFinite()) throw SolverError(t_, "exact propagation: the state is not finite");
+  }
+  void form() const
+  {
+    if (formed_) return;
+    analysis::to_dae(current_->loop, z_, dae_.disturbance(), dae_.layout(), y_, yp_);
+    formed_ = true;
+  }
+
+  dae::ClosedLoopDae& dae_;
+  double dt_;
+  const std::vector<trace::Column>* columns_;
+  std::vector<std::unique_ptr<Mode>> owned_;
+  Mode* modes_[2] = {nullptr, nullptr};  // closed, open (a unilateral contact's)
+  Mode* current_ = nullptr;
+  std::optional<dae::ContactSwitch> switch_;
+  Eigen::VectorXd input_, z_, next_;
+  mutable Eigen::VectorXd y_, yp_;
+  mutable bool formed_ = false;
+  double t_ = 0.0;
+};
+
+}  // namespace
+
+std::unique_ptr<Stepper> exact_stepper(dae::ClosedLoopDae& dae, const SimulationOptions& options,
+                                       const std::vector<trace::Column>* columns, analysis::LtiClosedLoop&& closed)
+{
+  return std::make_unique<ExactStepper>(dae, options, columns, std::move(closed));
+}
+
+}  // namespace flexarm::stepping
