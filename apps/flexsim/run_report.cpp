@@ -118,6 +118,10 @@ void print_summary(const Scenario& sc, const BuiltModel& model, const std::strin
     std::printf("  Lyapunov V        largest rise above its running minimum %.2e J (not watched: the gains are\n"
                 "                    outside the Lyapunov proof's conditions)\n",
                 s.peak_lyapunov_increase);
+  else if (s.has_lyapunov && c.unilateral)
+    std::printf("  Lyapunov V        largest rise above its running minimum %.2e J (not watched: its identity\n"
+                "                    dV/dt = -K_d theta_dot^2 is the closed contact's)\n",
+                s.peak_lyapunov_increase);
   else if (s.has_lyapunov)
     std::printf("  Lyapunov V        largest rise above its running minimum %.2e J\n", s.peak_lyapunov_increase);
   if (!s.gains_proven) {
