@@ -114,9 +114,9 @@ TEST_CASE("A mass on a spring bounces on a rigid wall at the closed form's times
     // From rest at x = −g0: x − x_eq = −(x_eq + g0) cos ωt reaches 0 at cos ωt₁ = x_eq/(x_eq + g0).
     double t = std::acos(xeq / (xeq + g0)) / omega, v = (xeq + g0) * omega * std::sin(omega * t);
     // Bounces while e v exceeds the capture velocity: v_n = eⁿ⁻¹v₁, the last one captured.
-    // The switch fires at gap = −dae::gap_tolerance (1e-12 m), 1e-12/v late (1e-10 s at 1 cm/s),
-    // and the lateness carries over from bounce to bounce: exact to 1e-8, IDA (rtol 1e-10) 1e-6.
-    const double tolerance = method == Method::exact ? 1e-8 : 1e-6;
+    // Exact propagation lands on each impact to round-off (measured: 2.5e-15 relative at the
+    // worst); IDA (rtol 1e-10) to 1e-9.
+    const double tolerance = method == Method::exact ? 1e-13 : 1e-6;
     std::size_t n = 0;
     for (; n < d.events.size(); ++n) {
       const dae::ContactEvent& ev = d.events[n];
@@ -124,8 +124,7 @@ TEST_CASE("A mass on a spring bounces on a rigid wall at the closed form's times
       INFO("event " << n << " at t = " << ev.t << " (closed form " << t << "), v = " << ev.velocity_before);
       CHECK(ev.kind == (captured ? ContactEventKind::capture : ContactEventKind::impact));
       CHECK(ev.t == Approx(t).epsilon(tolerance));
-      // Lateness δt = 1e-12 m/v changes the speed by a δt, a ≈ F/m: 1e-12/v absolutely per bounce.
-      CHECK(ev.velocity_before == Approx(v).epsilon(method == Method::exact ? 1e-9 : 1e-5).margin(1e-11 / v));
+      CHECK(ev.velocity_before == Approx(v).epsilon(method == Method::exact ? 1e-12 : 1e-5));
       // The kinetic energy after the jump is e² of that before (Newton's law), or 0 at a capture.
       const double ratio = captured ? 0.0 : e * e;
       CHECK(ev.velocity_after * ev.velocity_after ==
@@ -160,11 +159,8 @@ TEST_CASE("With e = 1 the bouncing mass keeps its energy; with e = 0 it stays at
     const double E0 = energy(d.rows.front());
     double worst = 0.0;
     for (const auto& row : d.rows) worst = std::max(worst, std::abs(energy(row) - E0));
-    // Exact: each impact puts the tip back on the wall from gap = −1e-12 m, which moves E by at
-    // most (F + k|x|) 1e-12 J; IDA: its tolerances.
-    const double allowed = method == Method::exact
-                               ? double(d.events.size()) * 2.0 * p.push * dae::gap_tolerance + 1e-14 * std::abs(E0)
-                               : 1e-8 * std::abs(E0);
+    // Exact: round-off (the switches sit on the gap's root to round-off); IDA: its tolerances.
+    const double allowed = (method == Method::exact ? 1e-12 : 1e-8) * std::abs(E0);
     CHECK(worst <= allowed);
     // Every impact: the same speed in and out, and 2π/(3ω) between them (x = 0 is where
     // x − x_eq = −(x_eq + g0)/2: the phase 2π/3, left at 4π/3).
@@ -339,8 +335,9 @@ TEST_CASE("The approach's switch times converge with N (exact) and with rtol (ID
   CHECK(std::abs(delay[1] - delay[3]) < std::abs(delay[0] - delay[3]));
   CHECK(std::abs(delay[2] - delay[3]) < std::abs(delay[1] - delay[3]));
   CHECK(std::abs(delay[2] - delay[3]) < 1e-3 * delay[3]);
-  // IDA at N = 64 against exact: the error in both times falls with rtol (measured: 4.1e-8 s
-  // at 1e-5, 5.5e-9 s at 1e-7, 5.2e-9 s at 1e-9, where it levels off).
+  // IDA at N = 64 against exact: the difference in both times falls with rtol, then levels off
+  // (measured: 4.1e-8 s at 1e-5, 5.5e-9 s at 1e-7 and at 1e-9: IDA converges, in rtol and in
+  // its algebraic tolerance, to a release 5.5e-9 s after exact propagation's).
   const auto [impact, release] = switches({"solver.method=exact"});
   std::vector<double> errors;
   for (const char* rtol : {"1e-5", "1e-7", "1e-9"}) {
@@ -350,6 +347,6 @@ TEST_CASE("The approach's switch times converge with N (exact) and with rtol (ID
                  << ")");
   }
   CHECK(errors[1] < 0.5 * errors[0]);
-  CHECK(errors[2] <= errors[1] * (1.0 + 1e-3));
+  CHECK(errors[2] < 2.0 * errors[1]);
   CHECK(errors[2] < 1e-7);
 }

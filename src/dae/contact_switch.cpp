@@ -26,6 +26,27 @@ double ContactSwitch::value(const ClosedLoopDae& dae, const Eigen::VectorXd& y) 
   return switching_value(dae.contact_law(), dae.contact_mode(), dae.gap(y), dae.approach_rate(y), dae.contact_force(y));
 }
 
+double ContactSwitch::root_lag(const ClosedLoopDae& dae, const Eigen::VectorXd& y, const Eigen::VectorXd& yp) const
+{
+  const StateLayout& L = dae.layout();
+  const ContactLaw& law = dae.contact_law();
+  const Index c = dae.system().contact_row, n = L.n_q;
+  const double gap = dae.gap(y), approach = dae.approach_rate(y);
+  double value = 0.0, slope = 0.0;
+  if (dae.contact_mode() == ContactMode::closed) {
+    value = dae.contact_force(y);
+    slope = -yp[L.lambda() + c];
+  } else if (law.surface.rigid() || gap >= 0.0) {
+    value = gap;
+    slope = -approach;
+  } else {  // the push k p + c ṗ it would give, negated
+    const double acceleration = g_.row(c).dot(yp.segment(L.v(), n));
+    value = law.surface.stiffness * gap - law.surface.damping * approach;
+    slope = -law.surface.stiffness * approach - law.surface.damping * acceleration;
+  }
+  return value < 0.0 && slope < 0.0 ? value / slope : 0.0;
+}
+
 Eigen::VectorXd ContactSwitch::project(const Eigen::VectorXd& x, const Eigen::VectorXd& target,
                                        Eigen::VectorXd* multipliers) const
 {

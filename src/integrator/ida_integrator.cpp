@@ -349,6 +349,17 @@ std::optional<double> IdaIntegrator::advance_to_event(double t_out, const EventF
   return std::nullopt;
 }
 
+bool IdaIntegrator::interpolate_at(double t)
+{
+  Impl& s = *impl_;
+  sunrealtype tn = 0, h = 0;
+  IDAGetCurrentTime(s.mem.get(), &tn);
+  IDAGetLastStep(s.mem.get(), &h);
+  if (!(t <= tn && t >= tn - h)) return false;
+  s.interpolate(t, s.y_out, s.yp_out);
+  return true;
+}
+
 void IdaIntegrator::restart(double t, const Eigen::VectorXd& y, const Eigen::VectorXd& yp, double initial_step)
 {
   Impl& s = *impl_;

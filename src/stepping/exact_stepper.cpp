@@ -81,16 +81,31 @@ class ExactStepper final : public Stepper {
     Mode& m = *current_;
     if (m.search) {
       while (const auto crossing = m.search->first(t - t_)) {
-        const analysis::Propagator partial = analysis::propagator(m.loop, crossing->s);
-        const Eigen::VectorXd z = partial.phi * z_ + partial.gamma * input_;
+        double s = crossing->s;
+        const analysis::Propagator partial = analysis::propagator(m.loop, s);
+        Eigen::VectorXd z = partial.phi * z_ + partial.gamma * input_;
         // The gap crossing is a switch; the compliant surface's push is one only where the
         // tip penetrates (dae::switching_value).
         const Eigen::Vector3d c = m.contact_by_z * z + m.contact_constant;
-        t_ += crossing->s;
+        const bool switches = crossing->function == 0 || c[0] < 0.0;
+        if (switches) {
+          // The search follows the shifted function, whose root lies a tolerance late (1e-12 m
+          // over the speed at an impact): one Newton step back to the quantity's own root.
+          const Eigen::Index j = crossing->function;
+          const double value = m.switching_by_z.row(j).dot(z) + m.search_constant[j] - m.shift[j];
+          const double slope = m.switching_by_z.row(j).dot(analysis::rate(m.loop, z, dae_.disturbance()));
+          const double back = value < 0.0 && slope < 0.0 ? value / slope : 0.0;
+          if (back > 0.0 && back < s) {
+            s -= back;
+            const analysis::Propagator root = analysis::propagator(m.loop, s);
+            z = root.phi * z_ + root.gamma * input_;
+          }
+        }
+        t_ += s;
         z_ = z;
         formed_ = false;
         check();
-        if (crossing->function == 0 || c[0] < 0.0) return true;
+        if (switches) return true;
         m.search->start(z_, dae_.disturbance(), m.search_constant);
         whole_row_interval = false;
       }
@@ -168,6 +183,8 @@ class ExactStepper final : public Stepper {
     Eigen::Vector3d contact_constant = Eigen::Vector3d::Zero();
     std::optional<analysis::CrossingSearch> search;
     Eigen::VectorXd search_constant;
+    Eigen::MatrixXd switching_by_z;  ///< the search's functions, one row each over z
+    Eigen::VectorXd shift;           ///< what each adds to its quantity (dae::switching_value's tolerances)
     long advances = 0;
   };
   static std::size_t index(dae::ContactMode mode) { return mode == dae::ContactMode::open ? 1 : 0; }
@@ -200,6 +217,9 @@ class ExactStepper final : public Stepper {
         if (functions.rows() > 1)
           functions.row(1) = surface.stiffness * m->contact_by_z.row(0) - surface.damping * m->contact_by_z.row(1);
       }
+      m->switching_by_z = functions;
+      m->shift = Eigen::VectorXd::Constant(functions.rows(), dae::force_tolerance);
+      if (mode == dae::ContactMode::open) m->shift[0] = dae::gap_tolerance;
       try {
         m->search.emplace(m->loop, functions);
       } catch (const Error& why) {

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cmath>
 #include <optional>
 
 #include "flexarm/dae/contact_switch.hpp"
@@ -47,8 +48,13 @@ class IdaStepper final : public Stepper {
     }
     const std::optional<double> at = ida_->advance_to_event(
         t, [this](double, const Eigen::VectorXd& y, const Eigen::VectorXd&) { return switch_->value(dae_, y); });
-    if (at) t_ = *at;
-    return at.has_value();
+    if (!at) return false;
+    t_ = *at;
+    // One Newton step back from the tolerance's root to the quantity's own (1e-12 m over the
+    // speed at an impact), where IDA's interpolant still reaches.
+    const double back = switch_->root_lag(dae_, ida_->y(), ida_->yp());
+    if (back > 0.0 && ida_->interpolate_at(t_ - back)) t_ -= back;
+    return true;
   }
   void switch_contact(std::vector<dae::ContactEvent>& events) override
   {

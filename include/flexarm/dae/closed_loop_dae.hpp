@@ -121,13 +121,6 @@ class ClosedLoopDae final : public ResidualProblem {
   void jacobian_parts(double t, const ConstVector& y, const ConstVector& yp, Eigen::SparseMatrix<double>& dF_dy,
                       Eigen::SparseMatrix<double>& dF_dyp) const;
 
-  /// The contact row's λ and μ rows where the mode holds them by a law (open, or a compliant
-  /// surface's push) instead of G_c q = G_c v = 0.
-  [[nodiscard]] bool contact_by_law() const
-  {
-    return contact_.unilateral && (mode_ == ContactMode::open || !contact_.surface.rigid());
-  }
-
  private:
   struct Entry {  ///< a slot in the value array and how a channel reading moves it
     std::int64_t slot;
@@ -147,6 +140,12 @@ class ClosedLoopDae final : public ResidualProblem {
   /// Where each controller row's entries lie in the value array (reading_entries_, state_slots_).
   void index_controller_slots();
 
+  /// The contact row's λ and μ rows where the mode holds them by a law (open, or a compliant
+  /// surface's push) instead of G_c q = G_c v = 0.
+  [[nodiscard]] bool contact_by_law() const
+  {
+    return contact_.unilateral && (mode_ == ContactMode::open || !contact_.surface.rigid());
+  }
   /// The controller's readings at (y, ẏ) into m_.
   void measure(const ConstVector& y, const ConstVector& yp) const;
   /// Why a Newton solve (`what`) at t found no solution: what in the loop makes it fail.

@@ -28,6 +28,11 @@ class ContactSwitch {
   /// `dae`'s mode's switching_value at (y).
   [[nodiscard]] double value(const ClosedLoopDae& dae, const Eigen::VectorXd& y) const;
 
+  /// How long ago `dae`'s mode's quantity itself (the force, the gap or the push, without
+  /// switching_value's tolerance) crossed 0, by one Newton step from (y, ẏ) at a located
+  /// event; 0 where it has not (or is not falling).
+  [[nodiscard]] double root_lag(const ClosedLoopDae& dae, const Eigen::VectorXd& y, const Eigen::VectorXd& yp) const;
+
   /// The switch at an event at t, (y, ẏ) the state there (the left limit): the new mode set
   /// on `dae`, the state made consistent in it, and the events (one, or a capture followed by
   /// a release) appended to `events`.

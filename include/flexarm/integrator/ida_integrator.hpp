@@ -60,6 +60,10 @@ class IdaIntegrator {
   /// sign change back and forth within one step goes unseen. After an event the caller
   /// restarts the integrator.
   std::optional<double> advance_to_event(double t_out, const EventFunction& event);
+  /// Moves y() and yp() to IDA's interpolant at t, which must lie within the last internal
+  /// step (after advance_to_event found an event: a time just before it); false, and
+  /// nothing moved, where it does not.
+  bool interpolate_at(double t);
   /// Restarts from a new consistent state (after a breakpoint), trying `initial_step` first.
   void restart(double t, const Eigen::VectorXd& y, const Eigen::VectorXd& yp, double initial_step);
 
