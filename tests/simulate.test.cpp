@@ -166,3 +166,30 @@ TEST_CASE("Property: every row is at exactly k·Δt, whatever t_end, Δt and pul
     CHECK(double(tr.rows.size()) * dt > options.t_end + time_tolerance(options.t_end, dt));  // none missing
   }
 }
+
+TEST_CASE("disturbance.pulses drive any actuator: a slider-force pulse on Endo's arm, both methods", "[simulate]")
+{
+  const std::string config = std::string(FLEXARM_DATA_DIR) + "/endo/step.yaml";
+  auto endo = [&](const char* method) {
+    const auto sc = config::load_scenario(
+        config, {"solver.t_end=0.3", std::string("solver.method=") + method,
+                 "disturbance.pulses=[{actuator: slider_force, start: 0.1, end: 0.2, value: 50}]"});
+    REQUIRE(sc.simulation.disturbance.pulses.size() == 1);
+    CHECK(sc.simulation.disturbance.pulses[0].actuator == "slider_force");
+    return test_support::run(sc.spec->build(), sc.simulation);
+  };
+  const Trace exact = endo("exact"), ida = endo("ida");
+  const std::size_t t = exact.col("t"), d = exact.col("F_s_disturbance"), tau = exact.col("tau_m_disturbance");
+  for (const auto& row : exact.rows) {
+    // Rows at a jump report its left limit (docs/trace.md): on at 0.1 < t <= 0.2.
+    const bool on = row[t] > 0.1 + 1e-12 && row[t] <= 0.2 + 1e-12;
+    CHECK(row[d] == (on ? 50.0 : 0.0));
+    CHECK(row[tau] == 0.0);
+  }
+  // The pulse moves the contact force, the same on both methods (the low-passed force: the
+  // raw one carries the barely damped high modes, which IDA damps numerically).
+  const std::size_t f = exact.col("contact_force");
+  CHECK(std::abs(exact.rows[150][f] - exact.rows[99][f]) > 1.0);
+  CHECK(test_support::max_difference(exact, ida, "contact_force_filtered") < 1e-3 * 100.0);
+  CHECK(test_support::max_difference(exact, ida, "s") < 1e-6 * 0.1);
+}

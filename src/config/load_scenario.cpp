@@ -650,7 +650,14 @@ void read_output(const Section& top, const std::string& path, Scenario& s)
 /// Every jump of the input is a restart of the integrator; IDA cannot take steps much shorter
 /// than 1e-10 of t (measured: an interval of 1e-11 s at t = 0.5 s fails). Jumps within
 /// rounding of each other (time_tolerance) are one; others must lie resolvably far apart.
-void check_jumps_resolvable(const Section& dist, const YAML::Node& list, const SimulationOptions& sim)
+/// One pulse's item in the config (in the order of SimulationOptions' pulses), for messages.
+struct PulseItem {
+  YAML::Node node;
+  std::string path;  ///< e.g. "disturbance.pulses[1]"
+  std::vector<std::string> keys;
+};
+
+void check_jumps_resolvable(const Section& dist, const std::vector<PulseItem>& items, const SimulationOptions& sim)
 {
   const double dt = sim.output_interval;
   const auto resolvable = [dt](double t) { return std::max(1e-6 * dt, 1e-8 * std::abs(t)); };
@@ -664,8 +671,7 @@ void check_jumps_resolvable(const Section& dist, const YAML::Node& list, const S
     std::size_t which = 0;  // a pulse with this jump, for the message's line
     for (std::size_t i = 0; i < sim.disturbance.pulses.size(); ++i)
       if (sim.disturbance.pulses[i].start == b || sim.disturbance.pulses[i].end == b) which = i;
-    const Section p(dist.reader(), list[which], dist.path("torque_pulses") + "[" + std::to_string(which) + "]",
-                    {"start", "end", "torque"});
+    const Section p(dist.reader(), items[which].node, items[which].path, items[which].keys);
     p.fail(sim.disturbance.pulses[which].end == b ? "end" : "start",
            formatted("the input jumps at t = %.17g s and %.17g s, only %.3g s apart: the integrator cannot resolve "
                      "intervals shorter than %.3g s (1e-6 of output.interval, or 1e-8 of t) between jumps, "
@@ -674,34 +680,58 @@ void check_jumps_resolvable(const Section& dist, const YAML::Node& list, const S
   }
 }
 
-/// disturbance.torque_pulses: pulses on hub_torque, each {start, end, torque}.
+/// One pulse {start, end, <value_key>} of a list, found at `location`, on `actuator` (empty:
+/// the item's own `actuator` key).
+control::Pulse read_pulse(const Section& p, const std::string& location, const std::string& actuator,
+                          const char* value_key, Scenario& s)
+{
+  const Reader& reader = p.reader();
+  const auto& sim = s.simulation;
+  control::Pulse pulse;
+  pulse.actuator = actuator.empty() ? p.text("actuator", "") : actuator;
+  if (pulse.actuator.empty()) p.fail("actuator", "required key is missing (the actuator the pulse drives)");
+  pulse.location = location;
+  pulse.start = p.real("start", std::nullopt, non_negative, ">= 0");
+  pulse.end = p.real("end", std::nullopt);
+  pulse.value = p.real(value_key, std::nullopt, drive, drive_range);
+  if (!(pulse.end > pulse.start)) p.fail("end", "must be greater than start");
+  if (pulse.start >= sim.t_end - time_tolerance(sim.t_end, sim.output_interval))
+    s.notes.push_back(reader.location(p.node("start"), p.path("start")) + ": " +
+                      formatted("starts at t = %g s, at or after solver.t_end = %g s: it does not act in this run",
+                                pulse.start, sim.t_end));
+  return pulse;
+}
+
+/// disturbance.torque_pulses (pulses on hub_torque, each {start, end, torque}) and
+/// disturbance.pulses (each {actuator, start, end, value}, on any actuator the model declares).
 void read_disturbance(const Section& top, Scenario& s)
 {
   auto& sim = s.simulation;
   const Reader& reader = top.reader();
-  const Section dist = top.section("disturbance", {"torque_pulses"});
-  if (!dist.has("torque_pulses")) return;
-  const YAML::Node list = dist.node("torque_pulses");
-  s.pulses_location = reader.location(list, dist.path("torque_pulses"));
-  if (!list.IsSequence()) dist.fail("torque_pulses", "expected a list of {start, end, torque}");
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    const std::string item = dist.path("torque_pulses") + "[" + std::to_string(i) + "]";
-    const Section p(reader, list[i], item, {"start", "end", "torque"});
-    if (!list[i].IsMap()) p.fail("", "expected {start, end, torque}");
-    control::Pulse pulse;
-    pulse.actuator = "hub_torque";
-    pulse.location = reader.location(list[i], item);
-    pulse.start = p.real("start", std::nullopt, non_negative, ">= 0");
-    pulse.end = p.real("end", std::nullopt);
-    pulse.value = p.real("torque", std::nullopt, drive, drive_range);
-    if (!(pulse.end > pulse.start)) p.fail("end", "must be greater than start");
-    if (pulse.start >= sim.t_end - time_tolerance(sim.t_end, sim.output_interval))
-      s.notes.push_back(reader.location(p.node("start"), p.path("start")) + ": " +
-                        formatted("starts at t = %g s, at or after solver.t_end = %g s: it does not act in this run",
-                                  pulse.start, sim.t_end));
-    sim.disturbance.pulses.push_back(pulse);
+  const Section dist = top.section("disturbance", {"torque_pulses", "pulses"});
+  std::vector<PulseItem> items;
+  for (const char* key : {"torque_pulses", "pulses"}) {
+    if (!dist.has(key)) continue;
+    const bool torque = std::string(key) == "torque_pulses";
+    const std::vector<std::string> keys = torque ? std::vector<std::string>{"start", "end", "torque"}
+                                                 : std::vector<std::string>{"actuator", "start", "end", "value"};
+    const YAML::Node list = dist.node(key);
+    if (torque) s.pulses_location = reader.location(list, dist.path(key));
+    if (!list.IsSequence())
+      dist.fail(key, torque ? "expected a list of {start, end, torque}"
+                            : "expected a list of {actuator, start, end, value}");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string item = dist.path(key) + "[" + std::to_string(i) + "]";
+      const Section p(reader, list[i], item, keys);
+      if (!list[i].IsMap())
+        p.fail("", torque ? "expected {start, end, torque}" : "expected {actuator, start, end, value}");
+      sim.disturbance.pulses.push_back(
+          read_pulse(p, reader.location(list[i], item), torque ? "hub_torque" : "", torque ? "torque" : "value", s));
+      if (torque) ++s.torque_pulses;
+      items.push_back({list[i], item, keys});
+    }
   }
-  check_jumps_resolvable(dist, list, sim);
+  if (!items.empty()) check_jumps_resolvable(dist, items, sim);
 }
 
 /// What the model will build, before anything is assembled: a disturbance needs its actuator,
@@ -712,18 +742,28 @@ void check_model_size(const ModelParser& parser, const Reader& reader, const YAM
   if (!parser.size) return;
   s.size = parser.size(*s.spec);
   const auto& pulses = s.simulation.disturbance.pulses;
-  const auto has = [](const std::vector<std::string>& names, const char* name) {
+  const auto has = [](const std::vector<std::string>& names, const std::string& name) {
     return std::find(names.begin(), names.end(), name) != names.end();
   };
-  if (!pulses.empty() && !has(s.size->actuators, "hub_torque")) {
-    std::string declared;
-    for (const auto& a : s.size->actuators) declared += (declared.empty() ? "" : ", ") + a;
+  std::string declared;
+  for (const auto& a : s.size->actuators) declared += (declared.empty() ? "" : ", ") + a;
+  for (std::size_t i = std::size_t(s.torque_pulses); i < pulses.size(); ++i) {  // disturbance.pulses
+    const control::Pulse& p = pulses[i];
+    if (!has(s.size->actuators, p.actuator))
+      throw ConfigError(p.location + ".actuator: this model has no actuator '" + printable(p.actuator) + "'" +
+                        (declared.empty() ? std::string(" (it has none)") : " (its actuators: " + declared + ")"));
+    if (has(s.size->held, p.actuator))
+      throw ConfigError(p.location + ".actuator: " + p.actuator +
+                        " is held by its drive (locked or prescribed): a pulse would change only the drive's "
+                        "reaction, not the arm's motion; make it actuated or remove the pulse");
+  }
+  if (s.torque_pulses > 0 && !has(s.size->actuators, "hub_torque")) {
     throw ConfigError(s.pulses_location + ": torque pulses act on the motor (hub_torque), and this arm has no motor" +
                       (declared.empty() ? std::string() : " (its actuators: " + declared + ")") +
                       ": add a motor section or remove the pulses");
   }
   // On a motor its drive holds, a pulse would move nothing but the drive's reaction.
-  if (!pulses.empty() && has(s.size->held, "hub_torque"))
+  if (s.torque_pulses > 0 && has(s.size->held, "hub_torque"))
     throw ConfigError(s.pulses_location +
                       ": torque pulses act on the motor (hub_torque), and this arm's motor is "
                       "held by its drive (locked or prescribed): they would change only its reaction "

@@ -43,6 +43,7 @@ struct Scenario {
   long field_rows = 0;             ///< rows of the field file (stations × field times), 0 without one
   std::string method_location;     ///< "file:line:column: solver.method" (or "--set solver.method"), for messages
   std::string pulses_location;     ///< "file:line:column: disturbance.torque_pulses", for messages
+  long torque_pulses = 0;          ///< how many of the pulses (the first ones) are disturbance.torque_pulses
   /// The model's size from the config alone (its parser's ModelParser::size), and what its
   /// build will take; absent for a parser without one (then only the built model is measured).
   std::optional<models::ModelSize> size;
