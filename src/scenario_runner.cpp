@@ -207,6 +207,7 @@ trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOpt
   s.method = method_name(result.method);
   s.method_reason = result.method_reason;
   s.lyapunov_watched = model.non_increasing == "lyapunov" && !options.contact.unilateral;
+  s.contact.unilateral = s.contact.unilateral || options.contact.unilateral;  // also without the contact columns
   s.gains_proven = model.gains_proven;
   if (!model.gains_proven) s.spectral_abscissa = spectral_abscissa(model);
   return s;
