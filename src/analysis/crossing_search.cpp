@@ -103,8 +103,15 @@ std::optional<CrossingSearch::Crossing> CrossingSearch::first(double h) const
     floor_factor_ = (l * floor).array().exp().matrix();
     floor_h_ = floor;
   }
-  Eigen::MatrixXcd terms = beta_;  // β_jk e^{λ_k s}
-  Eigen::VectorXd phi(nf), slow(n + 1);
+  // Scratch sized once: this runs at every row. terms_: β_jk e^{λ_k s} at s; next_: at the
+  // next point (swapped in once it is reached).
+  Eigen::MatrixXcd& terms = terms_;
+  Eigen::MatrixXcd& next_terms = next_terms_;
+  Eigen::VectorXd& phi = phi_;
+  Eigen::VectorXd& slow = slow_;
+  terms = beta_;
+  phi.resize(nf);
+  slow.resize(n + 1);
   auto partial_sums = [&](Index j) {  // slow[i]: p_j + the i slowest terms' real parts
     double sum = particular_[j];
     slow[0] = sum;
@@ -124,18 +131,21 @@ std::optional<CrossingSearch::Crossing> CrossingSearch::first(double h) const
     if (!(step < h - s)) return std::nullopt;  // every candidate stays >= 0 to the interval's end
     const double next = step <= floor && s + floor < h ? s + floor : std::min(h, s + std::max(step, floor));
     const bool small = next == s + floor && ++since_exact % 64 != 0;
-    const Eigen::MatrixXcd before = terms;
-    if (small) terms = terms * floor_factor_.asDiagonal();
-    else terms = beta_ * (l * next).array().exp().matrix().asDiagonal();
+    if (small) {
+      next_terms.noalias() = terms * floor_factor_.asDiagonal();
+    } else {
+      factor_ = (l * next).array().exp().matrix();
+      next_terms.noalias() = beta_ * factor_.asDiagonal();
+    }
     std::optional<Crossing> earliest;
     for (Index j = 0; j < nf; ++j) {
-      const double v = particular_[j] + terms.row(j).sum().real();
+      const double v = particular_[j] + next_terms.row(j).sum().real();
       if (phi[j] >= 0.0 && v < 0.0) {  // bracketed in (s, next]: bisect to round-off
         double lo = s, hi = next;
         for (int i = 0; i < 200; ++i) {
           const double mid = 0.5 * (lo + hi);
           if (!(mid > lo && mid < hi)) break;
-          const double at = particular_[j] + (before.row(j) * (l * (mid - s)).array().exp().matrix()).real()(0);
+          const double at = particular_[j] + (terms.row(j) * (l * (mid - s)).array().exp().matrix()).real()(0);
           (at < 0.0 ? hi : lo) = mid;
         }
         if (!earliest || hi < earliest->s) earliest = Crossing{hi, j};
@@ -143,6 +153,7 @@ std::optional<CrossingSearch::Crossing> CrossingSearch::first(double h) const
       phi[j] = v;
     }
     if (earliest) return earliest;
+    terms.swap(next_terms);
     s = next;
   }
   return std::nullopt;

@@ -54,6 +54,7 @@ struct IdaIntegrator::Impl {
   // The event function is known to be >= 0 up to t_checked (phi_checked there), if checked.
   bool checked = false;
   double t_checked = 0.0, phi_checked = 0.0;
+  Eigen::VectorXd y_event, yp_event;  // the interpolant where the event function is checked
 
   IdaStats counters() const
   {
@@ -167,36 +168,32 @@ struct IdaIntegrator::Impl {
   /// NaN (then t_checked = b).
   double check_event(double b, bool at_end, const IdaIntegrator::EventFunction& event)
   {
-    Eigen::VectorXd yb, ypb;
-    if (at_end) {
-      yb = y;
-      ypb = yp;
-    } else {
-      interpolate(b, yb, ypb);
-    }
-    const double phi_b = event(b, yb, ypb);
+    // At a step's end the step's own solution; inside it the interpolant, into scratch sized
+    // once (this runs at every internal step).
+    if (!at_end) interpolate(b, y_event, yp_event);
+    const double phi_b = at_end ? event(b, y, yp) : event(b, y_event, yp_event);
     if (!(phi_b < 0.0) || !(phi_checked >= 0.0)) {
       t_checked = b;
       phi_checked = phi_b;
       return std::numeric_limits<double>::quiet_NaN();
     }
-    // Bisection: φ >= 0 at lo, < 0 at hi (φ may jump, so no secant).
+    // Bisection: φ >= 0 at lo, < 0 at hi (φ may jump, so no secant); the state at hi ends in
+    // y_out, yp_out.
+    y_out = at_end ? y : y_event;
+    yp_out = at_end ? yp : yp_event;
     double lo = t_checked, hi = b;
-    Eigen::VectorXd ym, ypm;
     for (int i = 0; i < 200 && hi - lo > 4.0 * std::numeric_limits<double>::epsilon() * std::abs(hi); ++i) {
       const double mid = 0.5 * (lo + hi);
       if (mid <= lo || mid >= hi) break;
-      interpolate(mid, ym, ypm);
-      if (event(mid, ym, ypm) < 0.0) {
+      interpolate(mid, y_event, yp_event);
+      if (event(mid, y_event, yp_event) < 0.0) {
         hi = mid;
-        yb = ym;
-        ypb = ypm;
+        y_out = y_event;
+        yp_out = yp_event;
       } else {
         lo = mid;
       }
     }
-    y_out = yb;
-    yp_out = ypb;
     t_checked = hi;
     return hi;
   }

@@ -50,10 +50,10 @@ class ExactStepper final : public Stepper {
       if (drift > exact_drift_limit)
         throw ExactUnavailable(formatted("the %s contact's loop would lose %.2g of the trace to round-off",
                                          mode == dae::ContactMode::open ? "open" : "closed", drift));
-      modes_[index(mode)] = build(mode, std::move(loop));
+      (void)build(mode, std::move(loop));
     }
     dae.set_contact_mode(first);
-    current_ = modes_[index(first)];
+    current_ = modes_[index(first)].get();
     Eigen::VectorXd y(dae.size()), yp(dae.size());
     if (first == dae::ContactMode::open) {
       switch_->open_start(dae, options.initial_gap, options.approach_velocity, y, yp);
@@ -173,7 +173,6 @@ class ExactStepper final : public Stepper {
  private:
   /// One contact mode's loop and what is computed from it once.
   struct Mode {
-    dae::ContactMode mode = dae::ContactMode::closed;
     analysis::LtiClosedLoop loop;
     analysis::Propagator full;
     std::optional<trace::LinearRows> rows;  // with the columns it was given
@@ -182,9 +181,12 @@ class ExactStepper final : public Stepper {
     Eigen::Matrix<double, 3, Eigen::Dynamic> contact_by_z;
     Eigen::Vector3d contact_constant = Eigen::Vector3d::Zero();
     std::optional<analysis::CrossingSearch> search;
+    /// The search's functions as combinations of (gap, approach rate, force), one row each,
+    /// plus `shift` (dae::switching_value's tolerances); over z and their constants at d.
+    Eigen::Matrix<double, Eigen::Dynamic, 3> pick;
+    Eigen::VectorXd shift;
+    Eigen::MatrixXd switching_by_z;
     Eigen::VectorXd search_constant;
-    Eigen::MatrixXd switching_by_z;  ///< the search's functions, one row each over z
-    Eigen::VectorXd shift;           ///< what each adds to its quantity (dae::switching_value's tolerances)
     long advances = 0;
   };
   static std::size_t index(dae::ContactMode mode) { return mode == dae::ContactMode::open ? 1 : 0; }
@@ -194,7 +196,6 @@ class ExactStepper final : public Stepper {
   Mode* build(dae::ContactMode mode, analysis::LtiClosedLoop&& loop)
   {
     auto m = std::make_unique<Mode>();
-    m->mode = mode;
     m->loop = std::move(loop);
     m->full = analysis::propagator(m->loop, dt_);
     if (columns_) m->rows.emplace(m->loop, dae_, *columns_);
@@ -208,28 +209,30 @@ class ExactStepper final : public Stepper {
         m->contact_by_z.col(i) = contact_at(m->loop, e) - at_zero;
         e[i] = 0.0;
       }
+      // Closed: the force; open: the gap, and on a compliant surface its would-be push.
       const dae::Surface& surface = dae_.contact_law().surface;
-      Eigen::MatrixXd functions(mode == dae::ContactMode::closed || surface.rigid() ? 1 : 2, n);
       if (mode == dae::ContactMode::closed) {
-        functions.row(0) = m->contact_by_z.row(2);
+        m->pick.setZero(1, 3);
+        m->pick(0, 2) = 1.0;
+        m->shift = Eigen::VectorXd::Constant(1, dae::force_tolerance);
       } else {
-        functions.row(0) = m->contact_by_z.row(0);
-        if (functions.rows() > 1)
-          functions.row(1) = surface.stiffness * m->contact_by_z.row(0) - surface.damping * m->contact_by_z.row(1);
+        m->pick.setZero(surface.rigid() ? 1 : 2, 3);
+        m->pick(0, 0) = 1.0;
+        m->shift = Eigen::VectorXd::Constant(m->pick.rows(), dae::force_tolerance);
+        m->shift[0] = dae::gap_tolerance;
+        if (!surface.rigid()) m->pick.row(1) << surface.stiffness, -surface.damping, 0.0;
       }
-      m->switching_by_z = functions;
-      m->shift = Eigen::VectorXd::Constant(functions.rows(), dae::force_tolerance);
-      if (mode == dae::ContactMode::open) m->shift[0] = dae::gap_tolerance;
+      m->switching_by_z = m->pick * m->contact_by_z;
       try {
-        m->search.emplace(m->loop, functions);
+        m->search.emplace(m->loop, m->switching_by_z);
       } catch (const Error& why) {
         throw ExactUnavailable(std::string("the ") + (mode == dae::ContactMode::open ? "open" : "closed") +
                                " contact's switches cannot be found on its modes: " + why.what());
       }
     }
-    Mode* raw = m.get();
-    owned_.push_back(std::move(m));
-    return raw;
+    auto& slot = modes_[index(mode)];
+    slot = std::move(m);
+    return slot.get();
   }
   /// Gap, approach rate and force at z of `loop` under the current disturbance.
   Eigen::Vector3d contact_at(const analysis::LtiClosedLoop& loop, const Eigen::VectorXd& z) const
@@ -247,16 +250,7 @@ class ExactStepper final : public Stepper {
     formed_ = false;
     if (!m.search) return;
     m.contact_constant = contact_at(m.loop, Eigen::VectorXd::Zero(m.loop.size()));
-    const dae::Surface& surface = dae_.contact_law().surface;
-    m.search_constant.resize(m.mode == dae::ContactMode::closed || surface.rigid() ? 1 : 2);
-    if (m.mode == dae::ContactMode::closed) {
-      m.search_constant[0] = m.contact_constant[2] + dae::force_tolerance;
-    } else {
-      m.search_constant[0] = m.contact_constant[0] + dae::gap_tolerance;
-      if (m.search_constant.size() > 1)
-        m.search_constant[1] = surface.stiffness * m.contact_constant[0] - surface.damping * m.contact_constant[1] +
-                               dae::force_tolerance;
-    }
+    m.search_constant = m.pick * m.contact_constant + m.shift;
     m.search->start(z_, dae_.disturbance(), m.search_constant);
   }
   /// The state (y) of the DAE, in its current mode, as that mode's z.
@@ -288,8 +282,7 @@ class ExactStepper final : public Stepper {
   dae::ClosedLoopDae& dae_;
   double dt_;
   const std::vector<trace::Column>* columns_;
-  std::vector<std::unique_ptr<Mode>> owned_;
-  Mode* modes_[2] = {nullptr, nullptr};  // closed, open (a unilateral contact's)
+  std::unique_ptr<Mode> modes_[2];  // closed, open (only a unilateral contact's)
   Mode* current_ = nullptr;
   std::optional<dae::ContactSwitch> switch_;
   Eigen::VectorXd input_, z_, next_;

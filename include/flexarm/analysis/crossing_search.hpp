@@ -62,6 +62,9 @@ class CrossingSearch {
   mutable double bound_h_ = -1.0;          ///< the h amplitude_ holds, < 0: stale
   mutable Eigen::VectorXcd floor_factor_;  ///< e^{λ·floor} of first()'s shortest step
   mutable double floor_h_ = -1.0;
+  mutable Eigen::MatrixXcd terms_, next_terms_;  ///< first()'s scratch, sized once
+  mutable Eigen::VectorXcd factor_;
+  mutable Eigen::VectorXd phi_, slow_;
   Eigen::VectorXcd step_factor_;  ///< e^{λh} of the last advance(h)
   double step_h_ = std::numeric_limits<double>::quiet_NaN();
 };
