@@ -36,6 +36,8 @@ add_library(flexarm
   src/dae/contact_switch.cpp
   src/integrator/ida_integrator.cpp
   src/control/controller.cpp
+  src/control/sampled_controller.cpp
+  src/control/instrumented_law.cpp
   src/simulate.cpp
   src/stepping/ida_stepper.cpp
   src/stepping/exact_stepper.cpp

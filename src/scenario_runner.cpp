@@ -5,9 +5,11 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "flexarm/analysis/closed_loop_spectrum.hpp"
+#include "flexarm/control/instrumented_law.hpp"
 #include "flexarm/dae/closed_loop_dae.hpp"
 #include "flexarm/error.hpp"
 #include "flexarm/simulate.hpp"
@@ -17,6 +19,13 @@ namespace flexarm {
 
 namespace {
 
+std::string join(const std::vector<std::string>& names)
+{
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
 /// Watches the rows for values that cannot be right: non-finite ones, and a rise of a column
 /// the model declares non-increasing while no disturbance acts.
 class RowGuard {
@@ -24,7 +33,9 @@ class RowGuard {
   RowGuard(const models::BuiltModel& model, const SimulationOptions& options, Method method)
       : names_(trace::header(model.columns)), breakpoints_(options.disturbance.breakpoints())
   {
-    if (model.non_increasing.empty() || options.contact.unilateral) return;
+    // The Lyapunov function is the continuous closed loop's: a contact that opens, or a law
+    // that acts only at its samples, is not that loop.
+    if (model.non_increasing.empty() || options.contact.unilateral || options.sampling.active()) return;
     const auto it = std::find(names_.begin(), names_.end(), model.non_increasing);
     if (it == names_.end()) throw Error("run_model: no column " + model.non_increasing + " to watch");
     column_ = std::size_t(it - names_.begin());
@@ -97,6 +108,43 @@ double spectral_abscissa(const models::BuiltModel& model)
   }
 }
 
+/// The law a run puts in the loop: the model's controller, continuous, or sampled at
+/// options.sampling.period (control::SampledLaw) on a hold of its commands.
+class LawInLoop {
+ public:
+  LawInLoop(const models::BuiltModel& model, const SimulationOptions& options)
+  {
+    if (!options.sampling.active()) {
+      if (!options.sensors.channels.empty() || !options.actuator_limits.empty())
+        instrumented_.emplace(*model.controller, options.sensors.channels, options.actuator_limits);
+      return;
+    }
+    law_.emplace(*model.controller, options.sampling.period);
+    const std::vector<std::string> actuators = law_->actuators();
+    // From the equilibrium the hold starts at the law's static command, so that the
+    // equilibrium is one of the sampled loop too; from rest, at zero.
+    Eigen::VectorXd initial = Eigen::VectorXd::Zero(Eigen::Index(actuators.size()));
+    if (options.start_at_equilibrium && model.u_static.size() == model.system.n_actuators())
+      for (std::size_t j = 0; j < actuators.size(); ++j)
+        initial[Eigen::Index(j)] = model.u_static[model.system.actuator(actuators[j])];
+    hold_.emplace(actuators, initial);
+    sampled_.emplace(SampledControl{*law_, *hold_});
+  }
+  [[nodiscard]] const control::Controller& dae_controller(const models::BuiltModel& model) const
+  {
+    if (hold_) return *hold_;
+    if (instrumented_) return *instrumented_;
+    return *model.controller;
+  }
+  [[nodiscard]] const SampledControl* sampled() const { return sampled_ ? &*sampled_ : nullptr; }
+
+ private:
+  std::optional<control::InstrumentedLaw> instrumented_;
+  std::optional<control::SampledLaw> law_;
+  std::optional<control::HeldCommand> hold_;
+  std::optional<SampledControl> sampled_;
+};
+
 /// The columns the summary reads that the trace lacks: the linear range's readings
 /// (SummaryAccumulator) the model has but does not write (Morita's tip slope).
 std::vector<trace::Column> summary_only_columns(const models::BuiltModel& model)
@@ -139,10 +187,14 @@ trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOpt
                             const FieldSink& field, const EventObserver& on_event)
 {
   const auto start = std::chrono::steady_clock::now();
-  dae::ClosedLoopDae dae(model.system, *model.controller, model.instrument, options.contact);
+  check_control_hardware(model, options);
+  // A sampled law runs on a hold of its commands (the DAE's controller), the continuous law
+  // otherwise, behind its sensors' offsets and its actuators' limits where it has them.
+  const LawInLoop law(model, options);
+  dae::ClosedLoopDae dae(model.system, law.dae_controller(model), model.instrument, options.contact);
   std::string reason;
   RowGuard guard(model, options,
-                 resolve_method(options.method, *model.controller, model.system, options.contact, reason));
+                 resolve_method(options.method, law.dae_controller(model), model.system, options.contact, reason));
   // The summary's own columns and the field's ride behind the trace's (the exact propagator
   // evaluates them all as one product C z + c₀); each row is split into the trace row, the
   // summary's row (the trace row and its own columns) and the field rows.
@@ -185,10 +237,12 @@ trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOpt
   };
   SimulationResult result;
   try {
-    result = simulate(dae, options, columns, observe, [&](const dae::ContactEvent& e) {
+    const EventObserver events = [&](const dae::ContactEvent& e) {
       summary.add(e);
       if (on_event) on_event(e);
-    });
+    };
+    result = law.sampled() ? simulate(dae, options, columns, observe, events, *law.sampled())
+                           : simulate(dae, options, columns, observe, events);
   } catch (const SolverError& e) {
     // With gains no proof covers, a solution that grows past double precision is the loop's
     // own instability, not a failure of the numerics: say so.
@@ -206,11 +260,33 @@ trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOpt
   trace::RunSummary s = summary.finish(result.stats, wall);
   s.method = method_name(result.method);
   s.method_reason = result.method_reason;
-  s.lyapunov_watched = model.non_increasing == "lyapunov" && !options.contact.unilateral;
+  s.lyapunov_watched = model.non_increasing == "lyapunov" && !options.contact.unilateral && !options.sampling.active();
   s.contact.unilateral = s.contact.unilateral || options.contact.unilateral;  // also without the contact columns
   s.gains_proven = model.gains_proven;
   if (!model.gains_proven) s.spectral_abscissa = spectral_abscissa(model);
   return s;
+}
+
+void check_control_hardware(const models::BuiltModel& model, const SimulationOptions& options)
+{
+  const control::Controller& law = *model.controller;
+  const std::vector<std::string> readings = law.readings(), commanded = law.actuators();
+  for (const auto& c : options.sensors.channels)
+    if (std::find(readings.begin(), readings.end(), c.reading) == readings.end())
+      throw ConfigError(c.location + ": the controller (" + law.name() + ") does not read " + c.reading +
+                        ", so this sensor would change nothing" +
+                        (readings.empty() ? std::string() : " (it reads " + join(readings) + ")"));
+  bool saturates = false;
+  for (const auto& l : options.actuator_limits) {
+    if (std::find(commanded.begin(), commanded.end(), l.actuator) == commanded.end())
+      throw ConfigError(l.location + ": the controller (" + law.name() + ") does not command " + l.actuator +
+                        ", so this limit would change nothing" +
+                        (commanded.empty() ? std::string() : " (it commands " + join(commanded) + ")"));
+    saturates = saturates || l.saturates();
+  }
+  if (saturates && !options.sampling.active() && options.method == Method::exact)
+    throw ConfigError("solver.method: exact: a saturating continuous law is not linear; use solver.method: ida or "
+                      "auto, or sample the law (controller.sample_period), which the exact path carries");
 }
 
 void add_contact_columns(models::BuiltModel& model, const dae::ContactLaw& contact)

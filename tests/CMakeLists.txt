@@ -37,6 +37,7 @@ add_executable(flexarm_tests
   reference.test.cpp
   simulate.test.cpp
   contact.test.cpp
+  sampled.test.cpp
   accuracy.test.cpp
   exact.test.cpp
   config/load_scenario.test.cpp

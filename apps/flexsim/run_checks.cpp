@@ -6,6 +6,7 @@
 #include "output_file.hpp"
 
 #include "flexarm/error.hpp"
+#include "flexarm/scenario_runner.hpp"
 #include "flexarm/simulate.hpp"
 
 namespace flexsim {
@@ -16,6 +17,7 @@ using flexarm::models::BuiltModel;
 
 void check_method(const Scenario& sc, const BuiltModel& model)
 {
+  flexarm::check_control_hardware(model, sc.simulation);
   const auto& c = *model.controller;
   if (sc.simulation.method == flexarm::Method::exact && !flexarm::propagates_exactly(c))
     throw flexarm::ConfigError(sc.method_location + ": exact needs a stateless controller that declares itself " +

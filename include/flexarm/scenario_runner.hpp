@@ -51,6 +51,12 @@ struct FieldSink {
 trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOptions& options, const RowSink& sink,
                             const FieldSink& field, const EventObserver& on_event = {});
 
+/// Refuses (ConfigError, at the key) what the control hardware of `options` asks of `model`'s
+/// controller that would change nothing or cannot be: a sensor on a reading the law does not
+/// read, a limit on an actuator it does not command; `solver.method: exact` with a
+/// saturating continuous law. run_model makes the same checks as it starts.
+void check_control_hardware(const models::BuiltModel& model, const SimulationOptions& options);
+
 /// A unilateral contact's trace columns after the model's: `gap` [m] (−G_c q: > 0 away from
 /// the surface, < 0 a penetration) and `contact` (1 closed, 0 open). Nothing for a bilateral one.
 void add_contact_columns(models::BuiltModel& model, const dae::ContactLaw& contact);

@@ -5,6 +5,8 @@
 
 #include <Eigen/Core>
 
+#include "flexarm/control/held_command.hpp"
+#include "flexarm/control/sampled_controller.hpp"
 #include "flexarm/dae/closed_loop_dae.hpp"
 #include "flexarm/simulation_options.hpp"
 #include "flexarm/trace/columns.hpp"
@@ -17,7 +19,16 @@ struct SimulationResult {
   integrator::IdaStats stats;
   double t_reached = 0.0;  ///< [s]
   long rows = 0;
-  long events = 0;  ///< switches of a unilateral contact
+  long events = 0;   ///< switches of a unilateral contact
+  long samples = 0;  ///< a sampled law's samples
+};
+
+/// A sampled law in the loop: the DAE is built on `hold` (its actuators the law's), and the
+/// time loop calls `law` at its samples (SimulationOptions::sampling's delay and offset, the
+/// law's own period), through options.sensors, its commands through options.actuator_limits.
+struct SampledControl {
+  const control::SampledController& law;
+  control::HeldCommand& hold;
 };
 
 /// Called with each switch of a unilateral contact as it happens (before the rows after it).
@@ -87,5 +98,19 @@ SimulationResult simulate(dae::ClosedLoopDae& dae, const SimulationOptions& opti
 SimulationResult simulate(dae::ClosedLoopDae& dae, const SimulationOptions& options,
                           const std::vector<trace::Column>& columns, const RowObserver& observe,
                           const EventObserver& on_event);
+
+/// The same under a sampled law (`sampled`; dae is built on sampled.hold). Samples are at
+/// t_k = offset + kT < t_end; each reads the law's readings at t_k with the input held from
+/// before (the left limit: a reading that depends on the input sees the command held until
+/// then), through options.sensors, and the command u_k it returns is applied at t_k + delay
+/// through options.actuator_limits and held until the next arrives; before the first, the
+/// hold keeps the value it was built with. Samples and arrivals are breakpoints like the
+/// disturbance's: the integrator restarts at each, and the exact method propagates the loop of
+/// the held input between them, the law being any function at all. A row at a sample time
+/// reports the state there before the sample's command (its left limit), except at t = 0,
+/// which follows the first sample's command where it arrives at once.
+SimulationResult simulate(dae::ClosedLoopDae& dae, const SimulationOptions& options,
+                          const std::vector<trace::Column>& columns, const RowObserver& observe,
+                          const EventObserver& on_event, const SampledControl& sampled);
 
 }  // namespace flexarm

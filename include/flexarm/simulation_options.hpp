@@ -4,8 +4,12 @@
 #include <cfloat>
 #include <climits>
 #include <cmath>
+#include <vector>
 
+#include "flexarm/control/actuator_limit.hpp"
 #include "flexarm/control/disturbance.hpp"
+#include "flexarm/control/sampled_controller.hpp"
+#include "flexarm/control/sensor_channel.hpp"
 #include "flexarm/dae/contact.hpp"
 #include "flexarm/integrator/ida_integrator.hpp"
 
@@ -64,6 +68,14 @@ struct SimulationOptions {
   /// The most switches of the contact a run may make (solver.max_events): beyond, it stops
   /// (a chattering contact: raise contact.capture_velocity).
   long max_events = 10000;
+  /// controller.sample_period, delay and sample_offset: a sampled law's timing (period 0:
+  /// the law is continuous).
+  control::Sampling sampling;
+  /// sensors.<reading>: what the law's sensors add to its readings (noise and quantisation
+  /// need a sampled law), and sensors.seed.
+  control::Sensors sensors;
+  /// actuators.<name>.limit and rate_limit (a rate limit needs a sampled law).
+  std::vector<control::ActuatorLimit> actuator_limits;
 };
 
 }  // namespace flexarm

@@ -32,6 +32,16 @@ void check_peaks(const Section& m, const double (&peak)[3], const char* const (&
 
 }  // namespace
 
+std::vector<std::string> with_sensor_channels(std::vector<std::string> keys, const Section& top)
+{
+  keys.emplace_back("seed");
+  const YAML::Node sensors = Section::present(top.node("sensors"));
+  if (sensors.IsMap())
+    for (const auto& kv : sensors)
+      if (kv.second.IsMap()) keys.push_back(kv.first.as<std::string>());
+  return keys;
+}
+
 double read_arm_length(const Section& arm)
 {
   const double length = arm.real("length", std::nullopt, positive, "> 0");

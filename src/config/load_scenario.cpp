@@ -5,9 +5,11 @@
 #include <cfloat>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <map>
 #include <sstream>
@@ -554,6 +556,116 @@ void read_initial(const Section& top, Scenario& s)
   sim.approach_velocity = initial.real("approach_velocity", 0.0, drive, drive_range);
 }
 
+/// A section whose keys the model's parser has checked (those present are all allowed here).
+Section checked_section(const Section& top, const char* name, std::vector<std::string> keys)
+{
+  const YAML::Node node = Section::present(top.node(name));
+  if (node.IsMap())
+    for (const auto& kv : node) keys.push_back(kv.first.as<std::string>());
+  return top.section(name, keys);
+}
+
+/// The most samples a run may take (10^8: minutes of law calls, gigabytes of rows).
+constexpr double max_samples = 1e8;
+
+/// controller.sample_period, delay and sample_offset: a sampled law's timing.
+void read_sampling(const Section& top, Scenario& s)
+{
+  const Section ctl = checked_section(top, "controller", with_sampling({}));
+  control::Sampling& sampling = s.simulation.sampling;
+  if (!ctl.has("sample_period")) {
+    for (const char* key : {"delay", "sample_offset"})
+      if (ctl.has(key))
+        ctl.fail(key, "needs controller.sample_period (a continuous law acts at once, at every instant)");
+    return;
+  }
+  if (ctl.has("type") && ctl.node("type").IsScalar() && ctl.node("type").Scalar() == "none")
+    ctl.fail("sample_period", "controller.type none has no law to sample");
+  const double t_end = s.simulation.t_end;
+  sampling.period = ctl.real(
+      "sample_period", std::nullopt, [](double T) { return T > 0.0 && T <= 1e6; }, "in (0, 1e6] [s]");
+  sampling.delay = ctl.real(
+      "delay", 0.0, [](double d) { return d >= 0.0 && d <= 1e6; }, "in [0, 1e6] [s]");
+  sampling.offset = ctl.real(
+      "sample_offset", 0.0, [](double o) { return o >= 0.0 && o <= 1e6; }, "in [0, 1e6] [s]");
+  if (sampling.offset >= t_end)
+    ctl.fail("sample_offset", formatted("the first sample, at t = %g s, is at or after solver.t_end = %g s: the law "
+                                        "would never act",
+                                        sampling.offset, t_end));
+  if ((t_end - sampling.offset) / sampling.period > max_samples)
+    ctl.fail("sample_period", formatted("takes %.3g samples over solver.t_end = %g s, more than %.0e: a longer period "
+                                        "or a shorter run",
+                                        (t_end - sampling.offset) / sampling.period, t_end, max_samples));
+}
+
+/// sensors.<reading>: {offset, noise: {sd}, quantization}, and sensors.seed.
+void read_sensors(const Section& top, Scenario& s)
+{
+  const Section sensors = checked_section(top, "sensors", {});
+  control::Sensors& out = s.simulation.sensors;
+  const Reader& reader = top.reader();
+  const YAML::Node node = Section::present(top.node("sensors"));
+  if (node.IsMap())
+    for (const auto& kv : node) {
+      if (!kv.second.IsMap()) continue;  // the model's own keys
+      const std::string reading = kv.first.as<std::string>();
+      const Section c = sensors.section(reading, {"offset", "noise", "quantization"});
+      control::SensorChannel channel;
+      channel.reading = reading;
+      channel.location = reader.location(kv.second, sensors.path(reading));
+      channel.offset = c.real("offset", 0.0, drive, drive_range);
+      if (c.has("noise")) channel.noise_sd = c.section("noise", {"sd"}).real("sd", std::nullopt, non_negative, ">= 0");
+      channel.quantization = c.real("quantization", 0.0, non_negative, ">= 0 (0: none)");
+      for (const char* key : {"noise", "quantization"})
+        if (c.has(key) && !s.simulation.sampling.active())
+          c.fail(key, "needs a sampled law (controller.sample_period): noise and quantisation are what a sampled "
+                      "sensor reads at each sample, and a continuous law in the integrator would see a signal with "
+                      "no time derivative");
+      out.channels.push_back(std::move(channel));
+    }
+  if (sensors.has("seed")) out.seed = std::uint64_t(sensors.integer("seed", 0, 0, (1L << 62)));
+}
+
+/// actuators.<name>: {limit: L (±L) or {min, max}, rate_limit}.
+void read_actuators(const Section& top, Scenario& s)
+{
+  const Section actuators = checked_section(top, "actuators", {});
+  const Reader& reader = top.reader();
+  const YAML::Node node = Section::present(top.node("actuators"));
+  if (!node.IsDefined() || node.IsNull()) return;
+  if (!node.IsMap()) actuators.fail("", "expected a map of actuator names to {limit, rate_limit}");
+  for (const auto& kv : node) {
+    const std::string name = kv.first.as<std::string>();
+    const Section a = actuators.section(name, {"limit", "rate_limit"});
+    if (!kv.second.IsMap()) a.fail("", "expected {limit, rate_limit}");
+    control::ActuatorLimit limit;
+    limit.actuator = name;
+    limit.location = reader.location(kv.second, actuators.path(name));
+    if (a.has("limit")) {
+      if (a.node("limit").IsMap()) {
+        const Section l = a.section("limit", {"min", "max"});
+        if (!l.has("min") && !l.has("max")) l.fail("", "give min, max or both");
+        limit.min = l.real("min", -std::numeric_limits<double>::infinity(), drive, drive_range);
+        limit.max = l.real("max", std::numeric_limits<double>::infinity(), drive, drive_range);
+        if (l.has("min") && l.has("max") && !(limit.max > limit.min)) l.fail("max", "must be greater than min");
+      } else {
+        limit.max = a.real(
+            "limit", std::nullopt, [](double v) { return v > 0.0 && v <= max_drive; },
+            "> 0 (the range -limit..limit) and within 1e12");
+        limit.min = -limit.max;
+      }
+    }
+    if (a.has("rate_limit")) {
+      limit.rate = a.real("rate_limit", std::nullopt, positive, "> 0 [unit/s]");
+      if (!s.simulation.sampling.active())
+        a.fail("rate_limit", "needs a sampled law (controller.sample_period): it limits how far each new command "
+                             "moves from the one before");
+    }
+    if (!a.has("limit") && !a.has("rate_limit")) a.fail("", "give limit, rate_limit or both");
+    s.simulation.actuator_limits.push_back(std::move(limit));
+  }
+}
+
 /// output.field.stations given as a list of positions x [m]: each finite, each once.
 std::vector<double> read_stations(const Section& field)
 {
@@ -804,7 +916,7 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
   const ModelParser& parser = models.at(s.model);
   std::vector<std::string> keys{"model"};
   keys.insert(keys.end(), parser.sections.begin(), parser.sections.end());
-  for (const char* common : {"disturbance", "initial", "solver", "output"}) keys.push_back(common);
+  for (const char* common : {"disturbance", "initial", "solver", "output", "actuators"}) keys.push_back(common);
   const Section top(reader, root, "", keys);
 
   read_model(parser, top, root, s);
@@ -813,6 +925,9 @@ Scenario parse(const std::string& content, const std::string& path, const std::v
   read_contact(top, s);
   read_initial(top, s);
   read_disturbance(top, s);
+  read_sampling(top, s);
+  read_sensors(top, s);
+  read_actuators(top, s);
   check_model_size(parser, reader, root, s);
   return s;
 }

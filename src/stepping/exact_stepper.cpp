@@ -24,14 +24,21 @@ class ExactStepper final : public Stepper {
  public:
   /// `closed`: dae's closed loop (analysis::linearize of its system, controller, filter).
   ExactStepper(dae::ClosedLoopDae& dae, const SimulationOptions& options, const std::vector<trace::Column>* columns,
-               analysis::LtiClosedLoop&& closed)
+               analysis::LtiClosedLoop&& closed, const Eigen::VectorXd* held)
       : dae_(dae), dt_(options.output_interval), columns_(columns)
   {
-    input_.setZero(1 + dae.disturbance().size());
+    const Eigen::Index na = dae.disturbance().size();
+    held_.setZero(na);
+    if (held) {
+      if (dae.contact_law().unilateral)
+        throw ExactUnavailable("a sampled law on a contact that can open is integrated by IDA");
+      held_ = *held;
+    }
+    input_.setZero(1 + na);
     input_[0] = 1.0;
-    input_.tail(dae.disturbance().size()) = dae.disturbance();
+    input_.tail(na) = dae.disturbance() + held_;
     if (!dae.contact_law().unilateral) {
-      current_ = build(dae::ContactMode::closed, std::move(closed));
+      current_ = build(dae::ContactMode::closed, std::move(closed), held != nullptr);
       z_ = options.start_at_equilibrium ? analysis::equilibrium(current_->loop, dae.disturbance())
                                         : analysis::rest(current_->loop, dae.disturbance());
       check();
@@ -50,7 +57,7 @@ class ExactStepper final : public Stepper {
       if (drift > exact_drift_limit)
         throw ExactUnavailable(formatted("the %s contact's loop would lose %.2g of the trace to round-off",
                                          mode == dae::ContactMode::open ? "open" : "closed", drift));
-      (void)build(mode, std::move(loop));
+      (void)build(mode, std::move(loop), false);
     }
     dae.set_contact_mode(first);
     current_ = modes_[index(first)].get();
@@ -73,8 +80,21 @@ class ExactStepper final : public Stepper {
   }
   void begin_interval(double, double) override
   {
-    input_.tail(dae_.disturbance().size()) = dae_.disturbance();  // z is continuous; u, λ follow d
+    input_.tail(dae_.disturbance().size()) = dae_.disturbance() + held_;  // z is continuous; u, λ follow d
     enter(*current_);
+  }
+  void hold(double, const Eigen::VectorXd& u) override
+  {
+    Mode& m = *current_;
+    held_ = u;
+    input_.tail(u.size()) = dae_.disturbance() + held_;
+    // The loop at the value held: u = u₀ and its forcing b = E u₀ (analysis::linearize of the
+    // hold at that value, whose E is B's modal image since the hold reads nothing).
+    m.loop.u0 = u;
+    m.loop.b = m.plant->E * u;
+    if (m.loop.instrument.active()) m.loop.instrument.f0 = m.plant->instrument.f0 + m.plant->instrument.by_d.dot(u);
+    if (m.rows) m.rows->update_disturbance(false);
+    formed_ = false;
   }
   bool advance_to(double t, bool whole_row_interval) override
   {
@@ -82,7 +102,7 @@ class ExactStepper final : public Stepper {
     if (m.search) {
       while (const auto crossing = m.search->first(t - t_)) {
         double s = crossing->s;
-        const analysis::Propagator partial = analysis::propagator(m.loop, s);
+        const analysis::Propagator partial = analysis::propagator(propagated(m), s);
         Eigen::VectorXd z = partial.phi * z_ + partial.gamma * input_;
         // The gap crossing is a switch; the compliant surface's push is one only where the
         // tip penetrates (dae::switching_value).
@@ -97,7 +117,7 @@ class ExactStepper final : public Stepper {
           const double back = value < 0.0 && slope < 0.0 ? value / slope : 0.0;
           if (back > 0.0 && back < s) {
             s -= back;
-            const analysis::Propagator root = analysis::propagator(m.loop, s);
+            const analysis::Propagator root = analysis::propagator(propagated(m), s);
             z = root.phi * z_ + root.gamma * input_;
           }
         }
@@ -123,8 +143,14 @@ class ExactStepper final : public Stepper {
       z_ = m.full.phi * z_ + m.full.gamma * input_;
       analysis::nudge(m.loop, z_, h - dt_, dae_.disturbance());
     } else if (h > 0.0) {
-      const auto partial = analysis::propagator(m.loop, h);
-      z_ = partial.phi * z_ + partial.gamma * input_;
+      if (m.plant) {  // a sampled law's intervals repeat: reuse their propagators
+        const analysis::Propagator& partial = m.over(h);
+        z_ = partial.phi * z_ + partial.gamma * input_;
+        if (h != m.last_h) analysis::nudge(m.loop, z_, h - m.last_h, dae_.disturbance());
+      } else {
+        const auto partial = analysis::propagator(m.loop, h);
+        z_ = partial.phi * z_ + partial.gamma * input_;
+      }
     }
     if (m.search) {  // the modal state follows, resynchronised now and then against drift
       if (++m.advances % 256 == 0) m.search->start(z_, dae_.disturbance(), m.search_constant);
@@ -173,8 +199,35 @@ class ExactStepper final : public Stepper {
  private:
   /// One contact mode's loop and what is computed from it once.
   struct Mode {
+    /// The loop (under a sampled law: at the value held, its u₀ and b following it).
     analysis::LtiClosedLoop loop;
+    /// Under a sampled law, the loop with nothing held (u₀ = 0, b = 0), whose propagators take
+    /// the held value as an input beside the disturbance: one exponential for every value.
+    std::optional<analysis::LtiClosedLoop> plant;
     analysis::Propagator full;
+    /// Propagators over intervals other than Δt (breakpoints, samples and their delays), the
+    /// last few kept: an interval within round-off of one of them (|δ|·‖A‖₁ ≤ 1e-10) reuses it
+    /// with analysis::nudge. `last_h` is the interval of the one over() returned.
+    std::vector<std::pair<double, analysis::Propagator>> cache;
+    std::size_t next_slot = 0;
+    double norm = 0.0, last_h = 0.0;
+    const analysis::Propagator& over(double h)
+    {
+      for (const auto& [at, p] : cache)
+        if (std::abs(h - at) * norm <= 1e-10) {
+          last_h = at;
+          return p;
+        }
+      analysis::Propagator p = analysis::propagator(plant ? *plant : loop, h);
+      last_h = h;
+      if (cache.size() < 8) {
+        cache.emplace_back(h, std::move(p));
+        return cache.back().second;
+      }
+      std::size_t slot = next_slot++ % cache.size();
+      cache[slot] = {h, std::move(p)};
+      return cache[slot].second;
+    }
     std::optional<trace::LinearRows> rows;  // with the columns it was given
     /// A unilateral contact's: gap, approach rate and force as c z + c₀ (c₀ at the current d),
     /// and the switching functions the search follows (their constants likewise).
@@ -188,16 +241,26 @@ class ExactStepper final : public Stepper {
     Eigen::MatrixXd switching_by_z;
     Eigen::VectorXd search_constant;
     long advances = 0;
+    bool rows_checked = false;
   };
   static std::size_t index(dae::ContactMode mode) { return mode == dae::ContactMode::open ? 1 : 0; }
+  /// The loop whose propagators move z: the plant where a value is held.
+  static const analysis::LtiClosedLoop& propagated(const Mode& m) { return m.plant ? *m.plant : m.loop; }
 
   /// The mode's propagator, rows and, for a unilateral contact, its switching functions
   /// (closed: the force; open: the gap, and on a compliant surface its would-be push).
-  Mode* build(dae::ContactMode mode, analysis::LtiClosedLoop&& loop)
+  Mode* build(dae::ContactMode mode, analysis::LtiClosedLoop&& loop, bool sampled)
   {
     auto m = std::make_unique<Mode>();
     m->loop = std::move(loop);
-    m->full = analysis::propagator(m->loop, dt_);
+    if (sampled) {  // the loop holds held_: the same loop holding nothing
+      m->plant = m->loop;
+      m->plant->u0.setZero();
+      m->plant->b.setZero();
+      if (m->plant->instrument.active()) m->plant->instrument.f0 -= m->plant->instrument.by_d.dot(held_);
+    }
+    m->norm = m->loop.A.cwiseAbs().colwise().sum().maxCoeff();
+    m->full = analysis::propagator(propagated(*m), dt_);
     if (columns_) m->rows.emplace(m->loop, dae_, *columns_);
     if (dae_.contact_law().unilateral) {
       const Eigen::Index n = m->loop.size();
@@ -246,7 +309,8 @@ class ExactStepper final : public Stepper {
   void enter(Mode& m)
   {
     current_ = &m;
-    if (m.rows) m.rows->update_disturbance();
+    if (m.rows) m.rows->update_disturbance(!m.rows_checked);  // the columns' forms, checked once
+    m.rows_checked = true;
     formed_ = false;
     if (!m.search) return;
     m.contact_constant = contact_at(m.loop, Eigen::VectorXd::Zero(m.loop.size()));
@@ -286,6 +350,7 @@ class ExactStepper final : public Stepper {
   Mode* current_ = nullptr;
   std::optional<dae::ContactSwitch> switch_;
   Eigen::VectorXd input_, z_, next_;
+  Eigen::VectorXd held_;  ///< a sampled law's command held now, per actuator (zero otherwise)
   mutable Eigen::VectorXd y_, yp_;
   mutable bool formed_ = false;
   double t_ = 0.0;
@@ -294,9 +359,10 @@ class ExactStepper final : public Stepper {
 }  // namespace
 
 std::unique_ptr<Stepper> exact_stepper(dae::ClosedLoopDae& dae, const SimulationOptions& options,
-                                       const std::vector<trace::Column>* columns, analysis::LtiClosedLoop&& closed)
+                                       const std::vector<trace::Column>* columns, analysis::LtiClosedLoop&& closed,
+                                       const Eigen::VectorXd* held)
 {
-  return std::make_unique<ExactStepper>(dae, options, columns, std::move(closed));
+  return std::make_unique<ExactStepper>(dae, options, columns, std::move(closed), held);
 }
 
 }  // namespace flexarm::stepping

@@ -30,7 +30,7 @@ class IdaStepper final : public Stepper {
   }
   void begin_interval(double a, double b) override
   {
-    if (a > 0.0) {
+    if (a > 0.0 && a != held_at_) {
       Eigen::VectorXd y = ida_->y(), yp = ida_->yp();
       dae_.make_consistent(a, y, yp);
       // The input jumped: start again with a step no longer than the last one, nor than a
@@ -55,6 +55,13 @@ class IdaStepper final : public Stepper {
     const double back = switch_->root_lag(dae_, ida_->y(), ida_->yp());
     if (back > 0.0 && ida_->interpolate_at(t_ - back)) t_ -= back;
     return true;
+  }
+  void hold(double t, const Eigen::VectorXd&) override
+  {
+    Eigen::VectorXd y = ida_->y(), yp = ida_->yp();
+    dae_.make_consistent(t, y, yp);
+    ida_->restart(t, y, yp, std::min(ida_->stats().last_step, 0.1 * dt_));
+    held_at_ = t;  // the interval that begins here needs no second restart
   }
   void switch_contact(std::vector<dae::ContactEvent>& events) override
   {
@@ -84,6 +91,7 @@ class IdaStepper final : public Stepper {
   std::optional<dae::ContactSwitch> switch_;      // a unilateral contact's
   std::optional<integrator::IdaIntegrator> ida_;  // after the consistent start
   double t_ = 0.0, b_ = 0.0;
+  double held_at_ = -1.0;  // the time of the last hold()
 };
 
 }  // namespace

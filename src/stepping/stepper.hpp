@@ -24,6 +24,9 @@ struct Stepper {
   /// `whole_row_interval`: from one output time kΔt to the next, (k+1)Δt. Returns true where
   /// it stopped at a switch of a unilateral contact (at a time <= t) instead of reaching t.
   virtual bool advance_to(double t, bool whole_row_interval) = 0;
+  /// A sampled law's new command `u` (one per system actuator) is held from t on; the DAE's
+  /// control::HeldCommand already holds it. After it, y and yp are the state at t with it.
+  virtual void hold(double t, const Eigen::VectorXd& u) = 0;
   /// At the switch advance_to stopped at: the contact's new mode and state (dae::ContactSwitch),
   /// its events appended to `events`.
   virtual void switch_contact(std::vector<dae::ContactEvent>& events) { (void)events; }
@@ -58,8 +61,11 @@ struct ExactUnavailable : Error {
 /// Exact propagation of `closed` (analysis::linearize of dae's system, controller and filter)
 /// and, for a unilateral contact, of its open loop; the rows of `columns` (null: none) from its
 /// own state. Throws ExactUnavailable where a mode cannot be propagated or searched for switches.
+/// `held` (null: a continuous law): a sampled run's command held at the start, per system
+/// actuator; `closed` and dae are then the loop of the control::HeldCommand holding it.
 [[nodiscard]] std::unique_ptr<Stepper> exact_stepper(dae::ClosedLoopDae& dae, const SimulationOptions& options,
                                                      const std::vector<trace::Column>* columns,
-                                                     analysis::LtiClosedLoop&& closed);
+                                                     analysis::LtiClosedLoop&& closed,
+                                                     const Eigen::VectorXd* held = nullptr);
 
 }  // namespace flexarm::stepping

@@ -51,12 +51,13 @@ LinearRows::LinearRows(const analysis::LtiClosedLoop& loop, const dae::ClosedLoo
   update_disturbance();
 }
 
-void LinearRows::update_disturbance()
+void LinearRows::update_disturbance(bool check)
 {
   const Eigen::Index n = loop_.size();
   form_dae_state(Eigen::VectorXd::Zero(n));
   for (std::size_t k = 0; k < affine_.size(); ++k)
     affine_constant_[Eigen::Index(k)] = columns_[affine_[k]].value(dae_, y_, yp_);
+  if (!check) return;
 
   // Every column that claims a form, against its value from (y, ẏ) at a state away from zero.
   const Eigen::VectorXd z = probe_state(n);

@@ -24,6 +24,18 @@ namespace flexarm::config {
   return keys;
 }
 
+/// The keys of `controller` every model takes besides its own: a sampled law's timing
+/// (sample_period, delay, sample_offset), read by config::load_scenario (docs/config.md).
+[[nodiscard]] inline std::vector<std::string> with_sampling(std::vector<std::string> keys)
+{
+  for (const char* key : {"sample_period", "delay", "sample_offset"}) keys.emplace_back(key);
+  return keys;
+}
+
+/// The keys of `sensors` every model takes besides its own: `seed`, and each map under a
+/// reading's name (its offset, noise and quantization), read by config::load_scenario.
+[[nodiscard]] std::vector<std::string> with_sensor_channels(std::vector<std::string> keys, const Section& top);
+
 /// `arm.length` [m], > 0 and within [1e-6, 1e6] (the element matrices scale like powers of l/N
 /// up to the fourth: outside this range they overflow or underflow).
 [[nodiscard]] double read_arm_length(const Section& arm);

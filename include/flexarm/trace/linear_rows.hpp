@@ -26,8 +26,10 @@ class LinearRows {
   /// `columns` must outlive this.
   LinearRows(const analysis::LtiClosedLoop& loop, const dae::ClosedLoopDae& dae, const std::vector<Column>& columns);
 
-  /// The DAE's disturbance changed (a new interval): the affine columns' constants follow.
-  void update_disturbance();
+  /// The DAE's disturbance changed (a new interval), or the loop's constant part (a sampled
+  /// law's held command): the affine columns' constants follow. `check`: verify every
+  /// column's declared form again at a random state (it costs a few times the update).
+  void update_disturbance(bool check = true);
 
   /// row = (t, columns at z); `row` is resized once and then reused.
   void evaluate(double t, const Eigen::VectorXd& z, std::vector<double>& row) const;

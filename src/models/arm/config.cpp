@@ -200,7 +200,7 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
   // The controller and what it needs of the arm.
   std::vector<std::string> keys{"type", "allow_unproven_gains", "kp", "kd", "ks"};
   for (const std::string& k : endo::boundary_gain_keys()) keys.push_back(k);
-  const config::Section ctl = top.required("controller", keys);
+  const config::Section ctl = top.required("controller", config::with_sampling(keys));
   const std::string type = ctl.choice("type", "", {"none", "pd", "pds", "boundary"});
   if (type.empty()) ctl.fail("type", "required key is missing (none, pd, pds or boundary)");
   auto refuse_keys = [&](auto belongs) {
@@ -217,8 +217,9 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
   const config::Section contact = type == "none" ? top.section("contact", config::with_contact_law(contact_keys))
                                                  : top.required("contact", config::with_contact_law(contact_keys),
                                                                 "contact.desired_force, the force to hold");
-  const config::Section sensors =
-      top.section("sensors", {"root_moment", "gauge_position", "cancellation", "force_filter_bandwidth"});
+  const config::Section sensors = top.section(
+      "sensors",
+      config::with_sensor_channels({"root_moment", "gauge_position", "cancellation", "force_filter_bandwidth"}, top));
   spec->force_filter_bandwidth = sensors.real("force_filter_bandwidth", 200.0, positive, "> 0");
   if (type == "none") {
     spec->control = Control::none;

@@ -51,7 +51,7 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
 
   std::vector<std::string> keys{"type", "allow_unproven_gains", "youngs_modulus", "shear_modulus"};
   for (const std::string& k : boundary_gain_keys()) keys.push_back(k);
-  const config::Section ctl = top.required("controller", keys);
+  const config::Section ctl = top.required("controller", config::with_sampling(keys));
   const std::string type = ctl.choice("type", "", {"boundary", "none"});
   if (type.empty()) ctl.fail("type", "required key is missing (boundary or none)");
   if (type == "none") {
@@ -74,7 +74,8 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
                 "the controller's K = arm.shear_coefficient x controller.shear_modulus x arm.area");
   }
 
-  const config::Section sensors = top.section("sensors", {"cancellation", "force_filter_bandwidth"});
+  const config::Section sensors =
+      top.section("sensors", config::with_sensor_channels({"cancellation", "force_filter_bandwidth"}, top));
   s->cancellation = config::read_load_sensor(sensors, "cancellation");
   s->force_filter_bandwidth = sensors.real("force_filter_bandwidth", 200.0, positive, "> 0");
 

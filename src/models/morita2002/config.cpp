@@ -35,12 +35,14 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
   const config::Section contact = top.section("contact", config::with_contact_law({"desired_force"}));
   s->desired_force = contact.real("desired_force", 2.0, config::drive, config::drive_range);
 
-  const config::Section ctl = top.required("controller", {"type", "kp", "kd", "ks", "allow_unproven_gains"});
+  const config::Section ctl =
+      top.required("controller", config::with_sampling({"type", "kp", "kd", "ks", "allow_unproven_gains"}));
   const std::string type = ctl.choice("type", "", {"pd", "pds"});
   if (type.empty()) ctl.fail("type", "required key is missing (pd or pds)");
   s->gains = read_pds_gains(ctl, type == "pd");
 
-  const config::Section sensors = top.section("sensors", {"root_moment", "gauge_position", "force_filter_bandwidth"});
+  const config::Section sensors = top.section(
+      "sensors", config::with_sensor_channels({"root_moment", "gauge_position", "force_filter_bandwidth"}, top));
   s->root_moment = config::read_load_sensor(sensors, "root_moment");
   s->sensors.gauge_position = sensors.real("gauge_position", 0.0);
   s->force_filter_bandwidth = sensors.real("force_filter_bandwidth", 200.0, positive, "> 0");

@@ -1,0 +1,69 @@
+#include "flexarm/control/instrumented_law.hpp"
+
+#include <algorithm>
+
+#include "flexarm/error.hpp"
+
+namespace flexarm::control {
+
+InstrumentedLaw::InstrumentedLaw(const Controller& law, const std::vector<SensorChannel>& channels,
+                                 const std::vector<ActuatorLimit>& limits)
+    : law_(law)
+{
+  const std::vector<std::string> readings = law.readings(), commanded = law.actuators();
+  offset_.setZero(Eigen::Index(readings.size()));
+  for (const auto& c : channels) {
+    const auto it = std::find(readings.begin(), readings.end(), c.reading);
+    if (it == readings.end())
+      throw ConfigError(c.location + ": the controller (" + law.name() + ") does not read " + c.reading +
+                        ", so this sensor would change nothing");
+    if (c.sampled_only())
+      throw ConfigError(c.location + ": noise and quantization need a sampled law (controller.sample_period)");
+    offset_[Eigen::Index(it - readings.begin())] += c.offset;
+  }
+  limits_.resize(commanded.size());
+  for (const auto& l : limits) {
+    const auto it = std::find(commanded.begin(), commanded.end(), l.actuator);
+    if (it == commanded.end())
+      throw ConfigError(l.location + ": the controller (" + law.name() + ") does not command " + l.actuator +
+                        ", so this limit would change nothing");
+    if (l.rate_limited())
+      throw ConfigError(l.location + ".rate_limit: needs a sampled law (controller.sample_period)");
+    limits_[std::size_t(it - commanded.begin())] = l;
+    saturates_ = saturates_ || l.saturates();
+  }
+  m_.setZero(offset_.size());
+}
+
+void InstrumentedLaw::command(double t, const ConstVector& m, const ConstVector& x, Vector u) const
+{
+  m_ = m + offset_;
+  law_.command(t, m_, x, u);
+  for (Eigen::Index j = 0; j < u.size(); ++j) u[j] = limits_[std::size_t(j)].clamp(u[j]);
+}
+
+void InstrumentedLaw::state_rates(double t, const ConstVector& m, const ConstVector& x, Vector x_dot) const
+{
+  m_ = m + offset_;
+  law_.state_rates(t, m_, x, x_dot);
+}
+
+void InstrumentedLaw::linearize(double t, const ConstVector& m, const ConstVector& x, Linearization& lin) const
+{
+  m_ = m + offset_;
+  law_.linearize(t, m_, x, lin);
+  if (!saturates_) return;
+  // A command held at its limit does not move with the readings or the states.
+  auto& w = lin.work;
+  w.u0.resize(lin.command_by_reading.rows());
+  law_.command(t, m_, x, w.u0);
+  for (Eigen::Index j = 0; j < w.u0.size(); ++j) {
+    const ActuatorLimit& l = limits_[std::size_t(j)];
+    if (w.u0[j] < l.min || w.u0[j] > l.max) {
+      lin.command_by_reading.row(j).setZero();
+      lin.command_by_state.row(j).setZero();
+    }
+  }
+}
+
+}  // namespace flexarm::control

@@ -1,0 +1,280 @@
+// Sampled-data control: a sampled PD law on a mass on a spring against the closed-form
+// discrete map (with no delay, a delay of one period and a fraction of one), both methods;
+// Morita's arm under sampled PD converging to the continuous run as T → 0; actuator limits
+// and sensors (saturation at every row, a rate limit, quantisation, the noise's seed).
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <catch2/catch.hpp>
+
+#include "flexarm/config/load_scenario.hpp"
+#include "flexarm/control/held_command.hpp"
+#include "flexarm/control/sampled_controller.hpp"
+#include "flexarm/scenario_runner.hpp"
+#include "flexarm/simulate.hpp"
+#include "support/morita.hpp"
+
+using namespace flexarm;
+
+namespace {
+
+/// m ẍ + k x = u, x free; a second mass y held by the one constraint row (so the DAE has one).
+struct Oscillator {
+  double mass = 2.0;         ///< [kg]
+  double stiffness = 50.0;   ///< [N/m]: ω = 5 rad/s
+  double kp = 30.0, kd = 4;  ///< the sampled PD's gains, u = u₀ − kp x − kd ẋ
+  double u0 = 10.0;          ///< [N]
+  [[nodiscard]] double omega() const { return std::sqrt(stiffness / mass); }
+};
+
+dae::MechanicalSystem oscillator_system(const Oscillator& p)
+{
+  using dae::Part;
+  dae::MechanicalSystem S;
+  S.M.resize(2, 2);
+  S.M.insert(0, 0) = p.mass;
+  S.M.insert(1, 1) = 1.0;
+  S.K.resize(2, 2);
+  S.K.insert(0, 0) = p.stiffness;
+  S.K.insert(1, 1) = 1.0;
+  S.G.resize(1, 2);
+  S.G.insert(0, 1) = 1.0;
+  S.B = Eigen::MatrixXd::Zero(2, 1);
+  S.B(0, 0) = 1.0;
+  S.actuators = {{"push", "N"}};
+  S.readings.push_back({"x", "m", dae::Functional{}.add(Part::q, 0, 1.0)});
+  S.readings.push_back({"x_dot", "m/s", dae::Functional{}.add(Part::v, 0, 1.0)});
+  return S;
+}
+
+/// u_k = u₀ − kp x_k − kd ẋ_k, written as a SampledController directly.
+class SampledPd final : public control::SampledController {
+ public:
+  SampledPd(const Oscillator& p, double period) : p_(p), period_(period) {}
+  std::vector<std::string> readings() const override { return {"x", "x_dot"}; }
+  std::vector<std::string> actuators() const override { return {"push"}; }
+  double sample_period() const override { return period_; }
+  void command(double, const ConstVector& m, Vector, Vector u) const override
+  {
+    u[0] = p_.u0 - p_.kp * m[0] - p_.kd * m[1];
+  }
+  bool is_linear() const override { return true; }
+  std::string name() const override { return "sampled PD"; }
+
+ private:
+  Oscillator p_;
+  double period_;
+};
+
+/// The oscillator's exact map over h under a constant force u: (x, v) ← Φ(h)(x, v) + Γ(h) u.
+struct Map {
+  Eigen::Matrix2d phi;
+  Eigen::Vector2d gamma;
+};
+Map oscillator_map(const Oscillator& p, double h)
+{
+  const double w = p.omega(), c = std::cos(w * h), s = std::sin(w * h);
+  Map m;
+  m.phi << c, s / w, -w * s, c;
+  m.gamma << (1.0 - c) / p.stiffness, s / (p.mass * w);
+  return m;
+}
+
+/// The rows (t, x, ẋ, push) of a sampled PD run on the oscillator, output every period.
+std::vector<std::vector<double>> run_oscillator(const Oscillator& p, double period, double delay, Method method,
+                                                int samples)
+{
+  const dae::MechanicalSystem S = oscillator_system(p);
+  const SampledPd law(p, period);
+  control::HeldCommand hold(law.actuators());
+  dae::ClosedLoopDae dae(S, hold);
+  SimulationOptions o;
+  o.method = method;
+  o.t_end = period * samples;
+  o.output_interval = period;
+  o.ida.rtol = 1e-11;
+  o.ida.atol = 1e-14;
+  o.sampling.delay = delay;
+  const std::vector<trace::Column> columns{trace::reading_column(S, "x"), trace::reading_column(S, "x_dot"),
+                                           trace::command_column(S, "push")};
+  std::vector<std::vector<double>> rows;
+  (void)simulate(
+      dae, o, columns, [&](const std::vector<double>& row) { rows.push_back(row); }, {},
+      SampledControl{law, hold});
+  return rows;
+}
+
+/// The same by the closed-form map: z_k = (x, ẋ)(t_k) (the state a sample reads), with the
+/// command of sample k applied at t_k + delay (delay < 2T).
+std::vector<Eigen::Vector2d> closed_form(const Oscillator& p, double period, double delay, int samples)
+{
+  std::vector<Eigen::Vector2d> z{Eigen::Vector2d::Zero()};
+  double held = 0.0, pending = 0.0;  // the value held, the command on its way
+  for (int k = 0; k < samples; ++k) {
+    const Eigen::Vector2d& zk = z.back();
+    const double u = p.u0 - p.kp * zk[0] - p.kd * zk[1];
+    Eigen::Vector2d next;
+    if (delay == 0.0) {
+      const Map m = oscillator_map(p, period);
+      next = m.phi * zk + m.gamma * u;
+    } else if (delay < period) {  // the previous command until t_k + d, then u_k
+      const Map a = oscillator_map(p, delay), b = oscillator_map(p, period - delay);
+      next = b.phi * (a.phi * zk + a.gamma * held) + b.gamma * u;
+      held = u;
+    } else {  // delay in [T, 2T): u_{k−1} arrives at t_k + d − T
+      const double e = delay - period;
+      const Map a = oscillator_map(p, e), b = oscillator_map(p, period - e);
+      next = b.phi * (a.phi * zk + a.gamma * held) + b.gamma * pending;
+      held = pending;
+      pending = u;
+    }
+    z.push_back(next);
+  }
+  return z;
+}
+
+double largest_difference(const std::vector<std::vector<double>>& rows, const std::vector<Eigen::Vector2d>& z)
+{
+  REQUIRE(rows.size() == z.size());
+  double worst = 0.0;
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    worst = std::max({worst, std::abs(rows[k][1] - z[k][0]), std::abs(rows[k][2] - z[k][1]) / 5.0});
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("A sampled PD law on a mass on a spring follows the closed-form discrete map", "[sampled]")
+{
+  const Oscillator p;
+  const double period = 0.05;  // ωT = 0.25
+  const int samples = 200;     // 10 s, where the loop has long settled
+  for (const double delay : {0.0, 0.3 * period, period, 1.6 * period}) {
+    const std::vector<Eigen::Vector2d> z = closed_form(p, period, delay, samples);
+    const double scale = p.u0 / (p.stiffness + p.kp);  // the settled x
+    INFO("delay = " << delay);
+    CHECK(largest_difference(run_oscillator(p, period, delay, Method::exact, samples), z) < 1e-12 * scale);
+    CHECK(largest_difference(run_oscillator(p, period, delay, Method::ida, samples), z) < 1e-7 * scale);
+  }
+}
+
+TEST_CASE("A delay of one period is the law one sample late, written by hand", "[sampled]")
+{
+  // u_k = u₀ − kp x_{k−1} − kd ẋ_{k−1} applied at once equals the law applied a period late.
+  const Oscillator p;
+  const double period = 0.05;
+  const auto late = run_oscillator(p, period, period, Method::exact, 100);
+  std::vector<Eigen::Vector2d> z{Eigen::Vector2d::Zero()};
+  double previous = 0.0;  // the command of the sample before (none before the first)
+  for (int k = 0; k < 100; ++k) {
+    const Map m = oscillator_map(p, period);
+    const double u_k = p.u0 - p.kp * z.back()[0] - p.kd * z.back()[1];
+    z.push_back(m.phi * z.back() + m.gamma * previous);
+    previous = u_k;
+  }
+  CHECK(largest_difference(late, z) < 1e-12);
+  // The rows show the command held before each sample: zero for the first two periods.
+  CHECK(late[1][3] == 0.0);
+  CHECK(late[2][3] == Approx(p.u0).epsilon(1e-14));
+}
+
+TEST_CASE("Morita's PD sampled at T tends to the continuous run, first order in T", "[sampled]")
+{
+  const auto base = test_support::morita_scenario("pd_step.yaml", {"solver.t_end=0.3", "output.interval=0.001"});
+  const models::BuiltModel model = base.spec->build();
+  auto theta_at_end = [&](double period) {
+    SimulationOptions o = base.simulation;
+    o.sampling.period = period;
+    double theta = 0.0;
+    (void)run_model(model, o, [&](const std::vector<double>& row) { theta = row[1]; });
+    return theta;
+  };
+  const double continuous = theta_at_end(0.0);
+  double previous_error = 0.0;
+  for (const double period : {1e-3, 5e-4, 2.5e-4, 1.25e-4}) {
+    const double error = std::abs(theta_at_end(period) - continuous);
+    INFO("T = " << period << ": |theta(T) - theta| = " << error);
+    if (previous_error > 0.0) CHECK(previous_error / error == Approx(2.0).margin(0.25));
+    previous_error = error;
+  }
+}
+
+TEST_CASE("A sampled run on IDA agrees with the exact path to its tolerance", "[sampled]")
+{
+  const auto sc = test_support::morita_scenario("pds_step.yaml", {"solver.t_end=0.2", "controller.sample_period=0.002",
+                                         "controller.delay=0.0007", "solver.rtol=1e-10", "solver.atol=1e-12"});
+  const models::BuiltModel model = sc.spec->build();
+  auto run = [&](Method m) {
+    SimulationOptions o = sc.simulation;
+    o.method = m;
+    std::vector<std::vector<double>> rows;
+    (void)run_model(model, o, [&](const std::vector<double>& row) { rows.push_back(row); });
+    return rows;
+  };
+  const auto exact = run(Method::exact), ida = run(Method::ida);
+  REQUIRE(exact.size() == ida.size());
+  double theta = 0.0, tau = 0.0;
+  for (std::size_t k = 0; k < exact.size(); ++k) {
+    theta = std::max(theta, std::abs(exact[k][1] - ida[k][1]));
+    tau = std::max(tau, std::abs(exact[k][3] - ida[k][3]));
+  }
+  CHECK(theta < 1e-9);  // θ ~ 0.1 rad (measured 2.5e-11)
+  CHECK(tau < 1e-5);    // τ ~ 10 N·m, each command from a sample of the state (measured 2.6e-7)
+}
+
+TEST_CASE("Actuator limits hold every row's command; the seed reproduces the noise", "[sampled]")
+{
+  auto rows_of = [&](const std::vector<std::string>& set) {
+    const auto sc = test_support::morita_scenario("pds_step.yaml", set);
+    const models::BuiltModel model = sc.spec->build();
+    std::vector<std::vector<double>> rows;
+    (void)run_model(model, sc.simulation, [&](const std::vector<double>& row) { rows.push_back(row); });
+    return rows;
+  };
+  const std::vector<std::string> sampled{"solver.t_end=0.5", "controller.sample_period=0.001"};
+  SECTION("saturation, sampled and continuous")
+  {
+    for (const bool continuous : {false, true}) {
+      std::vector<std::string> set{"solver.t_end=0.5", "actuators.hub_torque.limit.max=4",
+                                   "actuators.hub_torque.limit.min=-3"};
+      if (!continuous) set.emplace_back("controller.sample_period=0.001");
+      const auto rows = rows_of(set);
+      bool reached = false;
+      for (const auto& r : rows) {
+        CHECK(r[3] <= 4.0);
+        CHECK(r[3] >= -3.0);
+        reached = reached || r[3] == 4.0;
+      }
+      CHECK(reached);  // the step's first command is 12 N·m
+    }
+  }
+  SECTION("rate limit: each command within rate · T of the one before")
+  {
+    std::vector<std::string> set = sampled;
+    set.emplace_back("actuators.hub_torque.rate_limit=500");
+    const auto rows = rows_of(set);
+    double largest_step = 0.0;
+    for (std::size_t k = 1; k < rows.size(); ++k) largest_step = std::max(largest_step, std::abs(rows[k][3] - rows[k - 1][3]));
+    CHECK(largest_step <= 0.5 + 1e-12);
+    CHECK(largest_step == Approx(0.5));
+  }
+  SECTION("noise: the same seed byte-identical, another seed different; quantised readings")
+  {
+    std::vector<std::string> set = sampled;
+    set.emplace_back("sensors.root_moment_reaction.noise.sd=0.01");
+    set.emplace_back("sensors.theta.quantization=0.0015339807878856412");  // 4096 counts per turn
+    set.emplace_back("sensors.seed=7");
+    const auto a = rows_of(set), b = rows_of(set);
+    CHECK(a == b);
+    set.back() = "sensors.seed=8";
+    const auto c = rows_of(set);
+    CHECK(a != c);
+    REQUIRE(a.size() == c.size());
+    double difference = 0.0;
+    for (std::size_t k = 0; k < a.size(); ++k) difference = std::max(difference, std::abs(a[k][3] - c[k][3]));
+    CHECK(difference > 1e-4);  // K_s σ = 0.01·K_s N·m per command
+    CHECK(difference < 1.0);
+  }
+}
