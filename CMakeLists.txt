@@ -59,6 +59,7 @@ add_library(flexarm
   src/analysis/propagator.cpp
   src/analysis/closed_loop_modes.cpp
   src/analysis/closed_loop_spectrum.cpp
+  src/analysis/sampled_spectrum.cpp
   src/analysis/reduction.cpp
   src/analysis/reference.cpp
   src/models/structural_damping.cpp

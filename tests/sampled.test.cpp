@@ -9,6 +9,7 @@
 #include <Eigen/Dense>
 #include <catch2/catch.hpp>
 
+#include "flexarm/analysis/sampled_spectrum.hpp"
 #include "flexarm/config/load_scenario.hpp"
 #include "flexarm/control/held_command.hpp"
 #include "flexarm/control/sampled_controller.hpp"
@@ -68,6 +69,27 @@ class SampledPd final : public control::SampledController {
   double period_;
 };
 
+/// The same law continuous, u = u₀ − kp x − kd ẋ, for control::SampledLaw and the period scan.
+class ContinuousPd final : public control::Controller {
+ public:
+  explicit ContinuousPd(const Oscillator& p) : p_(p) {}
+  std::vector<std::string> readings() const override { return {"x", "x_dot"}; }
+  std::vector<std::string> actuators() const override { return {"push"}; }
+  void command(double, const ConstVector& m, const ConstVector&, Vector u) const override
+  {
+    u[0] = p_.u0 - p_.kp * m[0] - p_.kd * m[1];
+  }
+  void linearize(double, const ConstVector&, const ConstVector&, control::Linearization& lin) const override
+  {
+    lin.command_by_reading << -p_.kp, -p_.kd;
+  }
+  bool is_linear() const override { return true; }
+  std::string name() const override { return "PD"; }
+
+ private:
+  Oscillator p_;
+};
+
 /// The oscillator's exact map over h under a constant force u: (x, v) ← Φ(h)(x, v) + Γ(h) u.
 struct Map {
   Eigen::Matrix2d phi;
@@ -101,8 +123,7 @@ std::vector<std::vector<double>> run_oscillator(const Oscillator& p, double peri
                                            trace::command_column(S, "push")};
   std::vector<std::vector<double>> rows;
   (void)simulate(
-      dae, o, columns, [&](const std::vector<double>& row) { rows.push_back(row); }, {},
-      SampledControl{law, hold});
+      dae, o, columns, [&](const std::vector<double>& row) { rows.push_back(row); }, {}, SampledControl{law, hold});
   return rows;
 }
 
@@ -203,8 +224,9 @@ TEST_CASE("Morita's PD sampled at T tends to the continuous run, first order in 
 
 TEST_CASE("A sampled run on IDA agrees with the exact path to its tolerance", "[sampled]")
 {
-  const auto sc = test_support::morita_scenario("pds_step.yaml", {"solver.t_end=0.2", "controller.sample_period=0.002",
-                                         "controller.delay=0.0007", "solver.rtol=1e-10", "solver.atol=1e-12"});
+  const auto sc = test_support::morita_scenario("pds_step.yaml",
+                                                {"solver.t_end=0.2", "controller.sample_period=0.002",
+                                                 "controller.delay=0.0007", "solver.rtol=1e-10", "solver.atol=1e-12"});
   const models::BuiltModel model = sc.spec->build();
   auto run = [&](Method m) {
     SimulationOptions o = sc.simulation;
@@ -256,7 +278,8 @@ TEST_CASE("Actuator limits hold every row's command; the seed reproduces the noi
     set.emplace_back("actuators.hub_torque.rate_limit=500");
     const auto rows = rows_of(set);
     double largest_step = 0.0;
-    for (std::size_t k = 1; k < rows.size(); ++k) largest_step = std::max(largest_step, std::abs(rows[k][3] - rows[k - 1][3]));
+    for (std::size_t k = 1; k < rows.size(); ++k)
+      largest_step = std::max(largest_step, std::abs(rows[k][3] - rows[k - 1][3]));
     CHECK(largest_step <= 0.5 + 1e-12);
     CHECK(largest_step == Approx(0.5));
   }
@@ -277,4 +300,103 @@ TEST_CASE("Actuator limits hold every row's command; the seed reproduces the noi
     CHECK(difference > 1e-4);  // K_s σ = 0.01·K_s N·m per command
     CHECK(difference < 1.0);
   }
+}
+
+namespace {
+
+/// The largest |z| of the oscillator under sampled PD, from the closed-form map: with no
+/// delay the 2×2 Φ + ΓK, whose eigenvalues lie inside the unit circle iff |det| < 1 and
+/// |tr| < 1 + det (Jury), so max(|det|, |tr| − det) is 1 on the boundary as |z| is; with a
+/// delay of one period the 3×3 [Φ Γ; K 0] on (z_k, u_{k−1}), by Eigen's eigensolver.
+double closed_form_boundary_measure(const Oscillator& p, double T, bool delayed)
+{
+  const Map m = oscillator_map(p, T);
+  const Eigen::RowVector2d K(-p.kp, -p.kd);
+  if (!delayed) {
+    const Eigen::Matrix2d M = m.phi + m.gamma * K;
+    return std::max(std::abs(M.determinant()), std::abs(M.trace()) - M.determinant());
+  }
+  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+  M.topLeftCorner<2, 2>() = m.phi;
+  M.topRightCorner<2, 1>() = m.gamma;
+  M.bottomLeftCorner<1, 2>() = K;
+  return M.eigenvalues().cwiseAbs().maxCoeff();
+}
+
+/// The first T (going up from `from`) at which the measure reaches 1, bisected to round-off.
+double closed_form_boundary(const Oscillator& p, double from, bool delayed)
+{
+  double lo = from, hi = from;
+  while (closed_form_boundary_measure(p, hi, delayed) < 1.0) {
+    lo = hi;
+    hi *= 1.01;
+  }
+  for (int i = 0; i < 200 && hi - lo > 1e-15 * lo; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (closed_form_boundary_measure(p, mid, delayed) < 1.0 ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+}  // namespace
+
+TEST_CASE("The sampled loop's multipliers and largest stable period match the closed form", "[sampled]")
+{
+  const Oscillator p;
+  const dae::MechanicalSystem S = oscillator_system(p);
+  const ContinuousPd law(p);
+  const analysis::SampledPlant plant = analysis::sampled_plant(S, law.readings(), law.actuators());
+  for (const bool delayed : {false, true}) {
+    const double expected = closed_form_boundary(p, 1e-3, delayed);
+    INFO((delayed ? "delay T" : "no delay") << ": closed form T* = " << expected);
+    // The map's |z| at a period below it, and the scan's boundary (bisected to 1e-6 relative).
+    const double T = 0.5 * expected;
+    const analysis::SampledSpectrum s =
+        analysis::sampled_spectrum(plant, control::SampledLaw(law, T), delayed ? T : 0.0);
+    if (!delayed) {
+      const Map m = oscillator_map(p, T);
+      const Eigen::Matrix2d M = m.phi + m.gamma * Eigen::RowVector2d(-p.kp, -p.kd);
+      CHECK(s.largest == Approx(M.eigenvalues().cwiseAbs().maxCoeff()).epsilon(1e-12));
+    }
+    CHECK(s.stable());
+    // The delay is a time: scanning the period keeps it. For the one-period delay, scan with
+    // the delay equal to each period by scanning the map directly.
+    if (!delayed) {
+      const analysis::PeriodScan scan =
+          analysis::scan_sample_periods(plant, law, {0.1 * expected, 0.9 * expected, 1.5 * expected}, 0.0);
+      REQUIRE(!std::isnan(scan.largest_stable));
+      CHECK(scan.largest_stable == Approx(expected).epsilon(2e-6));
+      CHECK(scan.at[1].stable());
+      CHECK(!scan.at[2].stable());
+    } else {
+      const analysis::SampledSpectrum below =
+          analysis::sampled_spectrum(plant, control::SampledLaw(law, 0.999 * expected), 0.999 * expected);
+      const analysis::SampledSpectrum above =
+          analysis::sampled_spectrum(plant, control::SampledLaw(law, 1.001 * expected), 1.001 * expected);
+      CHECK(below.stable());
+      CHECK(!above.stable());
+      CHECK(below.largest == Approx(closed_form_boundary_measure(p, 0.999 * expected, true)).epsilon(1e-12));
+    }
+  }
+}
+
+TEST_CASE("Where the map says unstable, the sampled run grows at its rate", "[sampled]")
+{
+  // Above T*, the run's x moves away from its settled value as |z|^k does.
+  const Oscillator p;
+  const double T = 1.05 * closed_form_boundary(p, 1e-3, false);
+  const auto rows = run_oscillator(p, T, 0.0, Method::exact, 400);
+  const dae::MechanicalSystem S = oscillator_system(p);
+  const ContinuousPd law(p);
+  const analysis::SampledSpectrum s = analysis::sampled_spectrum(
+      analysis::sampled_plant(S, law.readings(), law.actuators()), control::SampledLaw(law, T), 0.0);
+  REQUIRE(!s.stable());
+  const double settled = p.u0 / (p.stiffness + p.kp);
+  auto envelope = [&](std::size_t from) {
+    double e = 0.0;
+    for (std::size_t k = from; k < from + 40; ++k) e = std::max(e, std::abs(rows[k][1] - settled));
+    return e;
+  };
+  const double rate = std::log(envelope(340) / envelope(140)) / 200.0;
+  CHECK(rate == Approx(std::log(s.largest)).epsilon(0.02));
 }

@@ -27,8 +27,7 @@ InstrumentedLaw::InstrumentedLaw(const Controller& law, const std::vector<Sensor
     if (it == commanded.end())
       throw ConfigError(l.location + ": the controller (" + law.name() + ") does not command " + l.actuator +
                         ", so this limit would change nothing");
-    if (l.rate_limited())
-      throw ConfigError(l.location + ".rate_limit: needs a sampled law (controller.sample_period)");
+    if (l.rate_limited()) throw ConfigError(l.location + ".rate_limit: needs a sampled law (controller.sample_period)");
     limits_[std::size_t(it - commanded.begin())] = l;
     saturates_ = saturates_ || l.saturates();
   }

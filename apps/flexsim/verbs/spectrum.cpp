@@ -13,6 +13,8 @@
 #include "../verb.hpp"
 
 #include "flexarm/analysis/closed_loop_spectrum.hpp"
+#include "flexarm/analysis/sampled_spectrum.hpp"
+#include "flexarm/control/sampled_controller.hpp"
 #include "flexarm/analysis/modes.hpp"
 #include "flexarm/config/load_scenario.hpp"
 #include "flexarm/error.hpp"
@@ -30,9 +32,152 @@ struct SpectrumRequest {
   ConfigInput input;
   std::optional<int> count;
   std::string format = "text";
-  bool exact = false;      ///< the continuum closed loop's poles
-  double frequency = 0.0;  ///< with exact: up to this |im| [rad/s] (0: the default)
+  bool exact = false;          ///< the continuum closed loop's poles
+  double frequency = 0.0;      ///< with exact: up to this |im| [rad/s] (0: the default)
+  std::string sample_periods;  ///< --sample-periods: "T1,T2,…", "A:B" or "A:B:n" (empty: none)
 };
+
+/// --sample-periods: a list "T1,T2,…" or a range "A:B[:n]" (n periods spaced evenly in log, 20
+/// by default), ascending.
+std::vector<double> parse_sample_periods(const std::string& text)
+{
+  const auto fail = [&](const std::string& why) -> std::vector<double> {
+    throw ConfigError("--sample-periods " + printable(text) + ": " + why);
+  };
+  const auto number = [&](const std::string& part) {
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(part, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != part.size() || part.empty() || !(v > 0.0) || !std::isfinite(v))
+      fail("'" + printable(part) + "' is not a positive period [s]");
+    return v;
+  };
+  std::vector<std::string> parts;
+  const char separator = text.find(':') != std::string::npos ? ':' : ',';
+  std::size_t at = 0;
+  for (;;) {
+    const std::size_t next = text.find(separator, at);
+    parts.push_back(text.substr(at, next == std::string::npos ? std::string::npos : next - at));
+    if (next == std::string::npos) break;
+    at = next + 1;
+  }
+  std::vector<double> periods;
+  if (separator == ':') {
+    if (parts.size() < 2 || parts.size() > 3) return fail("a range is A:B or A:B:n");
+    const double a = number(parts[0]), b = number(parts[1]);
+    long n = 20;
+    if (parts.size() == 3) {
+      const double count = number(parts[2]);
+      if (count != std::floor(count) || count < 2 || count > 10000) return fail("n must be an integer in [2, 10000]");
+      n = long(count);
+    }
+    if (!(b > a)) return fail("the range's end must be greater than its start");
+    for (long i = 0; i < n; ++i) periods.push_back(i == n - 1 ? b : a * std::pow(b / a, double(i) / double(n - 1)));
+  } else {
+    for (const auto& part : parts) periods.push_back(number(part));
+    if (periods.size() > 10000) return fail("at most 10000 periods");
+  }
+  std::sort(periods.begin(), periods.end());
+  periods.erase(std::unique(periods.begin(), periods.end()), periods.end());
+  return periods;
+}
+
+/// What the sampled loop's linear map leaves out, for the heading (empty: nothing).
+std::string sampled_omissions(const flexarm::SimulationOptions& o)
+{
+  if (o.sensors.channels.empty() && o.actuator_limits.empty()) return "";
+  return "the sensors' offsets, noise and quantisation and the actuators' limits are not part of the linear map";
+}
+
+/// The sampled loop's multipliers (the config's controller.sample_period) or, with
+/// --sample-periods, the largest |z| per period and where the loop first becomes unstable.
+int sampled_spectrum(const flexarm::config::Scenario& sc, const flexarm::models::BuiltModel& model,
+                     const SpectrumRequest& r)
+{
+  const flexarm::control::Controller& law = *model.controller;
+  if (!law.is_linear())
+    throw ConfigError(printable(sc.source) + ": the sampled loop's spectrum needs a linear law; " + law.name() +
+                      " is not");
+  const double delay = sc.simulation.sampling.delay;
+  const flexarm::analysis::SampledPlant plant =
+      flexarm::analysis::sampled_plant(model.system, law.readings(), law.actuators());
+  const std::string left_out = sampled_omissions(sc.simulation);
+  if (!r.sample_periods.empty()) {
+    const std::vector<double> periods = parse_sample_periods(r.sample_periods);
+    const flexarm::analysis::PeriodScan scan = flexarm::analysis::scan_sample_periods(plant, law, periods, delay);
+    if (r.format == "json") {
+      Json j;
+      j["model"] = model.name;
+      j["controller"] = law.name();
+      j["delay"] = delay;
+      Json rows = Json::array();
+      for (const auto& s : scan.at)
+        rows.push_back(
+            {{"sample_period", s.period}, {"largest_multiplier", finite_or_null(s.largest)}, {"stable", s.stable()}});
+      j["periods"] = rows;
+      j["largest_stable_sample_period"] = finite_or_null(scan.largest_stable);
+      j["reason"] = std::isnan(scan.largest_stable) ? Json(scan.reason) : Json(nullptr);
+      print_json(j);
+      return 0;
+    }
+    std::printf("sampled closed loop of %s (%s; %s control sampled, delay %g s)\n", printable(sc.source).c_str(),
+                model.discretization.c_str(), law.name().c_str(), delay);
+    if (!left_out.empty()) std::printf("  note              %s\n", left_out.c_str());
+    std::printf("  %16s %22s  %s\n", "T [s]", "largest |z|", "");
+    for (const auto& s : scan.at)
+      std::printf("  %16.9g %22.15g  %s\n", s.period, s.largest, s.stable() ? "stable" : "unstable");
+    if (std::isnan(scan.largest_stable))
+      std::printf("  largest stable sample period: none found (%s)\n", scan.reason.c_str());
+    else
+      std::printf("  largest stable sample period %.9g s (largest |z| reaches 1 there, bisected to 1e-6 relative)\n",
+                  scan.largest_stable);
+    return 0;
+  }
+  const flexarm::control::SampledLaw sampled(law, sc.simulation.sampling.period);
+  const flexarm::analysis::SampledSpectrum s = flexarm::analysis::sampled_spectrum(plant, sampled, delay);
+  std::vector<std::complex<double>> z = s.multipliers, eq = s.equivalent;
+  if (r.count && std::size_t(*r.count) < z.size()) {
+    z.resize(std::size_t(*r.count));
+    eq.resize(std::size_t(*r.count));
+  }
+  if (r.format == "json") {
+    Json j;
+    j["model"] = model.name;
+    j["controller"] = sampled.name();
+    j["sample_period"] = s.period;
+    j["delay"] = delay;
+    j["states"] = long(s.states);
+    j["largest_multiplier"] = finite_or_null(s.largest);
+    j["stable"] = s.stable();
+    Json pairs = Json::array(), magnitudes = Json::array(), equivalent = Json::array();
+    for (std::size_t i = 0; i < z.size(); ++i) {
+      pairs.push_back({finite_or_null(z[i].real()), finite_or_null(z[i].imag())});
+      magnitudes.push_back(finite_or_null(std::abs(z[i])));
+      equivalent.push_back({finite_or_null(eq[i].real()), finite_or_null(eq[i].imag())});
+    }
+    j["multipliers"] = pairs;
+    j["magnitudes"] = magnitudes;
+    j["equivalent_eigenvalues"] = equivalent;
+    print_json(j);
+    return 0;
+  }
+  std::printf("sampled closed-loop spectrum of %s (%s; %s, T = %g s, delay %g s; %ld states of the one-period map)\n",
+              printable(sc.source).c_str(), model.discretization.c_str(), sampled.name().c_str(), s.period, delay,
+              long(s.states));
+  if (!left_out.empty()) std::printf("  note              %s\n", left_out.c_str());
+  std::printf("  largest |z|       %.15g: %s\n", s.largest,
+              s.stable() ? "stable (every multiplier inside the unit circle)"
+                         : "UNSTABLE (a multiplier on or outside the unit circle)");
+  std::printf("  %4s %22s %22s %22s %22s\n", "", "|z|", "arg z [rad]", "re s = ln|z|/T [1/s]", "im s [rad/s]");
+  for (std::size_t i = 0; i < z.size(); ++i)
+    std::printf("  %4zu %22.15g %22.15g %22.15g %22.15g\n", i + 1, std::abs(z[i]), std::arg(z[i]), eq[i].real(),
+                eq[i].imag());
+  return 0;
+}
 
 /// spectrum's dense eigen-decomposition with both eigenvector sets (for each eigenvalue's error
 /// bound): CPU seconds per n³ states, measured on Morita's full arm on a 2-core machine
@@ -190,6 +335,7 @@ int spectrum(const SpectrumRequest& r)
   if (!r.exact && sc.size) check_states(sc.size->coordinates, sc.size->constraints, true);
   const flexarm::models::BuiltModel model = sc.spec->build();
   if (r.exact) return exact_spectrum(sc, model, r);
+  if (sc.simulation.sampling.active() || !r.sample_periods.empty()) return sampled_spectrum(sc, model, r);
   const flexarm::dae::MechanicalSystem& system = model.system;
   check_states(system.n_dofs(), system.n_constraints(), !sc.size);
   const flexarm::analysis::ClosedLoopSpectrum spectrum =
@@ -296,6 +442,10 @@ Verb add_spectrum(CLI::App& app)
                   "48th oscillating pole)")
       ->check(frequency_value)
       ->needs(exact);
+  cmd->add_option("--sample-periods", r->sample_periods,
+                  "the controller sampled at each period T1,T2,... or over a range A:B[:n] (n log-spaced, 20 by "
+                  "default): the largest |z| per period, and the largest stable sample period")
+      ->excludes(exact);
   return {cmd, [r, count, count_option] {
             if (count_option->count()) r->count = *count;
             return spectrum(*r);

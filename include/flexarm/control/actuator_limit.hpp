@@ -15,7 +15,7 @@ struct ActuatorLimit {
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
   double rate = std::numeric_limits<double>::infinity();  ///< [unit/s], > 0
-  std::string location;  ///< "file:line:column: actuators.<name>", for messages
+  std::string location;                                   ///< "file:line:column: actuators.<name>", for messages
 
   [[nodiscard]] bool saturates() const { return std::isfinite(min) || std::isfinite(max); }
   [[nodiscard]] bool rate_limited() const { return std::isfinite(rate); }

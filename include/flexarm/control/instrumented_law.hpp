@@ -33,8 +33,8 @@ class InstrumentedLaw final : public Controller {
 
  private:
   const Controller& law_;
-  Eigen::VectorXd offset_;                ///< per reading
-  std::vector<ActuatorLimit> limits_;     ///< per command (unlimited where none is given)
+  Eigen::VectorXd offset_;             ///< per reading
+  std::vector<ActuatorLimit> limits_;  ///< per command (unlimited where none is given)
   bool saturates_ = false;
   mutable Eigen::VectorXd m_;
 };
