@@ -38,6 +38,7 @@ add_library(flexarm
   src/control/controller.cpp
   src/control/sampled_controller.cpp
   src/control/instrumented_law.cpp
+  src/control/force_reference.cpp
   src/simulate.cpp
   src/stepping/ida_stepper.cpp
   src/stepping/exact_stepper.cpp

@@ -154,7 +154,13 @@ models::ModelSize size_of(const models::BuiltModel& model)
 
 RunEstimate estimate_run(const models::BuiltModel& model, const SimulationOptions& options)
 {
-  RunEstimate e = estimate_run(size_of(model), options);
+  models::ModelSize size = size_of(model);
+  // A continuous law through a saturation or along a trajectory is not LTI (a sampled one is,
+  // between its samples).
+  bool saturates = false;
+  for (const auto& l : options.actuator_limits) saturates = saturates || l.saturates();
+  if (!options.sampling.active() && (saturates || options.reference.varies())) size.exact_applies = false;
+  RunEstimate e = estimate_run(size, options);
   e.trace_bytes = double(e.rows) * double(trace::header(model.columns).size()) * 24.0;
   return e;
 }

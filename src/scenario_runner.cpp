@@ -10,6 +10,7 @@
 
 #include "flexarm/analysis/closed_loop_spectrum.hpp"
 #include "flexarm/control/instrumented_law.hpp"
+#include "flexarm/control/reference_law.hpp"
 #include "flexarm/dae/closed_loop_dae.hpp"
 #include "flexarm/error.hpp"
 #include "flexarm/simulate.hpp"
@@ -114,12 +115,23 @@ class LawInLoop {
  public:
   LawInLoop(const models::BuiltModel& model, const SimulationOptions& options)
   {
+    const control::Controller* law = model.controller.get();
+    if (options.reference.varies()) {
+      if (model.command_by_desired_force.size() != Eigen::Index(law->actuators().size()))
+        throw ConfigError("contact.desired_force: a trajectory needs a controller with a force target (" + law->name() +
+                          " has none)");
+      reference_.emplace(*law, options.reference, model.desired_force, model.command_by_desired_force);
+      law = &*reference_;
+    }
     if (!options.sampling.active()) {
-      if (!options.sensors.channels.empty() || !options.actuator_limits.empty())
-        instrumented_.emplace(*model.controller, options.sensors.channels, options.actuator_limits);
+      if (!options.sensors.channels.empty() || !options.actuator_limits.empty()) {
+        instrumented_.emplace(*law, options.sensors.channels, options.actuator_limits);
+        law = &*instrumented_;
+      }
+      continuous_ = law;
       return;
     }
-    law_.emplace(*model.controller, options.sampling.period);
+    law_.emplace(*law, options.sampling.period);
     const std::vector<std::string> actuators = law_->actuators();
     // From the equilibrium the hold starts at the law's static command, so that the
     // equilibrium is one of the sampled loop too; from rest, at zero.
@@ -130,16 +142,17 @@ class LawInLoop {
     hold_.emplace(actuators, initial);
     sampled_.emplace(SampledControl{*law_, *hold_});
   }
-  [[nodiscard]] const control::Controller& dae_controller(const models::BuiltModel& model) const
+  [[nodiscard]] const control::Controller& dae_controller() const
   {
     if (hold_) return *hold_;
-    if (instrumented_) return *instrumented_;
-    return *model.controller;
+    return *continuous_;
   }
   [[nodiscard]] const SampledControl* sampled() const { return sampled_ ? &*sampled_ : nullptr; }
 
  private:
+  std::optional<control::ReferenceLaw> reference_;
   std::optional<control::InstrumentedLaw> instrumented_;
+  const control::Controller* continuous_ = nullptr;
   std::optional<control::SampledLaw> law_;
   std::optional<control::HeldCommand> hold_;
   std::optional<SampledControl> sampled_;
@@ -191,10 +204,10 @@ trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOpt
   // A sampled law runs on a hold of its commands (the DAE's controller), the continuous law
   // otherwise, behind its sensors' offsets and its actuators' limits where it has them.
   const LawInLoop law(model, options);
-  dae::ClosedLoopDae dae(model.system, law.dae_controller(model), model.instrument, options.contact);
+  dae::ClosedLoopDae dae(model.system, law.dae_controller(), model.instrument, options.contact);
   std::string reason;
   RowGuard guard(model, options,
-                 resolve_method(options.method, law.dae_controller(model), model.system, options.contact, reason));
+                 resolve_method(options.method, law.dae_controller(), model.system, options.contact, reason));
   // The summary's own columns and the field's ride behind the trace's (the exact propagator
   // evaluates them all as one product C z + c₀); each row is split into the trace row, the
   // summary's row (the trace row and its own columns) and the field rows.
@@ -267,7 +280,8 @@ trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOpt
   return s;
 }
 
-void check_control_hardware(const models::BuiltModel& model, const SimulationOptions& options)
+void check_control_hardware(const models::BuiltModel& model, const SimulationOptions& options,
+                            const std::string& method_location)
 {
   const control::Controller& law = *model.controller;
   const std::vector<std::string> readings = law.readings(), commanded = law.actuators();
@@ -284,8 +298,13 @@ void check_control_hardware(const models::BuiltModel& model, const SimulationOpt
                         (commanded.empty() ? std::string() : " (it commands " + join(commanded) + ")"));
     saturates = saturates || l.saturates();
   }
+  if (options.reference.varies() && !options.sampling.active() && options.method == Method::exact)
+    throw ConfigError(method_location + ": exact: a continuous law tracking " + options.reference.describe() +
+                      " is time-varying, not LTI; use solver.method: ida or auto, or sample the law "
+                      "(controller.sample_period), which the exact path carries");
   if (saturates && !options.sampling.active() && options.method == Method::exact)
-    throw ConfigError("solver.method: exact: a saturating continuous law is not linear; use solver.method: ida or "
+    throw ConfigError(method_location +
+                      ": exact: a saturating continuous law is not linear; use solver.method: ida or "
                       "auto, or sample the law (controller.sample_period), which the exact path carries");
 }
 

@@ -11,7 +11,9 @@
 
 #include "flexarm/analysis/sampled_spectrum.hpp"
 #include "flexarm/config/load_scenario.hpp"
+#include "flexarm/control/force_reference.hpp"
 #include "flexarm/control/held_command.hpp"
+#include "flexarm/control/reference_law.hpp"
 #include "flexarm/control/sampled_controller.hpp"
 #include "flexarm/scenario_runner.hpp"
 #include "flexarm/simulate.hpp"
@@ -399,4 +401,56 @@ TEST_CASE("Where the map says unstable, the sampled run grows at its rate", "[sa
   };
   const double rate = std::log(envelope(340) / envelope(140)) / 200.0;
   CHECK(rate == Approx(std::log(s.largest)).epsilon(0.02));
+}
+
+TEST_CASE("A law tracking a reference is the law built for the reference's force at each time", "[sampled]")
+{
+  // The targets are linear in f_d, so the law aiming at f(t) is the nominal law plus
+  // (f(t) − f₀) ∂u/∂f_d: against each model's law built for that force directly.
+  struct Case {
+    std::string config;
+    double nominal, other;
+  };
+  for (const Case& c : {Case{"morita2002/pds_step.yaml", 2.0, 3.5}, Case{"endo/step.yaml", 100.0, 40.0},
+                        Case{"arm/endo_step.yaml", 100.0, 160.0}, Case{"arm/morita_pds_step.yaml", 2.0, -1.0}}) {
+    INFO(c.config);
+    const std::string path = std::string(FLEXARM_DATA_DIR) + "/" + c.config;
+    const auto at = [&](double f) {
+      return config::load_scenario(path, {"contact.desired_force=" + std::to_string(f)}).spec->build();
+    };
+    const models::BuiltModel nominal = at(c.nominal), other = at(c.other);
+    control::ForceReference ramp;
+    ramp.kind = control::ForceReference::Kind::ramp;
+    ramp.from = c.nominal;
+    ramp.to = c.other;
+    ramp.duration = 2.0;
+    const control::ReferenceLaw tracking(*nominal.controller, ramp, c.nominal, nominal.command_by_desired_force);
+    const Eigen::Index nm = Eigen::Index(tracking.readings().size()), nu = Eigen::Index(tracking.actuators().size());
+    const Eigen::VectorXd m = Eigen::VectorXd::LinSpaced(nm, -0.3, 0.7), x(0);
+    Eigen::VectorXd expected(nu), got(nu);
+    other.controller->command(0.0, m, x, expected);
+    tracking.command(2.5, m, x, got);  // past the ramp's end: f = other
+    CHECK((got - expected).cwiseAbs().maxCoeff() <= 1e-9 * (1.0 + expected.cwiseAbs().maxCoeff()));
+    nominal.controller->command(0.0, m, x, expected);
+    tracking.command(0.0, m, x, got);  // its start: f = nominal
+    CHECK((got - expected).cwiseAbs().maxCoeff() == 0.0);
+  }
+}
+
+TEST_CASE("A ramp of the desired force settles on its end's force; sampled and continuous agree", "[sampled]")
+{
+  const std::vector<std::string> ramp{"contact.desired_force={ramp: {to: 3, duration: 1}}", "damping.modal_ratio=0.01",
+                                      "solver.t_end=40", "output.interval=0.01"};
+  auto final_force = [&](std::vector<std::string> set) {
+    const auto sc = test_support::morita_scenario("pds_step.yaml", set);
+    const models::BuiltModel model = sc.spec->build();
+    std::vector<double> last;
+    (void)run_model(model, sc.simulation, [&](const std::vector<double>& row) { last = row; });
+    return last[5];  // contact_force
+  };
+  const double continuous = final_force(ramp);
+  CHECK(continuous == Approx(3.0).margin(1e-4));  // the slowest pole, -0.2 1/s, leaves e^-8 of the step
+  std::vector<std::string> sampled = ramp;
+  sampled.emplace_back("controller.sample_period=1e-3");
+  CHECK(final_force(sampled) == Approx(continuous).margin(1e-3));
 }

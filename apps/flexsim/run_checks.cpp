@@ -17,7 +17,7 @@ using flexarm::models::BuiltModel;
 
 void check_method(const Scenario& sc, const BuiltModel& model)
 {
-  flexarm::check_control_hardware(model, sc.simulation);
+  flexarm::check_control_hardware(model, sc.simulation, sc.method_location);
   const auto& c = *model.controller;
   if (sc.simulation.method == flexarm::Method::exact && !flexarm::propagates_exactly(c))
     throw flexarm::ConfigError(sc.method_location + ": exact needs a stateless controller that declares itself " +

@@ -54,8 +54,10 @@ trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOpt
 /// Refuses (ConfigError, at the key) what the control hardware of `options` asks of `model`'s
 /// controller that would change nothing or cannot be: a sensor on a reading the law does not
 /// read, a limit on an actuator it does not command; `solver.method: exact` with a
-/// saturating continuous law. run_model makes the same checks as it starts.
-void check_control_hardware(const models::BuiltModel& model, const SimulationOptions& options);
+/// saturating continuous law or one tracking a trajectory (named at `method_location`, e.g.
+/// "file:line:column: solver.method"). run_model makes the same checks as it starts.
+void check_control_hardware(const models::BuiltModel& model, const SimulationOptions& options,
+                            const std::string& method_location = "solver.method");
 
 /// A unilateral contact's trace columns after the model's: `gap` [m] (−G_c q: > 0 away from
 /// the surface, < 0 a penetration) and `contact` (1 closed, 0 open). Nothing for a bilateral one.

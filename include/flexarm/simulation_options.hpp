@@ -8,6 +8,7 @@
 
 #include "flexarm/control/actuator_limit.hpp"
 #include "flexarm/control/disturbance.hpp"
+#include "flexarm/control/force_reference.hpp"
 #include "flexarm/control/sampled_controller.hpp"
 #include "flexarm/control/sensor_channel.hpp"
 #include "flexarm/dae/contact.hpp"
@@ -76,6 +77,8 @@ struct SimulationOptions {
   control::Sensors sensors;
   /// actuators.<name>.limit and rate_limit (a rate limit needs a sampled law).
   std::vector<control::ActuatorLimit> actuator_limits;
+  /// contact.desired_force as a trajectory (a step: the model's own constant target).
+  control::ForceReference reference;
 };
 
 }  // namespace flexarm

@@ -108,6 +108,7 @@ SampledSpectrum sampled_spectrum(const SampledPlant& plant, const control::Sampl
   s.period = T;
   s.delay = delay;
   s.states = M.rows();
+  s.roundoff = 10.0 * std::numeric_limits<double>::epsilon() * M.cwiseAbs().colwise().sum().maxCoeff();
   for (Index i = 0; i < M.rows(); ++i) s.multipliers.push_back(solver.eigenvalues()[i]);
   std::sort(s.multipliers.begin(), s.multipliers.end(), [](auto a, auto b) {
     return std::abs(a) != std::abs(b) ? std::abs(a) > std::abs(b) : a.imag() > b.imag();
@@ -127,9 +128,13 @@ PeriodScan scan_sample_periods(const SampledPlant& plant, const control::Control
   auto at = [&](double T) { return sampled_spectrum(plant, control::SampledLaw(law, T), delay); };
   for (const double T : periods) scan.at.push_back(at(T));
   std::size_t first = 0;
-  while (first < scan.at.size() && scan.at[first].stable()) ++first;
+  while (first < scan.at.size() && !scan.at[first].unstable()) ++first;
+  bool marginal = false;
+  for (std::size_t i = 0; i < first; ++i) marginal = marginal || !scan.at[i].stable();
   if (first == scan.at.size()) {
-    scan.reason = "stable at every period asked";
+    scan.reason = marginal ? "no period asked is unstable beyond round-off; some are marginal (a multiplier within "
+                             "round-off of the unit circle)"
+                           : "stable at every period asked";
     return scan;
   }
   if (first == 0) {
@@ -139,9 +144,10 @@ PeriodScan scan_sample_periods(const SampledPlant& plant, const control::Control
   double lo = periods[first - 1], hi = periods[first];
   while (hi - lo > 1e-6 * lo) {
     const double mid = 0.5 * (lo + hi);
-    (at(mid).stable() ? lo : hi) = mid;
+    (at(mid).unstable() ? hi : lo) = mid;
   }
   scan.largest_stable = lo;
+  scan.stable_below = at(lo).stable();
   return scan;
 }
 

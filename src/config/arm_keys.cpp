@@ -3,10 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <utility>
 
 #include <yaml-cpp/yaml.h>
 
+#include "flexarm/error.hpp"
 #include "flexarm/models/arm/model.hpp"
 
 namespace flexarm::config {
@@ -40,6 +44,93 @@ std::vector<std::string> with_sensor_channels(std::vector<std::string> keys, con
     for (const auto& kv : sensors)
       if (kv.second.IsMap()) keys.push_back(kv.first.as<std::string>());
   return keys;
+}
+
+namespace {
+
+/// A table's rows: a YAML list of [t, f] pairs, or the CSV file a string names (relative to
+/// the config's folder; t, f per line, a header line allowed, # comments).
+std::vector<std::pair<double, double>> read_table(const Section& reference)
+{
+  const Reader& reader = reference.reader();
+  const YAML::Node node = reference.node("table");
+  std::vector<std::pair<double, double>> rows;
+  const std::string where = reference.path("table");
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      const YAML::Node row = node[i];
+      if (!row.IsSequence() || row.size() != 2 || !row[0].IsScalar() || !row[1].IsScalar())
+        reader.fail(row, where + "[" + std::to_string(i) + "]", "expected a pair [t, f]");
+      double t = 0.0, f = 0.0;
+      if (!YAML::convert<double>::decode(row[0], t) || !YAML::convert<double>::decode(row[1], f))
+        reader.fail(row, where + "[" + std::to_string(i) + "]", "expected two numbers [t, f]");
+      rows.emplace_back(t, f);
+    }
+  } else if (node.IsScalar()) {
+    std::filesystem::path path(node.Scalar());
+    if (path.is_relative()) path = std::filesystem::path(reader.file()).parent_path() / path;
+    std::ifstream in(path);
+    if (!in) reference.fail("table", "cannot read the table file " + path.string());
+    std::string line;
+    long number = 0;
+    while (std::getline(in, line)) {
+      ++number;
+      if (line.empty() || line[0] == '#') continue;
+      double t = 0.0, f = 0.0;
+      char comma = 0;
+      std::istringstream fields(line);
+      if (!(fields >> t >> comma >> f) || comma != ',') {
+        if (rows.empty() && number == 1) continue;  // a header
+        reference.fail("table", path.string() + ":" + std::to_string(number) + ": expected t,f");
+      }
+      rows.emplace_back(t, f);
+      if (rows.size() > 10000000) reference.fail("table", "more than 1e7 rows");
+    }
+  } else {
+    reference.fail("table", "expected a list of [t, f] pairs or the name of a CSV file of t,f rows");
+  }
+  if (rows.empty()) reference.fail("table", "has no rows");
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (!std::isfinite(rows[i].first) || !(std::abs(rows[i].second) <= max_drive))
+      reference.fail("table", formatted("row %zu: t must be finite and f within +-1e12", i + 1));
+    if (i > 0 && !(rows[i].first > rows[i - 1].first))
+      reference.fail("table", formatted("row %zu: the times must increase", i + 1));
+  }
+  return rows;
+}
+
+}  // namespace
+
+control::ForceReference read_force_reference(const Section& contact, std::optional<double> fallback)
+{
+  control::ForceReference r;
+  if (!contact.has("desired_force") || !contact.node("desired_force").IsMap()) {
+    r.value = contact.real("desired_force", fallback, drive, drive_range);
+    return r;
+  }
+  const Section s = contact.section("desired_force", {"ramp", "sine", "table"});
+  int given = 0;
+  for (const char* key : {"ramp", "sine", "table"}) given += s.has(key) ? 1 : 0;
+  if (given != 1) s.fail("", "give one of ramp, sine or table (or a number: a step)");
+  if (s.has("ramp")) {
+    const Section ramp = s.section("ramp", {"from", "to", "duration"});
+    r.kind = control::ForceReference::Kind::ramp;
+    r.from = ramp.real("from", 0.0, drive, drive_range);
+    r.to = ramp.real("to", std::nullopt, drive, drive_range);
+    r.duration = ramp.real("duration", std::nullopt, positive, "> 0 [s]");
+  } else if (s.has("sine")) {
+    const Section sine = s.section("sine", {"mean", "amplitude", "frequency"});
+    r.kind = control::ForceReference::Kind::sine;
+    r.mean = sine.real("mean", std::nullopt, drive, drive_range);
+    r.amplitude = sine.real(
+        "amplitude", std::nullopt, [](double a) { return a >= 0.0 && a <= max_drive; }, ">= 0 and within 1e12");
+    r.frequency = sine.real(
+        "frequency", std::nullopt, [](double f) { return f > 0.0 && f <= 1e9; }, "in (0, 1e9] [Hz]");
+  } else {
+    r.kind = control::ForceReference::Kind::table;
+    r.table = read_table(s);
+  }
+  return r;
 }
 
 double read_arm_length(const Section& arm)

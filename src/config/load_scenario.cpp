@@ -519,6 +519,8 @@ void read_contact(const Section& top, Scenario& s)
   if (node.IsMap())
     for (const auto& kv : node) keys.push_back(kv.first.as<std::string>());
   const Section contact = top.section("contact", keys);
+  if (contact.has("desired_force") && contact.node("desired_force").IsMap())
+    s.simulation.reference = read_force_reference(contact, std::nullopt);
   dae::ContactLaw& law = s.simulation.contact;
   law.unilateral = contact.choice("type", "bilateral", {"bilateral", "unilateral"}) == "unilateral";
   if (!law.unilateral) {

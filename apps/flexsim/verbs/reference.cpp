@@ -39,6 +39,17 @@ int reference(const ReferenceRequest& r)
     throw flexarm::ConfigError(printable(sc.source) +
                                ": contact.type: unilateral: the continuum reference holds the tip on the surface "
                                "(a linear, bilateral contact); compare with --set contact.type=bilateral");
+  // ... under the continuous law, aiming at a constant force, with ideal sensors and actuators.
+  const auto& o = sc.simulation;
+  std::string departs;
+  if (o.sampling.active()) departs = "controller.sample_period (a sampled law)";
+  else if (o.reference.varies()) departs = "contact.desired_force as a trajectory";
+  else if (!o.sensors.channels.empty()) departs = "sensors.<reading> (offsets)";
+  else if (!o.actuator_limits.empty()) departs = "actuators.<name>.limit (saturation)";
+  if (!departs.empty())
+    throw flexarm::ConfigError(printable(sc.source) + ": " + departs +
+                               ": the continuum reference is the continuous law's, aiming at a constant force "
+                               "through ideal sensors and actuators; compare the continuous configuration");
   flexarm::trace::OutputTarget target;
   if (r.output) {
     target = flexarm::trace::check_output(*r.output, {r.input.config}, "-o", "the reference");

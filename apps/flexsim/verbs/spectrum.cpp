@@ -86,6 +86,12 @@ std::vector<double> parse_sample_periods(const std::string& text)
   return periods;
 }
 
+/// "stable", "unstable" or "marginal" (within round-off of the unit circle).
+const char* stability(const flexarm::analysis::SampledSpectrum& s)
+{
+  return s.stable() ? "stable" : s.unstable() ? "unstable" : "marginal";
+}
+
 /// What the sampled loop's linear map leaves out, for the heading (empty: nothing).
 std::string sampled_omissions(const flexarm::SimulationOptions& o)
 {
@@ -116,10 +122,13 @@ int sampled_spectrum(const flexarm::config::Scenario& sc, const flexarm::models:
       j["delay"] = delay;
       Json rows = Json::array();
       for (const auto& s : scan.at)
-        rows.push_back(
-            {{"sample_period", s.period}, {"largest_multiplier", finite_or_null(s.largest)}, {"stable", s.stable()}});
+        rows.push_back({{"sample_period", s.period},
+                        {"largest_multiplier", finite_or_null(s.largest)},
+                        {"roundoff", finite_or_null(s.roundoff)},
+                        {"stability", stability(s)}});
       j["periods"] = rows;
       j["largest_stable_sample_period"] = finite_or_null(scan.largest_stable);
+      j["stable_below"] = std::isnan(scan.largest_stable) ? Json(nullptr) : Json(scan.stable_below);
       j["reason"] = std::isnan(scan.largest_stable) ? Json(scan.reason) : Json(nullptr);
       print_json(j);
       return 0;
@@ -127,14 +136,18 @@ int sampled_spectrum(const flexarm::config::Scenario& sc, const flexarm::models:
     std::printf("sampled closed loop of %s (%s; %s control sampled, delay %g s)\n", printable(sc.source).c_str(),
                 model.discretization.c_str(), law.name().c_str(), delay);
     if (!left_out.empty()) std::printf("  note              %s\n", left_out.c_str());
-    std::printf("  %16s %22s  %s\n", "T [s]", "largest |z|", "");
+    std::printf("  %16s %22s %10s  %s\n", "T [s]", "largest |z|", "+-", "");
     for (const auto& s : scan.at)
-      std::printf("  %16.9g %22.15g  %s\n", s.period, s.largest, s.stable() ? "stable" : "unstable");
+      std::printf("  %16.9g %22.15g %10.2g  %s\n", s.period, s.largest, s.roundoff,
+                  s.stable()     ? "stable"
+                  : s.unstable() ? "unstable"
+                                 : "marginal (within round-off of 1)");
     if (std::isnan(scan.largest_stable))
       std::printf("  largest stable sample period: none found (%s)\n", scan.reason.c_str());
     else
-      std::printf("  largest stable sample period %.9g s (largest |z| reaches 1 there, bisected to 1e-6 relative)\n",
-                  scan.largest_stable);
+      std::printf("  largest stable sample period %.9g s (largest |z| reaches 1 there, bisected to 1e-6 relative)%s\n",
+                  scan.largest_stable,
+                  scan.stable_below ? "" : "; below it the loop is marginal (|z| within round-off of 1), not stable");
     return 0;
   }
   const flexarm::control::SampledLaw sampled(law, sc.simulation.sampling.period);
@@ -152,7 +165,8 @@ int sampled_spectrum(const flexarm::config::Scenario& sc, const flexarm::models:
     j["delay"] = delay;
     j["states"] = long(s.states);
     j["largest_multiplier"] = finite_or_null(s.largest);
-    j["stable"] = s.stable();
+    j["roundoff"] = finite_or_null(s.roundoff);
+    j["stability"] = stability(s);
     Json pairs = Json::array(), magnitudes = Json::array(), equivalent = Json::array();
     for (std::size_t i = 0; i < z.size(); ++i) {
       pairs.push_back({finite_or_null(z[i].real()), finite_or_null(z[i].imag())});
@@ -169,9 +183,10 @@ int sampled_spectrum(const flexarm::config::Scenario& sc, const flexarm::models:
               printable(sc.source).c_str(), model.discretization.c_str(), sampled.name().c_str(), s.period, delay,
               long(s.states));
   if (!left_out.empty()) std::printf("  note              %s\n", left_out.c_str());
-  std::printf("  largest |z|       %.15g: %s\n", s.largest,
-              s.stable() ? "stable (every multiplier inside the unit circle)"
-                         : "UNSTABLE (a multiplier on or outside the unit circle)");
+  std::printf("  largest |z|       %.15g +- %.2g: %s\n", s.largest, s.roundoff,
+              s.stable()     ? "stable (every multiplier inside the unit circle)"
+              : s.unstable() ? "UNSTABLE (a multiplier outside the unit circle)"
+                             : "marginal (a multiplier within round-off of the unit circle)");
   std::printf("  %4s %22s %22s %22s %22s\n", "", "|z|", "arg z [rad]", "re s = ln|z|/T [1/s]", "im s [rad/s]");
   for (std::size_t i = 0; i < z.size(); ++i)
     std::printf("  %4zu %22.15g %22.15g %22.15g %22.15g\n", i + 1, std::abs(z[i]), std::arg(z[i]), eq[i].real(),

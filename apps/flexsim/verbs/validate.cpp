@@ -1,4 +1,5 @@
 // flexsim validate: check a config (keys, types, ranges, what run would refuse) without running it.
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -56,6 +57,22 @@ int validate(const ConfigInput& input)
     if (sc.simulation.initial_gap != 0.0) std::printf(", %g m from the surface", sc.simulation.initial_gap);
     if (sc.simulation.approach_velocity != 0.0) std::printf(", approaching at %g m/s", sc.simulation.approach_velocity);
     std::printf("; at most %ld switches (solver.max_events)\n", sc.simulation.max_events);
+  }
+  const flexarm::SimulationOptions& o = sc.simulation;
+  if (o.sampling.active()) {
+    std::printf("  control: %s sampled every %g s (first sample at %g s), its command applied %g s later and held",
+                model.controller->name().c_str(), o.sampling.period, o.sampling.offset, o.sampling.delay);
+    std::printf(", %.0f samples\n", std::ceil((o.t_end - o.sampling.offset) / o.sampling.period - 1e-9));
+  }
+  if (o.reference.varies()) std::printf("  desired force: %s\n", o.reference.describe().c_str());
+  for (const auto& c : o.sensors.channels)
+    std::printf("  sensor %s: offset %g, noise sd %g, quantization %g%s\n", c.reading.c_str(), c.offset, c.noise_sd,
+                c.quantization,
+                c.noise_sd > 0.0 ? flexarm::formatted(" (seed %llu)", (unsigned long long)o.sensors.seed).c_str() : "");
+  for (const auto& l : o.actuator_limits) {
+    std::printf("  actuator %s: range [%g, %g]", l.actuator.c_str(), l.min, l.max);
+    if (l.rate_limited()) std::printf(", at most %g per s (%g per sample)", l.rate, l.rate * o.sampling.period);
+    std::printf("\n");
   }
   if (sc.field.enabled)
     std::printf("  field: %ld rows (about %.3g MB of CSV), counted against output.max_rows with the trace's\n",

@@ -33,8 +33,8 @@ struct SampledPlant {
 /// (control::SampledController::linearize: L, K, and the discrete states' G, F), the command
 /// of sample k applied at t_k + delay: the state (z_k, x_k, u_{k−1}, …, u_{k−n−1}) with
 /// n = ⌊delay/T⌋ maps to the next by this matrix. Its eigenvalues are the loop's multipliers.
-[[nodiscard]] Eigen::MatrixXd one_period_map(const SampledPlant& plant, const control::Linearization& law, double period,
-                                             double delay);
+[[nodiscard]] Eigen::MatrixXd one_period_map(const SampledPlant& plant, const control::Linearization& law,
+                                             double period, double delay);
 
 struct SampledSpectrum {
   double period = 0.0, delay = 0.0;  ///< [s]
@@ -42,7 +42,12 @@ struct SampledSpectrum {
   /// Its eigenvalues z, largest |z| first, and s = ln z / T, the continuous-time equivalents.
   std::vector<std::complex<double>> multipliers, equivalent;
   double largest = 0.0;  ///< max |z|: the loop is stable where it is below 1
-  [[nodiscard]] bool stable() const { return largest < 1.0; }
+  /// What round-off leaves of |z|: 10 ε ‖M‖₁, the eigensolver's backward error (a multiplier
+  /// within it of the unit circle is marginal as far as double precision can tell: a loop
+  /// whose continuous modes are undamped, or a period so short that e^{sT} − 1 is below it).
+  double roundoff = 0.0;
+  [[nodiscard]] bool stable() const { return largest < 1.0 - roundoff; }
+  [[nodiscard]] bool unstable() const { return largest > 1.0 + roundoff; }
 };
 
 /// The multipliers of `law` (linear: is_linear(); its linearisation at m = 0, x = 0 is exact)
@@ -52,11 +57,15 @@ struct SampledSpectrum {
 
 /// Where a continuous linear `law`, sampled (control::SampledLaw) with `delay`, first becomes
 /// unstable going up through `periods` (ascending): the spectrum at each, and the boundary,
-/// bracketed by the last stable and first unstable period asked and bisected to 1e-6 relative.
+/// bracketed by the first period asked that is unstable beyond round-off and the one before,
+/// and bisected to 1e-6 relative.
 struct PeriodScan {
   std::vector<SampledSpectrum> at;  ///< one per period asked
   /// The period at which the largest |z| reaches 1; NaN where none was bracketed (`reason` says why).
   double largest_stable = 0.0;
+  /// Whether the loop just below it is stable beyond round-off (false: marginal there, as a
+  /// loop with undamped modes is; the boundary is then where it turns unstable).
+  bool stable_below = false;
   std::string reason;
 };
 [[nodiscard]] PeriodScan scan_sample_periods(const SampledPlant& plant, const control::Controller& law,

@@ -2,7 +2,10 @@
 /// @file The config keys every arm model shares: the beam's length and theory, a hub and its
 /// drive, the sensors, discretization.modes and the damping section (docs/config.md); part of
 /// flexarm::config.
+#include <optional>
+
 #include "flexarm/config/section.hpp"
+#include "flexarm/control/force_reference.hpp"
 #include "flexarm/models/arm/description.hpp"
 #include "flexarm/models/arm/discretization.hpp"
 #include "flexarm/models/beam_theory.hpp"
@@ -35,6 +38,11 @@ namespace flexarm::config {
 /// The keys of `sensors` every model takes besides its own: `seed`, and each map under a
 /// reading's name (its offset, noise and quantization), read by config::load_scenario.
 [[nodiscard]] std::vector<std::string> with_sensor_channels(std::vector<std::string> keys, const Section& top);
+
+/// contact.desired_force: a number (a step; `fallback` where absent, required without one) or
+/// a trajectory {ramp: {from, to, duration}}, {sine: {mean, amplitude, frequency}} or
+/// {table: [[t, f], …] or a CSV file of t, f rows beside the config}; values within ±1e12.
+[[nodiscard]] control::ForceReference read_force_reference(const Section& contact, std::optional<double> fallback);
 
 /// `arm.length` [m], > 0 and within [1e-6, 1e6] (the element matrices scale like powers of l/N
 /// up to the fourth: outside this range they overflow or underflow).

@@ -23,6 +23,8 @@ class Reader {
   [[noreturn]] void fail(const YAML::Node& node, const std::string& key, const std::string& what) const;
   /// "file:line:column: dotted.key", or "--set key", for messages.
   [[nodiscard]] std::string location(const YAML::Node& node, const std::string& key) const;
+  /// The config file (as given), for paths relative to it.
+  [[nodiscard]] const std::string& file() const { return file_; }
 
  private:
   /// The override that supplied `key` (itself or a section above it); empty if none.

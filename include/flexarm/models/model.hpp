@@ -49,8 +49,12 @@ struct BuiltModel {
   Eigen::VectorXd q_static;                         ///< desired equilibrium: coordinates
   Eigen::VectorXd u_static;                         ///< and actuator inputs
   double desired_force = 0.0;                       ///< the contact force the controller aims at [N]
-  std::vector<trace::Column> columns;               ///< trace layout after `t`
-  std::vector<std::string> summary_peaks;           ///< columns whose peak |value| the summary reports
+  /// ∂u/∂f_d of the law's constant part, one entry per controller command: the law aiming at
+  /// f is `controller` plus (f − desired_force) times this (its targets are linear in f_d), how
+  /// a reference trajectory moves it (control::ReferenceLaw). Empty where the law has no target.
+  Eigen::VectorXd command_by_desired_force;
+  std::vector<trace::Column> columns;      ///< trace layout after `t`
+  std::vector<std::string> summary_peaks;  ///< columns whose peak |value| the summary reports
   /// A column that cannot rise while no disturbance acts (a Lyapunov function of the
   /// semi-discrete closed loop: Morita's `lyapunov`); empty: none. run_model stops a run in
   /// which it rises beyond what the tolerances explain (a numerically unstable integration).

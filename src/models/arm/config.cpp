@@ -228,7 +228,7 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
       if (contact.has(key)) contact.fail(key, "belongs to a controller (controller.type is none)");
   } else {
     if (!contact.has("desired_force")) contact.fail("desired_force", "required key is missing (the force to hold) [N]");
-    spec->desired_force = contact.real("desired_force", std::nullopt, config::drive, config::drive_range);
+    spec->desired_force = config::read_force_reference(contact, std::nullopt).nominal();
   }
   if (type == "pd" || type == "pds") {
     spec->control = Control::pds;

@@ -100,14 +100,55 @@ analysis::StaticSolution statics(const dae::MechanicalSystem& S, const ArmDescri
   return analysis::static_solve(contact, Eigen::VectorXd::Constant(1, lambda_d), free, held);
 }
 
+/// The law aiming at desired force f with `given` targets (the FE statics' where they give
+/// none), and the FE statics for f into `fe`.
+std::unique_ptr<control::Controller> law_for(const ArmModel& spec, const ArmDofMap& dofs,
+                                             const dae::MechanicalSystem& S, double f, const ControllerTargets& given,
+                                             analysis::StaticSolution& fe)
+{
+  const ArmDescription& arm = spec.arm;
+  const double lambda_d = -f;
+  if (spec.control == Control::pds) {
+    const Eigen::Index hub = S.actuator("hub_torque");
+    fe = naming_keys(spec.keys, {"contact.desired_force"}, [&] { return statics(S, arm, dofs, lambda_d, {hub}, {}); });
+    // The law's M_root is the load torque τ − Jθ̈ = −σ · root_moment_reaction; at rest τ_d.
+    return std::make_unique<morita2002::PdsController>(spec.pds_gains, given.theta_d.value_or(fe.q[dofs.theta()]),
+                                                       given.root_moment_d.value_or(fe.u[hub]),
+                                                       morita2002::root_moment_reading_for(spec.sensor), -arm.sign());
+  }
+  const Eigen::Index slider = S.actuator("slider_force"), motor = S.actuator("hub_torque");
+  fe = naming_keys(spec.keys, {"contact.desired_force", "contact.desired_slider_position"}, [&] {
+    return statics(S, arm, dofs, lambda_d, {slider, motor}, {{dofs.s(), spec.desired_slider_position}});
+  });
+  endo::BoundaryGains tilde = spec.boundary_gains;  // k̃_i = M k_i, J k_i
+  for (int i = 0; i < 4; ++i) tilde[std::size_t(i)] *= arm.slider.inertia;
+  for (int i = 4; i < 8; ++i) tilde[std::size_t(i)] *= arm.motor.inertia;
+  endo::BoundaryTarget target;
+  target.lambda_d = lambda_d;
+  target.s_d = spec.desired_slider_position;
+  target.theta_d = given.theta_d.value_or(fe.q[dofs.theta()]);
+  target.length = arm.beam.length;
+  target.shear_scale = given.shear_scale;
+  target.moment_scale = given.moment_scale;
+  return std::make_unique<endo::BoundaryController>(tilde, target, spec.sensor);
+}
+
+/// The law's constant part: its commands at zero readings.
+Eigen::VectorXd law_constant(const control::Controller& law)
+{
+  Eigen::VectorXd u(Eigen::Index(law.actuators().size()));
+  law.command(0.0, Eigen::VectorXd::Zero(Eigen::Index(law.readings().size())), Eigen::VectorXd::Zero(law.n_states()),
+              u);
+  return u;
+}
+
 /// The desired statics of the controlled actuators and the law bound to them (targets from the
-/// FE statics unless spec.targets gives them); without a law, the arm at rest and no target.
+/// FE statics unless spec.targets gives them), and how its constant part moves with the desired
+/// force (the law rebuilt for another force; targets and statics are linear in it); without a
+/// law, the arm at rest and no target.
 void bind_controller(const ArmModel& spec, const ArmDofMap& dofs, BuiltModel& m)
 {
   const dae::MechanicalSystem& S = m.system;
-  const ArmDescription& arm = spec.arm;
-  const double lambda_d = -spec.desired_force;
-  const ControllerTargets& given = spec.targets;
   m.q_static = Eigen::VectorXd::Zero(S.n_dofs());
   m.u_static = Eigen::VectorXd::Zero(S.n_actuators());
   m.desired_force = std::numeric_limits<double>::quiet_NaN();
@@ -115,36 +156,17 @@ void bind_controller(const ArmModel& spec, const ArmDofMap& dofs, BuiltModel& m)
     m.controller = std::make_unique<control::NoControl>();
     return;
   }
-  analysis::StaticSolution fe;
-  if (spec.control == Control::pds) {
-    const Eigen::Index hub = S.actuator("hub_torque");
-    fe = naming_keys(spec.keys, {"contact.desired_force"}, [&] { return statics(S, arm, dofs, lambda_d, {hub}, {}); });
-    // The law's M_root is the load torque τ − Jθ̈ = −σ · root_moment_reaction; at rest τ_d.
-    m.controller = std::make_unique<morita2002::PdsController>(
-        spec.pds_gains, given.theta_d.value_or(fe.q[dofs.theta()]), given.root_moment_d.value_or(fe.u[hub]),
-        morita2002::root_moment_reading_for(spec.sensor), -arm.sign());
-    m.gains_proven = morita2002::satisfies_lyapunov_conditions(spec.pds_gains);
-  } else {
-    const Eigen::Index slider = S.actuator("slider_force"), motor = S.actuator("hub_torque");
-    fe = naming_keys(spec.keys, {"contact.desired_force", "contact.desired_slider_position"}, [&] {
-      return statics(S, arm, dofs, lambda_d, {slider, motor}, {{dofs.s(), spec.desired_slider_position}});
-    });
-    endo::BoundaryGains tilde = spec.boundary_gains;  // k̃_i = M k_i, J k_i
-    for (int i = 0; i < 4; ++i) tilde[std::size_t(i)] *= arm.slider.inertia;
-    for (int i = 4; i < 8; ++i) tilde[std::size_t(i)] *= arm.motor.inertia;
-    endo::BoundaryTarget target;
-    target.lambda_d = lambda_d;
-    target.s_d = spec.desired_slider_position;
-    target.theta_d = given.theta_d.value_or(fe.q[dofs.theta()]);
-    target.length = arm.beam.length;
-    target.shear_scale = given.shear_scale;
-    target.moment_scale = given.moment_scale;
-    m.controller = std::make_unique<endo::BoundaryController>(tilde, target, spec.sensor);
-    m.gains_proven = endo::satisfies_condition_16(spec.boundary_gains);
-  }
+  analysis::StaticSolution fe, other;
+  const double f = spec.desired_force, step = std::max(1.0, std::abs(f));
+  m.controller = law_for(spec, dofs, S, f, spec.targets, fe);
+  const auto moved =
+      law_for(spec, dofs, S, f + step, spec.targets_at ? spec.targets_at(f + step) : spec.targets, other);
+  m.command_by_desired_force = (law_constant(*moved) - law_constant(*m.controller)) / step;
+  m.gains_proven = spec.control == Control::pds ? morita2002::satisfies_lyapunov_conditions(spec.pds_gains)
+                                                : endo::satisfies_condition_16(spec.boundary_gains);
   m.q_static = std::move(fe.q);
   m.u_static = std::move(fe.u);
-  m.desired_force = spec.desired_force;
+  m.desired_force = f;
 }
 
 /// docs/trace.md: the columns of the arm's readings and actuators, in this order.

@@ -46,7 +46,7 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
 
   const config::Section contact =
       top.section("contact", config::with_contact_law({"desired_force", "desired_slider_position"}));
-  s->desired_force = contact.real("desired_force", 100.0, config::drive, config::drive_range);
+  s->desired_force = config::read_force_reference(contact, 100.0).nominal();
   s->desired_slider_position = contact.real("desired_slider_position", 0.1, config::drive, config::drive_range);
 
   std::vector<std::string> keys{"type", "allow_unproven_gains", "youngs_modulus", "shear_modulus"};

@@ -36,9 +36,17 @@ arm::ArmModel to_arm(const Endo& spec)
   a.desired_slider_position = spec.desired_slider_position;
   a.force_filter_bandwidth = spec.force_filter_bandwidth;
   const EndoArm believed = believed_arm(spec);
-  a.targets.theta_d = desired_state(believed, -spec.desired_force, spec.desired_slider_position).theta_d;
-  a.targets.shear_scale = believed.shear_stiffness() / spec.arm.shear_stiffness();
-  a.targets.moment_scale = believed.bending_stiffness() / spec.arm.bending_stiffness();
+  const double shear_scale = believed.shear_stiffness() / spec.arm.shear_stiffness(),
+               moment_scale = believed.bending_stiffness() / spec.arm.bending_stiffness(),
+               s_d = spec.desired_slider_position;
+  a.targets_at = [believed, shear_scale, moment_scale, s_d](double f) {
+    arm::ControllerTargets t;
+    t.theta_d = desired_state(believed, -f, s_d).theta_d;
+    t.shear_scale = shear_scale;
+    t.moment_scale = moment_scale;
+    return t;
+  };
+  a.targets = a.targets_at(spec.desired_force);
   return a;
 }
 

@@ -33,7 +33,7 @@ std::shared_ptr<const ModelSpec> parse(const config::Section& top)
   s->arm.tip.contact_offset = tip.real("contact_offset", std::nullopt);
 
   const config::Section contact = top.section("contact", config::with_contact_law({"desired_force"}));
-  s->desired_force = contact.real("desired_force", 2.0, config::drive, config::drive_range);
+  s->desired_force = config::read_force_reference(contact, 2.0).nominal();
 
   const config::Section ctl =
       top.required("controller", config::with_sampling({"type", "kp", "kd", "ks", "allow_unproven_gains"}));

@@ -35,9 +35,15 @@ arm::ArmModel to_arm(const Morita2002& spec)
   a.sensor = spec.root_moment;
   a.desired_force = spec.desired_force;
   a.force_filter_bandwidth = spec.force_filter_bandwidth;
-  const DesiredState d = desired_state(spec.arm, spec.desired_force);
-  a.targets.theta_d = d.theta_d;
-  a.targets.root_moment_d = d.root_moment_d;
+  const MoritaArm arm = spec.arm;
+  a.targets_at = [arm](double f) {
+    const DesiredState d = desired_state(arm, f);
+    arm::ControllerTargets t;
+    t.theta_d = d.theta_d;
+    t.root_moment_d = d.root_moment_d;
+    return t;
+  };
+  a.targets = a.targets_at(spec.desired_force);
   return a;
 }
 

@@ -4,6 +4,7 @@
 /// model builder of arms: the papers' presets translate their spec to an ArmModel (`to_arm`)
 /// and decorate what build_arm makes with what is their own.
 #include <memory>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,6 +48,10 @@ struct ArmModel final : ModelSpec {
   double desired_slider_position = 0.0;   ///< s_d [m], boundary control
   double force_filter_bandwidth = 200.0;  ///< ω_c of contact_force_filtered [rad/s]
   ControllerTargets targets;
+  /// The targets for another desired force (a preset's closed forms); empty: `targets` at every
+  /// force (the FE statics' where they give none). BuiltModel::command_by_desired_force is
+  /// measured with it.
+  std::function<ControllerTargets(double desired_force)> targets_at;
 
   /// The FE model's coordinates (dof_map), known before it is built.
   [[nodiscard]] ArmDofMap dofs() const { return dof_map(arm, discretization); }
