@@ -1,8 +1,10 @@
 // Your own controller on the Morita arm, through the library API only: a PID on the motor
-// angle with an integrator state, root-strain feedback and actuator saturation. It writes the
-// same CSV trace as `flexsim run`.
+// angle with an integrator state, root-strain feedback and actuator saturation, continuous
+// (integrated by IDA with the arm); then the same law as it would run on a computer, a
+// discrete PI at 1 kHz with a hard torque limit, between whose samples the arm is propagated
+// exactly. Each writes the same CSV trace as `flexsim run`.
 //
-//   custom_controller [trace.csv]
+//   custom_controller [trace.csv]   (the sampled run beside it: trace_sampled.csv)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -43,6 +45,33 @@ class SaturatedPid final : public flexarm::control::Controller {
   double theta_d_, moment_d_;
 };
 
+/// The same law on a computer: at each sample t_k = k T it reads the readings, updates its
+/// integrator x ← x + T (θ − θ_d) and commands τ = clamp(…, ±τ_max), held until the next
+/// sample. Called once per sample, never inside an integrator: the clamp needs no smoothing.
+class SampledPid final : public flexarm::control::SampledController {
+ public:
+  SampledPid(double theta_d, double moment_d, double period) : theta_d_(theta_d), moment_d_(moment_d), T_(period) {}
+
+  std::vector<std::string> readings() const override { return {"theta", "theta_dot", "root_moment_reaction"}; }
+  std::vector<std::string> actuators() const override { return {"hub_torque"}; }
+  double sample_period() const override { return T_; }
+  int n_states() const override { return 1; }
+
+  void command(double, const ConstVector& m, Vector x, Vector u) const override
+  {
+    const double raw = -kp * (m[0] - theta_d_) - ki * x[0] - kd * m[1] - ks * (m[2] - moment_d_) + moment_d_;
+    u[0] = std::clamp(raw, -tau_max, tau_max);
+    x[0] += T_ * (m[0] - theta_d_);  // the integrator's next state
+  }
+
+  std::string name() const override { return "sampled PID"; }
+
+  double kp = 20, ki = 5, kd = 10, ks = 2, tau_max = 4.0;
+
+ private:
+  double theta_d_, moment_d_, T_;
+};
+
 }  // namespace
 
 int main(int argc, char** argv)
@@ -70,7 +99,25 @@ int main(int argc, char** argv)
     csv.write(row);
   });
   csv.commit();
-  std::printf("%s: peak |tau| = %.3f N m (limit %.1f), final contact force %.4f N, trace %s\n", law.name().c_str(),
-              peak_tau, law.tau_max, summary.final_force, out.c_str());
+  std::printf("%s: peak |tau| = %.3f N m (limit %.1f), final contact force %.4f N, wall %.3f s, trace %s\n",
+              law.name().c_str(), peak_tau, law.tau_max, summary.final_force, summary.wall_seconds, out.c_str());
+
+  // 4. The law on a computer at 1 kHz: the arm between samples is propagated exactly.
+  const SampledPid sampled(desired.theta_d, desired.root_moment_d, 1e-3);
+  const std::string sampled_out = out.substr(0, out.rfind(".csv")) + "_sampled.csv";
+  flexarm::trace::CsvWriter sampled_csv(sampled_out, flexarm::trace::header(model.columns));
+  double sampled_peak = 0;
+  const auto sampled_summary = flexarm::run_model(
+      model, options,
+      [&](const std::vector<double>& row) {
+        sampled_peak = std::max(sampled_peak, std::abs(row[tau]));
+        sampled_csv.write(row);
+      },
+      sampled);
+  sampled_csv.commit();
+  std::printf("%s at 1 kHz: peak |tau| = %.3f N m (limit %.1f), final contact force %.4f N, %s, wall %.3f s, "
+              "trace %s\n",
+              sampled.name().c_str(), sampled_peak, sampled.tau_max, sampled_summary.final_force,
+              sampled_summary.method.c_str(), sampled_summary.wall_seconds, sampled_out.c_str());
   return 0;
 }

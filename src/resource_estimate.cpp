@@ -116,7 +116,13 @@ BuildEstimate check_build(const models::ModelSize& size, const std::string& wher
 RunEstimate estimate_run(const models::ModelSize& size, const SimulationOptions& options)
 {
   RunEstimate e;
-  e.method = options.method == Method::automatic ? (size.exact_applies ? Method::exact : Method::ida) : options.method;
+  // A continuous law through a saturation or along a trajectory is not LTI (a sampled one is,
+  // between its samples).
+  bool saturates = false;
+  for (const auto& l : options.actuator_limits) saturates = saturates || l.saturates();
+  const bool exact_applies =
+      size.exact_applies && (options.sampling.active() || !(saturates || options.reference.varies()));
+  e.method = options.method == Method::automatic ? (exact_applies ? Method::exact : Method::ida) : options.method;
   e.rows = output_rows(options.t_end, options.output_interval);
   e.trace_bytes = double(e.rows) * 25.0 * 24.0;
   const double n_dofs = double(size.coordinates), n_c = double(size.constraints);
@@ -154,13 +160,7 @@ models::ModelSize size_of(const models::BuiltModel& model)
 
 RunEstimate estimate_run(const models::BuiltModel& model, const SimulationOptions& options)
 {
-  models::ModelSize size = size_of(model);
-  // A continuous law through a saturation or along a trajectory is not LTI (a sampled one is,
-  // between its samples).
-  bool saturates = false;
-  for (const auto& l : options.actuator_limits) saturates = saturates || l.saturates();
-  if (!options.sampling.active() && (saturates || options.reference.varies())) size.exact_applies = false;
-  RunEstimate e = estimate_run(size, options);
+  RunEstimate e = estimate_run(size_of(model), options);
   e.trace_bytes = double(e.rows) * double(trace::header(model.columns).size()) * 24.0;
   return e;
 }

@@ -31,12 +31,12 @@ std::string join(const std::vector<std::string>& names)
 /// the model declares non-increasing while no disturbance acts.
 class RowGuard {
  public:
-  RowGuard(const models::BuiltModel& model, const SimulationOptions& options, Method method)
+  RowGuard(const models::BuiltModel& model, const SimulationOptions& options, Method method, bool sampled)
       : names_(trace::header(model.columns)), breakpoints_(options.disturbance.breakpoints())
   {
     // The Lyapunov function is the continuous closed loop's: a contact that opens, or a law
     // that acts only at its samples, is not that loop.
-    if (model.non_increasing.empty() || options.contact.unilateral || options.sampling.active()) return;
+    if (model.non_increasing.empty() || options.contact.unilateral || sampled) return;
     const auto it = std::find(names_.begin(), names_.end(), model.non_increasing);
     if (it == names_.end()) throw Error("run_model: no column " + model.non_increasing + " to watch");
     column_ = std::size_t(it - names_.begin());
@@ -113,8 +113,14 @@ double spectral_abscissa(const models::BuiltModel& model)
 /// options.sampling.period (control::SampledLaw) on a hold of its commands.
 class LawInLoop {
  public:
-  LawInLoop(const models::BuiltModel& model, const SimulationOptions& options)
+  LawInLoop(const models::BuiltModel& model, const SimulationOptions& options,
+            const control::SampledController* own = nullptr)
   {
+    if (own) {
+      hold_.emplace(own->actuators());
+      sampled_.emplace(SampledControl{*own, *hold_});
+      return;
+    }
     const control::Controller* law = model.controller.get();
     if (options.reference.varies()) {
       if (model.command_by_desired_force.size() != Eigen::Index(law->actuators().size()))
@@ -191,23 +197,43 @@ std::vector<double> field_stations(const models::BuiltModel& model, int count, c
   return given;
 }
 
+namespace {
+trace::RunSummary run_law(const models::BuiltModel& model, const SimulationOptions& options, const RowSink& sink,
+                          const FieldSink& field, const EventObserver& on_event, const control::SampledController* own);
+}  // namespace
+
 trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOptions& options, const RowSink& sink)
 {
   return run_model(model, options, sink, FieldSink{}, {});
 }
 
 trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOptions& options, const RowSink& sink,
+                            const control::SampledController& law)
+{
+  return run_law(model, options, sink, FieldSink{}, {}, &law);
+}
+
+trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOptions& options, const RowSink& sink,
                             const FieldSink& field, const EventObserver& on_event)
 {
+  return run_law(model, options, sink, field, on_event, nullptr);
+}
+
+namespace {
+
+trace::RunSummary run_law(const models::BuiltModel& model, const SimulationOptions& options, const RowSink& sink,
+                          const FieldSink& field, const EventObserver& on_event, const control::SampledController* own)
+{
   const auto start = std::chrono::steady_clock::now();
-  check_control_hardware(model, options);
+  if (!own) check_control_hardware(model, options);
   // A sampled law runs on a hold of its commands (the DAE's controller), the continuous law
   // otherwise, behind its sensors' offsets and its actuators' limits where it has them.
-  const LawInLoop law(model, options);
+  const LawInLoop law(model, options, own);
   dae::ClosedLoopDae dae(model.system, law.dae_controller(), model.instrument, options.contact);
   std::string reason;
   RowGuard guard(model, options,
-                 resolve_method(options.method, law.dae_controller(), model.system, options.contact, reason));
+                 resolve_method(options.method, law.dae_controller(), model.system, options.contact, reason),
+                 law.sampled() != nullptr);
   // The summary's own columns and the field's ride behind the trace's (the exact propagator
   // evaluates them all as one product C z + c₀); each row is split into the trace row, the
   // summary's row (the trace row and its own columns) and the field rows.
@@ -273,12 +299,16 @@ trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOpt
   trace::RunSummary s = summary.finish(result.stats, wall);
   s.method = method_name(result.method);
   s.method_reason = result.method_reason;
-  s.lyapunov_watched = model.non_increasing == "lyapunov" && !options.contact.unilateral && !options.sampling.active();
+  s.lyapunov_watched = model.non_increasing == "lyapunov" && !options.contact.unilateral && !law.sampled();
   s.contact.unilateral = s.contact.unilateral || options.contact.unilateral;  // also without the contact columns
   s.gains_proven = model.gains_proven;
+  if (const SampledControl* c = law.sampled())
+    s.sampling = {c->law.sample_period(), options.sampling.delay, result.samples};
   if (!model.gains_proven) s.spectral_abscissa = spectral_abscissa(model);
   return s;
 }
+
+}  // namespace
 
 void check_control_hardware(const models::BuiltModel& model, const SimulationOptions& options,
                             const std::string& method_location)

@@ -154,16 +154,15 @@ class SampleClock {
   }
   /// At `t`: the samples due (reading (y, ẏ), the state at t with the input held before)
   /// and their commands sent; a command is due where its arrival lies within `tolerance`.
-  void sample(double t, double tolerance, const dae::ClosedLoopDae& dae, const Eigen::VectorXd& y,
-              const Eigen::VectorXd& yp)
+  void sample(double t, double tolerance, const dae::ClosedLoopDae& dae, const stepping::Stepper& state)
   {
     while (law_sample(next_sample_) <= t + tolerance) {
       const double t_k = law_sample(next_sample_++);
-      for (std::size_t j = 0; j < readings_.size(); ++j) {
-        const double m = dae.read(readings_[j], y, yp);
-        m_[Eigen::Index(j)] = channels_[j] ? channels_[j]->read(m, channels_[j]->noise_sd > 0.0 ? noise_.next() : 0.0)
-                                           : m;
-      }
+      state.read(dae, readings_, m_);
+      for (std::size_t j = 0; j < readings_.size(); ++j)
+        if (channels_[j])
+          m_[Eigen::Index(j)] =
+              channels_[j]->read(m_[Eigen::Index(j)], channels_[j]->noise_sd > 0.0 ? noise_.next() : 0.0);
       law_.command(t_k, m_, x_, u_);
       if (!u_.allFinite() || !x_.allFinite())
         throw SolverError(t_k, formatted("the sampled law %s gave a command or state that is not finite at t = %.9g s",
@@ -346,7 +345,7 @@ SimulationResult run(dae::ClosedLoopDae& dae, const SimulationOptions& options,
   // At a bound: the samples due read the state there, before the input changes (the
   // disturbance's, then the commands arriving).
   auto input_at = [&](double a, double b) {
-    if (clock) clock->sample(a, tolerance(a), dae, stepper->y(), stepper->yp());
+    if (clock) clock->sample(a, tolerance(a), dae, *stepper);
     if (a > 0.0) dae.set_disturbance(disturbance_on(a, b));
     if (clock && clock->arrive(a, tolerance(a))) stepper->hold(a, clock->held_by_actuator());
   };

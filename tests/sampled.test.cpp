@@ -454,3 +454,62 @@ TEST_CASE("A ramp of the desired force settles on its end's force; sampled and c
   sampled.emplace_back("controller.sample_period=1e-3");
   CHECK(final_force(sampled) == Approx(continuous).margin(1e-3));
 }
+
+TEST_CASE("A fractional delay's one-period map matches the hand-written one", "[sampled]")
+{
+  // delay e = 0.3 T: (z, u_{k−1}) → (Φ(T−e)(Φ(e) z + Γ(e) u_{k−1}) + Γ(T−e) K z, K z);
+  // delay T + e = 1.6 T: (z, u_{k−2}, u_{k−1}) → (Φ(T−e)(Φ(e) z + Γ(e) u_{k−2}) + Γ(T−e) u_{k−1}, u_{k−1}, K z).
+  const Oscillator p;
+  const dae::MechanicalSystem S = oscillator_system(p);
+  const ContinuousPd law(p);
+  const analysis::SampledPlant plant = analysis::sampled_plant(S, law.readings(), law.actuators());
+  const Eigen::RowVector2d K(-p.kp, -p.kd);
+  for (const double T : {0.05, 0.12}) {
+    const double e = 0.3 * T;
+    const Map a = oscillator_map(p, e), b = oscillator_map(p, T - e);
+    Eigen::Matrix3d one = Eigen::Matrix3d::Zero();
+    one.topLeftCorner<2, 2>() = b.phi * a.phi + b.gamma * K;
+    one.topRightCorner<2, 1>() = b.phi * a.gamma;
+    one.bottomLeftCorner<1, 2>() = K;
+    Eigen::Matrix4d two = Eigen::Matrix4d::Zero();
+    two.topLeftCorner<2, 2>() = b.phi * a.phi;
+    two.block<2, 1>(0, 2) = b.phi * a.gamma;
+    two.block<2, 1>(0, 3) = b.gamma;
+    two(2, 3) = 1.0;
+    two.block<1, 2>(3, 0) = K;
+    const double expected_one = one.eigenvalues().cwiseAbs().maxCoeff(),
+                 expected_two = two.eigenvalues().cwiseAbs().maxCoeff();
+    INFO("T = " << T);
+    CHECK(analysis::sampled_spectrum(plant, control::SampledLaw(law, T), e).largest ==
+          Approx(expected_one).epsilon(1e-12));
+    CHECK(analysis::sampled_spectrum(plant, control::SampledLaw(law, T), T + e).largest ==
+          Approx(expected_two).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("On Morita's arm the sampled run grows at the map's rate, a delay and the reaction reading included",
+          "[sampled]")
+{
+  // Beyond the largest stable period (22.6 ms with 1 % modal damping), with a delay of 0.3 T:
+  // the law reads the consistent reaction, which sees the command held (the map's R_u).
+  const double T = 0.03;
+  const auto sc = test_support::morita_scenario("pds_step.yaml",
+                                                {"damping.modal_ratio=0.01", "controller.sample_period=0.03",
+                                                 "controller.delay=0.009", "solver.t_end=12", "output.interval=0.03"});
+  const models::BuiltModel model = sc.spec->build();
+  const control::SampledLaw law(*model.controller, T);
+  const analysis::SampledSpectrum s = analysis::sampled_spectrum(
+      analysis::sampled_plant(model.system, law.readings(), law.actuators()), law, sc.simulation.sampling.delay);
+  REQUIRE(s.unstable());
+  std::vector<double> theta;
+  (void)run_model(model, sc.simulation, [&](const std::vector<double>& row) { theta.push_back(row[1]); });
+  // The growing mode dominates late: its envelope over two windows of 40 samples, 200 apart.
+  const double settled = model.q_static[0];
+  auto envelope = [&](std::size_t from) {
+    double e = 0.0;
+    for (std::size_t k = from; k < from + 40; ++k) e = std::max(e, std::abs(theta[k] - settled));
+    return e;
+  };
+  const double rate = std::log(envelope(350) / envelope(150)) / (200.0 * T);
+  CHECK(rate == Approx(std::log(s.largest) / T).epsilon(0.05));
+}

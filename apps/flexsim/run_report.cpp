@@ -133,6 +133,9 @@ void print_summary(const Scenario& sc, const BuiltModel& model, const std::strin
                   "                    (controller.allow_unproven_gains)\n",
                   s.spectral_abscissa > 0.0 ? "UNSTABLE" : "stable", s.spectral_abscissa);
   }
+  if (s.sampling.period > 0.0)
+    std::printf("  sampled           every %g s, its commands %g s later: %ld samples\n", s.sampling.period,
+                s.sampling.delay, s.sampling.samples);
   std::printf("  method            %s (%s)\n", s.method.c_str(), s.method_reason.c_str());
   if (s.method == "exact")
     std::printf("  solver            exact propagation of the LTI closed loop (no time-stepping error)\n");
@@ -166,6 +169,10 @@ Json summary_json(const Scenario& sc, const BuiltModel& model, const std::string
   j["notes"] = model.notes;
   j["method"] = s.method;
   j["method_reason"] = s.method_reason;
+  j["sampling"] =
+      s.sampling.period > 0.0
+          ? Json{{"sample_period", s.sampling.period}, {"delay", s.sampling.delay}, {"samples", s.sampling.samples}}
+          : Json(nullptr);
   j["desired_force"] = if_target("desired_force", s.desired_force);
   j["final_force"] = number("final_force", s.final_force);
   j["final_force_filtered"] = number("final_force_filtered", s.final_force_filtered);

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "flexarm/control/sampled_controller.hpp"
 #include "flexarm/models/model.hpp"
 #include "flexarm/resource_estimate.hpp"
 #include "flexarm/simulate.hpp"
@@ -22,6 +23,11 @@ using RowSink = std::function<void(const std::vector<double>& row)>;
 /// the static strain energy: a result that cannot be right. The rows before it have reached
 /// the sink. Throws ConfigError when a disturbance names an actuator the model lacks.
 trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOptions& options, const RowSink& sink);
+
+/// run_model under a sampled law of the caller's own in place of the model's controller (at
+/// its own period; options.sampling's delay and offset, sensors and actuator limits apply).
+trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOptions& options, const RowSink& sink,
+                            const control::SampledController& law);
 
 /// A run's field output (output.field): the model's field quantities at stations along the
 /// arm, evaluated with the trace's columns, every `stride`-th trace row.

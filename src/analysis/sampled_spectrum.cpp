@@ -61,6 +61,13 @@ Eigen::MatrixXd one_period_map(const SampledPlant& plant, const control::Lineari
   }
   if (e <= 1e-12 * period) e = 0.0;
   const Index nw = (n + 1) * nu, N = nz + nx + nw;
+  // Each period of delay adds the commands in flight as states; the dense eigensolver takes
+  // about 20 s at 1000 states (measured on this machine's kind, 2 cores).
+  if (double(n + 1) * double(nu) + double(nz + nx) > 4000.0)
+    throw ConfigError(formatted("the sampled loop's spectrum: a delay of %g s is %ld periods of %g s, whose commands "
+                                "in flight would make the one-period map more than 4000 states; use a longer "
+                                "period or a shorter delay",
+                                delay, long(n), period));
   // Φ and Γ_u over the part of the period before the oldest command is replaced (e) and after.
   const Propagator late = propagator(plant.loop, period - e);
   const Eigen::MatrixXd gamma_late = late.gamma.rightCols(plant.S.rows()) * plant.S;

@@ -88,13 +88,17 @@ class ExactStepper final : public Stepper {
     Mode& m = *current_;
     held_ = u;
     input_.tail(u.size()) = dae_.disturbance() + held_;
-    // The loop at the value held: u = u₀ and its forcing b = E u₀ (analysis::linearize of the
-    // hold at that value, whose E is B's modal image since the hold reads nothing).
-    m.loop.u0 = u;
-    m.loop.b = m.plant->E * u;
-    if (m.loop.instrument.active()) m.loop.instrument.f0 = m.plant->instrument.f0 + m.plant->instrument.by_d.dot(u);
-    if (m.rows) m.rows->update_disturbance(false);
+    hold_in(m, u);
+    if (m.rows) m.rows->set_affine_constant(m.rows_base + m.rows_by_held * u);
     formed_ = false;
+  }
+  void read(const dae::ClosedLoopDae& dae, const std::vector<Eigen::Index>& readings, Eigen::VectorXd& m) const override
+  {
+    Mode& mode = *current_;
+    if (!mode.plant) return Stepper::read(dae, readings, m);
+    if (mode.readings != readings) map_readings(mode, readings);
+    m.noalias() = mode.reading_by_z * z_;
+    m += mode.reading_base + mode.reading_by_held * held_;
   }
   bool advance_to(double t, bool whole_row_interval) override
   {
@@ -242,8 +246,60 @@ class ExactStepper final : public Stepper {
     Eigen::VectorXd search_constant;
     long advances = 0;
     bool rows_checked = false;
+    /// Under a sampled law: the rows' affine constants as base (the disturbance's) plus
+    /// rows_by_held · held, and the law's readings (system indices `readings`) as
+    /// reading_by_z z + reading_base + reading_by_held · held.
+    Eigen::VectorXd rows_base;
+    Eigen::MatrixXd rows_by_held;
+    std::vector<Eigen::Index> readings;
+    Eigen::MatrixXd reading_by_z, reading_by_held;
+    Eigen::VectorXd reading_base;
+    Eigen::VectorXd entered_with;  ///< the disturbance at the last enter()
   };
   static std::size_t index(dae::ContactMode mode) { return mode == dae::ContactMode::open ? 1 : 0; }
+  /// The mode's loop at the held command u (one per system actuator): u₀ = u and its forcing
+  /// b = E u (analysis::linearize of the hold at that value, whose E is B's modal image since
+  /// the hold reads nothing), the instrument's reading moving with it.
+  static void hold_in(Mode& m, const Eigen::VectorXd& u)
+  {
+    m.loop.u0 = u;
+    m.loop.b = m.plant->E * u;
+    if (m.loop.instrument.active()) m.loop.instrument.f0 = m.plant->instrument.f0 + m.plant->instrument.by_d.dot(u);
+  }
+  /// The readings `m.readings` at z of the mode's loop as it holds now.
+  Eigen::VectorXd readings_at(const Mode& m, const Eigen::VectorXd& z) const
+  {
+    Eigen::VectorXd y, yp, out(Eigen::Index(m.readings.size()));
+    analysis::to_dae(m.loop, z, dae_.disturbance(), dae_.layout(), y, yp);
+    for (std::size_t j = 0; j < m.readings.size(); ++j) out[Eigen::Index(j)] = dae_.read(m.readings[j], y, yp);
+    return out;
+  }
+  /// The readings as affine maps of z and the held command (probed once: they are linear).
+  void map_readings(Mode& m, const std::vector<Eigen::Index>& readings) const
+  {
+    m.readings = readings;
+    const Eigen::Index n = m.loop.size(), na = held_.size(), nr = Eigen::Index(readings.size());
+    Eigen::VectorXd unit = Eigen::VectorXd::Zero(na);
+    hold_in(m, unit);
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n), base = readings_at(m, zero);
+    m.reading_by_z.resize(nr, n);
+    Eigen::VectorXd e = zero;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      e[i] = 1.0;
+      m.reading_by_z.col(i) = readings_at(m, e) - base;
+      e[i] = 0.0;
+    }
+    m.reading_by_held.resize(nr, na);
+    for (Eigen::Index j = 0; j < na; ++j) {
+      unit[j] = 1.0;
+      hold_in(m, unit);
+      m.reading_by_held.col(j) = readings_at(m, zero) - base;
+      unit[j] = 0.0;
+    }
+    hold_in(m, held_);
+    m.reading_base = base;
+  }
+
   /// The loop whose propagators move z: the plant where a value is held.
   static const analysis::LtiClosedLoop& propagated(const Mode& m) { return m.plant ? *m.plant : m.loop; }
 
@@ -262,6 +318,24 @@ class ExactStepper final : public Stepper {
     m->norm = m->loop.A.cwiseAbs().colwise().sum().maxCoeff();
     m->full = analysis::propagator(propagated(*m), dt_);
     if (columns_) m->rows.emplace(m->loop, dae_, *columns_);
+    if (sampled && m->rows) {  // the rows' constants per unit of each actuator's held command
+      const Eigen::Index na = held_.size();
+      Eigen::VectorXd unit = Eigen::VectorXd::Zero(na);
+      hold_in(*m, unit);
+      m->rows->update_disturbance(false);
+      const Eigen::VectorXd at_zero = m->rows->affine_constant();
+      m->rows_by_held.resize(at_zero.size(), na);
+      for (Eigen::Index j = 0; j < na; ++j) {
+        unit[j] = 1.0;
+        hold_in(*m, unit);
+        m->rows->update_disturbance(false);
+        m->rows_by_held.col(j) = m->rows->affine_constant() - at_zero;
+        unit[j] = 0.0;
+      }
+      m->rows_base = at_zero;
+      hold_in(*m, held_);
+      m->rows->update_disturbance(false);
+    }
     if (dae_.contact_law().unilateral) {
       const Eigen::Index n = m->loop.size();
       m->contact_by_z.resize(3, n);
@@ -309,8 +383,18 @@ class ExactStepper final : public Stepper {
   void enter(Mode& m)
   {
     current_ = &m;
+    formed_ = false;
+    // A sampled law's samples begin intervals with the same disturbance: nothing to update
+    // (its held command moved the constants already, hold()).
+    if (m.plant && m.rows_checked && m.entered_with == dae_.disturbance()) return;
+    m.entered_with = dae_.disturbance();
     if (m.rows) m.rows->update_disturbance(!m.rows_checked);  // the columns' forms, checked once
     m.rows_checked = true;
+    if (m.plant) {  // what the held command adds to the constants is linear in it
+      if (m.rows) m.rows_base = m.rows->affine_constant() - m.rows_by_held * held_;
+      if (!m.readings.empty())
+        m.reading_base = readings_at(m, Eigen::VectorXd::Zero(m.loop.size())) - m.reading_by_held * held_;
+    }
     formed_ = false;
     if (!m.search) return;
     m.contact_constant = contact_at(m.loop, Eigen::VectorXd::Zero(m.loop.size()));

@@ -27,6 +27,11 @@ struct Stepper {
   /// A sampled law's new command `u` (one per system actuator) is held from t on; the DAE's
   /// control::HeldCommand already holds it. After it, y and yp are the state at t with it.
   virtual void hold(double t, const Eigen::VectorXd& u) = 0;
+  /// The system's readings `readings` (indices into system().readings) now, into m.
+  virtual void read(const dae::ClosedLoopDae& dae, const std::vector<Eigen::Index>& readings, Eigen::VectorXd& m) const
+  {
+    for (std::size_t j = 0; j < readings.size(); ++j) m[Eigen::Index(j)] = dae.read(readings[j], y(), yp());
+  }
   /// At the switch advance_to stopped at: the contact's new mode and state (dae::ContactSwitch),
   /// its events appended to `events`.
   virtual void switch_contact(std::vector<dae::ContactEvent>& events) { (void)events; }

@@ -239,6 +239,13 @@ for cfg in "$root"/data/*/*.yaml; do
       fail "reference on the unilateral $cfg: $(cat "$work/stderr")"
     continue
   fi
+  if grep -qE "sample_period:|desired_force: \{" "$cfg"; then  # the continuum's law is continuous, its target constant
+    rm -f "$work/each.csv"
+    "$flexsim" reference "$cfg" --frequency 6000 --set solver.t_end=0.2 -q -o "$work/each.csv" 2>"$work/stderr"
+    [[ $? -eq 2 && "$(cat "$work/stderr")" == *"the continuum reference is the continuous law's"* && ! -e "$work/each.csv" ]] &&
+      pass || fail "reference on the sampled or tracking $cfg: $(cat "$work/stderr")"
+    continue
+  fi
   "$flexsim" reference "$cfg" --frequency 6000 --set solver.t_end=0.2 -q -o "$work/each.csv" 2>"$work/stderr" &&
     pass || fail "reference on $cfg: $(cat "$work/stderr")"
 done

@@ -10,10 +10,10 @@ namespace flexarm::control {
 struct ForceReference {
   enum class Kind { step, ramp, sine, table };
   Kind kind = Kind::step;
-  double value = 0.0;                                  ///< step: f_d [N]
-  double from = 0.0, to = 0.0, duration = 0.0;         ///< ramp: from → to over [0, duration], then to
+  double value = 0.0;                                   ///< step: f_d [N]
+  double from = 0.0, to = 0.0, duration = 0.0;          ///< ramp: from → to over [0, duration], then to
   double mean = 0.0, amplitude = 0.0, frequency = 0.0;  ///< sine: mean + amplitude sin(2π frequency t), [Hz]
-  std::vector<std::pair<double, double>> table;       ///< (t, f), t ascending: linear between, held outside
+  std::vector<std::pair<double, double>> table;         ///< (t, f), t ascending: linear between, held outside
 
   /// f(t) [N].
   [[nodiscard]] double at(double t) const;

@@ -31,6 +31,10 @@ class LinearRows {
   /// column's declared form again at a random state (it costs a few times the update).
   void update_disturbance(bool check = true);
 
+  /// The affine columns' constants, found by the caller (by superposition: a sampled law's held
+  /// command moves them linearly), in the order of affine_columns().
+  void set_affine_constant(const Eigen::VectorXd& c) { affine_constant_ = c; }
+
   /// row = (t, columns at z); `row` is resized once and then reused.
   void evaluate(double t, const Eigen::VectorXd& z, std::vector<double>& row) const;
 

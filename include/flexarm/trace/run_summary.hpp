@@ -80,6 +80,11 @@ struct RunSummary {
   integrator::IdaStats stats;
   double wall_seconds = 0.0;
   ContactSummary contact;
+  /// A sampled law's: its period [s], delay [s] and the samples it took (period 0: continuous).
+  struct Sampling {
+    double period = 0.0, delay = 0.0;
+    long samples = 0;
+  } sampling;
 };
 
 class SummaryAccumulator {
