@@ -120,8 +120,8 @@ RunEstimate estimate_run(const models::ModelSize& size, const SimulationOptions&
   // between its samples).
   bool saturates = false;
   for (const auto& l : options.actuator_limits) saturates = saturates || l.saturates();
-  const bool exact_applies =
-      size.exact_applies && (options.sampling.active() || !(saturates || options.reference.varies()));
+  const bool exact_applies = size.exact_applies &&
+                             (options.sampling.active() || !(saturates || options.reference.varies()));
   e.method = options.method == Method::automatic ? (exact_applies ? Method::exact : Method::ida) : options.method;
   e.rows = output_rows(options.t_end, options.output_interval);
   e.trace_bytes = double(e.rows) * 25.0 * 24.0;
