@@ -3,6 +3,9 @@
 // Morita's arm under sampled PD converging to the continuous run as T → 0; actuator limits
 // and sensors (saturation at every row, a rate limit, quantisation, the noise's seed).
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -512,4 +515,36 @@ TEST_CASE("On Morita's arm the sampled run grows at the map's rate, a delay and 
   };
   const double rate = std::log(envelope(350) / envelope(150)) / (200.0 * T);
   CHECK(rate == Approx(std::log(s.largest) / T).epsilon(0.05));
+}
+
+TEST_CASE("A table of the desired force from a CSV file beside the config", "[sampled]")
+{
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "flexarm_table_test";
+  std::filesystem::create_directories(dir);
+  {
+    std::ifstream in(std::string(FLEXARM_DATA_DIR) + "/morita2002/pds_step.yaml");
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string config = text.str();
+    const std::string step = "desired_force: 2.0";
+    std::string device = config;
+    config.replace(config.find(step), step.size(), "desired_force: {table: force.csv}");
+    device.replace(device.find(step), step.size(), "desired_force: {table: /dev/zero}");
+    std::ofstream(dir / "table.yaml") << config;
+    std::ofstream(dir / "device.yaml") << device;
+    std::ofstream(dir / "force.csv") << "t,f\n0,0\n1,2\n# a comment\n3,2.5\n";
+  }
+  const auto sc = config::load_scenario((dir / "table.yaml").string());
+  const control::ForceReference& r = sc.simulation.reference;
+  REQUIRE(r.kind == control::ForceReference::Kind::table);
+  CHECK(r.table.size() == 3);
+  CHECK(r.at(-1.0) == 0.0);
+  CHECK(r.at(0.5) == 1.0);
+  CHECK(r.at(2.0) == 2.25);
+  CHECK(r.at(10.0) == 2.5);
+  CHECK(sc.spec->build().desired_force == 2.5);  // the statics are the table's last value's
+  // A file that is not regular (a device) is refused, not read.
+  CHECK_THROWS_WITH(config::load_scenario((dir / "device.yaml").string()),
+                    Catch::Contains("contact.desired_force.table") && Catch::Contains("not a regular file"));
+  std::filesystem::remove_all(dir);
 }

@@ -48,6 +48,9 @@ std::vector<std::string> with_sensor_channels(std::vector<std::string> keys, con
 
 namespace {
 
+/// The largest table file a config may name.
+constexpr std::size_t max_table_bytes = std::size_t(64) << 20;
+
 /// A table's rows: a YAML list of [t, f] pairs, or the CSV file a string names (relative to
 /// the config's folder; t, f per line, a header line allowed, # comments).
 std::vector<std::pair<double, double>> read_table(const Section& reference)
@@ -69,6 +72,13 @@ std::vector<std::pair<double, double>> read_table(const Section& reference)
   } else if (node.IsScalar()) {
     std::filesystem::path path(node.Scalar());
     if (path.is_relative()) path = std::filesystem::path(reader.file()).parent_path() / path;
+    // A regular file of bounded size: a device or a pipe named here must not hang the load.
+    std::error_code error;
+    if (!std::filesystem::is_regular_file(path, error))
+      reference.fail("table", "cannot read the table file " + path.string() + " (not a regular file)");
+    if (std::filesystem::file_size(path, error) > max_table_bytes)
+      reference.fail(
+          "table", formatted("the table file %s is larger than %zu MB", path.string().c_str(), max_table_bytes >> 20));
     std::ifstream in(path);
     if (!in) reference.fail("table", "cannot read the table file " + path.string());
     std::string line;
