@@ -20,13 +20,6 @@ namespace flexarm {
 
 namespace {
 
-std::string join(const std::vector<std::string>& names)
-{
-  std::string out;
-  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
-  return out;
-}
-
 /// Watches the rows for values that cannot be right: non-finite ones, and a rise of a column
 /// the model declares non-increasing while no disturbance acts.
 class RowGuard {
@@ -314,20 +307,10 @@ void check_control_hardware(const models::BuiltModel& model, const SimulationOpt
                             const std::string& method_location)
 {
   const control::Controller& law = *model.controller;
-  const std::vector<std::string> readings = law.readings(), commanded = law.actuators();
-  for (const auto& c : options.sensors.channels)
-    if (std::find(readings.begin(), readings.end(), c.reading) == readings.end())
-      throw ConfigError(c.location + ": the controller (" + law.name() + ") does not read " + c.reading +
-                        ", so this sensor would change nothing" +
-                        (readings.empty() ? std::string() : " (it reads " + join(readings) + ")"));
+  (void)control::channels_for(options.sensors.channels, law.readings(), law.name());
+  (void)control::limits_for(options.actuator_limits, law.actuators(), law.name());
   bool saturates = false;
-  for (const auto& l : options.actuator_limits) {
-    if (std::find(commanded.begin(), commanded.end(), l.actuator) == commanded.end())
-      throw ConfigError(l.location + ": the controller (" + law.name() + ") does not command " + l.actuator +
-                        ", so this limit would change nothing" +
-                        (commanded.empty() ? std::string() : " (it commands " + join(commanded) + ")"));
-    saturates = saturates || l.saturates();
-  }
+  for (const auto& l : options.actuator_limits) saturates = saturates || l.saturates();
   if (options.reference.varies() && !options.sampling.active() && options.method == Method::exact)
     throw ConfigError(method_location + ": exact: a continuous law tracking " + options.reference.describe() +
                       " is time-varying, not LTI; use solver.method: ida or auto, or sample the law "

@@ -10,26 +10,23 @@ InstrumentedLaw::InstrumentedLaw(const Controller& law, const std::vector<Sensor
                                  const std::vector<ActuatorLimit>& limits)
     : law_(law)
 {
-  const std::vector<std::string> readings = law.readings(), commanded = law.actuators();
-  offset_.setZero(Eigen::Index(readings.size()));
-  for (const auto& c : channels) {
-    const auto it = std::find(readings.begin(), readings.end(), c.reading);
-    if (it == readings.end())
-      throw ConfigError(c.location + ": the controller (" + law.name() + ") does not read " + c.reading +
-                        ", so this sensor would change nothing");
-    if (c.sampled_only())
-      throw ConfigError(c.location + ": noise and quantization need a sampled law (controller.sample_period)");
-    offset_[Eigen::Index(it - readings.begin())] += c.offset;
+  const std::vector<const SensorChannel*> channel = channels_for(channels, law.readings(), law.name());
+  offset_.setZero(Eigen::Index(channel.size()));
+  for (std::size_t j = 0; j < channel.size(); ++j) {
+    if (!channel[j]) continue;
+    if (channel[j]->sampled_only())
+      throw ConfigError(channel[j]->location +
+                        ": noise and quantization need a sampled law (controller.sample_period)");
+    offset_[Eigen::Index(j)] = channel[j]->offset;
   }
-  limits_.resize(commanded.size());
-  for (const auto& l : limits) {
-    const auto it = std::find(commanded.begin(), commanded.end(), l.actuator);
-    if (it == commanded.end())
-      throw ConfigError(l.location + ": the controller (" + law.name() + ") does not command " + l.actuator +
-                        ", so this limit would change nothing");
-    if (l.rate_limited()) throw ConfigError(l.location + ".rate_limit: needs a sampled law (controller.sample_period)");
-    limits_[std::size_t(it - commanded.begin())] = l;
-    saturates_ = saturates_ || l.saturates();
+  const std::vector<const ActuatorLimit*> limit = limits_for(limits, law.actuators(), law.name());
+  limits_.resize(limit.size());
+  for (std::size_t j = 0; j < limit.size(); ++j) {
+    if (!limit[j]) continue;
+    if (limit[j]->rate_limited())
+      throw ConfigError(limit[j]->location + ".rate_limit: needs a sampled law (controller.sample_period)");
+    limits_[j] = *limit[j];
+    saturates_ = saturates_ || limit[j]->saturates();
   }
   m_.setZero(offset_.size());
 }

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
+
+#include "flexarm/error.hpp"
 
 namespace flexarm::control {
 
@@ -28,5 +31,27 @@ struct ActuatorLimit {
     return clamp(u);
   }
 };
+
+/// The limit of each of a law's `commanded` actuators (null: none; the law named `law` in
+/// messages). A limit on an actuator the law does not command would change nothing: ConfigError
+/// at the limit.
+[[nodiscard]] inline std::vector<const ActuatorLimit*> limits_for(const std::vector<ActuatorLimit>& limits,
+                                                                  const std::vector<std::string>& commanded,
+                                                                  const std::string& law)
+{
+  std::vector<const ActuatorLimit*> out(commanded.size(), nullptr);
+  for (const auto& l : limits) {
+    const auto it = std::find(commanded.begin(), commanded.end(), l.actuator);
+    if (it == commanded.end()) {
+      std::string names;
+      for (const auto& n : commanded) names += (names.empty() ? "" : ", ") + n;
+      throw ConfigError(l.location + ": the controller (" + law + ") does not command " + l.actuator +
+                        ", so this limit would change nothing" +
+                        (commanded.empty() ? std::string() : " (it commands " + names + ")"));
+    }
+    out[std::size_t(it - commanded.begin())] = &l;
+  }
+  return out;
+}
 
 }  // namespace flexarm::control
