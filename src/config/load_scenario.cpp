@@ -594,6 +594,13 @@ void read_sampling(const Section& top, Scenario& s)
     ctl.fail("sample_offset", formatted("the first sample, at t = %g s, is at or after solver.t_end = %g s: the law "
                                         "would never act",
                                         sampling.offset, t_end));
+  if (sampling.offset + sampling.delay >= t_end - time_tolerance(t_end, s.simulation.output_interval))
+    s.notes.push_back(
+        top.reader().location(ctl.node(ctl.has("delay") ? "delay" : "sample_offset"),
+                              ctl.path(ctl.has("delay") ? "delay" : "sample_offset")) +
+        formatted(": the first command arrives at t = %g s, at or after solver.t_end = %g s: no command acts in "
+                  "this run",
+                  sampling.offset + sampling.delay, t_end));
   if ((t_end - sampling.offset) / sampling.period > max_samples)
     ctl.fail("sample_period", formatted("takes %.3g samples over solver.t_end = %g s, more than %.0e: a longer period "
                                         "or a shorter run",

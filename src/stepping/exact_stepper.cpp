@@ -31,7 +31,7 @@ class ExactStepper final : public Stepper {
     held_.setZero(na);
     if (held) {
       if (dae.contact_law().unilateral)
-        throw ExactUnavailable("a sampled law on a contact that can open is integrated by IDA");
+        throw ExactUnavailable("the exact path does not search a unilateral contact's switches under a sampled law");
       held_ = *held;
     }
     input_.setZero(1 + na);
