@@ -32,6 +32,7 @@
 #include "flexarm/control/sampled_controller.hpp"
 #include "flexarm/control/held_command.hpp"
 #include "flexarm/control/instrumented_law.hpp"
+#include "flexarm/control/bind_by_name.hpp"
 #include "flexarm/control/actuator_limit.hpp"
 #include "flexarm/control/sensor_channel.hpp"
 

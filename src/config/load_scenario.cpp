@@ -510,15 +510,20 @@ void read_solver(const Section& top, Scenario& s)
   sim.max_events = solver.integer("max_events", sim.max_events, 1, 1000000000);
 }
 
+/// A section whose keys the model's parser has checked (those present are all allowed here).
+Section checked_section(const Section& top, const char* name, std::vector<std::string> keys)
+{
+  const YAML::Node node = Section::present(top.node(name));
+  if (node.IsMap())
+    for (const auto& kv : node) keys.push_back(kv.first.as<std::string>());
+  return top.section(name, keys);
+}
+
 /// contact.type, restitution, capture_velocity and surface: the contact's law, every model's
 /// (its own keys of `contact` its parser has read and checked).
 void read_contact(const Section& top, Scenario& s)
 {
-  std::vector<std::string> keys = with_contact_law({});
-  const YAML::Node node = Section::present(top.node("contact"));
-  if (node.IsMap())
-    for (const auto& kv : node) keys.push_back(kv.first.as<std::string>());
-  const Section contact = top.section("contact", keys);
+  const Section contact = checked_section(top, "contact", with_contact_law({}));
   if (contact.has("desired_force") && contact.node("desired_force").IsMap())
     s.simulation.reference = read_force_reference(contact, std::nullopt);
   dae::ContactLaw& law = s.simulation.contact;
@@ -556,15 +561,6 @@ void read_initial(const Section& top, Scenario& s)
   sim.initial_gap = initial.real(
       "gap", 0.0, [](double g) { return g >= 0.0 && g <= 1e3; }, "in [0, 1000] [m]");
   sim.approach_velocity = initial.real("approach_velocity", 0.0, drive, drive_range);
-}
-
-/// A section whose keys the model's parser has checked (those present are all allowed here).
-Section checked_section(const Section& top, const char* name, std::vector<std::string> keys)
-{
-  const YAML::Node node = Section::present(top.node(name));
-  if (node.IsMap())
-    for (const auto& kv : node) keys.push_back(kv.first.as<std::string>());
-  return top.section(name, keys);
 }
 
 /// The most samples a run may take (10^8: minutes of law calls, gigabytes of rows).

@@ -106,7 +106,7 @@ class ExactStepper final : public Stepper {
     if (m.search) {
       while (const auto crossing = m.search->first(t - t_)) {
         double s = crossing->s;
-        const analysis::Propagator partial = analysis::propagator(propagated(m), s);
+        const analysis::Propagator partial = analysis::propagator(m.propagated(), s);
         Eigen::VectorXd z = partial.phi * z_ + partial.gamma * input_;
         // The gap crossing is a switch; the compliant surface's push is one only where the
         // tip penetrates (dae::switching_value).
@@ -121,7 +121,7 @@ class ExactStepper final : public Stepper {
           const double back = value < 0.0 && slope < 0.0 ? value / slope : 0.0;
           if (back > 0.0 && back < s) {
             s -= back;
-            const analysis::Propagator root = analysis::propagator(propagated(m), s);
+            const analysis::Propagator root = analysis::propagator(m.propagated(), s);
             z = root.phi * z_ + root.gamma * input_;
           }
         }
@@ -209,6 +209,8 @@ class ExactStepper final : public Stepper {
     /// the held value as an input beside the disturbance: one exponential for every value.
     std::optional<analysis::LtiClosedLoop> plant;
     analysis::Propagator full;
+    /// The loop whose propagators move z: the plant where a value is held.
+    [[nodiscard]] const analysis::LtiClosedLoop& propagated() const { return plant ? *plant : loop; }
     /// Propagators over intervals other than Δt (breakpoints, samples and their delays), the
     /// last few kept: an interval within round-off of one of them (|δ|·‖A‖₁ ≤ 1e-10) reuses it
     /// with analysis::nudge. `last_h` is the interval of the one over() returned.
@@ -222,7 +224,7 @@ class ExactStepper final : public Stepper {
           last_h = at;
           return p;
         }
-      analysis::Propagator p = analysis::propagator(plant ? *plant : loop, h);
+      analysis::Propagator p = analysis::propagator(propagated(), h);
       last_h = h;
       if (cache.size() < 8) {
         cache.emplace_back(h, std::move(p));
@@ -274,34 +276,43 @@ class ExactStepper final : public Stepper {
     for (std::size_t j = 0; j < m.readings.size(); ++j) out[Eigen::Index(j)] = dae_.read(m.readings[j], y, yp);
     return out;
   }
+  /// `value` (of the mode's loop as it holds) with nothing held, into `at_zero`, and how it
+  /// moves per unit of each actuator's held command (it is linear in it); the loop holds
+  /// held_ again after.
+  template <class Value>
+  void probe_held(Mode& m, const Value& value, Eigen::VectorXd& at_zero, Eigen::MatrixXd& by_held) const
+  {
+    const Eigen::Index na = held_.size();
+    Eigen::VectorXd unit = Eigen::VectorXd::Zero(na);
+    hold_in(m, unit);
+    at_zero = value();
+    by_held.resize(at_zero.size(), na);
+    for (Eigen::Index j = 0; j < na; ++j) {
+      unit[j] = 1.0;
+      hold_in(m, unit);
+      by_held.col(j) = value() - at_zero;
+      unit[j] = 0.0;
+    }
+    hold_in(m, held_);
+  }
   /// The readings as affine maps of z and the held command (probed once: they are linear).
   void map_readings(Mode& m, const std::vector<Eigen::Index>& readings) const
   {
     m.readings = readings;
-    const Eigen::Index n = m.loop.size(), na = held_.size(), nr = Eigen::Index(readings.size());
-    Eigen::VectorXd unit = Eigen::VectorXd::Zero(na);
-    hold_in(m, unit);
-    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n), base = readings_at(m, zero);
-    m.reading_by_z.resize(nr, n);
+    const Eigen::Index n = m.loop.size();
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
+    probe_held(
+        m, [&] { return readings_at(m, zero); }, m.reading_base, m.reading_by_held);
+    const Eigen::VectorXd at_held = readings_at(m, zero);
+    m.reading_by_z.resize(at_held.size(), n);
     Eigen::VectorXd e = zero;
     for (Eigen::Index i = 0; i < n; ++i) {
       e[i] = 1.0;
-      m.reading_by_z.col(i) = readings_at(m, e) - base;
+      m.reading_by_z.col(i) = readings_at(m, e) - at_held;
       e[i] = 0.0;
     }
-    m.reading_by_held.resize(nr, na);
-    for (Eigen::Index j = 0; j < na; ++j) {
-      unit[j] = 1.0;
-      hold_in(m, unit);
-      m.reading_by_held.col(j) = readings_at(m, zero) - base;
-      unit[j] = 0.0;
-    }
-    hold_in(m, held_);
-    m.reading_base = base;
   }
 
-  /// The loop whose propagators move z: the plant where a value is held.
-  static const analysis::LtiClosedLoop& propagated(const Mode& m) { return m.plant ? *m.plant : m.loop; }
 
   /// The mode's propagator, rows and, for a unilateral contact, its switching functions
   /// (closed: the force; open: the gap, and on a compliant surface its would-be push).
@@ -316,25 +327,18 @@ class ExactStepper final : public Stepper {
       if (m->plant->instrument.active()) m->plant->instrument.f0 -= m->plant->instrument.by_d.dot(held_);
     }
     m->norm = m->loop.A.cwiseAbs().colwise().sum().maxCoeff();
-    m->full = analysis::propagator(propagated(*m), dt_);
+    m->full = analysis::propagator(m->propagated(), dt_);
     if (columns_) m->rows.emplace(m->loop, dae_, *columns_);
     if (sampled && m->rows) {  // the rows' constants per unit of each actuator's held command
-      const Eigen::Index na = held_.size();
-      Eigen::VectorXd unit = Eigen::VectorXd::Zero(na);
-      hold_in(*m, unit);
-      m->rows->update_disturbance(false);
-      const Eigen::VectorXd at_zero = m->rows->affine_constant();
-      m->rows_by_held.resize(at_zero.size(), na);
-      for (Eigen::Index j = 0; j < na; ++j) {
-        unit[j] = 1.0;
-        hold_in(*m, unit);
-        m->rows->update_disturbance(false);
-        m->rows_by_held.col(j) = m->rows->affine_constant() - at_zero;
-        unit[j] = 0.0;
-      }
-      m->rows_base = at_zero;
-      hold_in(*m, held_);
-      m->rows->update_disturbance(false);
+      trace::LinearRows& rows = *m->rows;
+      probe_held(
+          *m,
+          [&rows] {
+            rows.update_disturbance(false);
+            return rows.affine_constant();
+          },
+          m->rows_base, m->rows_by_held);
+      rows.update_disturbance(false);
     }
     if (dae_.contact_law().unilateral) {
       const Eigen::Index n = m->loop.size();
@@ -395,7 +399,6 @@ class ExactStepper final : public Stepper {
       if (!m.readings.empty())
         m.reading_base = readings_at(m, Eigen::VectorXd::Zero(m.loop.size())) - m.reading_by_held * held_;
     }
-    formed_ = false;
     if (!m.search) return;
     m.contact_constant = contact_at(m.loop, Eigen::VectorXd::Zero(m.loop.size()));
     m.search_constant = m.pick * m.contact_constant + m.shift;

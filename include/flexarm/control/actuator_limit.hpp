@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "flexarm/error.hpp"
+#include "flexarm/control/bind_by_name.hpp"
 
 namespace flexarm::control {
 
@@ -39,19 +39,7 @@ struct ActuatorLimit {
                                                                   const std::vector<std::string>& commanded,
                                                                   const std::string& law)
 {
-  std::vector<const ActuatorLimit*> out(commanded.size(), nullptr);
-  for (const auto& l : limits) {
-    const auto it = std::find(commanded.begin(), commanded.end(), l.actuator);
-    if (it == commanded.end()) {
-      std::string names;
-      for (const auto& n : commanded) names += (names.empty() ? "" : ", ") + n;
-      throw ConfigError(l.location + ": the controller (" + law + ") does not command " + l.actuator +
-                        ", so this limit would change nothing" +
-                        (commanded.empty() ? std::string() : " (it commands " + names + ")"));
-    }
-    out[std::size_t(it - commanded.begin())] = &l;
-  }
-  return out;
+  return bind_by_name(limits, commanded, &ActuatorLimit::actuator, law, "command", "limit");
 }
 
 }  // namespace flexarm::control

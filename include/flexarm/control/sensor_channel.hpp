@@ -1,13 +1,12 @@
 #pragma once
 /// @file What a sensor adds to a reading before a law sees it: offset, noise, quantisation.
-#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <random>
 #include <string>
 #include <vector>
 
-#include "flexarm/error.hpp"
+#include "flexarm/control/bind_by_name.hpp"
 
 namespace flexarm::control {
 
@@ -31,30 +30,13 @@ struct SensorChannel {
   [[nodiscard]] bool sampled_only() const { return noise_sd > 0.0 || quantization > 0.0; }
 };
 
-/// "a, b, c": names for messages.
-[[nodiscard]] inline std::string listed(const std::vector<std::string>& names)
-{
-  std::string out;
-  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
-  return out;
-}
-
 /// The channel of each of a law's `readings` (null: none; the law named `law` in messages). A
 /// channel on a reading the law does not read would change nothing: ConfigError at the channel.
 [[nodiscard]] inline std::vector<const SensorChannel*> channels_for(const std::vector<SensorChannel>& channels,
                                                                     const std::vector<std::string>& readings,
                                                                     const std::string& law)
 {
-  std::vector<const SensorChannel*> out(readings.size(), nullptr);
-  for (const auto& c : channels) {
-    const auto it = std::find(readings.begin(), readings.end(), c.reading);
-    if (it == readings.end())
-      throw ConfigError(c.location + ": the controller (" + law + ") does not read " + c.reading +
-                        ", so this sensor would change nothing" +
-                        (readings.empty() ? std::string() : " (it reads " + listed(readings) + ")"));
-    out[std::size_t(it - readings.begin())] = &c;
-  }
-  return out;
+  return bind_by_name(channels, readings, &SensorChannel::reading, law, "read", "sensor");
 }
 
 /// The sensors of a run: the channels and the noise's seed (sensors.seed).

@@ -1,6 +1,7 @@
 #include "flexarm/models/arm/model.hpp"
 
 #include <limits>
+#include <optional>
 #include <memory>
 #include <utility>
 
@@ -100,33 +101,43 @@ analysis::StaticSolution statics(const dae::MechanicalSystem& S, const ArmDescri
   return analysis::static_solve(contact, Eigen::VectorXd::Constant(1, lambda_d), free, held);
 }
 
-/// The law aiming at desired force f with `given` targets (the FE statics' where they give
-/// none), and the FE statics for f into `fe`.
+/// The law aiming at desired force f with `given` targets, the FE statics for f supplying
+/// those it lacks (solved only then, or where `fe` asks for them).
 std::unique_ptr<control::Controller> law_for(const ArmModel& spec, const ArmDofMap& dofs,
                                              const dae::MechanicalSystem& S, double f, const ControllerTargets& given,
-                                             analysis::StaticSolution& fe)
+                                             analysis::StaticSolution* fe)
 {
   const ArmDescription& arm = spec.arm;
   const double lambda_d = -f;
-  if (spec.control == Control::pds) {
-    const Eigen::Index hub = S.actuator("hub_torque");
-    fe = naming_keys(spec.keys, {"contact.desired_force"}, [&] { return statics(S, arm, dofs, lambda_d, {hub}, {}); });
+  const bool pds = spec.control == Control::pds;
+  const Eigen::Index motor = S.actuator("hub_torque");
+  std::optional<analysis::StaticSolution> solved;
+  const auto statics_for_f = [&]() -> const analysis::StaticSolution& {
+    if (!solved) {
+      solved = pds ? naming_keys(spec.keys, {"contact.desired_force"},
+                                 [&] { return statics(S, arm, dofs, lambda_d, {motor}, {}); })
+                   : naming_keys(spec.keys, {"contact.desired_force", "contact.desired_slider_position"}, [&] {
+                       return statics(S, arm, dofs, lambda_d, {S.actuator("slider_force"), motor},
+                                      {{dofs.s(), spec.desired_slider_position}});
+                     });
+    }
+    return *solved;
+  };
+  if (fe) *fe = statics_for_f();
+  const double theta_d = given.theta_d ? *given.theta_d : statics_for_f().q[dofs.theta()];
+  if (pds) {
     // The law's M_root is the load torque τ − Jθ̈ = −σ · root_moment_reaction; at rest τ_d.
-    return std::make_unique<morita2002::PdsController>(spec.pds_gains, given.theta_d.value_or(fe.q[dofs.theta()]),
-                                                       given.root_moment_d.value_or(fe.u[hub]),
+    const double root_moment_d = given.root_moment_d ? *given.root_moment_d : statics_for_f().u[motor];
+    return std::make_unique<morita2002::PdsController>(spec.pds_gains, theta_d, root_moment_d,
                                                        morita2002::root_moment_reading_for(spec.sensor), -arm.sign());
   }
-  const Eigen::Index slider = S.actuator("slider_force"), motor = S.actuator("hub_torque");
-  fe = naming_keys(spec.keys, {"contact.desired_force", "contact.desired_slider_position"}, [&] {
-    return statics(S, arm, dofs, lambda_d, {slider, motor}, {{dofs.s(), spec.desired_slider_position}});
-  });
   endo::BoundaryGains tilde = spec.boundary_gains;  // k̃_i = M k_i, J k_i
   for (int i = 0; i < 4; ++i) tilde[std::size_t(i)] *= arm.slider.inertia;
   for (int i = 4; i < 8; ++i) tilde[std::size_t(i)] *= arm.motor.inertia;
   endo::BoundaryTarget target;
   target.lambda_d = lambda_d;
   target.s_d = spec.desired_slider_position;
-  target.theta_d = given.theta_d.value_or(fe.q[dofs.theta()]);
+  target.theta_d = theta_d;
   target.length = arm.beam.length;
   target.shear_scale = given.shear_scale;
   target.moment_scale = given.moment_scale;
@@ -156,11 +167,12 @@ void bind_controller(const ArmModel& spec, const ArmDofMap& dofs, BuiltModel& m)
     m.controller = std::make_unique<control::NoControl>();
     return;
   }
-  analysis::StaticSolution fe, other;
+  analysis::StaticSolution fe;
   const double f = spec.desired_force, step = std::max(1.0, std::abs(f));
-  m.controller = law_for(spec, dofs, S, f, spec.targets, fe);
+  m.controller = law_for(spec, dofs, S, f, spec.targets, &fe);
+  // A preset's closed forms give the targets at f + step; an arm of its own solves its statics again.
   const auto moved =
-      law_for(spec, dofs, S, f + step, spec.targets_at ? spec.targets_at(f + step) : spec.targets, other);
+      law_for(spec, dofs, S, f + step, spec.targets_at ? spec.targets_at(f + step) : spec.targets, nullptr);
   m.command_by_desired_force = (law_constant(*moved) - law_constant(*m.controller)) / step;
   m.gains_proven = spec.control == Control::pds ? morita2002::satisfies_lyapunov_conditions(spec.pds_gains)
                                                 : endo::satisfies_condition_16(spec.boundary_gains);
