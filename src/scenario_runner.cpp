@@ -110,7 +110,11 @@ class LawInLoop {
             const control::SampledController* own = nullptr)
   {
     if (own) {
-      hold_.emplace(own->actuators());
+      if (options.reference.varies())
+        throw ConfigError("contact.desired_force: " + options.reference.describe() +
+                          " is what the config's controller tracks; a law of the caller's own (" + own->name() +
+                          ") reads its own reference: give contact.desired_force as a number");
+      hold_.emplace(own->actuators(), initial_hold(model, options, own->actuators()));
       sampled_.emplace(SampledControl{*own, *hold_});
       return;
     }
@@ -131,14 +135,7 @@ class LawInLoop {
       return;
     }
     law_.emplace(*law, options.sampling.period);
-    const std::vector<std::string> actuators = law_->actuators();
-    // From the equilibrium the hold starts at the law's static command, so that the
-    // equilibrium is one of the sampled loop too; from rest, at zero.
-    Eigen::VectorXd initial = Eigen::VectorXd::Zero(Eigen::Index(actuators.size()));
-    if (options.start_at_equilibrium && model.u_static.size() == model.system.n_actuators())
-      for (std::size_t j = 0; j < actuators.size(); ++j)
-        initial[Eigen::Index(j)] = model.u_static[model.system.actuator(actuators[j])];
-    hold_.emplace(actuators, initial);
+    hold_.emplace(law_->actuators(), initial_hold(model, options, law_->actuators()));
     sampled_.emplace(SampledControl{*law_, *hold_});
   }
   [[nodiscard]] const control::Controller& dae_controller() const
@@ -149,6 +146,18 @@ class LawInLoop {
   [[nodiscard]] const SampledControl* sampled() const { return sampled_ ? &*sampled_ : nullptr; }
 
  private:
+  /// From the equilibrium the hold starts at the static command, so that the equilibrium is
+  /// one of the sampled loop too; from rest, at zero.
+  static Eigen::VectorXd initial_hold(const models::BuiltModel& model, const SimulationOptions& options,
+                                      const std::vector<std::string>& actuators)
+  {
+    Eigen::VectorXd initial = Eigen::VectorXd::Zero(Eigen::Index(actuators.size()));
+    if (options.start_at_equilibrium && model.u_static.size() == model.system.n_actuators())
+      for (std::size_t j = 0; j < actuators.size(); ++j)
+        initial[Eigen::Index(j)] = model.u_static[model.system.actuator(actuators[j])];
+    return initial;
+  }
+
   std::optional<control::ReferenceLaw> reference_;
   std::optional<control::InstrumentedLaw> instrumented_;
   const control::Controller* continuous_ = nullptr;
@@ -210,6 +219,13 @@ trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOpt
                             const FieldSink& field, const EventObserver& on_event)
 {
   return run_law(model, options, sink, field, on_event, nullptr);
+}
+
+trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOptions& options, const RowSink& sink,
+                            const FieldSink& field, const EventObserver& on_event,
+                            const control::SampledController& law)
+{
+  return run_law(model, options, sink, field, on_event, &law);
 }
 
 namespace {
@@ -294,10 +310,12 @@ trace::RunSummary run_law(const models::BuiltModel& model, const SimulationOptio
   s.method_reason = result.method_reason;
   s.lyapunov_watched = model.non_increasing == "lyapunov" && !options.contact.unilateral && !law.sampled();
   s.contact.unilateral = s.contact.unilateral || options.contact.unilateral;  // also without the contact columns
+  s.controller = own ? own->name() : model.controller->name();
+  s.own_law = own != nullptr;
   s.gains_proven = model.gains_proven;
   if (const SampledControl* c = law.sampled())
     s.sampling = {c->law.sample_period(), options.sampling.delay, result.samples};
-  if (!model.gains_proven) s.spectral_abscissa = spectral_abscissa(model);
+  if (!model.gains_proven && !own) s.spectral_abscissa = spectral_abscissa(model);
   return s;
 }
 

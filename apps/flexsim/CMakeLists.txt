@@ -1,8 +1,9 @@
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3.10 CONFIG REQUIRED)  # every verb's --format json, and the traces' sidecars
 # One file per verb (verbs/<verb>.cpp registers its options: verb.hpp); what several share beside them.
-add_executable(flexsim
-  main.cpp
+# They are a library so that the Python module (python/) gives the same answers, JSON keys and
+# files as the verbs: it calls them, not a copy of them.
+add_library(flexsim_verbs STATIC
   verb.cpp
   run_checks.cpp
   run_report.cpp
@@ -16,6 +17,10 @@ add_executable(flexsim
   verbs/spectrum.cpp
   verbs/reference.cpp
   verbs/compare.cpp)
-target_link_libraries(flexsim PRIVATE flexarm::flexarm flexarm::config CLI11::CLI11 nlohmann_json::nlohmann_json
-                      flexarm_warnings)
+set_target_properties(flexsim_verbs PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(flexsim_verbs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(flexsim_verbs PUBLIC flexarm::flexarm flexarm::config CLI11::CLI11 nlohmann_json::nlohmann_json
+                      PRIVATE flexarm_warnings)
+add_executable(flexsim main.cpp)
+target_link_libraries(flexsim PRIVATE flexsim_verbs flexarm_warnings)
 install(TARGETS flexsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -76,6 +76,18 @@ std::string check_exact_drift(const Scenario& sc, const BuiltModel& model, flexa
   return std::string(note) + ", too much for exact propagation: IDA instead";
 }
 
+BuiltModel build_for_run(const Scenario& sc)
+{
+  if (sc.size) announce_setup(flexarm::check_resources(*sc.size, sc.simulation));
+  BuiltModel model = sc.spec->build();
+  flexarm::add_contact_columns(model, sc.simulation.contact);
+  check_method(sc, model);
+  flexarm::RunEstimate estimate = flexarm::check_resources(model, sc.simulation);
+  if (!sc.size) announce_setup(estimate);
+  (void)check_exact_drift(sc, model, estimate);
+  return model;
+}
+
 flexarm::trace::OutputTarget output_target(const Scenario& sc, const std::string& config,
                                            const std::optional<std::string>& output)
 {

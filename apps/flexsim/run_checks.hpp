@@ -35,6 +35,10 @@ namespace flexsim {
 /// `initial.state: equilibrium` needs a loop without prescribed motions.
 void check_method(const flexarm::config::Scenario& sc, const flexarm::models::BuiltModel& model);
 
+/// The model `run` runs: built, its contact's columns added, and every check above made
+/// (resources and set-up announced): what run and the Python module's run share.
+[[nodiscard]] flexarm::models::BuiltModel build_for_run(const flexarm::config::Scenario& sc);
+
 /// A long set-up before the first row (exact propagation's, O(states³)) is said up front.
 void announce_setup(const flexarm::RunEstimate& e);
 

@@ -164,7 +164,7 @@ Json summary_json(const Scenario& sc, const BuiltModel& model, const std::string
   Json j;
   j["config"] = sc.source;
   j["model"] = model.name;
-  j["controller"] = model.controller->name();
+  j["controller"] = s.controller.empty() ? model.controller->name() : s.controller;
   j["discretization"] = model.discretization;
   j["notes"] = model.notes;
   j["method"] = s.method;
@@ -194,7 +194,7 @@ Json summary_json(const Scenario& sc, const BuiltModel& model, const std::string
   j["peak_lyapunov_increase"] = s.has_lyapunov ? number("peak_lyapunov_increase", s.peak_lyapunov_increase)
                                                : Json(nullptr);
   j["lyapunov_watched"] = s.lyapunov_watched;
-  j["gains_proven"] = s.gains_proven;
+  j["gains_proven"] = s.own_law ? Json(nullptr) : Json(s.gains_proven);
   j["spectral_abscissa"] = number("spectral_abscissa", s.spectral_abscissa);
   Json measures = Json::object();
   bool within = true;

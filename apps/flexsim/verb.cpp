@@ -23,10 +23,18 @@ CLI::Option* add_format_option(CLI::App& verb, std::string& format, const std::s
   return verb.add_option("--format", format, help)->check(CLI::IsMember({"text", "json"}))->capture_default_str();
 }
 
+namespace {
+bool notes_shown = true;
+}  // namespace
+
+void show_notes(bool shown) { notes_shown = shown; }
+
 flexarm::config::Scenario load_config(const ConfigInput& input)
 {
   flexarm::config::Scenario sc = flexarm::config::load_scenario(input.config, input.sets);
-  for (const auto& note : sc.notes) std::fprintf(stderr, "flexsim: note: %s\n", flexarm::printable(note, 4000).c_str());
+  if (notes_shown)
+    for (const auto& note : sc.notes)
+      std::fprintf(stderr, "flexsim: note: %s\n", flexarm::printable(note, 4000).c_str());
   return sc;
 }
 
@@ -42,6 +50,13 @@ Json finite_list(const std::vector<double>& values)
 std::string json_text(const Json& j) { return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n"; }
 
 void print_json(const Json& j) { std::fputs(json_text(j).c_str(), stdout); }
+
+int emit(const Json& j, Json* result)
+{
+  if (result) *result = j;
+  else print_json(j);
+  return 0;
+}
 
 int finish_stdout(int code)
 {

@@ -43,6 +43,8 @@ CLI::Option* add_format_option(CLI::App& verb, std::string& format, const std::s
 /// load_scenario, then the config's notes on stderr (what it asks for that a run will not do,
 /// a build expected to take long): every verb says them before its work starts.
 [[nodiscard]] flexarm::config::Scenario load_config(const ConfigInput& input);
+/// Whether load_config says the notes (on by default; the Python module shows them its own way).
+void show_notes(bool shown);
 
 using Json = nlohmann::ordered_json;
 /// `v`, or null where it is not finite (JSON has neither NaN nor infinity).
@@ -52,6 +54,9 @@ using Json = nlohmann::ordered_json;
 /// Prints `j` on stdout, indented; bytes that are not UTF-8 (in paths, notes) are replaced
 /// (U+FFFD), never a failure.
 void print_json(const Json& j);
+/// A verb's JSON answer: into `result` where a caller other than the command line asked for it
+/// (verb_results.hpp), else printed (print_json); returns 0.
+int emit(const Json& j, Json* result);
 /// `j` as the text print_json prints.
 [[nodiscard]] std::string json_text(const Json& j);
 

@@ -57,6 +57,14 @@ struct FieldSink {
 trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOptions& options, const RowSink& sink,
                             const FieldSink& field, const EventObserver& on_event = {});
 
+/// The same under a sampled law of the caller's own (as the overload without a field output).
+/// From initial.state: equilibrium its hold starts at the model's static command, as the
+/// model's own sampled law's does. A trajectory of the desired force is refused (ConfigError):
+/// it is the config's controller that tracks it.
+trace::RunSummary run_model(const models::BuiltModel& model, const SimulationOptions& options, const RowSink& sink,
+                            const FieldSink& field, const EventObserver& on_event,
+                            const control::SampledController& law);
+
 /// Refuses (ConfigError, at the key) what the control hardware of `options` asks of `model`'s
 /// controller that would change nothing or cannot be: a sensor on a reading the law does not
 /// read, a limit on an actuator it does not command; `solver.method: exact` with a

@@ -39,8 +39,13 @@ class SampleClock {
       throw Error("simulate: the sampled law's actuators are not those of the hold the DAE is built on");
     for (const auto& name : readings) {
       const Eigen::Index k = system.find_reading(name);
-      if (k < 0)
-        throw ConfigError("the sampled law " + law_.name() + " reads '" + name + "', which the model does not declare");
+      if (k < 0) {
+        try {
+          (void)system.reading(name);  // throws, listing the readings the model declares
+        } catch (const ConfigError& e) {
+          throw ConfigError("the sampled law " + law_.name() + " reads '" + name + "': " + e.what());
+        }
+      }
       readings_.push_back(k);
     }
     commands_ = dae.bound_actuators();

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "../verb.hpp"
+#include "../verb_results.hpp"
 
 #include "flexarm/error.hpp"
 #include "flexarm/scenario_runner.hpp"
@@ -47,7 +48,8 @@ std::vector<flexarm::models::EquilibriumRow> fe_static_state(const Scenario& sc,
   return rows;
 }
 
-int equilibrium(const ConfigInput& input, const std::string& format)
+/// The verb; with `result`, the JSON object goes there instead of stdout.
+int equilibrium(const ConfigInput& input, const std::string& format, Json* result)
 {
   const std::string& config = input.config;
   const Scenario sc = load_config(input);
@@ -71,8 +73,7 @@ int equilibrium(const ConfigInput& input, const std::string& format)
     Json fe = Json::object();
     for (const auto& r : rows) fe[r.key] = r.fe;
     j["fe"] = fe;
-    print_json(j);
-    return 0;
+    return emit(j, result);
   }
   if (!closed_forms) {
     std::printf("static state of the closed loop (%s, %s; model %s has no closed-form statics to compare)\n",
@@ -94,6 +95,13 @@ int equilibrium(const ConfigInput& input, const std::string& format)
 
 }  // namespace
 
+Json equilibrium_result(const ConfigInput& input)
+{
+  Json j;
+  (void)equilibrium(input, "json", &j);
+  return j;
+}
+
 Verb add_equilibrium(CLI::App& app)
 {
   auto input = std::make_shared<ConfigInput>();
@@ -102,7 +110,7 @@ Verb add_equilibrium(CLI::App& app)
                                                     "solve (without closed forms: the FE static state)");
   add_config_options(*cmd, *input);
   add_format_option(*cmd, *format);
-  return {cmd, [input, format] { return equilibrium(*input, *format); }};
+  return {cmd, [input, format] { return equilibrium(*input, *format, nullptr); }};
 }
 
 }  // namespace flexsim

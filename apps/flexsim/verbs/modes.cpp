@@ -14,6 +14,7 @@
 #include "../output_file.hpp"
 #include "../signals.hpp"
 #include "../verb.hpp"
+#include "../verb_results.hpp"
 
 #include "flexarm/analysis/continuum.hpp"
 #include "flexarm/analysis/modes.hpp"
@@ -29,17 +30,6 @@ namespace {
 
 using flexarm::ConfigError;
 using flexarm::printable;
-
-struct ModesRequest {
-  ConfigInput input;
-  std::string hub = "locked";  ///< locked | free
-  int count = 10;
-  bool exact = false;
-  std::string format = "text";        ///< text | json
-  std::optional<std::string> shapes;  ///< CSV path of the mode shapes
-  int stations = 21;
-  std::string method = "auto";  ///< auto | dense | lanczos
-};
 
 /// The mode shapes as a long CSV: mode, omega, x, then the model's field quantities; returns
 /// the exit code (write_guarded).
@@ -232,7 +222,8 @@ std::string describe_hubs(const flexarm::models::BuiltModel& model, bool locked,
   return held.empty() ? "hubs free" : "--hub free: " + text;
 }
 
-int modes(const ModesRequest& r)
+/// The verb; with `result`, the JSON object goes there instead of stdout.
+int modes(const ModesRequest& r, Json* result)
 {
   const flexarm::config::Scenario sc = load_config(r.input);
   std::optional<flexarm::trace::OutputTarget> shapes;  // checked before any work
@@ -312,8 +303,7 @@ int modes(const ModesRequest& r)
     if (r.exact) j["fe_omega"] = finite_list(omega);
     j["roundoff"] = finite_list(roundoff);
     j["hz"] = finite_list(hz);
-    print_json(j);
-    return 0;
+    return emit(j, result);
   }
   std::printf("natural modes of %s (%s; %s): %s, %s\n", printable(sc.source).c_str(), model.discretization.c_str(),
               model.name.c_str(), hubs.c_str(), fe.method.c_str());
@@ -341,6 +331,16 @@ int modes(const ModesRequest& r)
 
 
 }  // namespace
+
+Json modes_result(const ModesRequest& request)
+{
+  ModesRequest r = request;
+  r.format = "json";
+  Json j;
+  if (const int code = modes(r, &j); code != 0)
+    throw flexarm::WriteError("the mode shapes were not written (exit " + std::to_string(code) + ")");
+  return j;
+}
 
 Verb add_modes(CLI::App& app)
 {
@@ -371,7 +371,7 @@ Verb add_modes(CLI::App& app)
               "--set discretization.modes=all the full FE arm's.\nEach FE frequency carries a round-off bound "
               "(K's condition grows like N^4): above 1e-6 a warning, above 1e-2 a refusal naming the largest "
               "N (docs/validation.md section 11).");
-  return {cmd, [r] { return modes(*r); }};
+  return {cmd, [r] { return modes(*r, nullptr); }};
 }
 
 }  // namespace flexsim

@@ -12,6 +12,7 @@
 #include "../sidecar.hpp"
 #include "../signals.hpp"
 #include "../verb.hpp"
+#include "../verb_results.hpp"
 
 #include "flexarm/error.hpp"
 #include "flexarm/analysis/reference.hpp"
@@ -19,21 +20,11 @@
 
 namespace flexsim {
 
-namespace {
-
 using flexarm::ConfigError;
 using flexarm::printable;
 
-struct ReferenceRequest {
-  ConfigInput input;
-  std::optional<std::string> output;  ///< default: <trace stem>_reference.csv
-  double frequency = 0.0;             ///< poles up to this |im| [rad/s] (0: the default)
-  bool quiet = false;
-};
-
-int reference(const ReferenceRequest& r)
+void check_reference_config(const flexarm::config::Scenario& sc)
 {
-  const flexarm::config::Scenario sc = load_config(r.input);
   // The continuum is solved in the Laplace domain with the tip held on the surface.
   if (sc.simulation.contact.unilateral)
     throw flexarm::ConfigError(printable(sc.source) +
@@ -50,6 +41,82 @@ int reference(const ReferenceRequest& r)
     throw flexarm::ConfigError(printable(sc.source) + ": " + departs +
                                ": the continuum reference is the continuous law's, aiming at a constant force "
                                "through ideal sensors and actuators; compare the continuous configuration");
+}
+
+void ReferenceSummary::add(const flexarm::analysis::ReferenceTrace& so_far, const std::vector<double>& row)
+{
+  for (const double v : row)
+    if (!std::isfinite(v)) throw flexarm::SolverError(row[0], "the continuum reference is not finite");
+  if (rows == 0) {
+    worst.assign(so_far.units.size(), 0.0);
+    late = worst;
+  }
+  last = row;
+  ++rows;
+  const std::size_t n = worst.size();
+  for (std::size_t j = 0; j < n; ++j) {
+    worst[j] = std::max(worst[j], row[1 + n + j]);
+    if (row[0] >= 0.1) late[j] = std::max(late[j], row[1 + n + j]);
+  }
+}
+
+Json ReferenceSummary::json(const flexarm::analysis::ReferenceTrace& trace) const
+{
+  Json columns = Json::object();
+  for (std::size_t c = 0; c < worst.size(); ++c)
+    columns[trace.header[1 + c]] = {{"at_t_end", finite_or_null(last[1 + c])},
+                                    {"max_error_estimate", finite_or_null(worst[c])},
+                                    {"max_error_estimate_after_0.1_s", finite_or_null(late[c])}};
+  return {{"poles",
+           {{"counted", trace.poles.counted},
+            {"rectangle", finite_list({trace.poles.re_min, trace.poles.re_max, trace.poles.im_max})}}},
+          {"terms", trace.terms},
+          {"fe_left_out", trace.left_out},
+          {"abscissa", finite_or_null(trace.abscissa)},
+          {"not_in_reference", trace.skipped},
+          {"rows", rows},
+          {"columns", columns}};
+}
+
+flexarm::analysis::ReferenceTrace continuum_reference(const flexarm::config::Scenario& sc,
+                                                      const flexarm::models::BuiltModel& model, double frequency,
+                                                      const flexarm::analysis::ReferenceRow& observe)
+{
+  flexarm::analysis::ReferenceOptions options;
+  options.frequency = frequency;
+  options.frequency_source = "--frequency";
+  double t = 0.0;
+  try {
+    return flexarm::analysis::reference(
+        model, sc.simulation, options,
+        [&](const flexarm::analysis::ReferenceTrace& so_far, const std::vector<double>& row) {
+          t = row[0];
+          observe(so_far, row);
+        });
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const flexarm::SolverError&) {
+    throw;
+  } catch (const flexarm::WriteError&) {
+    throw;
+  } catch (const flexarm::Error& e) {
+    throw flexarm::SolverError(t, std::string("the continuum reference: ") + e.what());
+  }
+}
+
+namespace {
+
+struct ReferenceRequest {
+  ConfigInput input;
+  std::optional<std::string> output;  ///< default: <trace stem>_reference.csv
+  double frequency = 0.0;             ///< poles up to this |im| [rad/s] (0: the default)
+  bool quiet = false;
+};
+
+int reference(const ReferenceRequest& r)
+{
+  const flexarm::config::Scenario sc = load_config(r.input);
+  check_reference_config(sc);
   flexarm::trace::OutputTarget target;
   if (r.output) {
     target = flexarm::trace::check_output(*r.output, {r.input.config}, "-o", "the reference");
@@ -61,57 +128,34 @@ int reference(const ReferenceRequest& r)
   }
   const std::optional<flexarm::trace::OutputTarget> sidecar = sidecar_target(target, {r.input.config});
   const flexarm::models::BuiltModel model = sc.spec->build();
-  flexarm::analysis::ReferenceOptions options;
-  options.frequency = r.frequency;
-  options.frequency_source = "--frequency";
   // Rows are written as they are computed; the file opens at the first, when the columns are
-  // known. The summary's figures are gathered on the way: per column its value at t_end and
-  // its largest error estimate, overall and after 0.1 s.
+  // known.
   std::unique_ptr<OutputFile> out;
   std::vector<OutputFile*> outputs;  // write_guarded reads it after a failure: then it holds `out`
-  std::vector<double> last, worst, late;
-  long rows = 0;
+  ReferenceSummary summary;
   flexarm::analysis::ReferenceTrace trace;
   const auto observe = [&](const flexarm::analysis::ReferenceTrace& so_far, const std::vector<double>& row) {
-    for (const double v : row)
-      if (!std::isfinite(v)) throw flexarm::SolverError(row[0], "the continuum reference is not finite");
+    summary.add(so_far, row);
     if (!out) {
       out = std::make_unique<OutputFile>(target, so_far.header);
       outputs.push_back(out.get());
-      worst.assign(so_far.units.size(), 0.0);
-      late = worst;
     }
     out->write(row);
-    last = row;
-    ++rows;
-    const std::size_t n = worst.size();
-    for (std::size_t j = 0; j < n; ++j) {
-      worst[j] = std::max(worst[j], row[1 + n + j]);
-      if (row[0] >= 0.1) late[j] = std::max(late[j], row[1 + n + j]);
-    }
     stop_if_asked();
   };
   const int code = write_guarded(
       outputs,
       [&] {
-        try {
-          trace = flexarm::analysis::reference(model, sc.simulation, options, observe);
-        } catch (const ConfigError&) {
-          throw;
-        } catch (const flexarm::SolverError&) {
-          throw;
-        } catch (const flexarm::WriteError&) {
-          throw;
-        } catch (const flexarm::Error& e) {
-          throw flexarm::SolverError(last.empty() ? 0.0 : last[0], std::string("the continuum reference: ") + e.what());
-        }
+        trace = continuum_reference(sc, model, r.frequency, observe);
         if (out) out->commit();
       },
       [&] {
         char at[64] = "";
-        if (!last.empty()) std::snprintf(at, sizeof at, "t = %.9g s", last[0]);
+        if (!summary.last.empty()) std::snprintf(at, sizeof at, "t = %.9g s", summary.last[0]);
         return std::string(at);
       });
+  const std::vector<double>&last = summary.last, &worst = summary.worst, &late = summary.late;
+  const long rows = summary.rows;
   if (code != 0) return code;
   if (sidecar) {
     Json j = provenance("reference", r.input, sc);
@@ -119,20 +163,7 @@ int reference(const ReferenceRequest& r)
     std::vector<std::string> units{"s"};  // t, the columns, then their error estimates
     for (int twice = 0; twice < 2; ++twice) units.insert(units.end(), trace.units.begin(), trace.units.end());
     j["columns"] = column_list(trace.header, units);
-    Json columns = Json::object();
-    for (std::size_t c = 0; c < worst.size(); ++c)
-      columns[trace.header[1 + c]] = {{"at_t_end", finite_or_null(last[1 + c])},
-                                      {"max_error_estimate", finite_or_null(worst[c])},
-                                      {"max_error_estimate_after_0.1_s", finite_or_null(late[c])}};
-    j["summary"] = {{"poles",
-                     {{"counted", trace.poles.counted},
-                      {"rectangle", finite_list({trace.poles.re_min, trace.poles.re_max, trace.poles.im_max})}}},
-                    {"terms", trace.terms},
-                    {"fe_left_out", trace.left_out},
-                    {"abscissa", finite_or_null(trace.abscissa)},
-                    {"not_in_reference", trace.skipped},
-                    {"rows", rows},
-                    {"columns", columns}};
+    j["summary"] = summary.json(trace);
     write_sidecar(*sidecar, target.path, j);
   }
   if (r.quiet) return 0;

@@ -112,13 +112,7 @@ int run(const RunRequest& r)
   const std::optional<flexarm::trace::OutputTarget> trace_sidecar = sidecar_target(target, {config});
   std::optional<flexarm::trace::OutputTarget> field_sidecar;
   if (field_out) field_sidecar = sidecar_target(*field_out, {config});
-  if (sc.size) announce_setup(flexarm::check_resources(*sc.size, sc.simulation));
-  BuiltModel model = sc.spec->build();
-  flexarm::add_contact_columns(model, sc.simulation.contact);
-  check_method(sc, model);
-  flexarm::RunEstimate estimate = flexarm::check_resources(model, sc.simulation);
-  if (!sc.size) announce_setup(estimate);
-  (void)check_exact_drift(sc, model, estimate);
+  const BuiltModel model = build_for_run(sc);
   flexarm::FieldSink field;
   if (field_out) {
     field.stations =

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "../verb.hpp"
+#include "../verb_results.hpp"
 
 #include "flexarm/analysis/closed_loop_spectrum.hpp"
 #include "flexarm/analysis/sampled_spectrum.hpp"
@@ -27,15 +28,6 @@ namespace {
 
 using flexarm::ConfigError;
 using flexarm::printable;
-
-struct SpectrumRequest {
-  ConfigInput input;
-  std::optional<int> count;
-  std::string format = "text";
-  bool exact = false;          ///< the continuum closed loop's poles
-  double frequency = 0.0;      ///< with exact: up to this |im| [rad/s] (0: the default)
-  std::string sample_periods;  ///< --sample-periods: "T1,T2,…", "A:B" or "A:B:n" (empty: none)
-};
 
 /// --sample-periods: a list "T1,T2,…" or a range "A:B[:n]" (n periods spaced evenly in log, 20
 /// by default), ascending.
@@ -102,7 +94,7 @@ std::string sampled_omissions(const flexarm::SimulationOptions& o)
 /// The sampled loop's multipliers (the config's controller.sample_period) or, with
 /// --sample-periods, the largest |z| per period and where the loop first becomes unstable.
 int sampled_spectrum(const flexarm::config::Scenario& sc, const flexarm::models::BuiltModel& model,
-                     const SpectrumRequest& r)
+                     const SpectrumRequest& r, Json* result)
 {
   const flexarm::control::Controller& law = *model.controller;
   if (!law.is_linear())
@@ -130,8 +122,7 @@ int sampled_spectrum(const flexarm::config::Scenario& sc, const flexarm::models:
       j["largest_stable_sample_period"] = finite_or_null(scan.largest_stable);
       j["stable_below"] = std::isnan(scan.largest_stable) ? Json(nullptr) : Json(scan.stable_below);
       j["reason"] = std::isnan(scan.largest_stable) ? Json(scan.reason) : Json(nullptr);
-      print_json(j);
-      return 0;
+      return emit(j, result);
     }
     std::printf("sampled closed loop of %s (%s; %s control sampled, delay %g s)\n", printable(sc.source).c_str(),
                 model.discretization.c_str(), law.name().c_str(), delay);
@@ -176,8 +167,7 @@ int sampled_spectrum(const flexarm::config::Scenario& sc, const flexarm::models:
     j["multipliers"] = pairs;
     j["magnitudes"] = magnitudes;
     j["equivalent_eigenvalues"] = equivalent;
-    print_json(j);
-    return 0;
+    return emit(j, result);
   }
   std::printf("sampled closed-loop spectrum of %s (%s; %s, T = %g s, delay %g s; %ld states of the one-period map)\n",
               printable(sc.source).c_str(), model.discretization.c_str(), sampled.name().c_str(), s.period, delay,
@@ -280,7 +270,7 @@ void print_settling(const flexarm::analysis::ClosedLoopSpectrum& spectrum,
 /// The continuum closed loop's poles (spectrum --exact), with the instrument's two as in the FE
 /// spectrum; a failed search is a solver failure (exit 3).
 int exact_spectrum(const flexarm::config::Scenario& sc, const flexarm::models::BuiltModel& model,
-                   const SpectrumRequest& r)
+                   const SpectrumRequest& r, Json* result)
 {
   flexarm::analysis::ReferenceOptions options;
   options.frequency = r.frequency;
@@ -311,8 +301,7 @@ int exact_spectrum(const flexarm::config::Scenario& sc, const flexarm::models::B
     j["fe_left_out"] = search.left_out;
     j["spectral_abscissa"] = finite_or_null(abscissa);
     add_eigenvalues(j, eig);
-    print_json(j);
-    return 0;
+    return emit(j, result);
   }
   std::printf("exact closed-loop poles of %s (the continuum arm; %s control)\n", printable(sc.source).c_str(),
               model.controller->name().c_str());
@@ -330,7 +319,8 @@ int exact_spectrum(const flexarm::config::Scenario& sc, const flexarm::models::B
   return 0;
 }
 
-int spectrum(const SpectrumRequest& r)
+/// The verb; with `result`, the JSON object goes there instead of stdout.
+int spectrum(const SpectrumRequest& r, Json* result)
 {
   const flexarm::config::Scenario sc = load_config(r.input);
   // The dense closed loop's size and time, from the config before the build where it says
@@ -349,8 +339,8 @@ int spectrum(const SpectrumRequest& r)
   };
   if (!r.exact && sc.size) check_states(sc.size->coordinates, sc.size->constraints, true);
   const flexarm::models::BuiltModel model = sc.spec->build();
-  if (r.exact) return exact_spectrum(sc, model, r);
-  if (sc.simulation.sampling.active() || !r.sample_periods.empty()) return sampled_spectrum(sc, model, r);
+  if (r.exact) return exact_spectrum(sc, model, r, result);
+  if (sc.simulation.sampling.active() || !r.sample_periods.empty()) return sampled_spectrum(sc, model, r, result);
   const flexarm::dae::MechanicalSystem& system = model.system;
   check_states(system.n_dofs(), system.n_constraints(), !sc.size);
   const flexarm::analysis::ClosedLoopSpectrum spectrum =
@@ -410,8 +400,7 @@ int spectrum(const SpectrumRequest& r)
       j["settling_estimate"] = nullptr;
     }
     add_eigenvalues(j, eig);
-    print_json(j);
-    return 0;
+    return emit(j, result);
   }
   std::printf("closed-loop spectrum of %s (%s; %s control, %ld states)\n", printable(sc.source).c_str(),
               model.discretization.c_str(), model.controller->name().c_str(), long(spectrum.states));
@@ -440,6 +429,15 @@ int spectrum(const SpectrumRequest& r)
 
 }  // namespace
 
+Json spectrum_result(const SpectrumRequest& request)
+{
+  SpectrumRequest r = request;
+  r.format = "json";
+  Json j;
+  (void)spectrum(r, &j);
+  return j;
+}
+
 Verb add_spectrum(CLI::App& app)
 {
   auto r = std::make_shared<SpectrumRequest>();
@@ -463,7 +461,7 @@ Verb add_spectrum(CLI::App& app)
       ->excludes(exact);
   return {cmd, [r, count, count_option] {
             if (count_option->count()) r->count = *count;
-            return spectrum(*r);
+            return spectrum(*r, nullptr);
           }};
 }
 

@@ -7,6 +7,7 @@
 #include "../run_checks.hpp"
 #include "../sidecar.hpp"
 #include "../verb.hpp"
+#include "../verb_results.hpp"
 
 #include "flexarm/error.hpp"
 #include "flexarm/scenario_runner.hpp"
@@ -20,6 +21,27 @@ using flexarm::printable;
 using flexarm::config::Scenario;
 using flexarm::models::BuiltModel;
 
+/// What run would refuse but where its outputs go, checked; the model built and what its run
+/// will take.
+struct CheckedRun {
+  BuiltModel model;
+  flexarm::RunEstimate estimate;
+  std::string drift_note;  ///< check_exact_drift's
+};
+
+CheckedRun check_run(const Scenario& sc)
+{
+  if (sc.size) (void)flexarm::check_resources(*sc.size, sc.simulation);
+  // Building the model checks what the types cannot (e.g. the static system is solvable).
+  CheckedRun c{sc.spec->build(), {}, {}};
+  if (sc.field.enabled)
+    (void)flexarm::field_stations(c.model, sc.field.station_count, sc.field.stations, sc.field.stations_location);
+  check_method(sc, c.model);
+  c.estimate = flexarm::check_resources(c.model, sc.simulation);
+  c.drift_note = check_exact_drift(sc, c.model, c.estimate);
+  return c;
+}
+
 int validate(const ConfigInput& input)
 {
   const std::string& config = input.config;
@@ -27,14 +49,10 @@ int validate(const ConfigInput& input)
   // What run would refuse: an output name that would destroy a file, a run too large.
   const flexarm::trace::OutputTarget trace = output_target(sc, config, std::nullopt);
   (void)events_target(sc, config, trace, field_target(sc, config, trace));
-  if (sc.size) (void)flexarm::check_resources(*sc.size, sc.simulation);
-  // Building the model checks what the types cannot (e.g. the static system is solvable).
-  const BuiltModel model = sc.spec->build();
-  if (sc.field.enabled)
-    (void)flexarm::field_stations(model, sc.field.station_count, sc.field.stations, sc.field.stations_location);
-  check_method(sc, model);
-  flexarm::RunEstimate e = flexarm::check_resources(model, sc.simulation);
-  const std::string drift_note = check_exact_drift(sc, model, e);
+  const CheckedRun checked = check_run(sc);
+  const BuiltModel& model = checked.model;
+  const flexarm::RunEstimate& e = checked.estimate;
+  const std::string& drift_note = checked.drift_note;
   std::printf("%s: valid (%s, %s, %ld generalised coordinates, t_end = %g s)\n", printable(config).c_str(),
               model.controller->name().c_str(), model.discretization.c_str(), long(model.system.n_dofs()),
               sc.simulation.t_end);
@@ -85,6 +103,41 @@ int validate(const ConfigInput& input)
 }
 
 }  // namespace
+
+Json validate_result(const Scenario& sc)
+{
+  const CheckedRun checked = check_run(sc);
+  const BuiltModel& model = checked.model;
+  const flexarm::RunEstimate& e = checked.estimate;
+  const std::string& drift_note = checked.drift_note;
+  Json j;
+  j["controller"] = model.controller->name();
+  j["discretization"] = model.discretization;
+  j["coordinates"] = long(model.system.n_dofs());
+  j["t_end"] = sc.simulation.t_end;
+  j["method"] = flexarm::method_name(e.method);
+  j["method_note"] = drift_note.size() > 2 ? drift_note.substr(2) : drift_note;  // without its "; "
+  j["rows"] = e.rows;
+  j["trace_bytes"] = e.trace_bytes;
+  j["memory_bytes"] = e.memory_bytes;
+  j["memory_limit"] = e.memory_limit;
+  Json derived = Json::array();
+  for (const flexarm::models::DerivedQuantity& d : sc.spec->derived)
+    derived.push_back({{"key", d.key},
+                       {"value", finite_or_null(d.value)},
+                       {"unit", d.unit},
+                       {"formula", d.formula},
+                       {"unused", d.unused}});
+  j["derived"] = derived;
+  const flexarm::SimulationOptions& o = sc.simulation;
+  j["sampling"] = o.sampling.active()
+                      ? Json{{"sample_period", o.sampling.period},
+                             {"delay", o.sampling.delay},
+                             {"offset", o.sampling.offset},
+                             {"samples", long(std::ceil((o.t_end - o.sampling.offset) / o.sampling.period - 1e-9))}}
+                      : Json(nullptr);
+  return j;
+}
 
 Verb add_validate(CLI::App& app)
 {

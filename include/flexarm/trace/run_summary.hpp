@@ -69,6 +69,10 @@ struct RunSummary {
   /// The measures of the model's linear range it has the columns for (theta, w_tip with the
   /// arm's length, rotation_tip, phi_tip), in that order.
   std::vector<RangeMeasure> range;
+  std::string controller;  ///< the name of the law that ran
+  /// The law was the caller's own (run_model with a law), not the config's controller:
+  /// gains_proven and spectral_abscissa then say nothing of it.
+  bool own_law = false;
   bool gains_proven = true;  ///< BuiltModel::gains_proven
   /// The closed loop's spectral abscissa (max re λ) where the gains are unproven and the loop
   /// is linear with at most 600 states (a dense eigen-decomposition); else NaN [1/s].
