@@ -17,7 +17,7 @@ if(FLEXARM_BUILD_TESTS)
   # pytest is missing. Then the examples, each writing its plot.
   set(flexarm_python_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "FLEXSIM=$<TARGET_FILE:flexsim>"
                          "FLEXARM_ROOT=${PROJECT_SOURCE_DIR}" "MPLBACKEND=Agg")
-  foreach(suite verbs controller resources)
+  foreach(suite verbs controller resources sweep)
     add_test(NAME python_${suite}
              COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_pytest.py
                      ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${suite}.py)

@@ -31,6 +31,7 @@ check() {  # check LABEL CMD...: runs CMD with $BIN set to each binary, in its o
   if [[ -z $d ]]; then same=$((same + 1)); else differ=$((differ + 1)); echo "DIFFERS ($d ): $label"; diff "$work/a" "$work/b" | head -6; fi
 }
 for cfg in "$root"/data/*/*.yaml; do
+  [[ $cfg == */sweeps/* ]] && continue  # sweep files (flexsim sweep), not configs
   check "run $cfg (0.5 s)" '"$BIN" run '"$cfg"' $EXTRA --set solver.t_end=0.5 -q -o trace.csv'
   check "equilibrium $cfg" '"$BIN" equilibrium '"$cfg"
   check "equilibrium --format json $cfg" '"$BIN" equilibrium '"$cfg"' --format json'

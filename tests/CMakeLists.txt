@@ -71,8 +71,9 @@ if(FLEXARM_BUILD_APPS)
   #   exact_verifier   the exact verifier's refusals: up front, naming the option or config line
   #   provenance       the sidecar <trace>.json beside every trace, flexsim compare, the verbs' JSON
   #   contact_checks   a contact that opens: its columns, events file and summary, chattering, refusals
+  #   sweep_checks     flexsim sweep: the plan, single runs' metrics, processes and shards alike, resume
   foreach(script flexsim_cli data_safety summary_checks output_safety refuse_early modes_checks numeric_range
-                 exact_verifier provenance contact_checks)
+                 exact_verifier provenance contact_checks sweep_checks)
     add_test(NAME ${script} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${script}.sh
                                     $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
     set_tests_properties(${script} PROPERTIES LABELS quick)

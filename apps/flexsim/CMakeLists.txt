@@ -16,7 +16,10 @@ add_library(flexsim_verbs STATIC
   verbs/modes.cpp
   verbs/spectrum.cpp
   verbs/reference.cpp
-  verbs/compare.cpp)
+  verbs/compare.cpp
+  verbs/sweep.cpp
+  sweep/sweep_file.cpp
+  sweep/task_result.cpp)
 set_target_properties(flexsim_verbs PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(flexsim_verbs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(flexsim_verbs PUBLIC flexarm::flexarm flexarm::config CLI11::CLI11 nlohmann_json::nlohmann_json

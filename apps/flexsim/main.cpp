@@ -25,7 +25,7 @@ int main(int argc, char** argv)
   app.require_subcommand(1);
   const std::vector<flexsim::Verb> verbs{
       flexsim::add_run(app),      flexsim::add_validate(app),  flexsim::add_equilibrium(app), flexsim::add_modes(app),
-      flexsim::add_spectrum(app), flexsim::add_reference(app), flexsim::add_compare(app)};
+      flexsim::add_spectrum(app), flexsim::add_reference(app), flexsim::add_compare(app),     flexsim::add_sweep(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -29,6 +29,7 @@ Verb add_modes(CLI::App& app);
 Verb add_spectrum(CLI::App& app);
 Verb add_reference(CLI::App& app);
 Verb add_compare(CLI::App& app);
+Verb add_sweep(CLI::App& app);
 
 /// A config and the overrides of its values, as every verb that reads one takes them.
 struct ConfigInput {

@@ -33,7 +33,7 @@ __version__: str = _flexarm.__version__
 
 __all__ = [
     "ConfigError", "Controller", "Note", "RangeWarning", "Result", "Scenario", "SolverError", "WriteError",
-    "equilibrium", "load", "modes", "reference", "run", "spectrum", "__version__",
+    "equilibrium", "load", "modes", "reference", "run", "spectrum", "sweep", "__version__",
 ]
 
 
@@ -340,3 +340,48 @@ def reference(scenario: Union[Scenario, str, os.PathLike], set: Sets = None, *,
     largest error estimate). It cannot be written with write_csv (flexsim reference does that)."""
     raw = _flexarm.reference(_scenario(scenario, set)._impl, _positive_frequency(frequency))
     return Result(raw, None)
+
+
+_sweeps: Dict[str, Any] = {}  # per process: a sweep file read once, however many of its tasks run here
+
+
+def _sweep_task(path: str, task_id: int):
+    """One task of a sweep (what an executor's worker runs): (id, exit, message, metrics)."""
+    sw = _sweeps.get(path)
+    if sw is None:
+        sw = _sweeps[path] = _flexarm.read_sweep(path)
+    exit_status, message, values, _ = _flexarm.run_sweep_task(sw, task_id)
+    return task_id, exit_status, message, values
+
+
+def sweep(path: Union[str, os.PathLike], executor: Any = None) -> Dict[str, Any]:
+    """Runs a sweep file's tasks (docs/sweeps.md) and returns its table as columns: ``id``, each
+    swept key (its values as the YAML text the task set), each metric (a float64 array; NaN
+    where a task does not define it), ``exit`` (an int array) and ``message``, in the order of
+    the ids, the same figures as ``flexsim sweep run`` writes.
+
+    ``executor``: any ``concurrent.futures.Executor`` (ProcessPoolExecutor,
+    ``dask.distributed.Client``, mpi4py's MPIPoolExecutor); each task is one call of
+    ``flexarm._sweep_task(path, id)`` on it, and the sweep file is read once per worker. None
+    runs the tasks here, one after another (the GIL released while each runs)."""
+    path = os.path.abspath(os.fspath(path))
+    sw = _flexarm.read_sweep(path)
+    ids = [t["id"] for t in sw.tasks]
+    if executor is None:
+        _sweeps[path] = sw
+        results = [_sweep_task(path, i) for i in ids]
+    else:
+        results = list(executor.map(_sweep_task, [path] * len(ids), ids))
+    results.sort(key=lambda r: r[0])
+    measured = [m for m in sw.metrics if m != "exit"]
+    table: Dict[str, Any] = {"id": np.array([r[0] for r in results], dtype=np.int64)}
+    for j, key in enumerate(sw.keys):
+        table[key] = [t["values"][j] for t in sw.tasks]
+    for metric in sw.metrics:
+        if metric == "exit":
+            table["exit"] = np.array([r[1] for r in results], dtype=np.int64)
+        else:
+            k = measured.index(metric)
+            table[metric] = np.array([math.nan if r[3][k] is None else r[3][k] for r in results])
+    table["message"] = [r[2] for r in results]
+    return table

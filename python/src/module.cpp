@@ -20,6 +20,8 @@
 #include "run_checks.hpp"
 #include "run_report.hpp"
 #include "sidecar.hpp"
+#include "sweep/sweep_file.hpp"
+#include "sweep/task_result.hpp"
 #include "verb_results.hpp"
 
 #include "flexarm/config/load_scenario.hpp"
@@ -460,6 +462,43 @@ PYBIND11_MODULE(_flexarm, m)
       s->scenario = flexarm::config::load_scenario(path, sets);
     }
     return s;
+  });
+  py::class_<flexsim::sweep::Sweep, std::shared_ptr<flexsim::sweep::Sweep>>(m, "Sweep")
+      .def_readonly("path", &flexsim::sweep::Sweep::path)
+      .def_readonly("base", &flexsim::sweep::Sweep::base)
+      .def_readonly("kind", &flexsim::sweep::Sweep::kind)
+      .def_readonly("keys", &flexsim::sweep::Sweep::keys)
+      .def_readonly("metrics", &flexsim::sweep::Sweep::metrics)
+      .def_property_readonly("tasks", [](const flexsim::sweep::Sweep& sw) {
+        py::list tasks;
+        for (const auto& t : sw.tasks) {
+          py::dict d;
+          d["id"] = t.id;
+          d["values"] = t.values;
+          d["seed"] = t.seed;
+          d["sets"] = t.sets;
+          d["hash"] = t.hash;
+          tasks.append(d);
+        }
+        return tasks;
+      });
+  m.def("read_sweep", [](const std::string& path) {
+    const py::gil_scoped_release no_gil;
+    return std::make_shared<flexsim::sweep::Sweep>(flexsim::sweep::read_sweep(path));
+  });
+  // One task, as `flexsim sweep run` runs it: (exit, message, the metrics but exit, seconds).
+  m.def("run_sweep_task", [](const flexsim::sweep::Sweep& sw, long id) {
+    if (id < 1 || id > long(sw.tasks.size()))
+      throw flexarm::ConfigError("sweep: no task " + std::to_string(id) + " (1 to " + std::to_string(sw.tasks.size()) +
+                                 ")");
+    flexsim::sweep::TaskResult r;
+    {
+      const py::gil_scoped_release no_gil;
+      r = flexsim::sweep::run_task(sw, sw.tasks[std::size_t(id - 1)]);
+    }
+    py::list values;
+    for (const auto& v : r.values) values.append(v ? py::object(py::float_(*v)) : py::object(py::none()));
+    return py::make_tuple(r.exit, r.message, values, r.seconds);
   });
   m.def("run", &run);
   m.def("write_run", &write_run);

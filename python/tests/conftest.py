@@ -12,7 +12,8 @@ import pytest
 
 ROOT = os.environ.get("FLEXARM_ROOT", os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..")))
 FLEXSIM = os.environ.get("FLEXSIM", os.path.join(ROOT, "build", "apps", "flexsim", "flexsim"))
-CONFIGS = sorted(glob.glob(os.path.join(ROOT, "data", "*", "*.yaml")))
+CONFIGS = sorted(c for c in glob.glob(os.path.join(ROOT, "data", "*", "*.yaml"))
+                 if os.path.basename(os.path.dirname(c)) != "sweeps")  # sweep files, not configs
 
 
 def config_id(path):

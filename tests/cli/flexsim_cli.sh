@@ -107,6 +107,7 @@ PY
 
 # 7. Every shipped config starts and runs (a short horizon at its own element count).
 for cfg in "$root"/data/*/*.yaml; do
+  [[ $cfg == */sweeps/* ]] && continue  # sweep files (flexsim sweep), not configs
   if "$flexsim" validate "$cfg" >/dev/null && "$flexsim" run "$cfg" --set solver.t_end=0.02 -q -o "$work/shipped.csv" 2>"$work/stderr"; then
     pass
   else
@@ -195,6 +196,7 @@ assert all(abs(a[1]) <= abs(b[1]) for a, b in zip(e, e[1:])), e
 assert d["spectral_abscissa"] >= max(p[0] for p in e) and "damping_ratio" in d, d
 PY
 for cfg in "$root"/data/*/*.yaml; do
+  [[ $cfg == */sweeps/* ]] && continue  # sweep files (flexsim sweep), not configs
   "$flexsim" modes "$cfg" --count 3 >/dev/null 2>"$work/stderr" && "$flexsim" spectrum "$cfg" --count 3 >/dev/null 2>>"$work/stderr" &&
     pass || fail "modes/spectrum on $cfg: $(cat "$work/stderr")"
 done
@@ -233,6 +235,7 @@ assert all(len(p) == 2 and p[1] >= 0 for p in e) and all(a[1] <= b[1] for a, b i
 assert abs(e[-1][1] - 28975.53) < 0.01 and d["spectral_abscissa"] == max(p[0] for p in e), d
 PY
 for cfg in "$root"/data/*/*.yaml; do
+  [[ $cfg == */sweeps/* ]] && continue  # sweep files (flexsim sweep), not configs
   if grep -q "type: unilateral" "$cfg"; then  # the continuum holds the tip on the surface: refused, naming the key
     "$flexsim" reference "$cfg" --frequency 6000 --set solver.t_end=0.2 -q -o "$work/each.csv" 2>"$work/stderr"
     [[ $? -eq 2 && "$(cat "$work/stderr")" == *"contact.type: unilateral"* ]] && pass ||

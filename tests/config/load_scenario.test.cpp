@@ -361,7 +361,8 @@ TEST_CASE("Torque pulses: on an arm without a motor refused at their key, after 
 TEST_CASE("Every shipped model's size is known from its config, as its build makes it", "[config]")
 {
   for (const auto& entry : std::filesystem::recursive_directory_iterator(FLEXARM_DATA_DIR)) {
-    if (entry.path().extension() != ".yaml") continue;
+    // data/sweeps holds sweep files (flexsim sweep), not configs.
+    if (entry.path().extension() != ".yaml" || entry.path().parent_path().filename() == "sweeps") continue;
     INFO(entry.path());
     const auto sc = load_scenario(entry.path().string());
     REQUIRE(sc.size);
