@@ -35,14 +35,6 @@ std::size_t torque_column(const flexarm::models::BuiltModel& model)
   return 0;
 }
 
-std::string csv_field(const std::string& text)
-{
-  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (const char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return quoted + "\"";
-}
-
 std::string shortest(double v)
 {
   char text[32];
@@ -51,6 +43,14 @@ std::string shortest(double v)
 }
 
 }  // namespace
+
+std::string csv_field(const std::string& text)
+{
+  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (const char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
 
 TaskResult run_task(const Sweep& sweep, const Task& task)
 {

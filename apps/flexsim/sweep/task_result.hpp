@@ -21,6 +21,10 @@ struct TaskResult {
 /// `flexsim run --format json` gives them), the spectrum only where a spectral one is.
 [[nodiscard]] TaskResult run_task(const Sweep& sweep, const Task& task);
 
+/// `text` as a CSV field: as it is, or quoted (quotes doubled) where it holds a comma, a quote
+/// or a line break.
+[[nodiscard]] std::string csv_field(const std::string& text);
+
 /// The results' header: id, the swept keys, the metrics, message.
 [[nodiscard]] std::string table_header(const Sweep& sweep);
 /// The task's row (no line end): numbers in their shortest exact form, an undefined one empty,

@@ -213,11 +213,11 @@ int plan(const SweepRequest& r)
 {
   const Sweep sw = sweep::read_sweep(r.sweep);
   std::string text = "id";
-  for (const auto& k : sw.keys) text += "," + k;
+  for (const auto& k : sw.keys) text += "," + sweep::csv_field(k);
   text += ",seed,hash\n";
   for (const Task& t : sw.tasks) {
     text += std::to_string(t.id);
-    for (const auto& v : t.values) text += "," + (v.find_first_of(",\"") == std::string::npos ? v : "\"" + v + "\"");
+    for (const auto& v : t.values) text += "," + sweep::csv_field(v);
     text += "," + std::to_string(t.seed) + "," + t.hash + "\n";
   }
   if (r.output.empty()) {
