@@ -7,6 +7,7 @@ option(FLEXARM_BUILD_BENCHMARKS "Build the convergence benchmarks" ${PROJECT_IS_
 option(FLEXARM_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FLEXARM_BUILD_FUZZER "Build the config-loader fuzzer (needs clang: libFuzzer)" OFF)
 option(FLEXARM_PYTHON "Build the Python module flexarm where pybind11 is found" ${PROJECT_IS_TOP_LEVEL})
+option(FLEXARM_MPI "Build flexsim sweep's MPI engine where Open MPI is found" ${PROJECT_IS_TOP_LEVEL})
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

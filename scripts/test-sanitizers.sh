@@ -7,6 +7,7 @@ cd "$(dirname "$0")/.."
 # Benchmarks are left out: their code is measurement, not the library, and Google Benchmark is
 # not built with the sanitizers. So is the Python module: an instrumented extension does not
 # load into Debian's python3 (its code paths are the verbs', which run here through flexsim).
+# And the MPI engine: Open MPI's own allocations would be LeakSanitizer's reports.
 # -O1 with line tables only: the sanitizers' advice, every report's file and line kept, and a
 # fraction of -O2 -g's build time. With clang (install-deps.sh --fuzz), the config-loader fuzzer
 # is built in the same tree (FLEXARM_BUILD_FUZZER: libFuzzer's coverage confined to
@@ -18,7 +19,7 @@ fuzzer=OFF
 [[ -n $compiler && $("$compiler" --version) == *clang* ]] && fuzzer=ON
 CXX=${compiler:-c++} cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
-  -DFLEXARM_SANITIZE=ON -DFLEXARM_BUILD_FUZZER=$fuzzer -DFLEXARM_BUILD_BENCHMARKS=OFF -DFLEXARM_PYTHON=OFF >/dev/null
+  -DFLEXARM_SANITIZE=ON -DFLEXARM_BUILD_FUZZER=$fuzzer -DFLEXARM_BUILD_BENCHMARKS=OFF -DFLEXARM_PYTHON=OFF -DFLEXARM_MPI=OFF >/dev/null
 cmake --build build-sanitize -j"$(nproc)"
 # Left out here, run by scripts/test.sh: flexsim_cli and exact_verifier (every verb end to end
 # on the shipped configs: 218 and 104 s under the sanitizers) and the reference's agreement with

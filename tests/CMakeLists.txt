@@ -78,6 +78,16 @@ if(FLEXARM_BUILD_APPS)
                                     $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
     set_tests_properties(${script} PROPERTIES LABELS quick)
   endforeach()
+  # flexsim sweep run under mpirun, where flexsim was built with Open MPI (FLEXARM_MPI).
+  if(FLEXARM_HAVE_MPI AND FLEXARM_MPIEXEC)
+    add_test(NAME sweep_mpi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_mpi.sh $<TARGET_FILE:flexsim>
+                                    ${PROJECT_SOURCE_DIR} ${FLEXARM_MPIEXEC})
+    set_tests_properties(sweep_mpi PROPERTIES LABELS quick)
+  else()
+    add_test(NAME sweep_mpi COMMAND ${CMAKE_COMMAND} -E echo
+                                    "skipped: flexsim is built without Open MPI (FLEXARM_MPI off, or libopenmpi-dev missing)")
+    set_tests_properties(sweep_mpi PROPERTIES LABELS quick SKIP_REGULAR_EXPRESSION "skipped")
+  endif()
   # The schema-driven property test (tests/property; Debian's python3-hypothesis,
   # hence /usr/bin/python3). Quick: the probe's fast reproducers and a seeded sample of drawn
   # configs within about a minute; long: the slow reproducers (the continuum verbs, big models).

@@ -26,4 +26,20 @@ target_link_libraries(flexsim_verbs PUBLIC flexarm::flexarm flexarm::config CLI1
                       PRIVATE flexarm_warnings)
 add_executable(flexsim main.cpp)
 target_link_libraries(flexsim PRIVATE flexsim_verbs flexarm_warnings)
+# flexsim sweep run's MPI engine (mpirun -n N flexsim sweep run ...): Open MPI from Debian
+# (libopenmpi-dev, openmpi-bin), in the binary only (the Python module has executors instead).
+if(FLEXARM_MPI)
+  set(MPI_CXX_SKIP_MPICXX ON)  # the C API from C++; not the removed C++ bindings
+  find_package(MPI COMPONENTS CXX QUIET)
+endif()
+if(MPI_CXX_FOUND)
+  target_sources(flexsim PRIVATE sweep/mpi_engine.cpp)
+  target_link_libraries(flexsim PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(flexsim PRIVATE FLEXARM_HAVE_MPI)
+elseif(FLEXARM_MPI)
+  message(STATUS "flexarm: Open MPI not found: flexsim sweep runs on local processes only, its MPI test is skipped "
+                 "(apt-get install libopenmpi-dev openmpi-bin)")
+endif()
+set(FLEXARM_MPIEXEC "${MPIEXEC_EXECUTABLE}" PARENT_SCOPE)
+set(FLEXARM_HAVE_MPI ${MPI_CXX_FOUND} PARENT_SCOPE)
 install(TARGETS flexsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "signals.hpp"
+#include "sweep/mpi_engine.hpp"
 #include "verb.hpp"
 
 #include "flexarm/error.hpp"
@@ -19,6 +20,9 @@
 int main(int argc, char** argv)
 {
   flexsim::catch_signals();
+#ifdef FLEXARM_HAVE_MPI
+  flexsim::sweep::install_mpi_engine();  // started only under mpirun, by flexsim sweep run
+#endif
   CLI::App app{"flexsim " FLEXARM_VERSION_STRING
                ": force control of flexible arms (beam FE + constrained DAE + SUNDIALS IDA)"};
   app.set_version_flag("--version", "flexsim " FLEXARM_VERSION_STRING);

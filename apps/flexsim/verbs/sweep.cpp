@@ -6,6 +6,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -22,6 +23,7 @@
 
 #include "../sidecar.hpp"
 #include "../signals.hpp"
+#include "../sweep/mpi_engine.hpp"
 #include "../sweep/sweep_file.hpp"
 #include "../sweep/task_result.hpp"
 #include "../verb.hpp"
@@ -230,11 +232,15 @@ int plan(const SweepRequest& r)
   return 0;
 }
 
-int run(const SweepRequest& r)
+/// Where the results and the task folder go, checked (and the folder made).
+struct Outputs {
+  flexarm::trace::OutputTarget table;
+  std::optional<flexarm::trace::OutputTarget> sidecar;
+  std::string folder;
+};
+
+Outputs prepare_outputs(const SweepRequest& r, const Sweep& sw)
 {
-  const auto start = std::chrono::steady_clock::now();
-  const Sweep sw = sweep::read_sweep(r.sweep);
-  const std::vector<const Task*> tasks = shard_of(sw, r.shard);
   const flexarm::trace::OutputTarget target =
       flexarm::trace::check_output(r.output, {sw.path, sw.base}, "-o", "the sweep's results");
   if (target.descriptor >= 0)
@@ -253,17 +259,74 @@ int run(const SweepRequest& r)
   } else if (!std::filesystem::create_directory(folder, ec)) {
     throw ConfigError("-o " + printable(r.output) + ": cannot create " + printable(folder) + ": " + ec.message());
   }
-  std::vector<const Task*> todo;
+  return {target, sidecar, folder};
+}
+
+/// The sweep's tasks over the ranks of an MPI job: rank 0 checks and makes the outputs and
+/// hands out the tasks; every rank runs them. Returns false on the ranks but 0, whose work
+/// ends there (rank 0 writes the table).
+bool run_over_ranks(const sweep::MpiEngine& mpi, const SweepRequest& r, const Sweep& sw,
+                    const std::vector<const Task*>& tasks, std::optional<Outputs>& out, std::vector<const Task*>& todo)
+{
+  if (mpi.rank() != 0) {
+    if (!mpi.agree(true)) return false;  // rank 0 says why
+    const std::string folder =
+        flexarm::trace::check_output(r.output, {sw.path, sw.base}, "-o", "the sweep's results").target + ".tasks";
+    mpi.distribute({}, [&](long id) { run_and_keep(sw, sw.tasks[std::size_t(id - 1)], folder); });
+    return false;
+  }
+  try {
+    out = prepare_outputs(r, sw);
+  } catch (...) {
+    (void)mpi.agree(false);
+    throw;
+  }
+  (void)mpi.agree(true);
   for (const Task* t : tasks) {
-    const std::optional<Part> p = read_part(folder, t->id);
+    const std::optional<Part> p = read_part(out->folder, t->id);
     if (!p || p->hash != t->hash) todo.push_back(t);
   }
+  std::vector<long> ids;
+  for (const Task* t : todo) ids.push_back(t->id);
+  mpi.distribute(ids, [&](long id) { run_and_keep(sw, sw.tasks[std::size_t(id - 1)], out->folder); });
+  return true;
+}
+
+int run(const SweepRequest& r)
+{
+  const auto start = std::chrono::steady_clock::now();
+  const Sweep sw = sweep::read_sweep(r.sweep);
+  const std::vector<const Task*> tasks = shard_of(sw, r.shard);
   show_notes(false);  // a note of the base would be said once per task
-  const int jobs =
-      std::max(1, std::min<int>(r.jobs > 0 ? r.jobs : cores(), int(std::max<std::size_t>(1, todo.size()))));
-  if (jobs == 1)
-    for (const Task* t : todo) run_and_keep(sw, *t, folder);
-  else run_in_workers(sw, todo, folder, jobs);
+  const sweep::MpiEngine* mpi = sweep::mpi_engine();
+  const bool ranks = mpi && mpi->active();
+  if (!mpi)
+    for (const char* size : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
+      if (const char* n = std::getenv(size); n && std::atol(n) > 1)
+        throw ConfigError("this flexsim is built without MPI, so under mpirun each of the " + std::string(n) +
+                          " ranks would run the whole sweep: use --jobs, or build flexsim with Open MPI "
+                          "(libopenmpi-dev; docs/sweeps.md)");
+  if (ranks && r.jobs > 0)
+    throw ConfigError("--jobs: under mpirun each rank is one worker (mpirun -n sets how many); leave --jobs out");
+  std::optional<Outputs> out;
+  std::vector<const Task*> todo;
+  int jobs = 1;
+  if (ranks) {
+    if (!run_over_ranks(*mpi, r, sw, tasks, out, todo)) return 0;
+  } else {
+    out = prepare_outputs(r, sw);
+    for (const Task* t : tasks) {
+      const std::optional<Part> p = read_part(out->folder, t->id);
+      if (!p || p->hash != t->hash) todo.push_back(t);
+    }
+    jobs = std::max(1, std::min<int>(r.jobs > 0 ? r.jobs : cores(), int(std::max<std::size_t>(1, todo.size()))));
+    if (jobs == 1)
+      for (const Task* t : todo) run_and_keep(sw, *t, out->folder);
+    else run_in_workers(sw, todo, out->folder, jobs);
+  }
+  const flexarm::trace::OutputTarget& target = out->table;
+  const std::optional<flexarm::trace::OutputTarget>& sidecar = out->sidecar;
+  const std::string& folder = out->folder;
   // The table from the parts, in the order of the ids.
   std::string table = sweep::table_header(sw) + "\n";
   long ok = 0, refused = 0, failed = 0;
@@ -291,14 +354,17 @@ int run(const SweepRequest& r)
     j["shard"] = r.shard.empty() ? Json(nullptr) : Json(r.shard);
     j["ran"] = todo.size();
     j["jobs"] = jobs;
+    j["ranks"] = ranks ? Json(mpi->size()) : Json(nullptr);
     j["exits"] = {{"ok", ok}, {"refused", refused}, {"failed", failed}};
     j["timing"] = {{"wall_seconds", wall}, {"task_seconds", task_seconds}, {"slowest_task_seconds", slowest}};
     write_sidecar(*sidecar, target.path, j);
   }
-  std::printf("sweep %s: %zu tasks%s, %zu run now (%d %s), %zu kept from before: %ld ok, %ld refused (exit 2), %ld "
+  const std::string workers = ranks ? std::to_string(mpi->size()) + " MPI ranks"
+                                    : std::to_string(jobs) + (jobs == 1 ? " process" : " processes");
+  std::printf("sweep %s: %zu tasks%s, %zu run now (%s), %zu kept from before: %ld ok, %ld refused (exit 2), %ld "
               "failed; %s\n",
               printable(sw.path).c_str(), tasks.size(), r.shard.empty() ? "" : (" of shard " + r.shard).c_str(),
-              todo.size(), jobs, jobs == 1 ? "process" : "processes", tasks.size() - todo.size(), ok, refused, failed,
+              todo.size(), workers.c_str(), tasks.size() - todo.size(), ok, refused, failed,
               printable(target.path).c_str());
   return 0;
 }
@@ -343,6 +409,14 @@ int merge(const SweepRequest& r)
 }
 
 }  // namespace
+
+namespace sweep {
+namespace {
+std::optional<MpiEngine> installed_engine;
+}  // namespace
+void set_mpi_engine(MpiEngine engine) { installed_engine = std::move(engine); }
+const MpiEngine* mpi_engine() { return installed_engine ? &*installed_engine : nullptr; }
+}  // namespace sweep
 
 Verb add_sweep(CLI::App& app)
 {
