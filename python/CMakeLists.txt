@@ -23,6 +23,7 @@ if(FLEXARM_BUILD_TESTS)
                      ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${suite}.py)
     set_tests_properties(python_${suite} PROPERTIES ENVIRONMENT "${flexarm_python_env}" SKIP_RETURN_CODE 77)
   endforeach()
+  set_tests_properties(python_verbs PROPERTIES COST 60)  # a minute: started early (tests/CMakeLists.txt)
   foreach(example pds_step pi_force_law root_locus)
     add_test(NAME python_example_${example}
              COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/${example}.py

@@ -56,7 +56,9 @@ target_compile_definitions(flexarm_tests PRIVATE
 # Label "quick": everything but the minute-long runs (tagged [long] in Catch), so that
 # `ctest -L quick` is a fast subset; plain `ctest` (the README's test command) runs all.
 catch_discover_tests(flexarm_tests TEST_SPEC "~[long]" PROPERTIES LABELS quick)
-catch_discover_tests(flexarm_tests TEST_SPEC "[long]" PROPERTIES LABELS long)
+# COST: a fresh machine has no timings of earlier runs, and ctest starts the dearest tests first
+# by it; without it a minute-long test started last would run alone at the end (a CI run).
+catch_discover_tests(flexarm_tests TEST_SPEC "[long]" PROPERTIES LABELS long COST 150)
 
 if(FLEXARM_BUILD_APPS)
   # The CLI's scripted checks (tests/cli/<name>.sh FLEXSIM ROOT), each a quick test:
@@ -78,6 +80,7 @@ if(FLEXARM_BUILD_APPS)
                                     $<TARGET_FILE:flexsim> ${PROJECT_SOURCE_DIR})
     set_tests_properties(${script} PROPERTIES LABELS quick)
   endforeach()
+  set_tests_properties(output_safety provenance flexsim_cli exact_verifier PROPERTIES COST 50)
   # flexsim sweep run under mpirun, where flexsim was built with Open MPI (FLEXARM_MPI).
   if(FLEXARM_HAVE_MPI AND FLEXARM_MPIEXEC)
     add_test(NAME sweep_mpi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_mpi.sh $<TARGET_FILE:flexsim>
@@ -100,9 +103,9 @@ if(FLEXARM_BUILD_APPS)
       list(APPEND property_test --sanitized)
     endif()
     add_test(NAME flexsim_properties COMMAND ${property_test} --quick)
-    set_tests_properties(flexsim_properties PROPERTIES LABELS quick SKIP_RETURN_CODE 77 TIMEOUT 900)
+    set_tests_properties(flexsim_properties PROPERTIES LABELS quick SKIP_RETURN_CODE 77 TIMEOUT 900 COST 100)
     add_test(NAME flexsim_properties_slow COMMAND ${property_test} --regressions slow --properties none)
-    set_tests_properties(flexsim_properties_slow PROPERTIES LABELS long SKIP_RETURN_CODE 77 TIMEOUT 1800)
+    set_tests_properties(flexsim_properties_slow PROPERTIES LABELS long SKIP_RETURN_CODE 77 TIMEOUT 1800 COST 80)
     # scripts/plot_trace.py on every kind of trace (Debian's python3-matplotlib; 77: skipped).
     add_test(NAME plot_trace COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/plot_trace.sh $<TARGET_FILE:flexsim>
                                      ${PROJECT_SOURCE_DIR} ${FLEXARM_SYSTEM_PYTHON3})
@@ -138,4 +141,4 @@ set_tests_properties(example_custom_controller PROPERTIES LABELS quick)
 get_target_property(eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 add_test(NAME headers_compile_alone COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/headers/compile_alone.sh
                                             ${CMAKE_CXX_COMPILER} ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} "${eigen_include}")
-set_tests_properties(headers_compile_alone PROPERTIES LABELS long)
+set_tests_properties(headers_compile_alone PROPERTIES LABELS long COST 90)

@@ -57,3 +57,15 @@ finish() {
   echo "$passes passed, $failures failed"
   [[ $failures -eq 0 ]]
 }
+# A sweep file over K_p (COUNT log-spaced from 5 to 80) and K_s in {0, 2, -3} (-3: refused) on the
+# PDS step over 0.3 s: gain_grid COUNT METRICS > file.
+gain_grid() {
+  cat <<YAML
+base: $pds
+set: {solver.t_end: 0.3}
+grid:
+  controller.kp: {from: 5, to: 80, count: $1, scale: log}
+  controller.ks: [0, 2, -3]
+metrics: [$2]
+YAML
+}

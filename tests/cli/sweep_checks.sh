@@ -5,14 +5,7 @@
 # file, line and key. Usage: sweep_checks.sh FLEXSIM ROOT
 source "$(dirname "$0")/lib.sh"
 cd "$work" || exit 1
-cat >grid.yaml <<YAML
-base: $pds
-set: {solver.t_end: 0.3}
-grid:
-  controller.kp: {from: 5, to: 80, count: 3, scale: log}
-  controller.ks: [0, 2, -3]
-metrics: [final_contact_force, force_error, overshoot, settling_time, peak_torque, spectral_abscissa, exit]
-YAML
+gain_grid 3 "final_contact_force, force_error, overshoot, settling_time, peak_torque, spectral_abscissa, exit" >grid.yaml
 
 # 1. The plan: ids in the order of nested loops, the same bytes every time.
 "$flexsim" sweep plan grid.yaml -o plan1.csv >/dev/null && "$flexsim" sweep plan grid.yaml >plan2.csv &&

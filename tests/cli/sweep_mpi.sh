@@ -7,14 +7,7 @@ source "$(dirname "$0")/lib.sh"
 mpiexec=$3
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 cd "$work" || exit 1
-cat >grid.yaml <<YAML
-base: $pds
-set: {solver.t_end: 0.3}
-grid:
-  controller.kp: {from: 5, to: 80, count: 4, scale: log}
-  controller.ks: [0, 2, -3]
-metrics: [final_contact_force, overshoot, spectral_abscissa, exit]
-YAML
+gain_grid 4 "final_contact_force, overshoot, spectral_abscissa, exit" >grid.yaml
 "$flexsim" sweep run grid.yaml -o one.csv --jobs 1 >/dev/null || fail "one process"
 for n in 1 2 3; do
   if "$mpiexec" --bind-to none -n $n "$flexsim" sweep run grid.yaml -o "mpi$n.csv" >out 2>&1 && cmp -s one.csv "mpi$n.csv"; then
