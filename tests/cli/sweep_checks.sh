@@ -46,6 +46,31 @@ for r in rows:
     assert float(r["spectral_abscissa"]) == json.loads(s.stdout)["spectral_abscissa"]
 PY
 
+# 3b. A task whose run fails (IDA allowed one step between rows) is a row with exit 3 and the
+#     single run's message; the sweep itself succeeds.
+cat >fails.yaml <<YAML
+base: $pds
+set: {solver.t_end: 0.05, solver.method: ida}
+grid:
+  solver.max_steps: [1, 100000]
+metrics: [final_contact_force, exit]
+YAML
+if "$flexsim" sweep run fails.yaml -o fails.csv >/dev/null 2>stderr; then
+  "$flexsim" run "$pds" --set solver.t_end=0.05 --set solver.method=ida --set solver.max_steps=1 -o f.csv -q 2>single
+  single_code=$?
+  /usr/bin/python3 - fails.csv single "$single_code" <<'PY' && ok "a failed task: exit 3, the run's message; the others run" || fail "failed task row: $(cat fails.csv)"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+single = open(sys.argv[2]).read()
+assert int(sys.argv[3]) == 3, sys.argv[3]
+assert rows[0]["exit"] == "3" and rows[0]["final_contact_force"] == "", rows[0]
+assert rows[0]["message"].startswith("solver failure at t = ") and "flexsim: " + rows[0]["message"] in single, (rows[0], single)
+assert rows[1]["exit"] == "0" and rows[1]["final_contact_force"] != "", rows[1]
+PY
+else
+  fail "a sweep with a failing task: $(cat stderr)"
+fi
+
 # 4. Again without --resume is refused (the earlier results are kept); with it nothing reruns.
 expect 2 "--resume continues it" "a second run over earlier results" "$flexsim" sweep run grid.yaml -o one.csv &&
   cmp -s one.csv two.csv && ok "a second run without --resume is refused, the results kept"
