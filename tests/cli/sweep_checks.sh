@@ -135,6 +135,15 @@ PY
   head -1 spectral.csv | grep -qx "id,controller.kp,controller.kd,spectral_abscissa,exit,message" &&
   ok "spectral metrics alone" || fail "spectral sweep: $(head -3 spectral.csv)"
 
+# 6b. A zip's keys step together, as one axis outside the grid's.
+printf 'base: %s\nzip:\n  controller.kp: [10, 20]\n  controller.kd: {from: 5, to: 15, count: 2}\ngrid:\n  controller.ks: [0, 1]\nmetrics: [exit]\n' "$pds" >zip.yaml
+"$flexsim" sweep plan zip.yaml | cut -d, -f1-4 | tr '\n' ' ' |
+  grep -qx "id,controller.kp,controller.kd,controller.ks 1,10,5,0 2,10,5,1 3,20,15,0 4,20,15,1 " &&
+  ok "a zip's keys step together, outside the grid" || fail "zip plan: $("$flexsim" sweep plan zip.yaml 2>&1)"
+printf 'base: %s\nzip:\n  controller.kp: [10, 20]\n  controller.kd: [5]\n' "$pds" >zip_bad.yaml
+expect 2 "zip_bad.yaml:4:18: zip.controller.kd: has 1 values and controller.kp 2" "a zip of unequal lists" \
+  "$flexsim" sweep plan zip_bad.yaml && ok "a zip of unequal lists"
+
 # 7. Bad sweep files: by file, line and key, before any task runs.
 printf 'base: %s\ngrid:\n  controller.kp: [1, 2]\nmetric: [exit]\n' "$pds" >typo.yaml
 expect 2 "typo.yaml:4:1: metric" "an unknown key" "$flexsim" sweep run typo.yaml -o t.csv && [[ ! -e t.csv && ! -e t.csv.tasks ]] &&
@@ -142,7 +151,7 @@ expect 2 "typo.yaml:4:1: metric" "an unknown key" "$flexsim" sweep run typo.yaml
 printf 'base: %s\ngrid:\n  controller.kp: []\n' "$pds" >empty.yaml
 expect 2 "empty.yaml:3:18: grid.controller.kp: an empty list" "an empty list" "$flexsim" sweep plan empty.yaml && ok "an empty list of values"
 printf 'base: %s\nrandom: {samples: 3, keys: {controller.kp: {uniform: [2, 1]}}}\ngrid: {controller.kd: [1]}\n' "$pds" >both.yaml
-expect 2 "a sweep has either a grid or random draws" "grid and random" "$flexsim" sweep plan both.yaml && ok "grid and random at once"
+expect 2 "a sweep has either a grid (and zip) or random draws" "grid and random" "$flexsim" sweep plan both.yaml && ok "grid and random at once"
 printf 'base: nowhere.yaml\ngrid: {controller.kp: [1]}\n' >nobase.yaml
 expect 2 "nowhere.yaml" "a missing base" "$flexsim" sweep plan nobase.yaml && ok "a missing base config"
 printf 'base: %s\ngrid: {controller.kp: [1]}\nmetrics: [overshot]\n' "$pds" >metric.yaml

@@ -101,40 +101,60 @@ struct Distribution {
   }
 };
 
-std::vector<std::vector<std::string>> grid_values(const Reader& reader, const YAML::Node& grid,
-                                                  std::vector<std::string>& keys)
+/// One key's values: a list as written, or a range {from, to, count, scale: linear|log} (both
+/// ends exact).
+std::vector<std::string> key_values(const Reader& reader, const YAML::Node& v, const std::string& where)
 {
-  if (!grid.IsMap() || grid.size() == 0) reader.fail(grid, "grid", "a mapping of dotted keys to their values");
-  std::vector<std::vector<std::string>> values;
-  for (const auto& entry : grid) {
-    const std::string key = entry.first.as<std::string>();
-    const YAML::Node& v = entry.second;
-    const std::string where = "grid." + key;
-    std::vector<std::string> list;
-    if (v.IsSequence()) {
-      if (v.size() == 0) reader.fail(v, where, "an empty list of values");
-      for (const auto& item : v) {
-        if (item.IsNull()) reader.fail(item, where, "a null value (it would silently mean the default)");
-        list.push_back(yaml_text(item));
-      }
-    } else if (v.IsMap()) {
-      const Section range(reader, v, where, {"from", "to", "count", "scale"});
-      const std::string scale = range.choice("scale", "linear", {"linear", "log"});
-      const double from = range.real("from", std::nullopt), to = range.real("to", std::nullopt);
-      const long count = range.integer("count", 0, 2, 1000000);
-      if (scale == "log" && !(from > 0.0 && to > 0.0)) range.fail("from", "a log scale needs from and to > 0");
-      for (long i = 0; i < count; ++i) {
-        const double f = double(i) / double(count - 1);
-        const double x = i == count - 1 ? to : scale == "log" ? from * std::pow(to / from, f) : from + (to - from) * f;
-        list.push_back(shortest(x));
-      }
-    } else {
-      reader.fail(v, where, "a list of values, or {from, to, count, scale: linear|log}");
+  std::vector<std::string> list;
+  if (v.IsSequence()) {
+    if (v.size() == 0) reader.fail(v, where, "an empty list of values");
+    for (const auto& item : v) {
+      if (item.IsNull()) reader.fail(item, where, "a null value (it would silently mean the default)");
+      list.push_back(yaml_text(item));
     }
-    keys.push_back(key);
-    values.push_back(std::move(list));
+  } else if (v.IsMap()) {
+    const Section range(reader, v, where, {"from", "to", "count", "scale"});
+    const std::string scale = range.choice("scale", "linear", {"linear", "log"});
+    const double from = range.real("from", std::nullopt), to = range.real("to", std::nullopt);
+    const long count = range.integer("count", 0, 2, 1000000);
+    if (scale == "log" && !(from > 0.0 && to > 0.0)) range.fail("from", "a log scale needs from and to > 0");
+    for (long i = 0; i < count; ++i) {
+      const double f = double(i) / double(count - 1);
+      const double x = i == count - 1 ? to : scale == "log" ? from * std::pow(to / from, f) : from + (to - from) * f;
+      list.push_back(shortest(x));
+    }
+  } else {
+    reader.fail(v, where, "a list of values, or {from, to, count, scale: linear|log}");
   }
-  return values;
+  return list;
+}
+
+/// An axis of the grid: the keys that step together on it (one, or a zip's), each key's values.
+struct Axis {
+  std::vector<std::vector<std::string>> values;
+  [[nodiscard]] std::size_t size() const { return values.front().size(); }
+};
+
+/// `section` (grid or zip): a mapping of dotted keys to their values; a grid's keys are an axis
+/// each, a zip's keys one axis, whose lists must be equally long.
+std::vector<Axis> axes_of(const Reader& reader, const YAML::Node& node, const std::string& section,
+                          std::vector<std::string>& keys)
+{
+  if (!node.IsMap() || node.size() == 0) reader.fail(node, section, "a mapping of dotted keys to their values");
+  std::vector<Axis> axes;
+  for (const auto& entry : node) {
+    const std::string key = entry.first.as<std::string>(), where = section + "." + key;
+    std::vector<std::string> values = key_values(reader, entry.second, where);
+    if (section == "zip" && !axes.empty() && values.size() != axes.front().size())
+      reader.fail(entry.second, where,
+                  "has " + std::to_string(values.size()) + " values and " + keys.front() + " " +
+                      std::to_string(axes.front().size()) +
+                      ": a zip's keys step together, so their lists are equally long");
+    keys.push_back(key);
+    if (section == "zip" && !axes.empty()) axes.front().values.push_back(std::move(values));
+    else axes.push_back(Axis{{std::move(values)}});
+  }
+  return axes;
 }
 
 /// The random draws, one row of values per sample.
@@ -222,7 +242,7 @@ Sweep read_sweep(const std::string& path)
   }
   if (!root.IsMap()) throw ConfigError(printable(path) + ": a sweep file is a mapping (base, grid or random, ...)");
   const Reader reader(path, {});
-  const Section top(reader, root, "", {"base", "set", "grid", "random", "metrics", "sample_periods", "seed"});
+  const Section top(reader, root, "", {"base", "set", "grid", "zip", "random", "metrics", "sample_periods", "seed"});
   const std::string base = top.text("base", "");
   if (base.empty()) top.fail("base", "the config the sweep varies is required (a path, from the sweep file's folder)");
   sw.base = base.front() == '/' ? base : (std::filesystem::path(path).parent_path() / base).lexically_normal().string();
@@ -253,19 +273,24 @@ Sweep read_sweep(const std::string& path)
   if (!sw.wants("exit")) sw.metrics.push_back("exit");  // a failed task is a row, always
   sw.sample_periods = top.text("sample_periods", "1e-5:1e-1:41");
   const auto seed = std::uint64_t(top.integer("seed", 1, 0, std::numeric_limits<long>::max()));
-  if (top.has("grid") == top.has("random"))
-    top.fail(top.has("grid") ? "random" : "grid", "a sweep has either a grid or random draws");
+  const bool gridded = top.has("grid") || top.has("zip");
+  if (gridded == top.has("random"))
+    top.fail(top.has("random") ? "random" : "grid", "a sweep has either a grid (and zip) or random draws");
   std::vector<std::vector<std::string>> rows;
-  if (top.has("grid")) {
+  if (gridded) {
     sw.kind = "grid";
-    const std::vector<std::vector<std::string>> axes = grid_values(reader, top.node("grid"), sw.keys);
+    std::vector<Axis> axes;  // the zip's first (outermost), then the grid's
+    if (top.has("zip")) axes = axes_of(reader, top.node("zip"), "zip", sw.keys);
+    if (top.has("grid"))
+      for (Axis& a : axes_of(reader, top.node("grid"), "grid", sw.keys)) axes.push_back(std::move(a));
     double count = 1.0;
     for (const auto& a : axes) count *= double(a.size());
     if (count > 1e7) top.fail("grid", "the grid has " + flexarm::formatted("%.3g", count) + " tasks (at most 1e7)");
     std::vector<std::size_t> at(axes.size(), 0);
     for (long k = 0; k < long(count); ++k) {  // nested loops, the last key innermost
       std::vector<std::string> row;
-      for (std::size_t j = 0; j < axes.size(); ++j) row.push_back(axes[j][at[j]]);
+      for (std::size_t j = 0; j < axes.size(); ++j)
+        for (const auto& key_values : axes[j].values) row.push_back(key_values[at[j]]);
       rows.push_back(std::move(row));
       for (std::size_t j = axes.size(); j-- > 0;) {
         if (++at[j] < axes[j].size()) break;
