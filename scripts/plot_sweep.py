@@ -32,7 +32,6 @@ args = parser.parse_args()
 
 rows = list(csv.DictReader(open(args.results)))
 columns = list(rows[0].keys())
-keys = columns[1:columns.index(args.metric[0]) if args.metric[0] in columns else 3]
 keys = [c for c in columns[1:] if c not in ("exit", "message") and c not in
         ("final_contact_force", "force_error", "overshoot", "settling_time", "peak_torque", "spectral_abscissa",
          "largest_stable_sample_period")]

@@ -1,8 +1,9 @@
 #include "sidecar.hpp"
 
-#include <csignal>
 #include <filesystem>
 #include <unistd.h>
+
+#include "signals.hpp"
 
 #include "flexarm/error.hpp"
 #include "flexarm/version.hpp"
@@ -42,19 +43,14 @@ Json column_list(const std::vector<std::string>& names, const std::vector<std::s
 
 void write_sidecar(const flexarm::trace::OutputTarget& sidecar, const std::string& output, const Json& content)
 {
-  sigset_t all, before;
-  sigfillset(&all);
-  for (const int fault : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGTRAP}) sigdelset(&all, fault);
-  sigprocmask(SIG_BLOCK, &all, &before);
+  const EndingSignalsHeld held;
   try {
     flexarm::trace::write_text_file(sidecar, json_text(content));
   } catch (const flexarm::WriteError& e) {
     (void)::unlink(sidecar.target.c_str());
-    sigprocmask(SIG_SETMASK, &before, nullptr);
     throw flexarm::WriteError(std::string(e.what()) + " (" + flexarm::printable(output) +
                               " is complete; only the sidecar that says what produced it is missing)");
   }
-  sigprocmask(SIG_SETMASK, &before, nullptr);
 }
 
 }  // namespace flexsim

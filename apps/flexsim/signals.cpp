@@ -113,4 +113,14 @@ void completed() { complete = 1; }
 
 }  // namespace signal_state
 
+EndingSignalsHeld::EndingSignalsHeld()
+{
+  sigset_t all;
+  sigfillset(&all);
+  for (const int fault : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGTRAP}) sigdelset(&all, fault);
+  sigprocmask(SIG_BLOCK, &all, &before_);
+}
+
+EndingSignalsHeld::~EndingSignalsHeld() { sigprocmask(SIG_SETMASK, &before_, nullptr); }
+
 }  // namespace flexsim

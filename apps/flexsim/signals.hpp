@@ -8,6 +8,7 @@
 //   the verb keeps the rows (output_file.hpp); a second signal ends it at once, as above.
 // SIGPIPE and SIGXFSZ are ignored: a closed pipe or the file-size limit (ulimit -f) then makes
 // the write fail (EPIPE, EFBIG), which the verb reports as a write failure (exit 3).
+#include <csignal>
 #include <string>
 
 namespace flexsim {
@@ -23,6 +24,19 @@ struct Interruption {
 
 /// Throws Interruption when a signal arrived while an output held rows.
 void stop_if_asked();
+
+/// While it lives, the signals that would end flexsim wait (faults excepted): a file being
+/// written whole (a sidecar, a sweep's task result) is then never cut, nor its temporary left.
+class EndingSignalsHeld {
+ public:
+  EndingSignalsHeld();
+  ~EndingSignalsHeld();
+  EndingSignalsHeld(const EndingSignalsHeld&) = delete;
+  EndingSignalsHeld& operator=(const EndingSignalsHeld&) = delete;
+
+ private:
+  sigset_t before_;
+};
 
 /// "SIGINT", "SIGHUP", … ("signal 40" for one without a name).
 [[nodiscard]] std::string signal_name(int signal);

@@ -27,19 +27,19 @@ bool Sweep::wants(const std::string& metric) const
   return std::find(metrics.begin(), metrics.end(), metric) != metrics.end();
 }
 
-namespace {
-
-using flexarm::ConfigError;
-using flexarm::printable;
-using flexarm::config::Reader;
-using flexarm::config::Section;
-
 std::string shortest(double v)
 {
   char text[32];
   const auto r = std::to_chars(text, text + sizeof text, v);
   return std::string(text, r.ptr);
 }
+
+namespace {
+
+using flexarm::ConfigError;
+using flexarm::printable;
+using flexarm::config::Reader;
+using flexarm::config::Section;
 
 /// A value as the YAML text of an override: a scalar as written, a list or map in flow style.
 std::string yaml_text(const YAML::Node& n)

@@ -7,6 +7,9 @@
 
 namespace flexsim::sweep {
 
+/// `v` in the shortest text that reads back as the same double (as CsvWriter writes numbers).
+[[nodiscard]] std::string shortest(double v);
+
 /// The metrics a task may report, in the order of the results' columns.
 extern const std::vector<std::string> known_metrics;
 

@@ -1,6 +1,5 @@
 #include "task_result.hpp"
 
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <new>
@@ -33,13 +32,6 @@ std::size_t torque_column(const flexarm::models::BuiltModel& model)
   for (std::size_t j = 0; j < model.columns.size(); ++j)
     if (model.columns[j].name == "tau" || model.columns[j].name == "tau_m") return j + 1;
   return 0;
-}
-
-std::string shortest(double v)
-{
-  char text[32];
-  const auto r = std::to_chars(text, text + sizeof text, v);
-  return std::string(text, r.ptr);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -54,17 +55,8 @@ struct SweepRequest {
 /// (no temporary file is left by an interrupted sweep).
 void write_whole(const flexarm::trace::OutputTarget& target, const std::string& text)
 {
-  sigset_t all, before;
-  sigfillset(&all);
-  for (const int fault : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGTRAP}) sigdelset(&all, fault);
-  sigprocmask(SIG_BLOCK, &all, &before);
-  try {
-    flexarm::trace::write_text_file(target, text);
-  } catch (...) {
-    sigprocmask(SIG_SETMASK, &before, nullptr);
-    throw;
-  }
-  sigprocmask(SIG_SETMASK, &before, nullptr);
+  const EndingSignalsHeld held;
+  flexarm::trace::write_text_file(target, text);
 }
 
 std::string file_text(const std::string& path)
@@ -137,20 +129,20 @@ std::optional<Part> read_part(const std::string& folder, long id)
 /// loss a part may be empty, which read_part takes for missing, so that --resume runs it again.
 void write_part(const std::string& folder, long id, const std::string& text)
 {
-  sigset_t all, before;
-  sigfillset(&all);
-  for (const int fault : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGTRAP}) sigdelset(&all, fault);
-  sigprocmask(SIG_BLOCK, &all, &before);
   const std::string name = part_path(folder, id), temporary = folder + "/." + std::to_string(id) + ".XXXXXX";
   std::vector<char> path(temporary.begin(), temporary.end());
   path.push_back('\0');
-  const int fd = ::mkstemp(path.data());
-  bool written = fd >= 0 && ::write(fd, text.data(), text.size()) == ssize_t(text.size());
-  const int error = errno;
-  if (fd >= 0) written = ::close(fd) == 0 && written;
-  if (written) written = ::rename(path.data(), name.c_str()) == 0;
-  if (!written && fd >= 0) ::unlink(path.data());
-  sigprocmask(SIG_SETMASK, &before, nullptr);
+  bool written = false;
+  int error = 0;
+  {
+    const EndingSignalsHeld held;
+    const int fd = ::mkstemp(path.data());
+    written = fd >= 0 && ::write(fd, text.data(), text.size()) == ssize_t(text.size());
+    error = errno;
+    if (fd >= 0) written = ::close(fd) == 0 && written;
+    if (written) written = ::rename(path.data(), name.c_str()) == 0;
+    if (!written && fd >= 0) ::unlink(path.data());
+  }
   if (!written)
     throw flexarm::WriteError("cannot write " + printable(name) + ": " + std::strerror(error != 0 ? error : errno));
 }
