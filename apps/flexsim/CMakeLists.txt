@@ -27,15 +27,20 @@ target_link_libraries(flexsim_verbs PUBLIC flexarm::flexarm flexarm::config CLI1
 add_executable(flexsim main.cpp)
 target_link_libraries(flexsim PRIVATE flexsim_verbs flexarm_warnings)
 # flexsim sweep run's MPI engine (mpirun -n N flexsim sweep run ...): Open MPI from Debian
-# (libopenmpi-dev, openmpi-bin), in the binary only (the Python module has executors instead).
+# (libopenmpi-dev, openmpi-bin), a module the binary loads under mpirun only (the Python module
+# has executors instead).
 if(FLEXARM_MPI)
   set(MPI_CXX_SKIP_MPICXX ON)  # the C API from C++; not the removed C++ bindings
   find_package(MPI COMPONENTS CXX QUIET)
 endif()
-if(MPI_CXX_FOUND)
-  target_sources(flexsim PRIVATE sweep/mpi_engine.cpp)
-  target_link_libraries(flexsim PRIVATE MPI::MPI_CXX)
-  target_compile_definitions(flexsim PRIVATE FLEXARM_HAVE_MPI)
+if(MPI_CXX_FOUND)  # a module beside the binary, loaded under mpirun only (sweep/mpi_engine.hpp)
+  add_library(flexsim_mpi MODULE sweep/mpi_engine.cpp)
+  target_link_libraries(flexsim_mpi PRIVATE MPI::MPI_CXX flexarm::flexarm flexarm_warnings)
+  target_include_directories(flexsim_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  set_target_properties(flexsim_mpi PROPERTIES CXX_VISIBILITY_PRESET hidden PREFIX "")
+  add_dependencies(flexsim flexsim_mpi)
+  target_compile_definitions(flexsim PRIVATE FLEXARM_MPI_MODULE="$<TARGET_FILE:flexsim_mpi>")
+  target_link_libraries(flexsim PRIVATE ${CMAKE_DL_LIBS})
 elseif(FLEXARM_MPI)
   message(STATUS "flexarm: Open MPI not found: flexsim sweep runs on local processes only, its MPI test is skipped "
                  "(apt-get install libopenmpi-dev openmpi-bin)")

@@ -20,8 +20,8 @@
 int main(int argc, char** argv)
 {
   flexsim::catch_signals();
-#ifdef FLEXARM_HAVE_MPI
-  flexsim::sweep::install_mpi_engine();  // started only under mpirun, by flexsim sweep run
+#ifdef FLEXARM_MPI_MODULE
+  flexsim::sweep::load_mpi_engine(FLEXARM_MPI_MODULE);  // under mpirun only
 #endif
   CLI::App app{"flexsim " FLEXARM_VERSION_STRING
                ": force control of flexible arms (beam FE + constrained DAE + SUNDIALS IDA)"};

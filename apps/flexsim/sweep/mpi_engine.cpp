@@ -125,6 +125,11 @@ void distribute(const std::vector<long>& ids, const std::function<void(long)>& r
 
 }  // namespace
 
-void install_mpi_engine() { set_mpi_engine({started, my_rank, my_size, agree, distribute}); }
-
 }  // namespace flexsim::sweep
+
+/// The module's one entry, looked up by the flexsim binary (load_mpi_engine).
+extern "C" __attribute__((visibility("default"))) void flexsim_mpi_engine(flexsim::sweep::MpiEngine* engine)
+{
+  using namespace flexsim::sweep;
+  *engine = {started, my_rank, my_size, agree, distribute};
+}

@@ -1,8 +1,10 @@
 #pragma once
-// How `flexsim sweep run` shares its tasks among the ranks mpirun started. The engine is the
-// flexsim binary's (built with Open MPI where FLEXARM_MPI finds it: sweep/mpi_engine.cpp), set at
-// start-up; the verbs' library, which the Python module links too, holds only this hook.
+// How `flexsim sweep run` shares its tasks among the ranks mpirun started. The engine
+// (sweep/mpi_engine.cpp, built with Open MPI where FLEXARM_MPI finds it) is a module beside the
+// flexsim binary, loaded only where mpirun started the process: linked in, Open MPI's libraries
+// would cost every other flexsim start 2 ms. The verbs' library holds only this hook.
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace flexsim::sweep {
@@ -22,8 +24,10 @@ struct MpiEngine {
 
 /// Installs the engine (the flexsim binary, when built with MPI).
 void set_mpi_engine(MpiEngine engine);
-/// set_mpi_engine with Open MPI's (defined in sweep/mpi_engine.cpp, part of the binary only).
-void install_mpi_engine();
+/// Where mpirun (or a PMI launcher) started this process, loads the engine module at `module`
+/// and installs its engine; a no-op elsewhere, or where the module cannot be loaded (then a
+/// sweep under several ranks is refused, saying why).
+void load_mpi_engine(const std::string& module);
 /// The engine installed, or null.
 [[nodiscard]] const MpiEngine* mpi_engine();
 

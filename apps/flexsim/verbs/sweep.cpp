@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include <dlfcn.h>
 #include <sched.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -295,7 +296,9 @@ int run(const SweepRequest& r)
   if (!mpi)
     for (const char* size : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
       if (const char* n = std::getenv(size); n && std::atol(n) > 1)
-        throw ConfigError("this flexsim is built without MPI, so under mpirun each of the " + std::string(n) +
+        throw ConfigError("this flexsim has no MPI engine (built without Open MPI, or its module flexsim_mpi.so "
+                          "is not where the build put it), so under mpirun each of the " +
+                          std::string(n) +
                           " ranks would run the whole sweep: use --jobs, or build flexsim with Open MPI "
                           "(libopenmpi-dev; docs/sweeps.md)");
   if (ranks && r.jobs > 0)
@@ -407,6 +410,21 @@ namespace {
 std::optional<MpiEngine> installed_engine;
 }  // namespace
 void set_mpi_engine(MpiEngine engine) { installed_engine = std::move(engine); }
+
+void load_mpi_engine(const std::string& module)
+{
+  bool launched = false;
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK"}) launched = launched || std::getenv(v);
+  if (!launched) return;
+  void* handle = ::dlopen(module.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!handle) return;
+  using Entry = void (*)(MpiEngine*);
+  const auto entry = reinterpret_cast<Entry>(::dlsym(handle, "flexsim_mpi_engine"));
+  if (!entry) return;
+  MpiEngine engine;
+  entry(&engine);
+  set_mpi_engine(std::move(engine));
+}
 const MpiEngine* mpi_engine() { return installed_engine ? &*installed_engine : nullptr; }
 }  // namespace sweep
 
